@@ -1,0 +1,82 @@
+//! Gaps and clusters: gap = centre distance minus both radii (edge to edge); cylinders whose
+//! gap is below a contact tolerance belong to one cluster (transitively).
+
+use rapier2d_f64::math::Vector;
+
+use crate::geometry::separation;
+
+pub fn pair_gap(a: Vector, ra: f64, b: Vector, rb: f64, period: Option<f64>) -> f64 {
+    separation(a, b, period).length() - ra - rb
+}
+
+/// Gaps between neighbours in order of x (n - 1 values; n with periodic walls, the last
+/// across the seam).
+pub fn neighbour_gaps(pos: &[Vector], radius: &[f64], period: Option<f64>) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..pos.len()).collect();
+    order.sort_by(|&a, &b| pos[a].x.total_cmp(&pos[b].x));
+    let mut gaps: Vec<f64> = order
+        .windows(2)
+        .map(|w| pair_gap(pos[w[0]], radius[w[0]], pos[w[1]], radius[w[1]], period))
+        .collect();
+    if let (Some(_), true) = (period, pos.len() > 2) {
+        let (first, last) = (order[0], order[pos.len() - 1]);
+        gaps.push(pair_gap(pos[last], radius[last], pos[first], radius[first], period));
+    }
+    gaps
+}
+
+/// A cluster label per cylinder: 0, 1, ... numbered by each cluster's leftmost member.
+pub fn cluster_labels(pos: &[Vector], radius: &[f64], tolerance: f64, period: Option<f64>) -> Vec<usize> {
+    let n = pos.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            if pair_gap(pos[i], radius[i], pos[j], radius[j], period) < tolerance {
+                let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                parent[a.max(b)] = a.min(b);
+            }
+        }
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| pos[a].x.total_cmp(&pos[b].x));
+    let mut label_of_root = vec![usize::MAX; n];
+    let mut labels = vec![0; n];
+    let mut next = 0;
+    for &i in &order {
+        let r = root(&mut parent, i);
+        if label_of_root[r] == usize::MAX {
+            label_of_root[r] = next;
+            next += 1;
+        }
+        labels[i] = label_of_root[r];
+    }
+    labels
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clusters_are_transitive_and_numbered_left_to_right() {
+        let r = [1.0; 4];
+        // 2-3 touch, 3-0 touch (chain), 1 is alone on the left.
+        let pos = [Vector::new(6.05, 0.0), Vector::new(-10.0, 0.0), Vector::new(2.0, 0.0), Vector::new(4.02, 0.0)];
+        let labels = cluster_labels(&pos, &r, 0.1, None);
+        assert_eq!(labels, vec![1, 0, 1, 1]);
+        let gaps = neighbour_gaps(&pos, &r, None);
+        assert_eq!(gaps.len(), 3);
+        assert!((gaps[1] - 0.02).abs() < 1e-12 && (gaps[2] - 0.03).abs() < 1e-12);
+        // Across a periodic seam, x = 0.5 and x = 19.6 in a period of 20 are 0.9 apart.
+        let p = [Vector::new(0.5, 0.0), Vector::new(19.6, 0.0)];
+        assert_eq!(cluster_labels(&p, &[0.4, 0.4], 0.2, Some(20.0)), vec![0, 0]);
+        assert_eq!(cluster_labels(&p, &[0.4, 0.4], 0.2, None), vec![0, 1]);
+    }
+}

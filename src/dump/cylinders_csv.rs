@@ -1,0 +1,64 @@
+//! `cylinders.csv`: one row per cylinder per output interval.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use crate::error::RunError;
+use crate::pipeline::{Observation, Observer, Simulation};
+
+pub struct CylindersCsv {
+    out: csv::Writer<BufWriter<File>>,
+}
+
+impl CylindersCsv {
+    pub const HEADER: [&'static str; 13] =
+        ["t", "id", "x", "y", "angle", "vx", "vy", "omega", "fx_gel", "fy_gel", "fx_friction", "fy_friction", "cluster"];
+
+    pub fn create(path: &Path) -> Result<Self, RunError> {
+        let mut out = csv::Writer::from_writer(super::create(path)?);
+        out.write_record(Self::HEADER)?;
+        out.flush()?;
+        Ok(Self { out })
+    }
+}
+
+impl Observer for CylindersCsv {
+    fn observe(&mut self, sim: &Simulation, obs: &Observation) -> Result<(), RunError> {
+        if !obs.is_output {
+            return Ok(());
+        }
+        for (i, s) in obs.states.iter().enumerate() {
+            let f = obs.gel_force[i];
+            let fr = sim.friction_force[i];
+            self.out.write_record(&[
+                fmt(obs.time),
+                i.to_string(),
+                fmt(s.pos.x),
+                fmt(s.pos.y),
+                fmt(s.angle),
+                fmt(s.vel.x),
+                fmt(s.vel.y),
+                fmt(s.omega),
+                fmt(f.x),
+                fmt(f.y),
+                fmt(fr.x),
+                fmt(fr.y),
+                obs.clusters[i].to_string(),
+            ])?;
+        }
+        self.out.flush()?;
+        Ok(())
+    }
+}
+
+/// Shortest text that reads back as the same f64 (Rust's formatting round-trips); exponent
+/// notation for very small or large magnitudes keeps the columns short.
+pub(crate) fn fmt(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e15).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}

@@ -1,0 +1,205 @@
+//! Rapier's side of the coupling: one dynamic body with a ball collider per cylinder.
+//!
+//! Settings that matter (MODEL.md, notes/rapier-0.36.md): exact mass, no sleeping (a creeping
+//! cylinder must not freeze into a fake arrest), Rapier's linear damping off (the drag is a
+//! friction-model force, so the drift under F is exactly F / zeta), weight through Rapier's
+//! gravity with a per-body scale, user forces reset and set every step.
+
+use rapier2d_f64::prelude::*;
+
+use crate::scenario::{ContactModel, CylinderSpec};
+
+/// Static properties of one cylinder.
+#[derive(Debug, Clone)]
+pub struct Cylinder {
+    pub handle: RigidBodyHandle,
+    pub radius: f64,
+    pub mass: f64,
+    pub weight: f64,
+    /// Gel-cylinder length scale and cutoff of the (sigma/r)^12 wall.
+    pub sigma: f64,
+    pub cutoff: f64,
+}
+
+/// A cylinder's kinematic state as Rapier holds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderState {
+    pub pos: Vector,
+    pub angle: f64,
+    pub vel: Vector,
+    pub omega: f64,
+}
+
+pub struct RigidWorld {
+    params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    pipeline: PhysicsPipeline,
+    period: Option<f64>,
+    pub cylinders: Vec<Cylinder>,
+}
+
+/// How the world is built from a scenario.
+pub struct RigidSetup<'a> {
+    pub specs: &'a [CylinderSpec],
+    pub surface_y: f64,
+    pub sigma_factor: f64,
+    pub cutoff_factor: f64,
+    pub contact: ContactModel,
+    pub contact_friction: f64,
+    pub dt: f64,
+    pub solver_iterations: usize,
+    pub hold_x: bool,
+    pub period: Option<f64>,
+}
+
+impl RigidWorld {
+    pub fn new(s: RigidSetup) -> Self {
+        let mut params = IntegrationParameters { dt: s.dt, ..Default::default() };
+        params.num_solver_iterations = s.solver_iterations;
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let contacts = match s.contact {
+            ContactModel::Rapier => InteractionGroups::all(),
+            ContactModel::Soft => InteractionGroups::none(),
+        };
+        let mut cylinders = Vec::with_capacity(s.specs.len());
+        for spec in s.specs {
+            let body = RigidBodyBuilder::dynamic()
+                .translation(Vector::new(spec.x, s.surface_y + spec.height))
+                .linear_damping(0.0)
+                .angular_damping(0.0)
+                // Weight = mass * |gravity| * scale with gravity (0, -1).
+                .gravity_scale(spec.weight / spec.mass)
+                .can_sleep(false)
+                .soft_ccd_prediction(1.0)
+                .locked_axes(if s.hold_x { held_axes() } else { LockedAxes::empty() });
+            let handle = bodies.insert(body);
+            let ball = |offset: f64, mass: f64| {
+                ColliderBuilder::ball(spec.radius)
+                    .translation(Vector::new(offset, 0.0))
+                    .mass(mass)
+                    .friction(s.contact_friction)
+                    .restitution(0.0)
+                    .solver_groups(contacts)
+            };
+            colliders.insert_with_parent(ball(0.0, spec.mass), handle, &mut bodies);
+            // Periodic walls: massless copies one period to either side, so that Rapier sees
+            // contacts across the seam.
+            if let Some(p) = s.period {
+                for offset in [-p, p] {
+                    colliders.insert_with_parent(ball(offset, 0.0), handle, &mut bodies);
+                }
+            }
+            cylinders.push(Cylinder {
+                handle,
+                radius: spec.radius,
+                mass: spec.mass,
+                weight: spec.weight,
+                sigma: s.sigma_factor * spec.radius,
+                cutoff: s.cutoff_factor * s.sigma_factor * spec.radius,
+            });
+        }
+        Self {
+            params,
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            pipeline: PhysicsPipeline::new(),
+            period: s.period,
+            cylinders,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.cylinders.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.cylinders.is_empty()
+    }
+
+    pub fn state(&self, i: usize) -> CylinderState {
+        let rb = &self.bodies[self.cylinders[i].handle];
+        CylinderState {
+            pos: rb.translation(),
+            angle: rb.rotation().angle(),
+            vel: rb.linvel(),
+            omega: rb.angvel(),
+        }
+    }
+
+    pub fn states(&self) -> Vec<CylinderState> {
+        (0..self.len()).map(|i| self.state(i)).collect()
+    }
+
+    /// Replaces the user force and torque on cylinder i (Rapier's persist and accumulate).
+    pub fn set_force(&mut self, i: usize, force: Vector, torque: f64) {
+        let rb = &mut self.bodies[self.cylinders[i].handle];
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        rb.add_force(force, true);
+        rb.add_torque(torque, true);
+    }
+
+    /// Frees the cylinders' x and rotation after the settling hold.
+    pub fn release(&mut self) {
+        for c in &self.cylinders {
+            self.bodies[c.handle].set_locked_axes(LockedAxes::empty(), true);
+        }
+    }
+
+    /// Moves a state by hand (tests and set-up only).
+    pub fn set_state(&mut self, i: usize, state: CylinderState) {
+        let rb = &mut self.bodies[self.cylinders[i].handle];
+        rb.set_translation(state.pos, true);
+        rb.set_rotation(Rotation::new(state.angle), true);
+        rb.set_linvel(state.vel, true);
+        rb.set_angvel(state.omega, true);
+    }
+
+    /// One Rapier step of dt with the forces set since the last one.
+    pub fn step(&mut self) {
+        self.pipeline.step(
+            Vector::new(0.0, -1.0),
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+        if let Some(p) = self.period {
+            for c in &self.cylinders {
+                let rb = &mut self.bodies[c.handle];
+                let t = rb.translation();
+                if !(0.0..p).contains(&t.x) {
+                    rb.set_translation(Vector::new(t.x.rem_euclid(p), t.y), true);
+                }
+            }
+        }
+    }
+}
+
+fn held_axes() -> LockedAxes {
+    LockedAxes::TRANSLATION_LOCKED_X | LockedAxes::ROTATION_LOCKED
+}

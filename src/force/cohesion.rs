@@ -1,0 +1,95 @@
+//! Cohesion between non-bonded beads (the surface-tension term T of eq. 1, MODEL.md option):
+//! U(r) = -(L/r)^6 + (L/rc)^6 for r < rc, found through a Verlet list with a skin.
+
+use rapier2d_f64::math::Vector;
+use std::collections::HashSet;
+
+use super::GelForce;
+use crate::geometry::{separation, CellGrid};
+
+pub struct CohesionTerm {
+    lj_length: f64,
+    cutoff: f64,
+    skin: f64,
+    period: Option<f64>,
+    bonded: HashSet<(u32, u32)>,
+    pairs: Vec<[u32; 2]>,
+    /// Positions when `pairs` was built; rebuilt once any bead has moved half the skin.
+    built_at: Vec<Vector>,
+    grid: CellGrid,
+}
+
+impl CohesionTerm {
+    pub fn new(lj_length: f64, cutoff: f64, bonds: &[[u32; 2]], period: Option<f64>) -> Self {
+        Self {
+            lj_length,
+            cutoff,
+            skin: 0.3 * lj_length,
+            period,
+            bonded: bonds.iter().map(|&[a, b]| (a.min(b), a.max(b))).collect(),
+            pairs: Vec::new(),
+            built_at: Vec::new(),
+            grid: CellGrid::default(),
+        }
+    }
+
+    fn needs_rebuild(&self, pos: &[Vector]) -> bool {
+        if self.built_at.len() != pos.len() {
+            return true;
+        }
+        let limit = 0.25 * self.skin * self.skin;
+        pos.iter().zip(&self.built_at).any(|(p, q)| (*p - *q).length_squared() > limit)
+    }
+
+    fn rebuild(&mut self, pos: &[Vector]) {
+        let reach = self.cutoff + self.skin;
+        self.grid.build(pos, reach, self.period);
+        self.pairs.clear();
+        for (i, &p) in pos.iter().enumerate() {
+            let i = i as u32;
+            self.grid.for_each_near(p, reach, |j| {
+                let j = j as u32;
+                if j > i
+                    && !self.bonded.contains(&(i, j))
+                    && separation(p, pos[j as usize], self.period).length() < reach
+                {
+                    self.pairs.push([i, j]);
+                }
+            });
+        }
+        self.pairs.sort_unstable();
+        self.pairs.dedup();
+        self.built_at = pos.to_vec();
+    }
+}
+
+impl GelForce for CohesionTerm {
+    fn name(&self) -> &'static str {
+        "cohesion"
+    }
+
+    fn accumulate(&mut self, pos: &[Vector], force: &mut [Vector]) -> f64 {
+        if self.needs_rebuild(pos) {
+            self.rebuild(pos);
+        }
+        let l6 = self.lj_length.powi(6);
+        let rc2 = self.cutoff * self.cutoff;
+        let shift = l6 / rc2.powi(3);
+        let mut energy = 0.0;
+        for &[a, b] in &self.pairs {
+            let (a, b) = (a as usize, b as usize);
+            let d = separation(pos[a], pos[b], self.period);
+            let r2 = d.length_squared();
+            if r2 >= rc2 {
+                continue;
+            }
+            let s6 = l6 / (r2 * r2 * r2);
+            energy += shift - s6;
+            // dU/dr = 6 s6 / r; the force on a is dU/dr * d / r.
+            let f = d * (6.0 * s6 / r2);
+            force[a] += f;
+            force[b] -= f;
+        }
+        energy
+    }
+}

@@ -1,0 +1,201 @@
+//! Lattice construction (MODEL.md, "Lattice"): bead positions, wall constraints, bond topology.
+
+use rapier2d_f64::math::Vector;
+use serde::Serialize;
+
+use crate::scenario::{LatticeKind, Walls};
+
+/// What the builder made, echoed into `summary.json` so a run's geometry is on record.
+#[derive(Debug, Clone, Serialize)]
+pub struct LatticeInfo {
+    pub kind: LatticeKind,
+    /// Lattice spacing a the beads were placed at.
+    pub spacing: f64,
+    pub rows: usize,
+    pub beads: usize,
+    pub bonds: usize,
+    /// y of the top (free-surface) row.
+    pub top_y: f64,
+    /// Period in x when the walls are periodic (a whole number of spacings).
+    pub period: Option<f64>,
+}
+
+/// A built lattice: positions, per-component mobility (1 free, 0 fixed), bonds and the surface.
+pub struct Lattice {
+    pub pos: Vec<Vector>,
+    pub mobility: Vec<Vector>,
+    /// Bonded pairs (i < j) and their spring rest lengths, in units of the spacing.
+    pub bonds: Vec<[u32; 2]>,
+    pub bond_scale: Vec<f64>,
+    /// Top-row bead indices in order of increasing x.
+    pub surface: Vec<usize>,
+    pub info: LatticeInfo,
+}
+
+pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) -> Lattice {
+    let eps = 1e-9 * a;
+    let periodic = walls == Walls::Periodic;
+    let (row_pitch, odd_shift) = match kind {
+        LatticeKind::Triangular => (a * 3f64.sqrt() / 2.0, 0.5 * a),
+        LatticeKind::Square => (a, 0.0),
+    };
+    let rows = ((depth + eps) / row_pitch).floor() as usize + 1;
+    // Periodic: a whole number of spacings per row; the period is that many spacings.
+    let columns_periodic = (width / a).round().max(1.0) as usize;
+    let period = periodic.then(|| columns_periodic as f64 * a);
+
+    // Centre the lattice in [0, W] so that x = W/2 is a mirror line of the gel (the rows end a
+    // fraction of a spacing short of W when W is not a whole number of spacings).
+    let even_count = ((width + eps) / a).floor() as usize + 1;
+    let offset = if periodic { 0.0 } else { 0.5 * (width - (even_count - 1) as f64 * a) };
+    let mut pos = Vec::new();
+    let mut row_of: Vec<Vec<u32>> = Vec::with_capacity(rows);
+    for j in 0..rows {
+        let shift = if j % 2 == 1 { odd_shift } else { 0.0 };
+        let count = if periodic {
+            columns_periodic
+        } else {
+            ((width - 2.0 * shift + eps) / a).floor() as usize + 1
+        };
+        let y = j as f64 * row_pitch;
+        row_of.push(
+            (0..count)
+                .map(|i| {
+                    pos.push(Vector::new(offset + shift + i as f64 * a, y));
+                    (pos.len() - 1) as u32
+                })
+                .collect(),
+        );
+    }
+
+    let mut mobility = vec![Vector::ONE; pos.len()];
+    for (j, row) in row_of.iter().enumerate() {
+        if j == 0 {
+            row.iter().for_each(|&i| mobility[i as usize] = Vector::ZERO);
+            continue;
+        }
+        let wall = match walls {
+            Walls::Pinned => Some(Vector::ZERO),
+            Walls::Roller => Some(Vector::new(0.0, 1.0)),
+            Walls::Free | Walls::Periodic => None,
+        };
+        if let (Some(m), Some(&first), Some(&last)) = (wall, row.first(), row.last()) {
+            mobility[first as usize] = m;
+            mobility[last as usize] = m;
+        }
+    }
+
+    let (bonds, bond_scale) = topology(&pos, &row_of, kind, a, period);
+    let surface: Vec<usize> = row_of.last().map(|r| r.iter().map(|&i| i as usize).collect()).unwrap_or_default();
+    let info = LatticeInfo {
+        kind,
+        spacing: a,
+        rows,
+        beads: pos.len(),
+        bonds: bonds.len(),
+        top_y: (rows - 1) as f64 * row_pitch,
+        period,
+    };
+    Lattice { pos, mobility, bonds, bond_scale, surface, info }
+}
+
+/// Nearest-neighbour bonds (and the square lattice's diagonals), found between adjacent rows
+/// by distance, so both lattices and the periodic seam share one rule.
+fn topology(
+    pos: &[Vector],
+    rows: &[Vec<u32>],
+    kind: LatticeKind,
+    a: f64,
+    period: Option<f64>,
+) -> (Vec<[u32; 2]>, Vec<f64>) {
+    let shells: &[f64] = match kind {
+        LatticeKind::Triangular => &[1.0],
+        LatticeKind::Square => &[1.0, std::f64::consts::SQRT_2],
+    };
+    let mut bonds = Vec::new();
+    let mut scale = Vec::new();
+    for j in 0..rows.len() {
+        for dj in 0..=1 {
+            let Some(other) = rows.get(j + dj) else { continue };
+            let n = other.len() as isize;
+            for (col, &p) in rows[j].iter().enumerate() {
+                // Columns of one row sit at shift + k a, so neighbours are within two indices.
+                for k in col as isize - 2..=col as isize + 2 {
+                    let k = match period {
+                        Some(_) => k.rem_euclid(n),
+                        None if (0..n).contains(&k) => k,
+                        None => continue,
+                    };
+                    let q = other[k as usize];
+                    if dj == 0 && q <= p {
+                        continue;
+                    }
+                    let d = crate::geometry::separation(pos[p as usize], pos[q as usize], period);
+                    let r = d.length() / a;
+                    if let Some(&s) = shells.iter().find(|&&s| (r - s).abs() < 1e-6) {
+                        let pair = [p.min(q), p.max(q)];
+                        // A narrow periodic row can wrap onto one neighbour twice.
+                        if !bonds[bonds.len().saturating_sub(8)..].contains(&pair) {
+                            bonds.push(pair);
+                            scale.push(s);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (bonds, scale)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// MODEL.md's worked example: W = 100, H = 40, a = 1 gives 47 rows, 4,724 beads, top at 39.837.
+    #[test]
+    fn triangular_lattice_matches_model_md_counts() {
+        let l = build(LatticeKind::Triangular, 1.0, 100.0, 40.0, Walls::Pinned);
+        assert_eq!(l.info.rows, 47);
+        assert_eq!(l.info.beads, 4724);
+        assert!((l.info.top_y - 39.837).abs() < 5e-4, "top row at {}", l.info.top_y);
+        // Bulk beads have 6 bonds; count via degree.
+        let mut degree = vec![0; l.pos.len()];
+        for b in &l.bonds {
+            degree[b[0] as usize] += 1;
+            degree[b[1] as usize] += 1;
+        }
+        assert_eq!(*degree.iter().max().unwrap(), 6);
+        let interior = (10 * 101 + 50) as usize; // row 20 (even), column 50
+        assert_eq!(degree[interior], 6);
+        // Bottom row and wall beads are pinned.
+        assert_eq!(l.mobility[0], Vector::ZERO);
+        assert_eq!(l.surface.len(), 101);
+    }
+
+    #[test]
+    fn periodic_rows_wrap_and_every_bead_has_six_bonds_in_the_bulk() {
+        let l = build(LatticeKind::Triangular, 1.0, 20.0, 6.0, Walls::Periodic);
+        assert_eq!(l.info.period, Some(20.0));
+        let mut degree = vec![0; l.pos.len()];
+        for b in &l.bonds {
+            degree[b[0] as usize] += 1;
+            degree[b[1] as usize] += 1;
+        }
+        let rows = l.info.rows;
+        for (i, d) in degree.iter().enumerate() {
+            let row = i / 20;
+            if row > 0 && row + 1 < rows {
+                assert_eq!(*d, 6, "bead {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn square_lattice_has_diagonals() {
+        let l = build(LatticeKind::Square, 1.0, 10.0, 5.0, Walls::Pinned);
+        let diagonals = l.bond_scale.iter().filter(|&&s| s > 1.0).count();
+        // 11 x 6 beads: 10*5 cells, two diagonals each; 10*6 + 11*5 straight bonds.
+        assert_eq!(diagonals, 2 * 10 * 5);
+        assert_eq!(l.bonds.len() - diagonals, 10 * 6 + 11 * 5);
+    }
+}

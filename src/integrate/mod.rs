@@ -1,0 +1,7 @@
+//! Integrators of the gel: the damped leap-frog of MODEL.md and its stability bound.
+
+mod leapfrog;
+mod stability;
+
+pub use leapfrog::leapfrog_step;
+pub use stability::max_mode_rate;

@@ -1,0 +1,76 @@
+//! The time-step bound of the gel: leap-frog is stable while omega_max dt < 2, omega_max^2 the
+//! largest eigenvalue of M^-1 H (H the Hessian of the bond energy at the current positions,
+//! restricted to mobile components). Found by power iteration: no lattice factor is assumed,
+//! so the square lattice, walls and pre-stress are all covered. (Centred damping does not
+//! change the bound.)
+
+use rapier2d_f64::math::Vector;
+
+use crate::force::bond::BondTerm;
+use crate::gel::Gel;
+use crate::util::SplitMix64;
+
+/// Estimated omega_max^2 of the bond network. Power iteration converges from below; the
+/// caller adds a margin.
+pub fn max_mode_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
+    let blocks = bonds.linear_stiffness(&gel.pos);
+    let n = gel.len();
+    let mut rng = SplitMix64::new(0x5eed);
+    let mut v: Vec<Vector> = (0..n)
+        .map(|i| Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * gel.mobility[i])
+        .collect();
+    let mut hv = vec![Vector::ZERO; n];
+    let mut lambda = 0.0;
+    for _ in 0..iterations {
+        let norm = v.iter().map(|x| x.length_squared()).sum::<f64>().sqrt();
+        if norm == 0.0 {
+            return 0.0;
+        }
+        v.iter_mut().for_each(|x| *x /= norm);
+        hv.iter_mut().for_each(|x| *x = Vector::ZERO);
+        for (&[a, b], &(k, t, u)) in bonds.pairs.iter().zip(&blocks) {
+            let (a, b) = (a as usize, b as usize);
+            let d = v[a] - v[b];
+            // (k u u^T + t (I - u u^T)) d
+            let along = u.dot(d);
+            let f = u * (k * along) + (d - u * along) * t;
+            hv[a] += f;
+            hv[b] -= f;
+        }
+        for (h, m) in hv.iter_mut().zip(&gel.mobility) {
+            *h = *h * *m / gel.mass;
+        }
+        lambda = v.iter().zip(&hv).map(|(a, b)| a.dot(*b)).sum::<f64>();
+        std::mem::swap(&mut v, &mut hv);
+    }
+    lambda
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gel::lattice;
+    use crate::scenario::{LatticeKind, Walls};
+
+    /// A triangular network of springs K has omega_max^2 = 6 K / m in the bulk (the M point of
+    /// the Brillouin zone); with the small -(L/r)^6 softening and walls the estimate sits within
+    /// a few percent below it.
+    #[test]
+    fn triangular_lattice_band_edge_is_near_6k_over_m() {
+        let k = 2000.0;
+        let r0 = crate::force::bond::rest_length(k, 1.0, 1.0).unwrap();
+        let l = lattice::build(LatticeKind::Triangular, r0, 40.0, 20.0, Walls::Periodic);
+        let bonds = BondTerm {
+            rest: l.bond_scale.iter().map(|s| s * 1.0).collect(),
+            pairs: l.bonds.clone(),
+            stiffness: k,
+            lj_length: 1.0,
+            period: l.info.period,
+        };
+        let gel = Gel::from_lattice(l, 1.0, 10.0, 0.0);
+        let rate = max_mode_rate(&gel, &bonds, 400);
+        let exact = 6.0 * (k - 42.0 / r0.powi(8)); // along-bond curvature at r0 (tension 0)
+        assert!(rate <= exact * 1.0001, "rate {rate} above the analytic band edge {exact}");
+        assert!(rate > 0.95 * exact, "rate {rate} far below the band edge {exact}");
+    }
+}

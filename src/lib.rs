@@ -1,0 +1,33 @@
+//! cheerios: the elastic Cheerios effect, simulated. Heavy rigid cylinders (Rapier bodies) sink
+//! into a bead-network gel (ours), and the dents they make pull their neighbours in.
+//!
+//! Layout, after Rapier and LAMMPS:
+//! - `scenario`: the TOML schema, every default, overrides and validation;
+//! - `gel`: the particle system (flat arrays) and its lattice;
+//! - `force`: force terms (bond, cohesion, gel-cylinder coupling, soft cylinder contact);
+//! - `integrate`: the gel's damped leap-frog and its stability bound;
+//! - `dynamics`: the cylinders in Rapier and the friction models;
+//! - `pipeline`: `Simulation`, its step as named stages, and the run loop with observers;
+//! - `compute`: observables (surface profile, gaps, clusters, outcome);
+//! - `dump`: writers of the run folder (CSV, extended XYZ, JSON);
+//! - `output`: the run folder itself.
+
+pub mod compute;
+pub mod dump;
+pub mod dynamics;
+pub mod error;
+pub mod force;
+pub mod gel;
+pub mod geometry;
+pub mod integrate;
+pub mod output;
+pub mod pipeline;
+pub mod scenario;
+pub mod util;
+
+pub use error::{InputError, RunError};
+pub use pipeline::{Observation, Observer, RunReport, Simulation};
+pub use scenario::Scenario;
+
+/// The program version stamped into every run folder.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

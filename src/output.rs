@@ -1,0 +1,116 @@
+//! The run folder: `scenario.toml` (resolved, so the folder alone reproduces the run), the
+//! dumps, and `summary.json` (written at the end, also when the run fails).
+
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+use crate::dump::{CylindersCsv, ExtendedXyz, SurfaceCsv};
+use crate::error::RunError;
+use crate::gel::LatticeInfo;
+use crate::pipeline::{Observer, Relaxation, RunReport, Simulation};
+use crate::scenario::Scenario;
+
+pub struct RunFolder {
+    pub dir: PathBuf,
+}
+
+impl RunFolder {
+    /// Creates `dir`; an existing folder is refused unless `force` (then files are replaced).
+    pub fn create(dir: &Path, force: bool) -> Result<RunFolder, String> {
+        if dir.exists() {
+            if !force {
+                return Err(format!(
+                    "output folder {} exists; choose another --out or pass --force to replace it",
+                    dir.display()
+                ));
+            }
+            for name in ["scenario.toml", "cylinders.csv", "surface.csv", "frames.xyz", "summary.json"] {
+                let p = dir.join(name);
+                if p.exists() {
+                    std::fs::remove_file(&p).map_err(|e| format!("cannot replace {}: {e}", p.display()))?;
+                }
+            }
+        }
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        Ok(RunFolder { dir: dir.to_path_buf() })
+    }
+
+    pub fn write_scenario(&self, scenario: &Scenario) -> std::io::Result<()> {
+        let header = format!(
+            "# Resolved scenario written by cheerios {}: every default filled in, cylinders listed\n\
+             # one by one. `cheerios run` on this file reproduces the run. Units: the paper's\n\
+             # dimensionless units (README, \"Units\").\n",
+            crate::VERSION
+        );
+        std::fs::write(self.dir.join("scenario.toml"), header + &scenario.resolved().to_toml())
+    }
+
+    /// The writers a scenario asks for.
+    pub fn dumps(&self, scenario: &Scenario) -> Result<Vec<Box<dyn Observer>>, RunError> {
+        let mut dumps: Vec<Box<dyn Observer>> = vec![
+            Box::new(CylindersCsv::create(&self.dir.join("cylinders.csv"))?),
+            Box::new(SurfaceCsv::create(&self.dir.join("surface.csv"))?),
+        ];
+        if scenario.output.frames {
+            dumps.push(Box::new(ExtendedXyz::create(&self.dir.join("frames.xyz"))?));
+        }
+        Ok(dumps)
+    }
+
+    pub fn write_summary(&self, summary: &Summary) -> std::io::Result<()> {
+        let text = serde_json::to_string_pretty(summary).expect("a summary serialises");
+        // Write then rename, so a reader never sees half a file.
+        let tmp = self.dir.join(".summary.json.tmp");
+        std::fs::write(&tmp, text + "\n")?;
+        std::fs::rename(tmp, self.dir.join("summary.json"))
+    }
+}
+
+/// `summary.json`.
+#[derive(Debug, Serialize)]
+pub struct Summary {
+    pub cheerios_version: &'static str,
+    pub scenario: String,
+    /// `finished` or `failed`.
+    pub status: &'static str,
+    pub error: Option<String>,
+    #[serde(flatten)]
+    pub report: Option<RunReport>,
+    pub lattice: LatticeInfo,
+    pub gel_relaxation: Relaxation,
+    pub dt: f64,
+    pub dt_stability_bound: f64,
+    pub cylinders: Vec<CylinderSummary>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct CylinderSummary {
+    pub id: usize,
+    pub radius: f64,
+    pub sigma: f64,
+    pub weight: f64,
+    pub mass: f64,
+}
+
+impl Summary {
+    pub fn new(sim: &Simulation, result: &Result<RunReport, RunError>) -> Summary {
+        Summary {
+            cheerios_version: crate::VERSION,
+            scenario: sim.scenario.name.clone(),
+            status: if result.is_ok() { "finished" } else { "failed" },
+            error: result.as_ref().err().map(|e| e.to_string()),
+            report: result.as_ref().ok().cloned(),
+            lattice: sim.gel.lattice.clone(),
+            gel_relaxation: sim.relaxation,
+            dt: sim.dt,
+            dt_stability_bound: sim.dt_bound,
+            cylinders: sim
+                .rigid
+                .cylinders
+                .iter()
+                .enumerate()
+                .map(|(id, c)| CylinderSummary { id, radius: c.radius, sigma: c.sigma, weight: c.weight, mass: c.mass })
+                .collect(),
+        }
+    }
+}

@@ -1,0 +1,168 @@
+//! Running a simulation to its end: output intervals, observers, stop conditions, the report.
+
+use rapier2d_f64::math::Vector;
+use serde::Serialize;
+use std::time::Instant;
+
+use super::Simulation;
+use crate::compute::{neighbour_gaps, Outcome};
+use crate::dynamics::CylinderState;
+use crate::error::RunError;
+use crate::scenario::StopWhen;
+
+/// The state at one output time, with forces evaluated at the same positions.
+pub struct Observation<'a> {
+    pub time: f64,
+    pub step: u64,
+    pub states: &'a [CylinderState],
+    /// The gel's force on each cylinder.
+    pub gel_force: &'a [Vector],
+    /// Cluster label of each cylinder (0, 1, ... from the left).
+    pub clusters: &'a [usize],
+    pub cluster_count: usize,
+    /// Edge-to-edge gaps between neighbours in x.
+    pub gaps: &'a [f64],
+    pub outcome: Outcome,
+    /// Whether this is an output-interval time and/or a frame time.
+    pub is_output: bool,
+    pub is_frame: bool,
+}
+
+/// A hook called at every output interval (and frame); the run's writers are observers too.
+pub trait Observer {
+    fn observe(&mut self, sim: &Simulation, obs: &Observation) -> Result<(), RunError>;
+    /// Called once after the last observation.
+    fn finish(&mut self, _sim: &Simulation, _report: &RunReport) -> Result<(), RunError> {
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    Duration,
+    Coalesced,
+    Arrested,
+}
+
+/// What a finished run reports (summary.json holds it).
+#[derive(Debug, Clone, Serialize)]
+pub struct RunReport {
+    pub outcome: Outcome,
+    pub stopped_because: StopReason,
+    /// Time the outcome was reached (complete: when one cluster formed; arrested: when the
+    /// cylinders became slower than the arrest speed), if it was.
+    pub outcome_time: Option<f64>,
+    pub steps: u64,
+    pub simulated_time: f64,
+    pub wall_seconds: f64,
+    pub steps_per_second: f64,
+    pub bead_steps_per_second: f64,
+    pub clusters: Vec<usize>,
+    pub cluster_count: usize,
+    pub final_gaps: Vec<f64>,
+    pub final_x: Vec<f64>,
+}
+
+impl Simulation {
+    /// Runs to `run.duration` or the stop condition, calling `observers` at each output
+    /// interval and `progress` about every 200 steps.
+    pub fn run(
+        &mut self,
+        observers: &mut [&mut dyn Observer],
+        progress: &mut dyn FnMut(&Simulation),
+    ) -> Result<RunReport, RunError> {
+        let started = Instant::now();
+        let first_step = self.step;
+        let every = |interval: f64| ((interval / self.dt).round() as u64).max(1);
+        let (output_every, frame_every) = (every(self.scenario.output.interval), every(self.scenario.frame_interval()));
+        let last_step = first_step + (self.scenario.run.duration / self.dt).round() as u64;
+        let frames = self.scenario.output.frames;
+        let stop_when = self.scenario.run.stop_when;
+        let mut outcome;
+        let stop = loop {
+            self.compute_forces()?;
+            outcome = self.update_outcome();
+            let stop = match (stop_when, outcome) {
+                (StopWhen::Coalesced | StopWhen::Arrested, Outcome::Complete) if self.rigid.len() > 1 => {
+                    Some(StopReason::Coalesced)
+                }
+                (StopWhen::Arrested, Outcome::Arrested) => Some(StopReason::Arrested),
+                _ if self.step >= last_step => Some(StopReason::Duration),
+                _ => None,
+            };
+            let is_output = self.step % output_every == 0 || stop.is_some();
+            let is_frame = frames && (self.step % frame_every == 0 || stop.is_some());
+            if is_output || is_frame {
+                self.notify(observers, outcome, is_output, is_frame)?;
+            }
+            if let Some(reason) = stop {
+                break reason;
+            }
+            self.advance()?;
+            if self.step % 200 == 0 {
+                progress(self);
+            }
+        };
+        progress(self);
+        let wall = started.elapsed().as_secs_f64();
+        let steps = self.step - first_step;
+        let states = self.rigid.states();
+        let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
+        let clusters = self.clusters();
+        let report = RunReport {
+            outcome,
+            stopped_because: stop,
+            outcome_time: self.outcome.decided_at,
+            steps,
+            simulated_time: self.time,
+            wall_seconds: wall,
+            steps_per_second: steps as f64 / wall.max(1e-9),
+            bead_steps_per_second: steps as f64 * self.gel.len() as f64 / wall.max(1e-9),
+            cluster_count: clusters.iter().max().map_or(0, |m| m + 1),
+            clusters,
+            final_gaps: neighbour_gaps(&pos, &self.radii(), self.gel.period),
+            final_x: pos.iter().map(|p| p.x).collect(),
+        };
+        for o in observers.iter_mut() {
+            o.finish(self, &report)?;
+        }
+        Ok(report)
+    }
+
+    fn notify(
+        &self,
+        observers: &mut [&mut dyn Observer],
+        outcome: Outcome,
+        is_output: bool,
+        is_frame: bool,
+    ) -> Result<(), RunError> {
+        let clusters = self.clusters();
+        let pos: Vec<Vector> = self.states.iter().map(|s| s.pos).collect();
+        let gaps = neighbour_gaps(&pos, &self.radii(), self.gel.period);
+        let obs = Observation {
+            time: self.time,
+            step: self.step,
+            states: &self.states,
+            gel_force: &self.gel_force,
+            cluster_count: clusters.iter().max().map_or(0, |m| m + 1),
+            clusters: &clusters,
+            gaps: &gaps,
+            outcome,
+            is_output,
+            is_frame,
+        };
+        for o in observers.iter_mut() {
+            o.observe(self, &obs)?;
+        }
+        Ok(())
+    }
+
+    /// Updates the outcome tracker with the state at the current step.
+    fn update_outcome(&mut self) -> Outcome {
+        let count = self.clusters().iter().max().map_or(0, |m| m + 1);
+        let max_speed = self.states.iter().map(|s| s.vel.length()).fold(0.0, f64::max);
+        let released = self.released();
+        self.outcome.update(self.time, count, max_speed, released)
+    }
+}

@@ -1,0 +1,450 @@
+//! Scenario files: the TOML schema, its defaults, command-line overrides and validation.
+//!
+//! Every default of the program lives here, once, in the `Default` impls below; the README's
+//! scenario reference documents the same values, and every run echoes the resolved scenario
+//! (all defaults filled in, cylinders listed one by one) into its output folder.
+
+mod overrides;
+mod validate;
+
+pub use overrides::apply_override;
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+use crate::error::InputError;
+
+/// A whole scenario: the gel, the cylinders on it, friction, the run and its output.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// Name of the run; the default output folder is `runs/<name>/`. Defaults to the file stem.
+    pub name: String,
+    /// Free text carried into the output folder.
+    pub description: String,
+    /// Program version that wrote a resolved scenario (informational; ignored on input).
+    pub cheerios_version: String,
+    /// The file the scenario came from (for messages; not part of the schema).
+    #[serde(skip)]
+    pub origin: PathBuf,
+    pub gel: GelConfig,
+    pub cylinders: CylindersConfig,
+    pub friction: FrictionConfig,
+    pub run: RunConfig,
+    pub output: OutputConfig,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            name: "scenario".into(),
+            description: String::new(),
+            cheerios_version: String::new(),
+            origin: PathBuf::new(),
+            gel: GelConfig::default(),
+            cylinders: CylindersConfig::default(),
+            friction: FrictionConfig::default(),
+            run: RunConfig::default(),
+            output: OutputConfig::default(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LatticeKind {
+    Triangular,
+    Square,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Walls {
+    Pinned,
+    Roller,
+    Free,
+    Periodic,
+}
+
+/// The bead-network gel (MODEL.md, "Gel").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GelConfig {
+    /// Spring constant K of every bond.
+    pub stiffness: f64,
+    /// Bond length parameter L of eq. 5 (spring rest length and the r^-6 scale).
+    pub bond_length: f64,
+    /// Domain width W: beads fill 0 <= x <= W.
+    pub width: f64,
+    /// Domain depth H: beads fill 0 <= y <= H; the top row is the free surface.
+    pub depth: f64,
+    pub lattice: LatticeKind,
+    /// Side walls: pinned | roller | free | periodic. The bottom row is always pinned.
+    pub walls: Walls,
+    /// Build the lattice at spacing L (the paper read literally) instead of the stress-free r0.
+    pub prestressed: bool,
+    /// Viscous damping b of every bead (eq. 4).
+    pub damping: f64,
+    pub bead_mass: f64,
+    /// Non-bonded cohesion -(L/r)^6 (the surface-tension term T of eq. 1).
+    pub cohesion: bool,
+    /// Cohesion cutoff, in units of L.
+    pub cohesion_cutoff: f64,
+    /// Gravity on beads (force -bead_mass * gravity in y); the paper has none.
+    pub gravity: f64,
+    /// Gel-only relaxation before loading stops when the largest bead force is below this.
+    pub relax_tolerance: f64,
+    /// ...or after this many steps, whichever comes first.
+    pub relax_max_steps: u64,
+}
+
+impl Default for GelConfig {
+    fn default() -> Self {
+        Self {
+            stiffness: 2000.0,
+            bond_length: 1.0,
+            width: 100.0,
+            depth: 40.0,
+            lattice: LatticeKind::Triangular,
+            walls: Walls::Pinned,
+            prestressed: false,
+            damping: 10.0,
+            bead_mass: 1.0,
+            cohesion: false,
+            cohesion_cutoff: 2.5,
+            gravity: 0.0,
+            relax_tolerance: 1e-6,
+            relax_max_steps: 200_000,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactModel {
+    /// Rapier's contact pipeline (no overlap, restitution 0, Coulomb friction).
+    Rapier,
+    /// The paper's pair energy (2R/r)^12 between cylinder centres.
+    Soft,
+}
+
+/// Properties shared by all cylinders; each entry of `list` may override them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CylindersConfig {
+    /// Number of cylinders in a row centred on the gel (ignored when `list` is given).
+    pub count: Option<usize>,
+    /// Edge-to-edge gap between neighbours in that row.
+    pub gap: f64,
+    pub radius: f64,
+    /// rho of eq. 6: the weight is rho g R^2 unless `weight` is set.
+    pub density: f64,
+    pub g: f64,
+    /// Weight given directly (overrides density * g * radius^2).
+    pub weight: Option<f64>,
+    /// Inertial mass of a cylinder (MODEL.md: 1).
+    pub mass: f64,
+    /// Gel-cylinder length scale sigma, in units of the radius (paper: 2).
+    pub sigma_factor: f64,
+    /// Gel-cylinder cutoff, in units of sigma.
+    pub cutoff_factor: f64,
+    pub contact: ContactModel,
+    /// Coulomb friction coefficient of cylinder-cylinder contacts (Rapier).
+    pub contact_friction: f64,
+    /// Initial height of a centre above the free surface; default 2R + 0.5.
+    pub height: Option<f64>,
+    /// Cylinders' x is held fixed (and rotation locked) until this time.
+    pub release_time: f64,
+    /// Uniform random offset in x, in [-jitter, jitter], drawn from `run.seed`.
+    pub jitter: f64,
+    /// Cylinders one by one; when present it replaces count/gap.
+    pub list: Vec<CylinderEntry>,
+}
+
+impl Default for CylindersConfig {
+    fn default() -> Self {
+        Self {
+            count: None,
+            gap: 10.0,
+            radius: 3.0,
+            density: 0.35,
+            g: 9.81,
+            weight: None,
+            mass: 1.0,
+            sigma_factor: 2.0,
+            cutoff_factor: 2.0,
+            contact: ContactModel::Rapier,
+            contact_friction: 0.0,
+            height: None,
+            release_time: 0.0,
+            jitter: 0.0,
+            list: Vec::new(),
+        }
+    }
+}
+
+/// One cylinder; unset properties come from `[cylinders]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderEntry {
+    pub x: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub weight: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionKind {
+    /// The paper's linear drag -zeta v.
+    Viscous,
+}
+
+/// Friction between a cylinder and the gel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FrictionConfig {
+    pub model: FrictionKind,
+    /// Drag coefficient zeta of the viscous model (paper: b = 10 with mass 1).
+    pub zeta: f64,
+}
+
+impl Default for FrictionConfig {
+    fn default() -> Self {
+        Self { model: FrictionKind::Viscous, zeta: 10.0 }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopWhen {
+    Never,
+    /// Stop when all cylinders form one cluster.
+    Coalesced,
+    /// Stop when the outcome is decided: one cluster, or arrest.
+    Arrested,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    pub dt: f64,
+    /// Simulated time to run (at most; see stop_when).
+    pub duration: f64,
+    pub stop_when: StopWhen,
+    /// Two cylinders whose gap is below this are in one cluster; default 0.05 (rapier), 2.5 (soft).
+    pub cluster_gap: Option<f64>,
+    /// A cylinder slower than this counts as arrested...
+    pub arrest_speed: f64,
+    /// ...once all are that slow for this long (and several clusters remain).
+    pub arrest_time: f64,
+    /// Rapier substeps per step (IntegrationParameters::num_solver_iterations).
+    pub solver_iterations: usize,
+    /// Seed of the (only) random draw: the initial jitter.
+    pub seed: u64,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        Self {
+            dt: 0.01,
+            duration: 1000.0,
+            stop_when: StopWhen::Never,
+            cluster_gap: None,
+            arrest_speed: 1e-4,
+            arrest_time: 50.0,
+            solver_iterations: 4,
+            seed: 0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputConfig {
+    /// Simulated time between rows of cylinders.csv and surface.csv.
+    pub interval: f64,
+    /// Write every particle at each frame to frames.xyz (extended XYZ).
+    pub frames: bool,
+    /// Simulated time between frames; default equals `interval`.
+    pub frame_interval: Option<f64>,
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        Self { interval: 1.0, frames: false, frame_interval: None }
+    }
+}
+
+/// A cylinder with every property resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CylinderSpec {
+    pub x: f64,
+    pub height: f64,
+    pub radius: f64,
+    pub weight: f64,
+    pub mass: f64,
+}
+
+impl Scenario {
+    /// Reads, overrides and validates a scenario file. Errors name the file and the field.
+    pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| InputError::Io {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+        Self::from_toml_str(&text, path, stem.as_deref(), overrides)
+    }
+
+    /// Parses scenario text; `origin` names it in messages, `default_name` fills `name`.
+    pub fn from_toml_str(
+        text: &str,
+        origin: &Path,
+        default_name: Option<&str>,
+        overrides: &[String],
+    ) -> Result<Scenario, InputError> {
+        let file = origin.to_path_buf();
+        let schema_error = |e: serde_path_to_error::Error<toml::de::Error>, source: &str| {
+            InputError::Schema {
+                path: file.clone(),
+                field: e.path().to_string(),
+                message: format!("{}{source}", e.inner().to_string().trim_end()),
+            }
+        };
+        let mut table: toml::Table = toml::from_str(text)
+            .map_err(|e| InputError::Parse { path: file.clone(), message: e.to_string() })?;
+        // A typed pass over the file itself, so that messages point at its lines.
+        serde_path_to_error::deserialize::<_, Scenario>(toml::Deserializer::new(text))
+            .map_err(|e| schema_error(e, ""))?;
+        for item in overrides {
+            apply_override(&mut table, item).map_err(|message| InputError::Override {
+                path: file.clone(),
+                item: item.clone(),
+                message,
+            })?;
+        }
+        if !table.contains_key("name") {
+            if let Some(name) = default_name {
+                table.insert("name".into(), toml::Value::String(name.into()));
+            }
+        }
+        let mut scenario: Scenario = serde_path_to_error::deserialize(table)
+            .map_err(|e| schema_error(e, " (after the --set overrides)"))?;
+        scenario.origin = file.clone();
+        scenario.validate(&file)?;
+        Ok(scenario)
+    }
+
+    /// Checks ranges and geometry; every problem found is reported, not only the first.
+    pub fn validate(&self, file: &Path) -> Result<(), InputError> {
+        let problems = validate::problems(self);
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(InputError::Invalid { path: file.to_path_buf(), problems })
+        }
+    }
+
+    /// The cylinder-cylinder gap below which two cylinders belong to one cluster.
+    pub fn cluster_gap(&self) -> f64 {
+        self.run.cluster_gap.unwrap_or(match self.cylinders.contact {
+            ContactModel::Rapier => 0.05,
+            ContactModel::Soft => 2.5,
+        })
+    }
+
+    pub fn frame_interval(&self) -> f64 {
+        self.output.frame_interval.unwrap_or(self.output.interval)
+    }
+
+    /// Every cylinder with its own properties resolved, in order of x.
+    pub fn cylinder_specs(&self) -> Vec<CylinderSpec> {
+        let c = &self.cylinders;
+        let weight_of = |radius: f64, density: f64, weight: Option<f64>| {
+            weight.unwrap_or(density * c.g * radius * radius)
+        };
+        let mut specs: Vec<CylinderSpec> = if c.list.is_empty() {
+            let n = c.count.unwrap_or(0);
+            let pitch = 2.0 * c.radius + c.gap;
+            let x0 = 0.5 * self.gel.width - 0.5 * pitch * (n as f64 - 1.0);
+            (0..n)
+                .map(|i| CylinderSpec {
+                    x: x0 + pitch * i as f64,
+                    height: c.height.unwrap_or(2.0 * c.radius + 0.5),
+                    radius: c.radius,
+                    weight: weight_of(c.radius, c.density, c.weight),
+                    mass: c.mass,
+                })
+                .collect()
+        } else {
+            c.list
+                .iter()
+                .map(|e| {
+                    let radius = e.radius.unwrap_or(c.radius);
+                    CylinderSpec {
+                        x: e.x,
+                        height: e.height.or(c.height).unwrap_or(2.0 * radius + 0.5),
+                        radius,
+                        weight: weight_of(radius, e.density.unwrap_or(c.density), e.weight.or(c.weight)),
+                        mass: e.mass.unwrap_or(c.mass),
+                    }
+                })
+                .collect()
+        };
+        if c.jitter > 0.0 {
+            let mut rng = crate::util::SplitMix64::new(self.run.seed);
+            for s in &mut specs {
+                s.x += c.jitter * (2.0 * rng.next_f64() - 1.0);
+            }
+        }
+        specs
+    }
+
+    /// The scenario as run: defaults filled in, cylinders listed one by one, the version stamped.
+    pub fn resolved(&self) -> Scenario {
+        let mut s = self.clone();
+        s.cheerios_version = crate::VERSION.to_string();
+        s.cylinders.list = self
+            .cylinder_specs()
+            .into_iter()
+            .map(|c| CylinderEntry {
+                x: c.x,
+                height: Some(c.height),
+                radius: Some(c.radius),
+                density: None,
+                weight: Some(c.weight),
+                mass: Some(c.mass),
+            })
+            .collect();
+        s.cylinders.count = None;
+        s.cylinders.jitter = 0.0;
+        s.run.cluster_gap = Some(self.cluster_gap());
+        s.output.frame_interval = Some(self.frame_interval());
+        s
+    }
+
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scenario serialises")
+    }
+}
+
+/// Where a run folder goes by default: `runs/<name>/`, or `runs/<name>-2/`, ... when taken.
+pub fn default_run_dir(name: &str) -> PathBuf {
+    let base = PathBuf::from("runs");
+    let first = base.join(name);
+    if !first.exists() {
+        return first;
+    }
+    (2..)
+        .map(|k| base.join(format!("{name}-{k}")))
+        .find(|p| !p.exists())
+        .expect("an unused folder name exists")
+}
