@@ -28,8 +28,7 @@ pub struct Problem {
 }
 
 fn format_problems(problems: &[Problem]) -> String {
-    let lines: Vec<String> =
-        problems.iter().map(|p| format!("field `{}`: {}", p.field, p.message)).collect();
+    let lines: Vec<String> = problems.iter().map(|p| format!("field `{}`: {}", p.field, p.message)).collect();
     if lines.len() == 1 {
         lines[0].clone()
     } else {
@@ -40,9 +39,7 @@ fn format_problems(problems: &[Problem]) -> String {
 /// A run that started and could not go on.
 #[derive(Debug, Error)]
 pub enum RunError {
-    #[error(
-        "non-finite value at step {step} (t = {time}): {particle} after the `{term}` stage{detail}"
-    )]
+    #[error("non-finite value at step {step} (t = {time}): {particle} after the `{term}` stage{detail}")]
     NonFinite { step: u64, time: f64, particle: String, term: String, detail: String },
     #[error("cannot write output: {0}")]
     Output(#[from] std::io::Error),

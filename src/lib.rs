@@ -22,6 +22,7 @@ pub mod geometry;
 pub mod integrate;
 pub mod output;
 pub mod pipeline;
+pub mod plot;
 pub mod scenario;
 pub mod util;
 

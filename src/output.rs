@@ -109,7 +109,13 @@ impl Summary {
                 .cylinders
                 .iter()
                 .enumerate()
-                .map(|(id, c)| CylinderSummary { id, radius: c.radius, sigma: c.sigma, weight: c.weight, mass: c.mass })
+                .map(|(id, c)| CylinderSummary {
+                    id,
+                    radius: c.radius,
+                    sigma: c.sigma,
+                    weight: c.weight,
+                    mass: c.mass,
+                })
                 .collect(),
         }
     }

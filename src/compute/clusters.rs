@@ -68,7 +68,8 @@ mod tests {
     fn clusters_are_transitive_and_numbered_left_to_right() {
         let r = [1.0; 4];
         // 2-3 touch, 3-0 touch (chain), 1 is alone on the left.
-        let pos = [Vector::new(6.05, 0.0), Vector::new(-10.0, 0.0), Vector::new(2.0, 0.0), Vector::new(4.02, 0.0)];
+        let pos =
+            [Vector::new(6.05, 0.0), Vector::new(-10.0, 0.0), Vector::new(2.0, 0.0), Vector::new(4.02, 0.0)];
         let labels = cluster_labels(&pos, &r, 0.1, None);
         assert_eq!(labels, vec![1, 0, 1, 1]);
         let gaps = neighbour_gaps(&pos, &r, None);

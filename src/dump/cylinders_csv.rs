@@ -12,8 +12,21 @@ pub struct CylindersCsv {
 }
 
 impl CylindersCsv {
-    pub const HEADER: [&'static str; 13] =
-        ["t", "id", "x", "y", "angle", "vx", "vy", "omega", "fx_gel", "fy_gel", "fx_friction", "fy_friction", "cluster"];
+    pub const HEADER: [&'static str; 13] = [
+        "t",
+        "id",
+        "x",
+        "y",
+        "angle",
+        "vx",
+        "vy",
+        "omega",
+        "fx_gel",
+        "fy_gel",
+        "fx_friction",
+        "fy_friction",
+        "cluster",
+    ];
 
     pub fn create(path: &Path) -> Result<Self, RunError> {
         let mut out = csv::Writer::from_writer(super::create(path)?);

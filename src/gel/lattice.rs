@@ -42,7 +42,7 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
     let rows = ((depth + eps) / row_pitch).floor() as usize + 1;
     // Periodic: a whole number of spacings per row; the period is that many spacings.
     let columns_periodic = (width / a).round().max(1.0) as usize;
-    let period = periodic.then(|| columns_periodic as f64 * a);
+    let period = periodic.then_some(columns_periodic as f64 * a);
 
     // Centre the lattice in [0, W] so that x = W/2 is a mirror line of the gel (the rows end a
     // fraction of a spacing short of W when W is not a whole number of spacings).
@@ -52,11 +52,8 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
     let mut row_of: Vec<Vec<u32>> = Vec::with_capacity(rows);
     for j in 0..rows {
         let shift = if j % 2 == 1 { odd_shift } else { 0.0 };
-        let count = if periodic {
-            columns_periodic
-        } else {
-            ((width - 2.0 * shift + eps) / a).floor() as usize + 1
-        };
+        let count =
+            if periodic { columns_periodic } else { ((width - 2.0 * shift + eps) / a).floor() as usize + 1 };
         let y = j as f64 * row_pitch;
         row_of.push(
             (0..count)
@@ -86,7 +83,8 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
     }
 
     let (bonds, bond_scale) = topology(&pos, &row_of, kind, a, period);
-    let surface: Vec<usize> = row_of.last().map(|r| r.iter().map(|&i| i as usize).collect()).unwrap_or_default();
+    let surface: Vec<usize> =
+        row_of.last().map(|r| r.iter().map(|&i| i as usize).collect()).unwrap_or_default();
     let info = LatticeInfo {
         kind,
         spacing: a,

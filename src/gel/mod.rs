@@ -61,10 +61,6 @@ impl Gel {
 
     /// Largest force on a bead that is free to move (the residual of a relaxation).
     pub fn max_free_force(&self) -> f64 {
-        self.force
-            .iter()
-            .zip(&self.mobility)
-            .map(|(f, m)| (*f * *m).length())
-            .fold(0.0, f64::max)
+        self.force.iter().zip(&self.mobility).map(|(f, m)| (*f * *m).length()).fold(0.0, f64::max)
     }
 }

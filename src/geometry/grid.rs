@@ -40,10 +40,7 @@ impl CellGrid {
         };
         self.nx = ((span_x / min_cell).floor() as usize).max(1);
         self.ny = (((hi.y - lo.y) / min_cell).floor() as usize).max(1);
-        self.cell = Vector::new(
-            if period.is_some() { span_x / self.nx as f64 } else { min_cell },
-            min_cell,
-        );
+        self.cell = Vector::new(if period.is_some() { span_x / self.nx as f64 } else { min_cell }, min_cell);
         self.origin = lo;
         let ncell = self.nx * self.ny;
         self.start.clear();
@@ -131,9 +128,8 @@ mod tests {
     #[test]
     fn range_query_matches_brute_force() {
         let mut rng = SplitMix64::new(7);
-        let pts: Vec<Vector> = (0..500)
-            .map(|_| Vector::new(rng.next_f64() * 30.0, rng.next_f64() * 10.0))
-            .collect();
+        let pts: Vec<Vector> =
+            (0..500).map(|_| Vector::new(rng.next_f64() * 30.0, rng.next_f64() * 10.0)).collect();
         for period in [None, Some(30.0)] {
             let mut g = CellGrid::default();
             g.build(&pts, 2.0, period);

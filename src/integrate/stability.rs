@@ -16,9 +16,8 @@ pub fn max_mode_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
     let blocks = bonds.linear_stiffness(&gel.pos);
     let n = gel.len();
     let mut rng = SplitMix64::new(0x5eed);
-    let mut v: Vec<Vector> = (0..n)
-        .map(|i| Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * gel.mobility[i])
-        .collect();
+    let mut v: Vec<Vector> =
+        (0..n).map(|i| Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * gel.mobility[i]).collect();
     let mut hv = vec![Vector::ZERO; n];
     let mut lambda = 0.0;
     for _ in 0..iterations {

@@ -80,7 +80,8 @@ impl Simulation {
     pub fn new(scenario: &Scenario) -> Result<Simulation, InputError> {
         let g = &scenario.gel;
         let l = g.bond_length;
-        let r0 = rest_length(g.stiffness, l, l).ok_or_else(|| invalid(scenario, "gel.stiffness", "no stable bond length".into()))?;
+        let r0 = rest_length(g.stiffness, l, l)
+            .ok_or_else(|| invalid(scenario, "gel.stiffness", "no stable bond length".into()))?;
         let spacing = if g.prestressed { l } else { r0 };
         let built = lattice::build(g.lattice, spacing, g.width, g.depth, g.walls);
         let bonds = BondTerm {
@@ -110,7 +111,8 @@ impl Simulation {
             ));
         }
 
-        let cohesion = g.cohesion.then(|| CohesionTerm::new(l, g.cohesion_cutoff * l, &bonds.pairs, gel.period));
+        let cohesion =
+            g.cohesion.then(|| CohesionTerm::new(l, g.cohesion_cutoff * l, &bonds.pairs, gel.period));
         let mut gel_terms: Vec<Box<dyn GelForce>> = vec![Box::new(bonds)];
         if let Some(term) = cohesion {
             gel_terms.push(Box::new(term));
@@ -268,15 +270,16 @@ impl Simulation {
         }
         self.reactions.clear();
         let mut first = 0;
-        for i in 0..n {
-            let count = self.coupling.contacts[first..].iter().take_while(|c| c.cylinder as usize == i).count();
+        for (i, &contact) in contact_force.iter().enumerate() {
+            let count =
+                self.coupling.contacts[first..].iter().take_while(|c| c.cylinder as usize == i).count();
             let cyl = &self.rigid.cylinders[i];
             let input = FrictionInput {
                 state: &self.states[i],
                 mass: cyl.mass,
                 radius: cyl.radius,
                 gel_force: self.gel_force[i],
-                driving_force: self.gel_force[i] + contact_force[i] - Vector::new(0.0, cyl.weight),
+                driving_force: self.gel_force[i] + contact - Vector::new(0.0, cyl.weight),
                 contacts: &self.coupling.contacts[first..first + count],
                 bead_pos: &self.gel.pos,
                 bead_vel: &self.gel.vel,
@@ -285,7 +288,7 @@ impl Simulation {
             first += count;
             let out = self.friction.apply(&input, &mut self.reactions);
             self.friction_force[i] = out.force;
-            self.rigid.set_force(i, self.gel_force[i] + contact_force[i] + out.force, out.torque);
+            self.rigid.set_force(i, self.gel_force[i] + contact + out.force, out.torque);
         }
         for &(bead, f) in &self.reactions {
             self.gel.force[bead as usize] += f;

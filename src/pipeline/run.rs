@@ -75,7 +75,8 @@ impl Simulation {
         let started = Instant::now();
         let first_step = self.step;
         let every = |interval: f64| ((interval / self.dt).round() as u64).max(1);
-        let (output_every, frame_every) = (every(self.scenario.output.interval), every(self.scenario.frame_interval()));
+        let (output_every, frame_every) =
+            (every(self.scenario.output.interval), every(self.scenario.frame_interval()));
         let last_step = first_step + (self.scenario.run.duration / self.dt).round() as u64;
         let frames = self.scenario.output.frames;
         let stop_when = self.scenario.run.stop_when;

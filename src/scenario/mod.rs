@@ -296,10 +296,8 @@ pub struct CylinderSpec {
 impl Scenario {
     /// Reads, overrides and validates a scenario file. Errors name the file and the field.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| InputError::Io {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| InputError::Io { path: path.to_path_buf(), message: e.to_string() })?;
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
         Self::from_toml_str(&text, path, stem.as_deref(), overrides)
     }
@@ -312,13 +310,12 @@ impl Scenario {
         overrides: &[String],
     ) -> Result<Scenario, InputError> {
         let file = origin.to_path_buf();
-        let schema_error = |e: serde_path_to_error::Error<toml::de::Error>, source: &str| {
-            InputError::Schema {
+        let schema_error =
+            |e: serde_path_to_error::Error<toml::de::Error>, source: &str| InputError::Schema {
                 path: file.clone(),
                 field: e.path().to_string(),
                 message: format!("{}{source}", e.inner().to_string().trim_end()),
-            }
-        };
+            };
         let mut table: toml::Table = toml::from_str(text)
             .map_err(|e| InputError::Parse { path: file.clone(), message: e.to_string() })?;
         // A typed pass over the file itself, so that messages point at its lines.

@@ -2,9 +2,8 @@
 
 /// Sets the dotted `key` of `table` to `value`, parsed as a TOML value (bare words are strings).
 pub fn apply_override(table: &mut toml::Table, item: &str) -> Result<(), String> {
-    let (key, raw) = item
-        .split_once('=')
-        .ok_or_else(|| "expected KEY=VALUE, e.g. gel.stiffness=500".to_string())?;
+    let (key, raw) =
+        item.split_once('=').ok_or_else(|| "expected KEY=VALUE, e.g. gel.stiffness=500".to_string())?;
     let key = key.trim();
     let raw = raw.trim();
     if key.is_empty() || key.split('.').any(str::is_empty) {
@@ -15,9 +14,7 @@ pub fn apply_override(table: &mut toml::Table, item: &str) -> Result<(), String>
     let last = parts.pop().expect("split yields at least one part");
     let mut node = table;
     for part in parts {
-        let entry = node
-            .entry(part.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        let entry = node.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
         node = entry
             .as_table_mut()
             .ok_or_else(|| format!("`{part}` is a value, not a table, so `{key}` cannot be set"))?;

@@ -200,15 +200,12 @@ fn check_geometry(s: &Scenario, c: &mut Checker) {
             if d < contact - 1e-9 {
                 c.fail(
                     &field(j, "x"),
-                    format!(
-                        "cylinders {i} and {j} overlap: centres {d:.4} apart, radii sum to {contact}"
-                    ),
+                    format!("cylinders {i} and {j} overlap: centres {d:.4} apart, radii sum to {contact}"),
                 );
             }
         }
     }
-    if s.cylinders.contact == ContactModel::Soft && specs.len() > 1 && s.cylinders.contact_friction > 0.0
-    {
+    if s.cylinders.contact == ContactModel::Soft && specs.len() > 1 && s.cylinders.contact_friction > 0.0 {
         c.fail(
             "cylinders.contact_friction",
             "has no effect with contact = \"soft\" (no Rapier contacts); set it to 0".into(),

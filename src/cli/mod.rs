@@ -1,0 +1,18 @@
+//! The command line's subcommands, one file each.
+
+pub mod run;
+
+use std::path::PathBuf;
+
+/// Exit codes: 0 success, 1 failed run, 2 bad input.
+pub const FAILED: u8 = 1;
+pub const BAD_INPUT: u8 = 2;
+
+#[derive(clap::Args)]
+pub struct ScenarioArgs {
+    /// Scenario file (TOML)
+    pub file: PathBuf,
+    /// Override a field, e.g. --set gel.stiffness=500 (repeatable)
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}

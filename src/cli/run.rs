@@ -1,0 +1,135 @@
+//! `cheerios run` and `cheerios check`: load, validate, run, write the run folder.
+
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use super::{ScenarioArgs, BAD_INPUT, FAILED};
+use cheerios::output::{RunFolder, Summary};
+use cheerios::scenario::default_run_dir;
+use cheerios::{InputError, Observer, RunReport, Scenario, Simulation};
+
+pub fn check(args: &ScenarioArgs) -> ExitCode {
+    match load(args) {
+        Ok((s, sim)) => {
+            print!("{}", s.resolved().to_toml());
+            eprintln!(
+                "ok: {} beads, {} cylinders, dt = {} (stability bound {:.5})",
+                sim.gel.len(),
+                sim.rigid.len(),
+                s.run.dt,
+                sim.dt_bound
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => bad_input(&e),
+    }
+}
+
+pub fn run_command(args: &ScenarioArgs, out: Option<PathBuf>, force: bool, quiet: bool) -> ExitCode {
+    let (s, mut sim) = match load(args) {
+        Ok(v) => v,
+        Err(e) => return bad_input(&e),
+    };
+    let dir = out.unwrap_or_else(|| default_run_dir(&s.name));
+    let folder = match RunFolder::create(&dir, force) {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
+    run(&s, &mut sim, &folder, quiet)
+}
+
+fn load(args: &ScenarioArgs) -> Result<(Scenario, Simulation), InputError> {
+    let s = Scenario::load(&args.file, &args.set)?;
+    let sim = Simulation::new(&s)?;
+    Ok((s, sim))
+}
+
+fn bad_input(e: &InputError) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(BAD_INPUT)
+}
+
+fn run(s: &Scenario, sim: &mut Simulation, folder: &RunFolder, quiet: bool) -> ExitCode {
+    if let Err(e) = folder.write_scenario(s) {
+        eprintln!("error: cannot write {}: {e}", folder.dir.display());
+        return ExitCode::from(FAILED);
+    }
+    let mut dumps = match folder.dumps(s) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(FAILED);
+        }
+    };
+    let bar = progress_bar(s, quiet);
+    let started = std::time::Instant::now();
+    let mut progress = |sim: &Simulation| {
+        let wall = started.elapsed().as_secs_f64().max(1e-9);
+        bar.set_position((sim.time * 100.0).round() as u64);
+        bar.set_message(format!("t = {:.1}  {:.0} steps/s", sim.time, sim.step as f64 / wall));
+    };
+    let mut observers: Vec<&mut dyn Observer> =
+        dumps.iter_mut().map(|d| d.as_mut() as &mut dyn Observer).collect();
+    let result = sim.run(&mut observers, &mut progress);
+    bar.finish_and_clear();
+    let summary = Summary::new(sim, &result);
+    if let Err(e) = folder.write_summary(&summary) {
+        eprintln!("error: cannot write summary.json: {e}");
+    }
+    match result {
+        Ok(report) => {
+            if !quiet {
+                print_summary(s, sim, &report, folder);
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!(
+                "error: run failed: {e}\n(output up to the last interval is in {})",
+                folder.dir.display()
+            );
+            ExitCode::from(FAILED)
+        }
+    }
+}
+
+fn progress_bar(s: &Scenario, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new((s.run.duration * 100.0).round() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {msg}  ETA {eta}")
+            .expect("a valid template"),
+    );
+    bar
+}
+
+fn print_summary(s: &Scenario, sim: &Simulation, r: &RunReport, folder: &RunFolder) {
+    let gaps: Vec<String> = r.final_gaps.iter().map(|g| format!("{g:.3}")).collect();
+    println!("cheerios {} · {}", cheerios::VERSION, s.name);
+    println!(
+        "  gel        {} beads ({:?}, spacing {:.5}), {} cylinders",
+        sim.gel.len(),
+        sim.gel.lattice.kind,
+        sim.gel.lattice.spacing,
+        sim.rigid.len()
+    );
+    println!(
+        "  outcome    {} ({} cluster(s)), stopped by {:?}",
+        r.outcome, r.cluster_count, r.stopped_because
+    );
+    if let Some(t) = r.outcome_time {
+        println!("  reached at t = {t:.2}");
+    }
+    println!("  final gaps [{}]", gaps.join(", "));
+    println!(
+        "  simulated  t = {:.2} in {} steps; wall {:.2} s ({:.0} steps/s, {:.3e} bead-steps/s)",
+        r.simulated_time, r.steps, r.wall_seconds, r.steps_per_second, r.bead_steps_per_second
+    );
+    println!("  output     {}", folder.dir.display());
+}
