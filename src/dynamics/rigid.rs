@@ -155,6 +155,13 @@ impl RigidWorld {
         rb.add_torque(torque, true);
     }
 
+    /// Zeroes cylinder i's x velocity (static friction holding it; see `FrictionOutput::stick`).
+    pub fn stop_x(&mut self, i: usize) {
+        let rb = &mut self.bodies[self.cylinders[i].handle];
+        let v = rb.linvel();
+        rb.set_linvel(Vector::new(0.0, v.y), true);
+    }
+
     /// Frees the cylinders' x and rotation after the settling hold.
     pub fn release(&mut self) {
         for c in &self.cylinders {

@@ -56,11 +56,19 @@ pub struct Simulation {
     gel_terms: Vec<Box<dyn GelForce>>,
     pub coupling: Coupling,
     pub rigid: RigidWorld,
-    friction: Box<dyn FrictionModel>,
+    /// One friction model per cylinder (per-cylinder overrides; a model may hold state).
+    friction: Vec<Box<dyn FrictionModel>>,
     /// Per cylinder, this step: sites for the coupling, the gel's force, the friction force.
     sites: Vec<Site>,
     pub gel_force: Vec<Vector>,
     pub friction_force: Vec<Vector>,
+    pub friction_torque: Vec<f64>,
+    /// Power of friction on each cylinder, bead reactions included (always <= 0).
+    pub friction_power: Vec<f64>,
+    /// Whether static friction holds each cylinder this step.
+    pub stuck: Vec<bool>,
+    /// Load-weighted distance from each centre to the beads it touches (the rolling radius).
+    pub contact_radius: Vec<Option<f64>>,
     pub states: Vec<CylinderState>,
     reactions: Vec<(u32, Vector)>,
     pub energies: Energies,
@@ -140,10 +148,14 @@ impl Simulation {
                 hold_x: hold,
                 period: gel.period,
             }),
-            friction: friction::build(&scenario.friction),
+            friction: specs.iter().map(|s| friction::build(&s.friction)).collect(),
             sites: Vec::new(),
             gel_force: vec![Vector::ZERO; specs.len()],
             friction_force: vec![Vector::ZERO; specs.len()],
+            friction_torque: vec![0.0; specs.len()],
+            friction_power: vec![0.0; specs.len()],
+            stuck: vec![false; specs.len()],
+            contact_radius: vec![None; specs.len()],
             states: Vec::new(),
             reactions: Vec::new(),
             energies: Energies::default(),
@@ -268,7 +280,6 @@ impl Simulation {
                 &mut contact_force,
             );
         }
-        self.reactions.clear();
         let mut first = 0;
         for (i, &contact) in contact_force.iter().enumerate() {
             let count =
@@ -283,16 +294,35 @@ impl Simulation {
                 contacts: &self.coupling.contacts[first..first + count],
                 bead_pos: &self.gel.pos,
                 bead_vel: &self.gel.vel,
+                period: self.gel.period,
                 dt: self.dt,
             };
             first += count;
-            let out = self.friction.apply(&input, &mut self.reactions);
+            self.reactions.clear();
+            let out = self.friction[i].apply(&input, &mut self.reactions);
+            self.contact_radius[i] = friction::contact_radius(&input);
+            let mut power = out.power(&self.states[i]);
+            for &(bead, f) in &self.reactions {
+                power += f.dot(self.gel.vel[bead as usize]);
+                self.gel.force[bead as usize] += f;
+            }
+            self.friction_power[i] = power;
             self.friction_force[i] = out.force;
+            self.friction_torque[i] = out.torque;
+            self.stuck[i] = out.stick;
+            if out.stick {
+                self.rigid.stop_x(i);
+            }
             self.rigid.set_force(i, self.gel_force[i] + contact + out.force, out.torque);
         }
-        for &(bead, f) in &self.reactions {
-            self.gel.force[bead as usize] += f;
-        }
+    }
+
+    /// Slip ratio of cylinder i: (v_x + omega r_c) / v_x, r_c its contact radius; 0 when it
+    /// rolls without slipping, 1 when it slides without turning. None at rest or off the gel.
+    pub fn slip_ratio(&self, i: usize) -> Option<f64> {
+        let s = self.states[i];
+        let r = self.contact_radius[i]?;
+        (s.vel.x.abs() > 1e-12).then(|| (s.vel.x + s.omega * r) / s.vel.x)
     }
 
     fn rigid_step(&mut self) {

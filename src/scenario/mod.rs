@@ -198,27 +198,123 @@ pub struct CylinderEntry {
     pub weight: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,
+    /// Friction of this cylinder, over the `[friction]` table.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction: Option<FrictionOverride>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FrictionKind {
-    /// The paper's linear drag -zeta v.
+    /// The paper's linear drag -zeta v on the whole body.
     Viscous,
+    /// Static/kinetic Coulomb friction against the gel's normal load, with a true stick state.
+    Coulomb,
+    /// Coulomb friction whose kinetic part falls from static to kinetic with speed, plus -zeta v.
+    Stribeck,
+    /// -c |v|^n v/|v| in the tangential direction.
+    Power,
+    /// No drag on the body: a tangential drag per touching bead on the relative sliding speed.
+    Interface,
 }
 
-/// Friction between a cylinder and the gel.
+/// Friction between a cylinder and the gel (docs/friction.md). The tangent of the gel surface
+/// is x and its normal y; `zeta` also damps the normal (sinking) motion for `coulomb`, `stribeck`
+/// and `power`, whose laws act along the tangent.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FrictionConfig {
     pub model: FrictionKind,
-    /// Drag coefficient zeta of the viscous model (paper: b = 10 with mass 1).
+    /// Drag coefficient zeta of the viscous model (paper: b = 10 with mass 1); the normal
+    /// damping of coulomb/stribeck/power and the viscous part of stribeck.
     pub zeta: f64,
+    /// Static friction coefficient (coulomb, stribeck): sticking while the tangential force
+    /// needed to hold the cylinder is at most mu_static N.
+    pub mu_static: f64,
+    /// Kinetic friction coefficient (coulomb, stribeck), <= mu_static.
+    pub mu_kinetic: f64,
+    /// Stribeck speed v_s: the kinetic force is [mu_k + (mu_s - mu_k) exp(-(v/v_s)^2)] N.
+    pub stribeck_speed: f64,
+    /// Coefficient c of the power model.
+    pub power_coefficient: f64,
+    /// Exponent n of the power model (n = 1 is viscous).
+    pub exponent: f64,
+    /// Interface drag: a cylinder sliding at v over a still gel feels about -gamma v, shared
+    /// over the touching beads by their share of the contact load.
+    pub gamma: f64,
+    /// Rolling resistance: torque -rolling * omega, added to any model.
+    pub rolling: f64,
 }
 
 impl Default for FrictionConfig {
     fn default() -> Self {
-        Self { model: FrictionKind::Viscous, zeta: 10.0 }
+        Self {
+            model: FrictionKind::Viscous,
+            zeta: 10.0,
+            mu_static: 0.001,
+            mu_kinetic: 0.0008,
+            stribeck_speed: 1e-3,
+            power_coefficient: 10.0,
+            exponent: 1.0,
+            gamma: 10.0,
+            rolling: 0.0,
+        }
+    }
+}
+
+/// A per-cylinder `friction` table: every field it leaves out comes from `[friction]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionOverride {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<FrictionKind>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub zeta: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mu_static: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mu_kinetic: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stribeck_speed: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub power_coefficient: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exponent: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling: Option<f64>,
+}
+
+impl FrictionOverride {
+    /// `base` with this table's fields put in.
+    pub fn over(&self, base: &FrictionConfig) -> FrictionConfig {
+        FrictionConfig {
+            model: self.model.unwrap_or(base.model),
+            zeta: self.zeta.unwrap_or(base.zeta),
+            mu_static: self.mu_static.unwrap_or(base.mu_static),
+            mu_kinetic: self.mu_kinetic.unwrap_or(base.mu_kinetic),
+            stribeck_speed: self.stribeck_speed.unwrap_or(base.stribeck_speed),
+            power_coefficient: self.power_coefficient.unwrap_or(base.power_coefficient),
+            exponent: self.exponent.unwrap_or(base.exponent),
+            gamma: self.gamma.unwrap_or(base.gamma),
+            rolling: self.rolling.unwrap_or(base.rolling),
+        }
+    }
+
+    /// The full table (every field set), as a resolved scenario writes it.
+    pub fn full(c: &FrictionConfig) -> FrictionOverride {
+        FrictionOverride {
+            model: Some(c.model),
+            zeta: Some(c.zeta),
+            mu_static: Some(c.mu_static),
+            mu_kinetic: Some(c.mu_kinetic),
+            stribeck_speed: Some(c.stribeck_speed),
+            power_coefficient: Some(c.power_coefficient),
+            exponent: Some(c.exponent),
+            gamma: Some(c.gamma),
+            rolling: Some(c.rolling),
+        }
     }
 }
 
@@ -291,6 +387,7 @@ pub struct CylinderSpec {
     pub radius: f64,
     pub weight: f64,
     pub mass: f64,
+    pub friction: FrictionConfig,
 }
 
 impl Scenario {
@@ -379,6 +476,7 @@ impl Scenario {
                     radius: c.radius,
                     weight: weight_of(c.radius, c.density, c.weight),
                     mass: c.mass,
+                    friction: self.friction.clone(),
                 })
                 .collect()
         } else {
@@ -392,6 +490,10 @@ impl Scenario {
                         radius,
                         weight: weight_of(radius, e.density.unwrap_or(c.density), e.weight.or(c.weight)),
                         mass: e.mass.unwrap_or(c.mass),
+                        friction: e
+                            .friction
+                            .as_ref()
+                            .map_or_else(|| self.friction.clone(), |f| f.over(&self.friction)),
                     }
                 })
                 .collect()
@@ -419,6 +521,8 @@ impl Scenario {
                 density: None,
                 weight: Some(c.weight),
                 mass: Some(c.mass),
+                // Written out in full where it differs from [friction], absent where it does not.
+                friction: (c.friction != self.friction).then(|| FrictionOverride::full(&c.friction)),
             })
             .collect();
         s.cylinders.count = None;

@@ -2,7 +2,7 @@
 //!
 //! The time-step bound needs the built lattice and is checked in `Simulation::new`.
 
-use super::{ContactModel, Scenario, Walls};
+use super::{ContactModel, FrictionConfig, FrictionKind, Scenario, Walls};
 use crate::error::Problem;
 use crate::force::bond::rest_length;
 
@@ -120,17 +120,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     if r.solver_iterations == 0 {
         c.fail("run.solver_iterations", "must be >= 1, got 0".into());
     }
-    c.non_negative("friction.zeta", s.friction.zeta);
-    if r.dt > 0.0 && s.friction.zeta * r.dt >= 2.0 * cy.mass {
-        c.fail(
-            "run.dt",
-            format!(
-                "dt = {} is unstable for the cylinders' drag: zeta dt / m must be < 2, so dt < {}",
-                r.dt,
-                2.0 * cy.mass / s.friction.zeta
-            ),
-        );
-    }
+    check_friction(s, &mut c);
     if r.dt > 0.0 {
         c.at_least("output.interval", s.output.interval, r.dt, "at least one step");
         if let Some(v) = s.output.frame_interval {
@@ -211,4 +201,83 @@ fn check_geometry(s: &Scenario, c: &mut Checker) {
             "has no effect with contact = \"soft\" (no Rapier contacts); set it to 0".into(),
         );
     }
+}
+
+/// The `[friction]` table, then each cylinder's own table (named by its list entry), each
+/// checked against that cylinder's mass, inertia and the time step.
+fn check_friction(s: &Scenario, c: &mut Checker) {
+    let specs = s.cylinder_specs();
+    let cy = &s.cylinders;
+    check_friction_table(c, "friction", &s.friction, s, cy.mass, cy.radius);
+    for (i, e) in cy.list.iter().enumerate() {
+        if e.friction.is_some() {
+            let spec = &specs[i];
+            check_friction_table(
+                c,
+                &format!("cylinders.list[{i}].friction"),
+                &spec.friction,
+                s,
+                spec.mass,
+                spec.radius,
+            );
+        }
+    }
+}
+
+fn check_friction_table(
+    c: &mut Checker,
+    table: &str,
+    f: &FrictionConfig,
+    s: &Scenario,
+    mass: f64,
+    radius: f64,
+) {
+    let field = |name: &str| format!("{table}.{name}");
+    c.non_negative(&field("zeta"), f.zeta);
+    c.non_negative(&field("mu_static"), f.mu_static);
+    c.non_negative(&field("mu_kinetic"), f.mu_kinetic);
+    c.positive(&field("stribeck_speed"), f.stribeck_speed);
+    c.non_negative(&field("power_coefficient"), f.power_coefficient);
+    c.non_negative(&field("exponent"), f.exponent);
+    c.non_negative(&field("gamma"), f.gamma);
+    c.non_negative(&field("rolling"), f.rolling);
+    if f.mu_kinetic.is_finite() && f.mu_static.is_finite() && f.mu_kinetic > f.mu_static {
+        c.fail(
+            &field("mu_kinetic"),
+            format!(
+                "must not exceed {table}.mu_static = {} (kinetic friction is at most static), got {}",
+                f.mu_static, f.mu_kinetic
+            ),
+        );
+    }
+    let dt = s.run.dt;
+    if !(dt > 0.0 && dt.is_finite()) {
+        return;
+    }
+    // Explicit drags are stable for rate * dt < 2 (rate = coefficient / inertia).
+    let mut rate_check = |name: &str, coefficient: f64, per_inertia: f64, what: &str| {
+        let rate = coefficient * per_inertia;
+        if rate.is_finite() && rate * dt >= 2.0 {
+            c.fail(
+                &field(name),
+                format!(
+                    "{table}.{name} = {coefficient} is unstable with run.dt = {dt}: {what} must be < 2, \
+                     so {name} < {:.4} (or dt < {:.5})",
+                    2.0 / (per_inertia * dt),
+                    2.0 / rate
+                ),
+            );
+        }
+    };
+    let inertia = 0.5 * mass * radius * radius;
+    if f.model != FrictionKind::Interface {
+        rate_check("zeta", f.zeta, 1.0 / mass, "zeta dt / m");
+    }
+    if f.model == FrictionKind::Interface {
+        // The load-weighted contact sits near r = 0.9 sigma; the drag acts on the slip
+        // v + omega r, whose inertia is 1/m + r^2/I; sigma bounds r from above.
+        let sigma = s.cylinders.sigma_factor * radius;
+        rate_check("gamma", f.gamma, 1.0 / mass + sigma * sigma / inertia, "gamma dt (1/m + sigma^2/I)");
+    }
+    rate_check("rolling", f.rolling, 1.0 / inertia, "rolling dt / I (I = m R^2 / 2)");
 }

@@ -3,16 +3,34 @@
 //! A model sees one cylinder's state, the other forces on it this step and the beads it
 //! touches, and returns a force and torque on the cylinder; it may also push back on beads
 //! (equal and opposite reactions), so a model acting at the interface conserves momentum.
+//! Each cylinder owns its model (per-cylinder overrides; stick state lives in the model).
 //! Adding a model is one new file implementing `FrictionModel` and one arm in `build`.
+//!
+//! Geometry: the gel's free surface is flat to within a few per cent of a lattice spacing, so
+//! its tangent is x and its normal y; the normal load N is the y component of the gel's force
+//! on the cylinder (never negative). Every model only removes energy: with the velocities it
+//! is handed, the power F.v + torque omega (plus the beads' share for `interface`) is <= 0.
 
+mod coulomb;
+mod interface;
+mod power;
+mod rolling;
+mod stick_slip;
+mod stribeck;
 mod viscous;
 
+pub use coulomb::Coulomb;
+pub use interface::Interface;
+pub use power::Power;
+pub use rolling::Rolling;
+pub use stribeck::{stribeck_force, Stribeck};
 pub use viscous::Viscous;
 
 use rapier2d_f64::math::Vector;
 
 use super::CylinderState;
 use crate::force::coupling::Contact;
+use crate::geometry::separation;
 use crate::scenario::{FrictionConfig, FrictionKind};
 
 /// What a friction model may look at.
@@ -28,7 +46,21 @@ pub struct FrictionInput<'a> {
     pub contacts: &'a [Contact],
     pub bead_pos: &'a [Vector],
     pub bead_vel: &'a [Vector],
+    /// Period of the gel in x, if its walls are periodic (for bead-to-centre vectors).
+    pub period: Option<f64>,
     pub dt: f64,
+}
+
+impl FrictionInput<'_> {
+    /// The normal load N: the gel's push on the cylinder along the surface normal (y).
+    pub fn normal_load(&self) -> f64 {
+        self.gel_force.y.max(0.0)
+    }
+
+    /// Vector from the cylinder's centre to a bead.
+    pub fn arm(&self, bead: u32) -> Vector {
+        separation(self.state.pos, self.bead_pos[bead as usize], self.period)
+    }
 }
 
 /// Force and torque on the cylinder.
@@ -36,17 +68,66 @@ pub struct FrictionInput<'a> {
 pub struct FrictionOutput {
     pub force: Vector,
     pub torque: f64,
+    /// Static friction holds: the cylinder's tangential (x) velocity is set to zero before the
+    /// step. The impulse that does it removes kinetic energy and is within mu_s N dt; `force`
+    /// then acts on a cylinder at rest in x, so its tangential power is zero.
+    pub stick: bool,
 }
 
-pub trait FrictionModel: Send + Sync {
+impl FrictionOutput {
+    /// The power this output exerts on a cylinder moving with `state` (stick accounted for).
+    pub fn power(&self, state: &CylinderState) -> f64 {
+        let vx = if self.stick { 0.0 } else { state.vel.x };
+        self.force.x * vx + self.force.y * state.vel.y + self.torque * state.omega
+    }
+}
+
+pub trait FrictionModel: Send {
     fn name(&self) -> &'static str;
     /// Friction on one cylinder; reactions on beads (if any) go to `bead_reactions`.
-    fn apply(&self, input: &FrictionInput, bead_reactions: &mut Vec<(u32, Vector)>) -> FrictionOutput;
+    fn apply(&mut self, input: &FrictionInput, bead_reactions: &mut Vec<(u32, Vector)>) -> FrictionOutput;
 }
 
-/// The model a `[friction]` table selects.
+/// The model a `[friction]` table (or a cylinder's own) selects, with rolling resistance on
+/// top when `rolling > 0`.
 pub fn build(config: &FrictionConfig) -> Box<dyn FrictionModel> {
-    match config.model {
-        FrictionKind::Viscous => Box::new(Viscous { zeta: config.zeta }),
+    let c = config;
+    let model: Box<dyn FrictionModel> = match c.model {
+        FrictionKind::Viscous => Box::new(Viscous { zeta: c.zeta }),
+        FrictionKind::Coulomb => {
+            Box::new(Coulomb { mu_static: c.mu_static, mu_kinetic: c.mu_kinetic, zeta: c.zeta })
+        }
+        FrictionKind::Stribeck => Box::new(Stribeck {
+            mu_static: c.mu_static,
+            mu_kinetic: c.mu_kinetic,
+            speed: c.stribeck_speed,
+            zeta: c.zeta,
+        }),
+        FrictionKind::Power => {
+            Box::new(Power { coefficient: c.power_coefficient, exponent: c.exponent, zeta: c.zeta })
+        }
+        FrictionKind::Interface => Box::new(Interface { gamma: c.gamma }),
+    };
+    if c.rolling > 0.0 {
+        Box::new(Rolling { inner: model, coefficient: c.rolling })
+    } else {
+        model
     }
+}
+
+/// Load-weighted mean distance from a cylinder's centre to the beads it touches: the radius
+/// it rolls on (about 0.9 sigma, not R: the (sigma/r)^12 wall holds the beads there).
+pub fn contact_radius(input: &FrictionInput) -> Option<f64> {
+    let (mut load, mut moment) = (0.0, 0.0);
+    for c in input.contacts {
+        let f = c.force_on_cylinder.length();
+        load += f;
+        moment += f * input.arm(c.bead).length();
+    }
+    (load > 0.0).then(|| moment / load)
+}
+
+/// Normal damping shared by the tangential laws: -zeta v_y.
+fn normal_damping(input: &FrictionInput, zeta: f64) -> f64 {
+    -zeta * input.state.vel.y
 }

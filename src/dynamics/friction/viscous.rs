@@ -18,7 +18,7 @@ impl FrictionModel for Viscous {
         "viscous"
     }
 
-    fn apply(&self, input: &FrictionInput, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
-        FrictionOutput { force: -self.zeta * input.state.vel, torque: 0.0 }
+    fn apply(&mut self, input: &FrictionInput, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
+        FrictionOutput { force: -self.zeta * input.state.vel, ..Default::default() }
     }
 }

@@ -1,0 +1,23 @@
+//! Rolling resistance: a torque -c omega opposing the cylinder's spin, added on top of any
+//! other model (`friction.rolling > 0`). Explicit like the drags, stable for c dt / I < 2.
+
+use rapier2d_f64::math::Vector;
+
+use super::{FrictionInput, FrictionModel, FrictionOutput};
+
+pub struct Rolling {
+    pub inner: Box<dyn FrictionModel>,
+    pub coefficient: f64,
+}
+
+impl FrictionModel for Rolling {
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+
+    fn apply(&mut self, input: &FrictionInput, bead_reactions: &mut Vec<(u32, Vector)>) -> FrictionOutput {
+        let mut out = self.inner.apply(input, bead_reactions);
+        out.torque -= self.coefficient * input.state.omega;
+        out
+    }
+}

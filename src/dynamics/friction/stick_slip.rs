@@ -1,0 +1,43 @@
+//! Static and kinetic friction along the surface tangent (x), shared by `coulomb` and
+//! `stribeck`: a true stick state, so an arrest is exact (the velocity is exactly zero).
+//!
+//! Each step, with v the tangential velocity, F the tangential driving force and m/dt the
+//! force that removes momentum m v in one step:
+//! - stick when the force that would stop the cylinder within this step, |F + m v / dt|, is
+//!   at most mu_s N: the velocity is zeroed and the friction cancels F exactly;
+//! - else slide: kinetic friction opposes v; if it would reverse v within the step, the
+//!   cylinder stops in that step instead, and from rest either sticks (|F| <= mu_s N) or
+//!   breaks away with the kinetic force at zero speed opposing F.
+//!
+//! The force therefore either opposes v or acts on a cylinder at rest: it never does work.
+
+use super::FrictionInput;
+
+/// The tangential friction force, and whether the tangential velocity is zeroed first.
+pub(super) struct Tangential {
+    pub force: f64,
+    pub stick: bool,
+}
+
+/// `kinetic(speed)` is the magnitude of the sliding friction at that speed.
+pub(super) fn stick_slip(input: &FrictionInput, mu_static: f64, kinetic: impl Fn(f64) -> f64) -> Tangential {
+    let limit = mu_static * input.normal_load();
+    let (v, drive) = (input.state.vel.x, input.driving_force.x);
+    let rate = input.mass / input.dt;
+    if (drive + rate * v).abs() <= limit {
+        return Tangential { force: -drive, stick: true };
+    }
+    if v != 0.0 {
+        let force = -v.signum() * kinetic(v.abs());
+        let next = v + (drive + force) / rate;
+        if next * v > 0.0 {
+            return Tangential { force, stick: false };
+        }
+    }
+    // At rest, or stopping within this step: hold, or break away along the drive.
+    if drive.abs() <= limit {
+        Tangential { force: -drive, stick: true }
+    } else {
+        Tangential { force: -drive.signum() * kinetic(0.0), stick: true }
+    }
+}

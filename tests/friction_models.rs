@@ -1,0 +1,263 @@
+//! Each friction model against its analytic behaviour, on one Rapier cylinder with no gel:
+//! a constant "gel" force holds its weight (normal load N = weight) and a constant tangential
+//! drive F pushes it, exactly as `Simulation::cylinder_forces` hands them to a model.
+
+use cheerios::dynamics::friction::{self, stribeck_force, FrictionInput, FrictionModel};
+use cheerios::dynamics::{CylinderState, RigidSetup, RigidWorld};
+use cheerios::force::coupling::Contact;
+use cheerios::scenario::{ContactModel, CylinderSpec, FrictionConfig, FrictionKind};
+use rapier2d_f64::math::Vector;
+
+const DT: f64 = 0.01;
+
+/// One cylinder of mass 1, radius 3, weight `weight`, far from anything.
+struct Rig {
+    world: RigidWorld,
+    model: Box<dyn FrictionModel>,
+    weight: f64,
+    /// Tangential drive and external torque.
+    drive: f64,
+    torque: f64,
+    /// A single bead `bed_depth` below the centre carrying the whole load (interface tests).
+    bed_depth: Option<f64>,
+    reactions: Vec<(u32, Vector)>,
+}
+
+impl Rig {
+    fn new(config: FrictionConfig, weight: f64, drive: f64) -> Rig {
+        let spec =
+            CylinderSpec { x: 50.0, height: 10.0, radius: 3.0, weight, mass: 1.0, friction: config.clone() };
+        let world = RigidWorld::new(RigidSetup {
+            specs: &[spec],
+            surface_y: 0.0,
+            sigma_factor: 2.0,
+            cutoff_factor: 2.0,
+            contact: ContactModel::Rapier,
+            contact_friction: 0.0,
+            dt: DT,
+            solver_iterations: 4,
+            hold_x: false,
+            period: None,
+        });
+        Rig {
+            world,
+            model: friction::build(&config),
+            weight,
+            drive,
+            torque: 0.0,
+            bed_depth: None,
+            reactions: Vec::new(),
+        }
+    }
+
+    fn state(&self) -> CylinderState {
+        self.world.state(0)
+    }
+
+    fn set_velocity(&mut self, v: f64) {
+        let mut s = self.state();
+        s.vel.x = v;
+        self.world.set_state(0, s);
+    }
+
+    /// One step; returns the friction's power (stick and bead reactions accounted for).
+    fn step(&mut self) -> f64 {
+        let state = self.state();
+        let gel_force = Vector::new(self.drive, self.weight);
+        let bead_pos =
+            self.bed_depth.map(|d| state.pos - Vector::new(0.0, d)).into_iter().collect::<Vec<_>>();
+        let contacts: Vec<Contact> = self
+            .bed_depth
+            .map(|_| Contact { cylinder: 0, bead: 0, force_on_cylinder: Vector::new(0.0, self.weight) })
+            .into_iter()
+            .collect();
+        let input = FrictionInput {
+            state: &state,
+            mass: 1.0,
+            radius: 3.0,
+            gel_force,
+            driving_force: gel_force - Vector::new(0.0, self.weight),
+            contacts: &contacts,
+            bead_pos: &bead_pos,
+            bead_vel: &[Vector::ZERO],
+            period: None,
+            dt: DT,
+        };
+        self.reactions.clear();
+        let out = self.model.apply(&input, &mut self.reactions);
+        if out.stick {
+            self.world.stop_x(0);
+        }
+        self.world.set_force(0, gel_force + out.force, out.torque + self.torque);
+        self.world.step();
+        // Beads here are at rest, so reactions do no work.
+        out.power(&state)
+    }
+
+    fn run(&mut self, steps: usize) -> f64 {
+        (0..steps).map(|_| self.step()).fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+fn config(model: FrictionKind) -> FrictionConfig {
+    FrictionConfig { model, ..Default::default() }
+}
+
+/// Relative difference.
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn viscous_drifts_at_force_over_zeta() {
+    let mut rig = Rig::new(config(FrictionKind::Viscous), 10.0, 0.5);
+    let max_power = rig.run(2000);
+    // The explicit drag's fixed point is exactly F / zeta; 2000 steps are 200 relaxation
+    // times (m / zeta = 0.1), so only rounding is left.
+    assert!(rel(rig.state().vel.x, 0.05) < 1e-10, "drift {}", rig.state().vel.x);
+    assert!(max_power <= 0.0);
+}
+
+#[test]
+fn power_law_drifts_at_the_root_of_c_v_to_the_n() {
+    for (n, c) in [(0.5, 2.0), (2.0, 20.0), (1.0, 10.0)] {
+        let cfg = FrictionConfig { power_coefficient: c, exponent: n, ..config(FrictionKind::Power) };
+        let mut rig = Rig::new(cfg, 10.0, 0.5);
+        let max_power = rig.run(5000);
+        let expected = (0.5 / c).powf(1.0 / n);
+        // The step map v -> v + dt (F - c v^n) / m has its fixed point at the analytic drift,
+        // and contracts (rate c n v^(n-1) dt < 1 here), so rounding is all that is left.
+        assert!(rel(rig.state().vel.x, expected) < 1e-9, "n = {n}: {} vs {expected}", rig.state().vel.x);
+        assert!(max_power <= 0.0, "n = {n}: power {max_power}");
+    }
+}
+
+#[test]
+fn power_law_with_n_one_is_viscous_step_for_step() {
+    let cfg = FrictionConfig { power_coefficient: 10.0, exponent: 1.0, ..config(FrictionKind::Power) };
+    let (mut a, mut b) = (Rig::new(cfg, 10.0, 0.3), Rig::new(config(FrictionKind::Viscous), 10.0, 0.3));
+    for _ in 0..500 {
+        a.step();
+        b.step();
+        assert_eq!(a.state().pos, b.state().pos);
+    }
+}
+
+fn coulomb(mu_static: f64, mu_kinetic: f64) -> FrictionConfig {
+    FrictionConfig { mu_static, mu_kinetic, ..config(FrictionKind::Coulomb) }
+}
+
+#[test]
+fn coulomb_sticks_exactly_below_the_static_threshold() {
+    // N = 10, mu_s N = 1: a drive of 0.999 must not move the cylinder at all.
+    let mut rig = Rig::new(coulomb(0.1, 0.05), 10.0, 0.999);
+    let x0 = rig.state().pos.x;
+    let max_power = rig.run(1000);
+    assert_eq!(rig.state().pos.x, x0, "a stuck cylinder moved");
+    assert_eq!(rig.state().vel.x, 0.0);
+    assert!(max_power <= 0.0);
+}
+
+#[test]
+fn coulomb_slides_above_the_threshold_with_kinetic_friction() {
+    // Drive 1.001 > mu_s N = 1: it breaks away and accelerates at (F - mu_k N) / m = 0.501.
+    let mut rig = Rig::new(coulomb(0.1, 0.05), 10.0, 1.001);
+    let max_power = rig.run(1000);
+    let t = 1000.0 * DT;
+    // Constant force: the velocity after k steps is k dt a, exact up to rounding.
+    assert!(rel(rig.state().vel.x, 0.501 * t) < 1e-9, "v = {}", rig.state().vel.x);
+    assert!(max_power <= 0.0, "power {max_power}");
+}
+
+#[test]
+fn coulomb_stops_a_sliding_cylinder_and_keeps_it_stuck() {
+    // Drive 0.3 < mu_k N = 0.5: a cylinder sliding at 1 decelerates at 0.2, stops at t = 5,
+    // and then sticks (0.3 < mu_s N) with its velocity exactly zero.
+    let mut rig = Rig::new(coulomb(0.1, 0.05), 10.0, 0.3);
+    rig.set_velocity(1.0);
+    let max_power = rig.run(490);
+    assert!(rel(rig.state().vel.x, 0.02) < 1e-9, "v(4.9) = {}", rig.state().vel.x);
+    rig.run(20);
+    let x = rig.state().pos.x;
+    assert_eq!(rig.state().vel.x, 0.0);
+    // Distance travelled: v0^2 / (2 a) = 2.5, to within one step of travel (v dt < 0.01).
+    assert!((x - 50.0 - 2.5).abs() < 0.01, "stopped at {x}");
+    rig.run(1000);
+    assert_eq!(rig.state().pos.x, x);
+    assert!(max_power <= 0.0);
+}
+
+fn stribeck(zeta: f64) -> FrictionConfig {
+    FrictionConfig {
+        mu_static: 0.1,
+        mu_kinetic: 0.05,
+        stribeck_speed: 0.01,
+        zeta,
+        ..config(FrictionKind::Stribeck)
+    }
+}
+
+#[test]
+fn stribeck_curve_runs_from_static_to_kinetic_plus_viscous() {
+    let f = |v| stribeck_force(0.1, 0.05, 0.01, 2.0, 10.0, v);
+    assert!((f(0.0) - 1.0).abs() < 1e-15, "F(0) = mu_s N");
+    // At v = v_s the Coulomb part is mu_k + (mu_s - mu_k)/e.
+    assert!((f(0.01) - (0.5 + 0.5 / std::f64::consts::E + 0.02)).abs() < 1e-15);
+    // Far above v_s only mu_k N + zeta v is left (exp(-100) ~ 4e-44).
+    assert!((f(0.1) - (0.5 + 0.2)).abs() < 1e-15);
+}
+
+#[test]
+fn stribeck_slides_at_the_speed_where_drive_meets_the_curve() {
+    // zeta = 50 keeps the curve rising at v = v_s (dF/dv = zeta - 2 (mu_s - mu_k) N / (e v_s)
+    // = 50 - 36.8 > 0), so that speed is a stable steady state; the drive that holds it:
+    let drive = stribeck_force(0.1, 0.05, 0.01, 50.0, 10.0, 0.01);
+    assert!(drive > 1.0, "above mu_s N, so it breaks away from rest");
+    let mut rig = Rig::new(stribeck(50.0), 10.0, drive);
+    let max_power = rig.run(3000);
+    // Fixed point of a contracting step map (rate 13.2 dt = 0.13 per step): rounding only.
+    assert!(rel(rig.state().vel.x, 0.01) < 1e-9, "v = {}", rig.state().vel.x);
+    assert!(max_power <= 0.0);
+    // ...and below mu_s N it never starts.
+    let mut rig = Rig::new(stribeck(50.0), 10.0, 0.999);
+    rig.run(1000);
+    assert_eq!(rig.state().vel.x, 0.0);
+}
+
+#[test]
+fn interface_friction_rolls_without_slipping() {
+    // A disk (m = 1, I = m R^2 / 2 = 4.5) on one still bead a depth d below its centre, pushed
+    // by F at the centre. The slip s = v + omega d relaxes to F / (gamma (1 + m d^2 / I)) and
+    // the disk then rolls with a = F / (m + I / d^2): its slip ratio s / v falls towards 0.
+    let (f, d, gamma, inertia) = (0.1, 5.4, 10.0, 4.5);
+    let cfg = FrictionConfig { gamma, ..config(FrictionKind::Interface) };
+    let mut rig = Rig::new(cfg, 10.0, f);
+    rig.bed_depth = Some(d);
+    let max_power = rig.run(500);
+    let v0 = rig.state().vel.x;
+    rig.run(500);
+    let s = rig.state();
+    let accel = (s.vel.x - v0) / (500.0 * DT);
+    // The slip's step map contracts at 1 - gamma (1/m + d^2/I) dt = 0.25 per step: after 500
+    // steps only rounding is left in the slip and in the acceleration it sets.
+    assert!(rel(accel, f / (1.0 + inertia / (d * d))) < 1e-9, "a = {accel}");
+    let slip = s.vel.x + s.omega * d;
+    assert!(rel(slip, f / (gamma * (1.0 + d * d / inertia))) < 1e-9, "slip = {slip}");
+    assert!(slip / s.vel.x < 0.02, "slip ratio {}", slip / s.vel.x);
+    assert!(max_power <= 0.0);
+    // The bead gets exactly minus the force on the cylinder.
+    let (bead, reaction) = rig.reactions[0];
+    assert_eq!(bead, 0);
+    assert!(reaction.x > 0.0 && reaction.y == 0.0);
+}
+
+#[test]
+fn rolling_resistance_spins_at_torque_over_coefficient() {
+    let cfg = FrictionConfig { rolling: 1.0, ..config(FrictionKind::Viscous) };
+    let mut rig = Rig::new(cfg, 10.0, 0.0);
+    rig.torque = 0.2;
+    let max_power = rig.run(20_000);
+    // Relaxation time I / c = 4.5; 200 time units are 44 of them (e^-44 ~ 1e-19).
+    assert!(rel(rig.state().omega, 0.2) < 1e-9, "omega = {}", rig.state().omega);
+    assert!(max_power <= 0.0);
+}
