@@ -261,3 +261,45 @@ fn rolling_resistance_spins_at_torque_over_coefficient() {
     assert!(rel(rig.state().omega, 0.2) < 1e-9, "omega = {}", rig.state().omega);
     assert!(max_power <= 0.0);
 }
+
+#[test]
+fn interface_reactions_conserve_momentum_and_angular_momentum() {
+    // A spinning, sliding cylinder touching five moving beads around its lower half.
+    let state =
+        CylinderState { pos: Vector::new(10.0, 8.0), angle: 0.0, vel: Vector::new(0.3, -0.1), omega: -0.7 };
+    let beads: Vec<Vector> =
+        (0..5).map(|k| state.pos + 5.4 * Vector::from_angle(-0.4 - 0.6 * k as f64)).collect();
+    let bead_vel: Vec<Vector> = (0..5).map(|k| Vector::new(0.01 * k as f64, -0.02)).collect();
+    let contacts: Vec<Contact> = (0..5)
+        .map(|k| Contact {
+            cylinder: 0,
+            bead: k,
+            force_on_cylinder: (1.0 + k as f64) * (state.pos - beads[k as usize]),
+        })
+        .collect();
+    let input = FrictionInput {
+        state: &state,
+        mass: 1.0,
+        radius: 3.0,
+        gel_force: Vector::new(0.0, 30.0),
+        driving_force: Vector::ZERO,
+        contacts: &contacts,
+        bead_pos: &beads,
+        bead_vel: &bead_vel,
+        period: None,
+        dt: DT,
+    };
+    let mut reactions = Vec::new();
+    let out = friction::build(&config(FrictionKind::Interface)).apply(&input, &mut reactions);
+    let on_beads: Vector = reactions.iter().map(|r| r.1).sum();
+    // Newton's third law term by term: only rounding of O(1) sums is left.
+    assert!((out.force + on_beads).length() < 1e-12, "net force {:?}", out.force + on_beads);
+    // Angular momentum about the origin: r_c x F + torque + sum r_j x (-f_j) = 0.
+    let net = state.pos.perp_dot(out.force)
+        + out.torque
+        + reactions.iter().map(|&(j, f)| beads[j as usize].perp_dot(f)).sum::<f64>();
+    assert!(net.abs() < 1e-11, "net torque {net}");
+    // Total power of the pairs is -sum gamma w s^2 < 0 for this sliding, spinning state.
+    let power = out.power(&state) + reactions.iter().map(|&(j, f)| f.dot(bead_vel[j as usize])).sum::<f64>();
+    assert!(power < 0.0 && out.torque != 0.0, "power {power}, torque {}", out.torque);
+}

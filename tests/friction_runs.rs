@@ -1,0 +1,151 @@
+//! Friction models inside the coupled simulation: power never positive over a run (for every
+//! model, bead reactions included), exact arrest with static friction, per-cylinder overrides,
+//! and bad friction input refused with the field named.
+
+use cheerios::{Scenario, Simulation};
+use std::path::Path;
+
+/// Two cylinders 6 apart on a small gel (40 x 12, about 540 beads).
+fn pair(extra: &str) -> Scenario {
+    let text = format!(
+        "[gel]\nwidth = 40.0\ndepth = 12.0\n[cylinders]\ncount = 2\ngap = 6.0\n[run]\nduration = 100.0\n{extra}"
+    );
+    Scenario::from_toml_str(&text, Path::new("test.toml"), Some("test"), &[]).unwrap()
+}
+
+fn with_model(model: &str, more: &[&str]) -> Scenario {
+    let mut set: Vec<String> = vec![format!("friction.model={model}")];
+    set.extend(more.iter().map(|s| s.to_string()));
+    let text = "[gel]\nwidth = 40.0\ndepth = 12.0\n[cylinders]\ncount = 2\ngap = 6.0\n";
+    Scenario::from_toml_str(text, Path::new("test.toml"), Some("test"), &set).unwrap()
+}
+
+#[test]
+fn friction_power_is_never_positive_over_a_run() {
+    let cases: [(&str, &[&str]); 6] = [
+        ("viscous", &[]),
+        ("coulomb", &["friction.mu_static=0.0004", "friction.mu_kinetic=0.0002"]),
+        ("stribeck", &["friction.mu_static=0.0004", "friction.mu_kinetic=0.0002", "friction.zeta=1"]),
+        ("power", &["friction.exponent=0.5", "friction.power_coefficient=0.3"]),
+        ("interface", &[]),
+        ("interface", &["friction.rolling=2"]),
+    ];
+    for (model, set) in cases {
+        let mut sim = Simulation::new(&with_model(model, set)).unwrap();
+        let mut dissipated = 0.0;
+        for _ in 0..4000 {
+            sim.compute_forces().unwrap();
+            for (i, &p) in sim.friction_power.iter().enumerate() {
+                // Each power is a sum of terms that are each <= 0 (a force against a velocity,
+                // or -gamma w s^2 for a bead pair) evaluated in f64: only rounding of the
+                // largest term, ~1e-16 of it, could show up as a positive value.
+                assert!(p <= 1e-15, "{model}: cylinder {i} power {p} at t = {}", sim.time);
+                dissipated -= p * sim.dt;
+            }
+            sim.advance().unwrap();
+        }
+        // The check must have something to bite on: friction did remove energy.
+        assert!(dissipated > 1e-6, "{model} {set:?}: dissipated only {dissipated}");
+    }
+}
+
+#[test]
+fn static_friction_arrests_exactly() {
+    // mu_s N = 0.002 * 31 = 0.06 is far above the gel's pull at gap 6 (about 0.02), so the
+    // cylinders settle and stick: x velocities exactly zero, positions frozen to the bit.
+    let s = with_model(
+        "coulomb",
+        &[
+            "friction.mu_static=0.002",
+            "friction.mu_kinetic=0.001",
+            "run.stop_when=arrested",
+            "run.duration=500",
+        ],
+    );
+    let mut sim = Simulation::new(&s).unwrap();
+    let report = sim.run(&mut [], &mut |_| {}).unwrap();
+    assert_eq!(report.outcome, cheerios::compute::Outcome::Arrested);
+    let x: Vec<f64> = sim.rigid.states().iter().map(|s| s.pos.x).collect();
+    for _ in 0..500 {
+        sim.step().unwrap();
+    }
+    for (i, s) in sim.rigid.states().iter().enumerate() {
+        assert_eq!(s.vel.x, 0.0, "cylinder {i}");
+        assert_eq!(s.pos.x, x[i], "cylinder {i} crept");
+        assert!(sim.stuck[i]);
+    }
+    // The same pair with viscous drag is still moving at that time: its arrest is not exact.
+    let mut viscous = Simulation::new(&pair("")).unwrap();
+    for _ in 0..5000 {
+        viscous.step().unwrap();
+    }
+    assert!(viscous.rigid.states()[0].vel.x.abs() > 1e-5);
+}
+
+#[test]
+fn per_cylinder_friction_overrides_the_table() {
+    // Cylinder 0 sticks (coulomb, high mu_s); cylinder 1 keeps the viscous default and moves
+    // towards it.
+    let text = "[gel]\nwidth = 40.0\ndepth = 12.0\n\
+        [[cylinders.list]]\nx = 14.5\nfriction = { model = \"coulomb\", mu_static = 0.01, mu_kinetic = 0.005 }\n\
+        [[cylinders.list]]\nx = 25.5\n";
+    let s = Scenario::from_toml_str(text, Path::new("t.toml"), None, &[]).unwrap();
+    // The resolved scenario keeps the override in full and reads back to the same cylinders.
+    let resolved = s.resolved();
+    let back = Scenario::from_toml_str(&resolved.to_toml(), Path::new("r.toml"), None, &[]).unwrap();
+    assert_eq!(back.cylinder_specs(), s.cylinder_specs());
+    assert!(resolved.cylinders.list[1].friction.is_none());
+    let mut sim = Simulation::new(&s).unwrap();
+    for _ in 0..3000 {
+        sim.step().unwrap();
+    }
+    let x0 = sim.rigid.states()[0].pos.x;
+    let x1 = sim.rigid.states()[1].pos.x;
+    for _ in 0..3000 {
+        sim.step().unwrap();
+    }
+    let st = sim.rigid.states();
+    assert_eq!(st[0].pos.x, x0, "the coulomb cylinder moved");
+    assert!(x1 - st[1].pos.x > 1e-3, "the viscous cylinder did not approach: {} -> {}", x1, st[1].pos.x);
+}
+
+fn error_of(text: &str, set: &[&str]) -> String {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    match Scenario::from_toml_str(text, Path::new("bad.toml"), None, &set) {
+        Ok(_) => panic!("accepted: {text} {set:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_friction_input_names_the_file_and_field() {
+    let base = "[cylinders]\ncount = 1\n";
+    let e = error_of(base, &["friction.model=sticky"]);
+    assert!(e.contains("bad.toml") && e.contains("friction.model") && e.contains("sticky"), "{e}");
+    let e = error_of(base, &["friction.mu_static=0.01", "friction.mu_kinetic=0.02"]);
+    assert!(e.contains("friction.mu_kinetic") && e.contains("must not exceed"), "{e}");
+    let e = error_of(base, &["friction.zeta=-1"]);
+    assert!(e.contains("friction.zeta") && e.contains(">= 0"), "{e}");
+    let e = error_of(base, &["friction.model=interface", "friction.gamma=50"]);
+    assert!(e.contains("friction.gamma") && e.contains("unstable"), "{e}");
+    let e = error_of(base, &["friction.stribeck_speed=0"]);
+    assert!(e.contains("friction.stribeck_speed"), "{e}");
+    let list = "[[cylinders.list]]\nx = 50.0\nfriction = { rolling = -2.0 }\n";
+    let e = error_of(list, &[]);
+    assert!(e.contains("cylinders.list[0].friction.rolling"), "{e}");
+    let list = "[[cylinders.list]]\nx = 50.0\nfriction = { mu = 1.0 }\n";
+    let e = error_of(list, &[]);
+    assert!(e.contains("cylinders.list[0].friction") && e.contains("mu"), "{e}");
+}
+
+#[test]
+fn cli_refuses_a_bad_friction_model_with_exit_code_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("s.toml");
+    std::fs::write(&file, "[cylinders]\ncount = 1\n[friction]\nmodel = \"glue\"\n").unwrap();
+    let out =
+        std::process::Command::new(env!("CARGO_BIN_EXE_cheerios")).arg("check").arg(&file).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("friction.model") && err.contains("s.toml"), "{err}");
+}
