@@ -10,7 +10,8 @@
 //! - `pipeline`: `Simulation`, its step as named stages, and the run loop with observers;
 //! - `compute`: observables (surface profile, gaps, clusters, outcome);
 //! - `dump`: writers of the run folder (CSV, extended XYZ, JSON);
-//! - `output`: the run folder itself.
+//! - `output`: the run folder itself;
+//! - `sweep`: parameter sweeps over a grid (parallel, resumable) and their phase diagram.
 
 pub mod compute;
 pub mod dump;
@@ -24,6 +25,7 @@ pub mod output;
 pub mod pipeline;
 pub mod plot;
 pub mod scenario;
+pub mod sweep;
 pub mod util;
 
 pub use error::{InputError, RunError};

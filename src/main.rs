@@ -1,4 +1,4 @@
-//! The `cheerios` command line: `run`, `check`.
+//! The `cheerios` command line: `run`, `sweep`, `check`.
 
 mod cli;
 
@@ -35,6 +35,9 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Run a scenario over a grid of parameters (parallel, resumable): run folders,
+    /// sweep.csv and a phase diagram
+    Sweep(cli::sweep::SweepArgs),
     /// Validate a scenario and print it fully resolved
     Check {
         #[command(flatten)]
@@ -54,5 +57,6 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check { scenario } => cli::run::check(&scenario),
         Command::Run { scenario, out, force, quiet } => cli::run::run_command(&scenario, out, force, quiet),
+        Command::Sweep(args) => cli::sweep::sweep_command(&args),
     }
 }

@@ -57,6 +57,24 @@ impl RunFolder {
         Ok(dumps)
     }
 
+    /// Runs `sim` into this folder: the resolved scenario, the dumps, the run, and
+    /// summary.json (written also when the run fails). `cheerios run` and `cheerios sweep`
+    /// both run through here.
+    pub fn execute(
+        &self,
+        sim: &mut Simulation,
+        progress: &mut dyn FnMut(&Simulation),
+    ) -> Result<RunReport, RunError> {
+        let scenario = sim.scenario.clone();
+        self.write_scenario(&scenario)?;
+        let mut dumps = self.dumps(&scenario)?;
+        let mut observers: Vec<&mut dyn Observer> =
+            dumps.iter_mut().map(|d| d.as_mut() as &mut dyn Observer).collect();
+        let result = sim.run(&mut observers, progress);
+        self.write_summary(&Summary::new(sim, &result))?;
+        result
+    }
+
     pub fn write_summary(&self, summary: &Summary) -> std::io::Result<()> {
         let text = serde_json::to_string_pretty(summary).expect("a summary serialises");
         // Write then rename, so a reader never sees half a file.

@@ -1,6 +1,7 @@
 //! The command line's subcommands, one file each.
 
 pub mod run;
+pub mod sweep;
 
 use std::path::PathBuf;
 

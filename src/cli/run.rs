@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use super::{ScenarioArgs, BAD_INPUT, FAILED};
-use cheerios::output::{RunFolder, Summary};
+use cheerios::output::RunFolder;
 use cheerios::scenario::default_run_dir;
-use cheerios::{InputError, Observer, RunReport, Scenario, Simulation};
+use cheerios::{InputError, RunReport, Scenario, Simulation};
 
 pub fn check(args: &ScenarioArgs) -> ExitCode {
     match load(args) {
@@ -54,17 +54,6 @@ fn bad_input(e: &InputError) -> ExitCode {
 }
 
 fn run(s: &Scenario, sim: &mut Simulation, folder: &RunFolder, quiet: bool) -> ExitCode {
-    if let Err(e) = folder.write_scenario(s) {
-        eprintln!("error: cannot write {}: {e}", folder.dir.display());
-        return ExitCode::from(FAILED);
-    }
-    let mut dumps = match folder.dumps(s) {
-        Ok(d) => d,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(FAILED);
-        }
-    };
     let bar = progress_bar(s, quiet);
     let started = std::time::Instant::now();
     let mut progress = |sim: &Simulation| {
@@ -72,14 +61,8 @@ fn run(s: &Scenario, sim: &mut Simulation, folder: &RunFolder, quiet: bool) -> E
         bar.set_position((sim.time * 100.0).round() as u64);
         bar.set_message(format!("t = {:.1}  {:.0} steps/s", sim.time, sim.step as f64 / wall));
     };
-    let mut observers: Vec<&mut dyn Observer> =
-        dumps.iter_mut().map(|d| d.as_mut() as &mut dyn Observer).collect();
-    let result = sim.run(&mut observers, &mut progress);
+    let result = folder.execute(sim, &mut progress);
     bar.finish_and_clear();
-    let summary = Summary::new(sim, &result);
-    if let Err(e) = folder.write_summary(&summary) {
-        eprintln!("error: cannot write summary.json: {e}");
-    }
     match result {
         Ok(report) => {
             if !quiet {

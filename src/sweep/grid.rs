@@ -1,0 +1,131 @@
+//! The grid of a sweep: `--grid KEY=START:STOP:STEP` (an inclusive range) or
+//! `--grid KEY=V1,V2,...` (a list), one axis each; points are every combination, the first
+//! axis varying slowest. Values stay TOML text and become `--set KEY=VALUE` overrides.
+
+/// One swept scenario key and its values (TOML literals, e.g. `4`, `0.005`, `coulomb`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    pub key: String,
+    pub values: Vec<String>,
+}
+
+/// At most this many points in one sweep (a typo such as 0:1000:0.001 would otherwise
+/// start a million runs).
+pub const MAX_POINTS: usize = 10_000;
+
+impl Axis {
+    pub fn parse(spec: &str) -> Result<Axis, String> {
+        let (key, raw) = spec
+            .split_once('=')
+            .ok_or_else(|| format!("--grid {spec}: expected KEY=START:STOP:STEP or KEY=V1,V2,..."))?;
+        let (key, raw) = (key.trim(), raw.trim());
+        if key.is_empty() || key.split('.').any(str::is_empty) {
+            return Err(format!("--grid {spec}: `{key}` is not a dotted key such as cylinders.gap"));
+        }
+        let values = if raw.contains(':') {
+            range(raw).map_err(|e| format!("--grid {spec}: {e}"))?
+        } else {
+            list(raw)
+        };
+        if values.is_empty() || values.iter().any(String::is_empty) {
+            return Err(format!("--grid {spec}: no values, or an empty one"));
+        }
+        Ok(Axis { key: key.to_string(), values })
+    }
+
+    /// The key's last part, for folder names and plot labels (`cylinders.gap` -> `gap`).
+    pub fn short(&self) -> &str {
+        self.key.rsplit('.').next().unwrap_or(&self.key)
+    }
+
+    /// The values as numbers, if every one is a number.
+    pub fn numbers(&self) -> Option<Vec<f64>> {
+        self.values.iter().map(|v| v.parse::<f64>().ok()).collect()
+    }
+}
+
+fn list(raw: &str) -> Vec<String> {
+    raw.split(',').map(|v| v.trim().to_string()).collect()
+}
+
+fn range(raw: &str) -> Result<Vec<String>, String> {
+    let parts: Vec<&str> = raw.split(':').collect();
+    let [start, stop, step] = parts.as_slice() else {
+        return Err("a range is START:STOP:STEP".into());
+    };
+    let num = |s: &str, what: &str| {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("{what} `{s}` is not a number"))
+    };
+    let (a, b, h) = (num(start, "START")?, num(stop, "STOP")?, num(step, "STEP")?);
+    if h <= 0.0 || b < a {
+        return Err(format!("need STEP > 0 and STOP >= START, got {a}:{b}:{h}"));
+    }
+    // A small tolerance so that 0:0.3:0.1 includes 0.3 despite rounding.
+    let count = ((b - a) / h + 1e-9).floor() + 1.0;
+    if count > MAX_POINTS as f64 {
+        return Err(format!("{count} values, more than {MAX_POINTS}"));
+    }
+    Ok((0..count as usize).map(|i| tidy(a + h * i as f64)).collect())
+}
+
+/// Shortest text of a range value, rounded to 12 significant digits (0.1 * 3 gives 0.3).
+fn tidy(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let digits = 11 - v.abs().log10().floor() as i32;
+    let scale = 10f64.powi(digits.max(0));
+    format!("{}", (v * scale).round() / scale)
+}
+
+/// Every combination of value indices, in grid order (first axis slowest).
+pub fn combinations(axes: &[Axis]) -> Result<Vec<Vec<usize>>, String> {
+    let total = axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.values.len())).unwrap_or(usize::MAX);
+    if total > MAX_POINTS {
+        return Err(format!("the grid has {total} points, more than {MAX_POINTS}"));
+    }
+    let mut points = vec![Vec::new()];
+    for axis in axes {
+        points = points
+            .into_iter()
+            .flat_map(|p| {
+                (0..axis.values.len()).map(move |i| {
+                    let mut q = p.clone();
+                    q.push(i);
+                    q
+                })
+            })
+            .collect();
+    }
+    Ok(points)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_lists_and_combinations() {
+        let gap = Axis::parse("cylinders.gap=4:24:2").unwrap();
+        assert_eq!(gap.values.len(), 11);
+        assert_eq!((gap.values[0].as_str(), gap.values[10].as_str()), ("4", "24"));
+        assert_eq!(gap.short(), "gap");
+        let mu = Axis::parse("friction.mu_static=0:0.3:0.1").unwrap();
+        assert_eq!(mu.values, ["0", "0.1", "0.2", "0.3"]);
+        let model = Axis::parse("friction.model=viscous, coulomb").unwrap();
+        assert_eq!(model.values, ["viscous", "coulomb"]);
+        assert!(model.numbers().is_none() && mu.numbers().is_some());
+        let c = combinations(&[model, mu]).unwrap();
+        assert_eq!(c.len(), 8);
+        assert_eq!((c[0].clone(), c[1].clone(), c[4].clone()), (vec![0, 0], vec![0, 1], vec![1, 0]));
+        for bad in
+            ["gap", "=1,2", "a.b=1:0:1", "a.b=0:1:0", "a.b=0:1", "a.b=x:1:1", "a.b=1,,2", "a.b=0:1e9:1e-3"]
+        {
+            assert!(Axis::parse(bad).is_err(), "{bad} accepted");
+        }
+    }
+}
