@@ -303,3 +303,15 @@ fn interface_reactions_conserve_momentum_and_angular_momentum() {
     let power = out.power(&state) + reactions.iter().map(|&(j, f)| f.dot(bead_vel[j as usize])).sum::<f64>();
     assert!(power < 0.0 && out.torque != 0.0, "power {power}, torque {}", out.torque);
 }
+
+#[test]
+fn coulomb_without_friction_is_frictionless() {
+    // mu_s = mu_k = 0: a cylinder launched against a constant drive must turn round exactly
+    // as with no friction at all: v(t) = v0 + F t / m, step for step (no stop at v = 0).
+    let mut rig = Rig::new(coulomb(0.0, 0.0), 10.0, -0.5);
+    // 0.2023 is not a whole number of steps' worth of F dt / m, so v passes zero mid-step.
+    rig.set_velocity(0.2023);
+    rig.run(100);
+    // 100 steps of dt = 0.01 at a = -0.5: v = 0.2023 - 0.5, up to rounding.
+    assert!((rig.state().vel.x + 0.2977).abs() < 1e-12, "v = {}", rig.state().vel.x);
+}

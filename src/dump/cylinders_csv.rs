@@ -12,7 +12,7 @@ pub struct CylindersCsv {
 }
 
 impl CylindersCsv {
-    pub const HEADER: [&'static str; 13] = [
+    pub const HEADER: [&'static str; 14] = [
         "t",
         "id",
         "x",
@@ -26,6 +26,7 @@ impl CylindersCsv {
         "fx_friction",
         "fy_friction",
         "cluster",
+        "slip_ratio",
     ];
 
     pub fn create(path: &Path) -> Result<Self, RunError> {
@@ -58,6 +59,8 @@ impl Observer for CylindersCsv {
                 fmt(fr.x),
                 fmt(fr.y),
                 obs.clusters[i].to_string(),
+                // (v_x + omega r_c) / v_x: 0 rolling, 1 sliding; empty at rest or off the gel.
+                sim.slip_ratio(i).map(fmt).unwrap_or_default(),
             ])?;
         }
         self.out.flush()?;

@@ -274,8 +274,8 @@ fn check_friction_table(
         rate_check("zeta", f.zeta, 1.0 / mass, "zeta dt / m");
     }
     if f.model == FrictionKind::Interface {
-        // The load-weighted contact sits near r = 0.9 sigma; the drag acts on the slip
-        // v + omega r, whose inertia is 1/m + r^2/I; sigma bounds r from above.
+        // The load-weighted contact sits near r = sigma (5.96 for sigma = 6); the drag acts on the slip
+        // v + omega r, whose inertia is 1/m + r^2/I, so sigma stands in for r.
         let sigma = s.cylinders.sigma_factor * radius;
         rate_check("gamma", f.gamma, 1.0 / mass + sigma * sigma / inertia, "gamma dt (1/m + sigma^2/I)");
     }

@@ -2,8 +2,9 @@
 //! cell labelled with the time the outcome was reached) or, for a single axis, a line plot of
 //! that time against the parameter with the points coloured by outcome.
 
-use plotters::coord::types::RangedCoordf64;
+use plotters::coord::ranged1d::Ranged;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 use super::{Axis, Row};
@@ -50,36 +51,36 @@ type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 fn phase(root: &Area, title: &str, x: &Axis, y: &Axis, rows: &[Row]) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<_>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
-    // One spare column on the right holds the legend, clear of the cells.
+    // Spare room on the right (at least 150 px) holds the legend, clear of the cells.
     let (nx, ny) = (x.values.len(), y.values.len());
+    let spare = (nx as f64 * 0.18).max(1.5);
     let mut chart = ChartBuilder::on(root)
         .caption(format!("{title} (cell label: time to the outcome)"), (FONT, 28))
         .margin(20)
         .x_label_area_size(60)
         .y_label_area_size(90)
-        .build_cartesian_2d(-0.5..nx as f64 + 0.4, -0.5..ny as f64 - 0.5)
+        .build_cartesian_2d(-0.5..nx as f64 - 0.5 + spare, -0.5..ny as f64 - 0.5)
         .map_err(e)?;
-    let label = |axis: &Axis, v: f64| {
-        let i = v.round();
-        if (v - i).abs() < 1e-6 && i >= 0.0 {
-            axis.values.get(i as usize).cloned().unwrap_or_default()
-        } else {
-            String::new()
-        }
-    };
+    // Plotters places ticks at round numbers; a category needs one label per cell centre.
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_labels(nx.min(30))
-        .y_labels(ny.min(30))
-        .x_label_formatter(&|v| label(x, *v))
-        .y_label_formatter(&|v| label(y, *v))
+        .x_labels(0)
+        .y_labels(0)
         .x_desc(x.key.as_str())
         .y_desc(y.key.as_str())
-        .label_style((FONT, 18))
         .axis_desc_style((FONT, 22))
         .draw()
         .map_err(e)?;
+    let style = |h| (FONT, 18).into_font().color(&BLACK).pos(Pos::new(h, VPos::Center));
+    for (i, v) in x.values.iter().enumerate() {
+        let (px, py) = chart.backend_coord(&(i as f64, -0.5));
+        root.draw(&Text::new(v.as_str(), (px, py + 16), style(HPos::Center))).map_err(e)?;
+    }
+    for (j, v) in y.values.iter().enumerate() {
+        let (px, py) = chart.backend_coord(&(-0.5, j as f64));
+        root.draw(&Text::new(v.as_str(), (px - 8, py), style(HPos::Right))).map_err(e)?;
+    }
     for r in rows {
         let (i, j) = (r.index / ny, r.index % ny);
         let (cx, cy) = (i as f64, j as f64);
@@ -102,9 +103,11 @@ fn phase(root: &Area, title: &str, x: &Axis, y: &Axis, rows: &[Row]) -> Result<(
     Ok(())
 }
 
-type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-
-fn legend<'a>(chart: &mut Chart<'a, 'a>) -> Result<(), String> {
+fn legend<'a, X, Y>(chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     for (name, c) in LEGEND {
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())

@@ -116,7 +116,8 @@ pub fn build(config: &FrictionConfig) -> Box<dyn FrictionModel> {
 }
 
 /// Load-weighted mean distance from a cylinder's centre to the beads it touches: the radius
-/// it rolls on (about 0.9 sigma, not R: the (sigma/r)^12 wall holds the beads there).
+/// it rolls on (close to sigma = 2R at the default load, not R: the (sigma/r)^12 wall holds
+/// the beads there; 5.96 for R = 3 in docs/friction.md).
 pub fn contact_radius(input: &FrictionInput) -> Option<f64> {
     let (mut load, mut moment) = (0.0, 0.0);
     for c in input.contacts {

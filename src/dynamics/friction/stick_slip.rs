@@ -5,8 +5,8 @@
 //! force that removes momentum m v in one step:
 //! - stick when the force that would stop the cylinder within this step, |F + m v / dt|, is
 //!   at most mu_s N: the velocity is zeroed and the friction cancels F exactly;
-//! - else slide: kinetic friction opposes v; if it would reverse v within the step, the
-//!   cylinder stops in that step instead, and from rest either sticks (|F| <= mu_s N) or
+//! - else slide: kinetic friction opposes v; if friction would reverse v within the step,
+//!   the cylinder stops in that step instead, and from rest either sticks (|F| <= mu_s N) or
 //!   breaks away with the kinetic force at zero speed opposing F.
 //!
 //! The force therefore either opposes v or acts on a cylinder at rest: it never does work.
@@ -29,8 +29,11 @@ pub(super) fn stick_slip(input: &FrictionInput, mu_static: f64, kinetic: impl Fn
     }
     if v != 0.0 {
         let force = -v.signum() * kinetic(v.abs());
-        let next = v + (drive + force) / rate;
-        if next * v > 0.0 {
+        // Friction stops the cylinder within this step only if v keeps its sign without it
+        // and loses it with it; a drive that reverses v by itself just carries it through
+        // zero (with zero friction the cylinder then moves exactly as if there were none).
+        let stopped_by_friction = (v + drive / rate) * v > 0.0 && (v + (drive + force) / rate) * v <= 0.0;
+        if !stopped_by_friction {
             return Tangential { force, stick: false };
         }
     }
