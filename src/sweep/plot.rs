@@ -163,9 +163,12 @@ fn line(root: &Area, title: &str, x: &Axis, rows: &[Row]) -> Result<(), String> 
         mesh.x_labels(x.values.len()).x_label_formatter(&name);
     }
     mesh.draw().map_err(e)?;
-    chart
-        .draw_series(LineSeries::new(xs.iter().copied().zip(ts.iter().copied()), BLACK.mix(0.4)))
-        .map_err(e)?;
+    // A line through categories (e.g. model names) would suggest an order that is not there.
+    if !categorical {
+        chart
+            .draw_series(LineSeries::new(xs.iter().copied().zip(ts.iter().copied()), BLACK.mix(0.4)))
+            .map_err(e)?;
+    }
     chart
         .draw_series(
             rows.iter()
