@@ -1,0 +1,130 @@
+//! Dynamics against analytic results: leap-frog energy conservation, the drift speed F/zeta of
+//! a Rapier cylinder (and no sleeping while it creeps), a settled cylinder's mirror-symmetric
+//! dent, and two cylinders coalescing.
+
+mod common;
+
+use cheerios::force::bond::{rest_length, BondTerm};
+use cheerios::force::GelForce;
+use cheerios::gel::{lattice, Gel};
+use cheerios::integrate::leapfrog_step;
+use cheerios::scenario::{LatticeKind, Walls};
+use cheerios::util::SplitMix64;
+use common::{bundled, run, scenario};
+use rapier2d_f64::math::Vector;
+
+/// Without damping, leap-frog conserves a shadow energy: the energy error oscillates but does
+/// not grow. A free 8x4 network (nothing pinned) with random initial velocities, 100,000 steps.
+#[test]
+fn undamped_leapfrog_energy_error_stays_bounded() {
+    let k = 2000.0;
+    let r0 = rest_length(k, 1.0, 1.0).unwrap();
+    let l = lattice::build(LatticeKind::Triangular, r0, 8.0, 4.0, Walls::Free);
+    let mut bonds =
+        BondTerm { rest: l.bond_scale.clone(), pairs: l.bonds.clone(), stiffness: k, lj_length: 1.0, period: None };
+    let mut gel = Gel::from_lattice(l, 1.0, 0.0, 0.0);
+    gel.mobility.iter_mut().for_each(|m| *m = Vector::ONE);
+    let mut rng = SplitMix64::new(11);
+    gel.vel.iter_mut().for_each(|v| *v = Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 0.2);
+    let dt = 0.005;
+    let mut errors = Vec::new();
+    let mut e0 = None;
+    for step in 0..100_000 {
+        // At step n: U and F at x(n); v(n) = mean of v(n-1/2) and v(n+1/2).
+        gel.force.iter_mut().for_each(|f| *f = Vector::ZERO);
+        let u = bonds.accumulate(&gel.pos, &mut gel.force);
+        let before = gel.vel.clone();
+        leapfrog_step(&mut gel, dt);
+        if step % 100 == 0 {
+            let ke: f64 =
+                gel.vel.iter().zip(&before).map(|(a, b)| (0.5 * (*a + *b)).length_squared()).sum::<f64>() * 0.5;
+            let e = u + ke;
+            errors.push(e - *e0.get_or_insert(e));
+        }
+    }
+    // Initial kinetic energy: velocities uniform in [-0.1, 0.1]^2, mean square 0.01/3 each.
+    let ke0 = 0.5 * gel.len() as f64 * 2.0 * 0.01 / 3.0;
+    let max_err = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
+    let n = errors.len() / 10;
+    let early: f64 = errors[..n].iter().sum::<f64>() / n as f64;
+    let late: f64 = errors[errors.len() - n..].iter().sum::<f64>() / n as f64;
+    // Leap-frog's energy error is bounded, O((omega dt)^2 / 8) of the energy in the fastest modes
+    // (omega dt ~ 0.55 here): a few percent. 10 % of the initial kinetic energy is the bound; a
+    // first-order integrator, or any stray damping, drifts by far more over 1e5 steps.
+    assert!(max_err < 0.1 * ke0, "energy error {max_err} vs kinetic energy {ke0}");
+    assert!((late - early).abs() < 0.02 * ke0, "energy drifts: early mean {early}, late mean {late}");
+}
+
+/// A cylinder far above the gel falls under its weight W with drag zeta: after the transient
+/// (time scale m/zeta = 0.1) it moves at exactly W/zeta. Rapier's own linear_damping would give
+/// W/zeta + (W/m) dt (N+1)/(2N), 6 % too fast: this guards that pitfall.
+#[test]
+fn cylinder_drifts_at_force_over_drag() {
+    let s = scenario(
+        "[cylinders]\ncount = 1\nheight = 200.0\n[run]\nduration = 10.0\n[output]\ninterval = 1.0\n",
+    );
+    let (sim, rec, _) = run(&s);
+    let w = sim.rigid.cylinders[0].weight;
+    let v = sim.rigid.state(0).vel.y;
+    assert!((v + w / 10.0).abs() < 1e-9 * w, "drift {v} vs -W/zeta = {}", -w / 10.0);
+    // Positions advance at that speed between outputs (not only the stored velocity).
+    let dy = rec.y[10][0] - rec.y[9][0];
+    assert!((dy + w / 10.0).abs() < 1e-6 * w, "moved {dy} in one time unit");
+}
+
+/// Creeping at 1e-4 (far below Rapier's sleep threshold of 0.05 for 0.5 s), a cylinder must
+/// keep moving: a sleeping body would stop and fake an arrest.
+#[test]
+fn creeping_cylinder_never_sleeps() {
+    let s = scenario(
+        "[cylinders]\ncount = 1\nheight = 200.0\nweight = 1e-3\n[run]\nduration = 100.0\n[output]\ninterval = 10.0\n",
+    );
+    let (sim, rec, _) = run(&s);
+    let v = sim.rigid.state(0).vel.y;
+    assert!((v + 1e-4).abs() < 1e-12, "speed {v}, expected -1e-4");
+    let moved = rec.y[0][0] - rec.y.last().unwrap()[0];
+    // 100 time units at 1e-4, less the 0.1-unit start-up transient.
+    assert!((moved - 1e-2).abs() < 2e-5, "moved {moved}, expected 1e-2");
+}
+
+/// One cylinder at the mirror line of the gel: the settled dent points down, is deepest under
+/// the cylinder, decays away from it, and is mirror-symmetric (to rounding) about it.
+#[test]
+fn single_cylinder_dent_is_symmetric_and_downward() {
+    let s = bundled("single.toml", &["run.duration=60"]);
+    let (sim, _, _) = run(&s);
+    let xc = sim.rigid.state(0).pos.x;
+    assert!((xc - 0.5 * s.gel.width).abs() < 1e-9, "cylinder drifted off the mirror line: x = {xc}");
+    let profile = cheerios::compute::surface_profile(&sim.gel);
+    let deepest = profile.iter().map(|p| p.xi).fold(f64::INFINITY, f64::min);
+    let n = profile.len();
+    let centre = profile.iter().min_by(|a, b| (a.x - xc).abs().total_cmp(&(b.x - xc).abs())).unwrap();
+    assert!(deepest < 0.0 && (centre.xi - deepest).abs() < 1e-12, "the dent is not deepest under the cylinder");
+    for i in 0..n / 2 {
+        let (l, r) = (profile[i], profile[n - 1 - i]);
+        assert!(((l.x - xc) + (r.x - xc)).abs() < 1e-9, "surface beads are not mirror pairs");
+        // Rounding in ~1e4 steps of sums of order K * 1e-2: far below 1e-8 of the dent depth.
+        assert!((l.xi - r.xi).abs() < 1e-8 * deepest.abs(), "asymmetric at x = {}: {} vs {}", l.x, l.xi, r.xi);
+    }
+    // Decays monotonically from the cylinder out to 20 units (before the far-field ripple).
+    let right: Vec<_> = profile.iter().filter(|p| p.x >= xc && p.x < xc + 20.0).collect();
+    assert!(right.windows(2).all(|w| w[1].xi > w[0].xi), "the dent does not decay away from the cylinder");
+}
+
+/// Two cylinders 10 apart on the default gel (pair.toml) coalesce into one cluster; once both
+/// have landed the gap only shrinks, and they never overlap by more than Rapier's contact
+/// compliance (overlap = F / (m_eff (2 pi 30 Hz)^2) ~ 1e-5 for these forces; 1e-3 allowed).
+#[test]
+fn pair_coalesces_with_a_monotonically_shrinking_gap() {
+    let s = bundled("pair.toml", &[]);
+    let (_, rec, report) = run(&s);
+    assert_eq!(report.cluster_count, 1, "the pair did not coalesce by t = {}", report.simulated_time);
+    let landed = rec.t.iter().position(|&t| t >= 5.0).unwrap();
+    let gaps: Vec<f64> = rec.gaps.iter().map(|g| g[0]).collect();
+    for w in gaps[landed..].windows(2) {
+        assert!(w[1] <= w[0] + 1e-12, "the gap grew from {} to {}", w[0], w[1]);
+    }
+    let min_gap = gaps.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(min_gap > -1e-3, "overlap {min_gap}");
+    assert!(gaps[landed] > 9.0, "they should start ~10 apart, gap {}", gaps[landed]);
+}

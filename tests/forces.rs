@@ -1,0 +1,162 @@
+//! Force terms against their energies: every force is minus the finite-difference gradient of
+//! the energy the same term reports, on random configurations; internal forces sum to zero.
+
+use cheerios::force::bond::{rest_length, BondTerm};
+use cheerios::force::cohesion::CohesionTerm;
+use cheerios::force::coupling::{Coupling, Site};
+use cheerios::force::{soft_contact, BodyForce, GelForce};
+use cheerios::gel::lattice;
+use cheerios::scenario::{LatticeKind, Walls};
+use cheerios::util::SplitMix64;
+use rapier2d_f64::math::Vector;
+
+/// A small lattice with every bead displaced by up to `amp` spacings at random.
+fn jittered(kind: LatticeKind, walls: Walls, amp: f64, seed: u64) -> (Vec<Vector>, BondTerm) {
+    let r0 = rest_length(2000.0, 1.0, 1.0).unwrap();
+    let l = lattice::build(kind, r0, 8.0, 4.0, walls);
+    let mut rng = SplitMix64::new(seed);
+    let pos = l
+        .pos
+        .iter()
+        .map(|p| *p + Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * (2.0 * amp))
+        .collect();
+    let bonds = BondTerm {
+        rest: l.bond_scale.clone(),
+        pairs: l.bonds,
+        stiffness: 2000.0,
+        lj_length: 1.0,
+        period: l.info.period,
+    };
+    (pos, bonds)
+}
+
+/// Central differences with step h have error ~ h^2 U''' / 6; with h = 1e-6 and the stiffest
+/// term (K = 2000, r^-12 walls at r ~ sigma) that is < 1e-6 relative, while rounding in
+/// energies of size E is ~ 1e-16 E / h. A relative tolerance of 1e-5 (plus an absolute floor of
+/// 1e-6 for near-zero components) separates both from any real error in a force expression.
+fn assert_gradient(name: &str, n: usize, energy: &mut dyn FnMut(&[Vector]) -> f64, force: &[Vector], pos: &[Vector]) {
+    let h = 1e-6;
+    let mut p = pos.to_vec();
+    let mut checked = 0;
+    for i in 0..n {
+        for axis in 0..2 {
+            let orig = p[i];
+            p[i][axis] = orig[axis] + h;
+            let up = energy(&p);
+            p[i][axis] = orig[axis] - h;
+            let down = energy(&p);
+            p[i] = orig;
+            let fd = -(up - down) / (2.0 * h);
+            let f = force[i][axis];
+            let tol = 1e-5 * f.abs().max(fd.abs()) + 1e-6;
+            assert!((f - fd).abs() < tol, "{name}: particle {i} axis {axis}: force {f} vs -dU/dx {fd}");
+            checked += (f.abs() > 1e-3) as usize;
+        }
+    }
+    assert!(checked > 0, "{name}: every force was ~0, the test checked nothing");
+}
+
+fn term_forces(term: &mut dyn GelForce, pos: &[Vector]) -> (f64, Vec<Vector>) {
+    let mut f = vec![Vector::ZERO; pos.len()];
+    let e = term.accumulate(pos, &mut f);
+    (e, f)
+}
+
+#[test]
+fn bond_forces_are_minus_the_energy_gradient() {
+    for (kind, walls, seed) in [
+        (LatticeKind::Triangular, Walls::Pinned, 1),
+        (LatticeKind::Square, Walls::Pinned, 2),
+        (LatticeKind::Triangular, Walls::Periodic, 3),
+    ] {
+        let (pos, mut bonds) = jittered(kind, walls, 0.05, seed);
+        let (_, f) = term_forces(&mut bonds, &pos);
+        let n = pos.len();
+        assert_gradient(&format!("bond {kind:?} {walls:?}"), n, &mut |p| term_forces(&mut bonds, p).0, &f, &pos);
+        let total: Vector = f.iter().copied().sum();
+        assert!(total.length() < 1e-9, "bond forces sum to {total:?}");
+    }
+}
+
+#[test]
+fn cohesion_forces_are_minus_the_energy_gradient() {
+    for walls in [Walls::Free, Walls::Periodic] {
+        let (pos, bonds) = jittered(LatticeKind::Triangular, walls, 0.1, 4);
+        let mut cohesion = CohesionTerm::new(1.0, 2.5, &bonds.pairs, bonds.period);
+        let (e, f) = term_forces(&mut cohesion, &pos);
+        assert!(e < 0.0, "cohesion is attractive: energy {e}");
+        assert_gradient("cohesion", pos.len(), &mut |p| term_forces(&mut cohesion, p).0, &f, &pos);
+        let total: Vector = f.iter().copied().sum();
+        assert!(total.length() < 1e-9, "cohesion forces sum to {total:?}");
+    }
+}
+
+#[test]
+fn gravity_force_is_minus_the_energy_gradient() {
+    let (pos, _) = jittered(LatticeKind::Triangular, Walls::Free, 0.1, 5);
+    let mut g = BodyForce(Vector::new(0.0, -0.3));
+    let (_, f) = term_forces(&mut g, &pos);
+    assert_gradient("gravity", pos.len(), &mut |p| term_forces(&mut g, p).0, &f, &pos);
+}
+
+/// Beads and two cylinders at random: the coupling's forces on beads and on cylinders are the
+/// gradients of one energy, and they cancel (Newton's third law) to rounding.
+#[test]
+fn coupling_forces_are_minus_the_energy_gradient_and_cancel() {
+    for (walls, seed) in [(Walls::Free, 6), (Walls::Periodic, 7)] {
+        let (beads, bonds) = jittered(LatticeKind::Triangular, walls, 0.2, seed);
+        let period = bonds.period;
+        // Centres near the surface (top at y ~ 3.5), sigma 2, cutoff 4: many beads in range,
+        // none closer than ~1.2 sigma where r^-12 would dwarf the test's resolution.
+        let sites = [
+            Site { pos: Vector::new(2.0, 6.0), sigma: 2.0, cutoff: 4.0 },
+            Site { pos: Vector::new(7.6, 5.8), sigma: 2.0, cutoff: 4.0 },
+        ];
+        let energy_and_forces = |beads: &[Vector], sites: &[Site]| {
+            let mut c = Coupling::default();
+            let mut fb = vec![Vector::ZERO; beads.len()];
+            let mut fs = vec![Vector::ZERO; sites.len()];
+            let e = c.accumulate(beads, &mut fb, sites, &mut fs, period);
+            (e, fb, fs)
+        };
+        let (e, fb, fs) = energy_and_forces(&beads, &sites);
+        assert!(e > 0.0);
+        assert_gradient("coupling (beads)", beads.len(), &mut |p| energy_and_forces(p, &sites).0, &fb, &beads);
+        let centres: Vec<Vector> = sites.iter().map(|s| s.pos).collect();
+        let mut as_sites = |p: &[Vector]| {
+            let moved: Vec<Site> = sites.iter().zip(p).map(|(s, &pos)| Site { pos, ..*s }).collect();
+            energy_and_forces(&beads, &moved).0
+        };
+        assert_gradient("coupling (cylinders)", 2, &mut as_sites, &fs, &centres);
+        let total: Vector = fb.iter().chain(&fs).copied().sum();
+        let scale: f64 = fs.iter().map(|f| f.length()).sum();
+        assert!(total.length() < 1e-12 * scale.max(1.0), "coupling forces sum to {total:?}");
+    }
+}
+
+#[test]
+fn soft_cylinder_contact_is_minus_the_energy_gradient() {
+    let pos = vec![Vector::new(0.0, 0.0), Vector::new(6.7, 0.4), Vector::new(12.0, -0.3)];
+    let radius = [3.0, 3.0, 2.5];
+    let run = |p: &[Vector]| {
+        let mut f = vec![Vector::ZERO; p.len()];
+        let e = soft_contact::accumulate(p, &radius, 2.0, None, &mut f);
+        (e, f)
+    };
+    let (_, f) = run(&pos);
+    assert_gradient("soft contact", 3, &mut |p| run(p).0, &f, &pos);
+    let total: Vector = f.iter().copied().sum();
+    assert!(total.length() < 1e-12);
+}
+
+/// Energies are continuous at the cutoffs (the shifts): just inside and just outside agree.
+#[test]
+fn cut_and_shifted_energies_vanish_at_the_cutoff() {
+    let (e_in, _) = cheerios::force::coupling::wall_energy(6.0, 12.0, 12.0 - 1e-9);
+    assert!(e_in.abs() < 1e-12, "coupling energy at the cutoff: {e_in}");
+    let beads = [Vector::new(0.0, 0.0), Vector::new(2.5 - 1e-9, 0.0)];
+    let mut c = CohesionTerm::new(1.0, 2.5, &[], None);
+    let mut f = [Vector::ZERO; 2];
+    let e = c.accumulate(&beads, &mut f);
+    assert!(e.abs() < 1e-10, "cohesion energy at the cutoff: {e}");
+}
