@@ -6,7 +6,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn cheerios(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cheerios")).args(args).current_dir(cwd).output().expect("the binary runs")
+    Command::new(env!("CARGO_BIN_EXE_cheerios"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
 }
 
 fn text(o: &Output) -> String {
@@ -42,8 +46,18 @@ fn broken_scenarios_exit_2_naming_the_field() {
         ("unknown key", "[gel]\nstifness = 500.0", &[], &["stifness", "unknown field"]),
         ("unknown table", "[gle]\nstiffness = 500.0", &[], &["gle"]),
         ("wrong type", "[gel]\nstiffness = \"soft\"", &[], &["gel.stiffness", "invalid type"]),
-        ("negative stiffness", "[gel]\nstiffness = -5.0\n[cylinders]\ncount = 1", &[], &["gel.stiffness", "> 0"]),
-        ("too soft to hold", "[gel]\nstiffness = 50.0\n[cylinders]\ncount = 1", &[], &["gel.stiffness", "collapse"]),
+        (
+            "negative stiffness",
+            "[gel]\nstiffness = -5.0\n[cylinders]\ncount = 1",
+            &[],
+            &["gel.stiffness", "> 0"],
+        ),
+        (
+            "too soft to hold",
+            "[gel]\nstiffness = 50.0\n[cylinders]\ncount = 1",
+            &[],
+            &["gel.stiffness", "collapse"],
+        ),
         ("zero radius", "[cylinders]\ncount = 1\nradius = 0.0", &[], &["cylinders.radius", "> 0"]),
         ("nan", "[cylinders]\ncount = 1\nradius = nan", &[], &["cylinders.radius", "finite"]),
         (
@@ -55,11 +69,26 @@ fn broken_scenarios_exit_2_naming_the_field() {
         ("negative gap overlaps", "[cylinders]\ncount = 2\ngap = -1.0", &[], &["cylinders.gap", "overlap"]),
         ("outside the gel", "[[cylinders.list]]\nx = 99.0", &[], &["cylinders.list[0].x", "outside the gel"]),
         ("row wider than the gel", "[cylinders]\ncount = 9\ngap = 10.0", &[], &["cylinders.gap", "outside"]),
-        ("unstable dt", "[cylinders]\ncount = 1\n[run]\ndt = 0.05", &[], &["run.dt", "stability bound", "0.018"]),
+        (
+            "unstable dt",
+            "[cylinders]\ncount = 1\n[run]\ndt = 0.05",
+            &[],
+            &["run.dt", "stability bound", "0.018"],
+        ),
         ("unstable drag", "[cylinders]\ncount = 1\n[friction]\nzeta = 300.0", &[], &["run.dt", "zeta"]),
         ("empty cylinder list", "[gel]\nstiffness = 500.0", &[], &["cylinders.count", "no cylinders"]),
-        ("bad model name", "[cylinders]\ncount = 1\ncontact = \"sticky\"", &[], &["cylinders.contact", "sticky"]),
-        ("bad --set key", "[cylinders]\ncount = 1", &["--set", "gel.stifness=3"], &["stifness", "unknown field"]),
+        (
+            "bad model name",
+            "[cylinders]\ncount = 1\ncontact = \"sticky\"",
+            &[],
+            &["cylinders.contact", "sticky"],
+        ),
+        (
+            "bad --set key",
+            "[cylinders]\ncount = 1",
+            &["--set", "gel.stifness=3"],
+            &["stifness", "unknown field"],
+        ),
         ("bad --set value", "[cylinders]\ncount = 1", &["--set", "run.dt=fast"], &["run.dt", "invalid type"]),
         ("--set without =", "[cylinders]\ncount = 1", &["--set", "run.dt"], &["KEY=VALUE"]),
     ];
@@ -77,7 +106,10 @@ fn broken_scenarios_exit_2_naming_the_field() {
             let msg = text(&o);
             assert_eq!(o.status.code(), Some(2), "{what} ({command}): exit {:?}\n{msg}", o.status.code());
             assert!(!msg.contains("panicked"), "{what}: panicked\n{msg}");
-            assert!(msg.contains(&format!("case{i}.toml")), "{what}: the message does not name the file\n{msg}");
+            assert!(
+                msg.contains(&format!("case{i}.toml")),
+                "{what}: the message does not name the file\n{msg}"
+            );
             for w in *words {
                 assert!(msg.contains(w), "{what}: the message lacks `{w}`\n{msg}");
             }
@@ -150,9 +182,14 @@ fn run_folder_is_complete_reproducible_and_never_overwritten() {
         dir.path(),
     );
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    assert_eq!(std::fs::read(run.join("cylinders.csv")).unwrap(), std::fs::read(again.join("cylinders.csv")).unwrap());
+    assert_eq!(
+        std::fs::read(run.join("cylinders.csv")).unwrap(),
+        std::fs::read(again.join("cylinders.csv")).unwrap()
+    );
     let resolved = std::fs::read_to_string(run.join("scenario.toml")).unwrap();
-    for key in ["stiffness", "bond_length", "damping", "sigma_factor", "cutoff_factor", "zeta", "dt", "cluster_gap"] {
+    for key in
+        ["stiffness", "bond_length", "damping", "sigma_factor", "cutoff_factor", "zeta", "dt", "cluster_gap"]
+    {
         assert!(resolved.contains(key), "the resolved scenario does not echo `{key}`");
     }
 }

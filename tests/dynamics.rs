@@ -20,8 +20,7 @@ fn undamped_leapfrog_energy_error_stays_bounded() {
     let k = 2000.0;
     let r0 = rest_length(k, 1.0, 1.0).unwrap();
     let l = lattice::build(LatticeKind::Triangular, r0, 8.0, 4.0, Walls::Free);
-    let mut bonds =
-        BondTerm { rest: l.bond_scale.clone(), pairs: l.bonds.clone(), stiffness: k, lj_length: 1.0, period: None };
+    let mut bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, None, l.pos.len());
     let mut gel = Gel::from_lattice(l, 1.0, 0.0, 0.0);
     gel.mobility.iter_mut().for_each(|m| *m = Vector::ONE);
     let mut rng = SplitMix64::new(11);
@@ -37,7 +36,8 @@ fn undamped_leapfrog_energy_error_stays_bounded() {
         leapfrog_step(&mut gel, dt);
         if step % 100 == 0 {
             let ke: f64 =
-                gel.vel.iter().zip(&before).map(|(a, b)| (0.5 * (*a + *b)).length_squared()).sum::<f64>() * 0.5;
+                gel.vel.iter().zip(&before).map(|(a, b)| (0.5 * (*a + *b)).length_squared()).sum::<f64>()
+                    * 0.5;
             let e = u + ke;
             errors.push(e - *e0.get_or_insert(e));
         }
@@ -99,12 +99,21 @@ fn single_cylinder_dent_is_symmetric_and_downward() {
     let deepest = profile.iter().map(|p| p.xi).fold(f64::INFINITY, f64::min);
     let n = profile.len();
     let centre = profile.iter().min_by(|a, b| (a.x - xc).abs().total_cmp(&(b.x - xc).abs())).unwrap();
-    assert!(deepest < 0.0 && (centre.xi - deepest).abs() < 1e-12, "the dent is not deepest under the cylinder");
+    assert!(
+        deepest < 0.0 && (centre.xi - deepest).abs() < 1e-12,
+        "the dent is not deepest under the cylinder"
+    );
     for i in 0..n / 2 {
         let (l, r) = (profile[i], profile[n - 1 - i]);
         assert!(((l.x - xc) + (r.x - xc)).abs() < 1e-9, "surface beads are not mirror pairs");
         // Rounding in ~1e4 steps of sums of order K * 1e-2: far below 1e-8 of the dent depth.
-        assert!((l.xi - r.xi).abs() < 1e-8 * deepest.abs(), "asymmetric at x = {}: {} vs {}", l.x, l.xi, r.xi);
+        assert!(
+            (l.xi - r.xi).abs() < 1e-8 * deepest.abs(),
+            "asymmetric at x = {}: {} vs {}",
+            l.x,
+            l.xi,
+            r.xi
+        );
     }
     // Decays monotonically from the cylinder out to 20 units (before the far-field ripple).
     let right: Vec<_> = profile.iter().filter(|p| p.x >= xc && p.x < xc + 20.0).collect();

@@ -20,13 +20,7 @@ fn jittered(kind: LatticeKind, walls: Walls, amp: f64, seed: u64) -> (Vec<Vector
         .iter()
         .map(|p| *p + Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * (2.0 * amp))
         .collect();
-    let bonds = BondTerm {
-        rest: l.bond_scale.clone(),
-        pairs: l.bonds,
-        stiffness: 2000.0,
-        lj_length: 1.0,
-        period: l.info.period,
-    };
+    let bonds = BondTerm::new(l.bonds, l.bond_scale, 2000.0, 1.0, l.info.period, l.pos.len());
     (pos, bonds)
 }
 
@@ -34,7 +28,13 @@ fn jittered(kind: LatticeKind, walls: Walls, amp: f64, seed: u64) -> (Vec<Vector
 /// term (K = 2000, r^-12 walls at r ~ sigma) that is < 1e-6 relative, while rounding in
 /// energies of size E is ~ 1e-16 E / h. A relative tolerance of 1e-5 (plus an absolute floor of
 /// 1e-6 for near-zero components) separates both from any real error in a force expression.
-fn assert_gradient(name: &str, n: usize, energy: &mut dyn FnMut(&[Vector]) -> f64, force: &[Vector], pos: &[Vector]) {
+fn assert_gradient(
+    name: &str,
+    n: usize,
+    energy: &mut dyn FnMut(&[Vector]) -> f64,
+    force: &[Vector],
+    pos: &[Vector],
+) {
     let h = 1e-6;
     let mut p = pos.to_vec();
     let mut checked = 0;
@@ -72,7 +72,13 @@ fn bond_forces_are_minus_the_energy_gradient() {
         let (pos, mut bonds) = jittered(kind, walls, 0.05, seed);
         let (_, f) = term_forces(&mut bonds, &pos);
         let n = pos.len();
-        assert_gradient(&format!("bond {kind:?} {walls:?}"), n, &mut |p| term_forces(&mut bonds, p).0, &f, &pos);
+        assert_gradient(
+            &format!("bond {kind:?} {walls:?}"),
+            n,
+            &mut |p| term_forces(&mut bonds, p).0,
+            &f,
+            &pos,
+        );
         let total: Vector = f.iter().copied().sum();
         assert!(total.length() < 1e-9, "bond forces sum to {total:?}");
     }
@@ -121,7 +127,13 @@ fn coupling_forces_are_minus_the_energy_gradient_and_cancel() {
         };
         let (e, fb, fs) = energy_and_forces(&beads, &sites);
         assert!(e > 0.0);
-        assert_gradient("coupling (beads)", beads.len(), &mut |p| energy_and_forces(p, &sites).0, &fb, &beads);
+        assert_gradient(
+            "coupling (beads)",
+            beads.len(),
+            &mut |p| energy_and_forces(p, &sites).0,
+            &fb,
+            &beads,
+        );
         let centres: Vec<Vector> = sites.iter().map(|s| s.pos).collect();
         let mut as_sites = |p: &[Vector]| {
             let moved: Vec<Site> = sites.iter().zip(p).map(|(s, &pos)| Site { pos, ..*s }).collect();

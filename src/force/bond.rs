@@ -14,7 +14,17 @@ pub struct BondTerm {
     /// L of the -(L/r)^6 term.
     pub lj_length: f64,
     pub period: Option<f64>,
+    /// Bonds of each bead (CSR: `incident[start[i]..start[i+1]]`), signed +1 for its first bead.
+    start: Vec<u32>,
+    incident: Vec<(u32, f64)>,
+    /// Scratch: each bond's force on its first bead, this evaluation.
+    bond_force: Vec<Vector>,
 }
+
+/// Work is split into chunks of this many bonds (or beads). The split depends only on the
+/// system size, never on the thread count, so sums come out bit-identical with any number of
+/// threads; it is also large enough that a 4.7k-bead gel runs in one or two chunks.
+const CHUNK: usize = 8192;
 
 /// Energy and dU/dr of one bond at length r.
 #[inline(always)]
@@ -50,8 +60,43 @@ pub fn rest_length(k: f64, rest: f64, lj_length: f64) -> Option<f64> {
 }
 
 impl BondTerm {
-    /// Stiffness d2U/dr2 and tension (dU/dr)/r of each bond at the given positions: the parts of
-    /// the Hessian used for the time-step bound.
+    pub fn new(
+        pairs: Vec<[u32; 2]>,
+        rest: Vec<f64>,
+        stiffness: f64,
+        lj_length: f64,
+        period: Option<f64>,
+        beads: usize,
+    ) -> Self {
+        let mut count = vec![0u32; beads + 1];
+        for &[a, b] in &pairs {
+            count[a as usize + 1] += 1;
+            count[b as usize + 1] += 1;
+        }
+        for i in 0..beads {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut incident = vec![(0, 0.0); 2 * pairs.len()];
+        for (k, &[a, b]) in pairs.iter().enumerate() {
+            for (bead, sign) in [(a, 1.0), (b, -1.0)] {
+                incident[fill[bead as usize] as usize] = (k as u32, sign);
+                fill[bead as usize] += 1;
+            }
+        }
+        let n = pairs.len();
+        Self {
+            pairs,
+            rest,
+            stiffness,
+            lj_length,
+            period,
+            start: count,
+            incident,
+            bond_force: vec![Vector::ZERO; n],
+        }
+    }
+
     pub fn linear_stiffness(&self, pos: &[Vector]) -> Vec<(f64, f64, Vector)> {
         let l6 = self.lj_length.powi(6);
         self.pairs
@@ -74,36 +119,63 @@ impl GelForce for BondTerm {
     }
 
     fn accumulate(&mut self, pos: &[Vector], force: &mut [Vector]) -> f64 {
-        let l6 = self.lj_length.powi(6);
-        let k = self.stiffness;
-        let mut energy = 0.0;
-        // Two monomorphic loops: the minimum image costs a division only when periodic.
-        let mut kernel = |period: Option<f64>| {
-            for (&[a, b], &rest) in self.pairs.iter().zip(&self.rest) {
-                let (a, b) = (a as usize, b as usize);
-                let d = match period {
-                    Some(_) => separation(pos[a], pos[b], period),
-                    None => pos[b] - pos[a],
-                };
-                // One square root and one division per bond: the kernel is the hot loop.
-                let r2 = d.length_squared();
-                let inv_r = 1.0 / r2.sqrt();
-                let inv_r2 = inv_r * inv_r;
-                let s6 = l6 * inv_r2 * inv_r2 * inv_r2;
-                let stretch = r2 * inv_r - rest;
-                energy += 0.5 * k * stretch * stretch - s6;
-                // (dU/dr) / r with dU/dr = K (r - l) + 6 s6 / r.
-                let f = d * ((k * stretch + 6.0 * s6 * inv_r) * inv_r);
-                force[a] += f;
-                force[b] -= f;
+        use rayon::prelude::*;
+        let (k, l6, period) = (self.stiffness, self.lj_length.powi(6), self.period);
+        // Pass 1, bond by bond (in parallel chunks): no writes to shared beads, so the square
+        // roots and divisions of successive bonds overlap in the pipeline.
+        let energies: Vec<f64> = self
+            .bond_force
+            .par_chunks_mut(CHUNK)
+            .zip(self.pairs.par_chunks(CHUNK).zip(self.rest.par_chunks(CHUNK)))
+            .map(|(out, (pairs, rest))| match period {
+                Some(_) => bond_chunk(pairs, rest, pos, out, k, l6, period),
+                None => bond_chunk(pairs, rest, pos, out, k, l6, None),
+            })
+            .collect();
+        // Pass 2, bead by bead: each bead gathers its bonds in a fixed order.
+        let (start, incident, bond_force) = (&self.start, &self.incident, &self.bond_force);
+        force.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
+            for (j, f) in chunk.iter_mut().enumerate() {
+                let i = c * CHUNK + j;
+                for &(bond, sign) in &incident[start[i] as usize..start[i + 1] as usize] {
+                    *f += bond_force[bond as usize] * sign;
+                }
             }
-        };
-        match self.period {
-            Some(p) => kernel(Some(p)),
-            None => kernel(None),
-        }
-        energy
+        });
+        energies.iter().sum()
     }
+}
+
+/// Forces and energy of a run of bonds; `period` is matched by the caller so that the
+/// non-periodic loop carries no minimum-image rounding.
+#[inline(always)]
+fn bond_chunk(
+    pairs: &[[u32; 2]],
+    rest: &[f64],
+    pos: &[Vector],
+    out: &mut [Vector],
+    k: f64,
+    l6: f64,
+    period: Option<f64>,
+) -> f64 {
+    let mut energy = 0.0;
+    for ((&[a, b], &rest), out) in pairs.iter().zip(rest).zip(out) {
+        let (a, b) = (a as usize, b as usize);
+        let d = match period {
+            Some(_) => separation(pos[a], pos[b], period),
+            None => pos[b] - pos[a],
+        };
+        // One square root and one division per bond.
+        let r2 = d.length_squared();
+        let inv_r = 1.0 / r2.sqrt();
+        let inv_r2 = inv_r * inv_r;
+        let s6 = l6 * inv_r2 * inv_r2 * inv_r2;
+        let stretch = r2 * inv_r - rest;
+        energy += 0.5 * k * stretch * stretch - s6;
+        // (dU/dr) / r with dU/dr = K (r - l) + 6 s6 / r.
+        *out = d * ((k * stretch + 6.0 * s6 * inv_r) * inv_r);
+    }
+    energy
 }
 
 #[cfg(test)]

@@ -1,8 +1,10 @@
 //! Damped leap-frog for x'' = F/m - b x' (MODEL.md, "Time stepping"): second order in dt,
 //! with the damping centred on the half steps so that it is second order too.
 //!
-//!     v(n+1/2) = [ (1 - b dt/2) v(n-1/2) + dt F(n)/m ] / (1 + b dt/2)
-//!     x(n+1)   = x(n) + dt v(n+1/2)
+//! ```text
+//! v(n+1/2) = [ (1 - b dt/2) v(n-1/2) + dt F(n)/m ] / (1 + b dt/2)
+//! x(n+1)   = x(n) + dt v(n+1/2)
+//! ```
 //!
 //! Fixed components (walls, dish) have mobility 0 and never move.
 
@@ -12,14 +14,25 @@ use rapier2d_f64::math::Vector;
 use crate::gel::Gel;
 
 pub fn leapfrog_step(gel: &mut Gel, dt: f64) {
+    use rayon::prelude::*;
     let half = 0.5 * gel.damping * dt;
     let keep = (1.0 - half) / (1.0 + half);
     let kick = dt / (gel.mass * (1.0 + half));
-    for (((x, v), f), m) in gel.pos.iter_mut().zip(gel.vel.iter_mut()).zip(&gel.force).zip(&gel.mobility) {
-        *v = (keep * *v + kick * *f) * *m;
-        *x += dt * *v;
-    }
+    // Bead by bead, independent: parallel chunks give the same bits as a serial loop.
+    gel.pos
+        .par_chunks_mut(CHUNK)
+        .zip(gel.vel.par_chunks_mut(CHUNK))
+        .zip(gel.force.par_chunks(CHUNK).zip(gel.mobility.par_chunks(CHUNK)))
+        .for_each(|((pos, vel), (force, mobility))| {
+            for (((x, v), f), m) in pos.iter_mut().zip(vel.iter_mut()).zip(force).zip(mobility) {
+                *v = (keep * *v + kick * *f) * *m;
+                *x += dt * *v;
+            }
+        });
 }
+
+/// Beads per parallel chunk: large enough that small gels stay on one thread.
+const CHUNK: usize = 16384;
 
 #[cfg(test)]
 mod tests {

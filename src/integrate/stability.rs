@@ -59,13 +59,7 @@ mod tests {
         let k = 2000.0;
         let r0 = crate::force::bond::rest_length(k, 1.0, 1.0).unwrap();
         let l = lattice::build(LatticeKind::Triangular, r0, 40.0, 20.0, Walls::Periodic);
-        let bonds = BondTerm {
-            rest: l.bond_scale.iter().map(|s| s * 1.0).collect(),
-            pairs: l.bonds.clone(),
-            stiffness: k,
-            lj_length: 1.0,
-            period: l.info.period,
-        };
+        let bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, l.info.period, l.pos.len());
         let gel = Gel::from_lattice(l, 1.0, 10.0, 0.0);
         let rate = max_mode_rate(&gel, &bonds, 400);
         let exact = 6.0 * (k - 42.0 / r0.powi(8)); // along-bond curvature at r0 (tension 0)

@@ -84,13 +84,14 @@ impl Simulation {
             .ok_or_else(|| invalid(scenario, "gel.stiffness", "no stable bond length".into()))?;
         let spacing = if g.prestressed { l } else { r0 };
         let built = lattice::build(g.lattice, spacing, g.width, g.depth, g.walls);
-        let bonds = BondTerm {
-            rest: built.bond_scale.iter().map(|s| s * l).collect(),
-            pairs: built.bonds.clone(),
-            stiffness: g.stiffness,
-            lj_length: l,
-            period: built.info.period,
-        };
+        let bonds = BondTerm::new(
+            built.bonds.clone(),
+            built.bond_scale.iter().map(|s| s * l).collect(),
+            g.stiffness,
+            l,
+            built.info.period,
+            built.pos.len(),
+        );
         let mut gel = Gel::from_lattice(built, g.bead_mass, g.damping, g.gravity);
         let dt = scenario.run.dt;
 
