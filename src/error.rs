@@ -39,8 +39,8 @@ fn format_problems(problems: &[Problem]) -> String {
 /// A run that started and could not go on.
 #[derive(Debug, Error)]
 pub enum RunError {
-    #[error("non-finite value at step {step} (t = {time}): {particle} after the `{term}` stage{detail}")]
-    NonFinite { step: u64, time: f64, particle: String, term: String, detail: String },
+    #[error("unstable at step {step} (t = {time}): {particle} after the `{term}` stage{detail}")]
+    Unstable { step: u64, time: f64, particle: String, term: String, detail: String },
     #[error("cannot write output: {0}")]
     Output(#[from] std::io::Error),
     #[error("{0}")]

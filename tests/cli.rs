@@ -224,3 +224,29 @@ fn bundled_scenarios_check() {
     }
     assert!(n >= 2);
 }
+
+/// A run that goes unstable stops at once with exit code 1, naming the step, the particle and
+/// the stage; what was written before stays readable, and summary.json records the failure.
+#[test]
+fn unstable_run_fails_cleanly_and_keeps_its_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("heavy.toml");
+    // A cylinder ten million times too heavy: dt is fine for the gel, not for this load.
+    std::fs::write(&file, "[gel]\nwidth = 40.0\ndepth = 12.0\n[cylinders]\ncount = 1\nweight = 1e7\n")
+        .unwrap();
+    let out = dir.path().join("out");
+    let o = cheerios(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()], dir.path());
+    let msg = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{msg}");
+    assert!(!msg.contains("panicked"), "{msg}");
+    for w in ["unstable at step", "bead", "leap-frog", "run.dt"] {
+        assert!(msg.contains(w), "the message lacks `{w}`: {msg}");
+    }
+    let mut rows = csv::Reader::from_path(out.join("cylinders.csv")).unwrap();
+    let parsed: Vec<csv::StringRecord> = rows.records().map(|r| r.unwrap()).collect();
+    assert!(!parsed.is_empty(), "the t = 0 row was lost");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert!(summary["error"].as_str().unwrap().contains("unstable"));
+}

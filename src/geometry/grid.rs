@@ -38,9 +38,17 @@ impl CellGrid {
             }
             None => hi.x - lo.x,
         };
-        self.nx = ((span_x / min_cell).floor() as usize).max(1);
-        self.ny = (((hi.y - lo.y) / min_cell).floor() as usize).max(1);
-        self.cell = Vector::new(if period.is_some() { span_x / self.nx as f64 } else { min_cell }, min_cell);
+        // A blown-up state can span any distance: cap the cell count (cells then grow).
+        let max_cells = (4 * points.len()).max(1024) as f64;
+        let span_y = hi.y - lo.y;
+        let mut cell = min_cell;
+        if !(span_x / cell * (span_y / cell) <= max_cells) {
+            let grown = (span_x * span_y / max_cells).sqrt();
+            cell = if grown.is_finite() { grown.max(min_cell) } else { f64::MAX };
+        }
+        self.nx = ((span_x / cell) as usize).clamp(1, max_cells as usize);
+        self.ny = ((span_y / cell) as usize).clamp(1, max_cells as usize / self.nx);
+        self.cell = Vector::new(if period.is_some() { span_x / self.nx as f64 } else { cell }, cell);
         self.origin = lo;
         let ncell = self.nx * self.ny;
         self.start.clear();
@@ -149,5 +157,21 @@ mod tests {
                 assert_eq!(found, brute, "period {period:?}, query {q}");
             }
         }
+    }
+
+    /// A blown-up state (points 1e12 apart, or not finite) must neither panic nor lose points.
+    #[test]
+    fn huge_or_non_finite_extents_are_safe() {
+        let pts = vec![
+            Vector::new(0.0, 0.0),
+            Vector::new(1.0, 0.5),
+            Vector::new(1e12, -1e12),
+            Vector::new(f64::NAN, 0.0),
+        ];
+        let mut g = CellGrid::default();
+        g.build(&pts, 1.0, None);
+        let mut found = Vec::new();
+        g.for_each_near(Vector::new(0.5, 0.0), 1.5, |i| found.push(i));
+        assert!(found.contains(&0) && found.contains(&1));
     }
 }

@@ -13,22 +13,38 @@ use rapier2d_f64::math::Vector;
 
 use crate::gel::Gel;
 
-pub fn leapfrog_step(gel: &mut Gel, dt: f64) {
+/// Moves the beads one step; returns the largest displacement of the step and its bead (the
+/// first one, in index order, so the answer does not depend on threads).
+pub fn leapfrog_step(gel: &mut Gel, dt: f64) -> (f64, usize) {
     use rayon::prelude::*;
     let half = 0.5 * gel.damping * dt;
     let keep = (1.0 - half) / (1.0 + half);
     let kick = dt / (gel.mass * (1.0 + half));
     // Bead by bead, independent: parallel chunks give the same bits as a serial loop.
-    gel.pos
+    let largest: Vec<(f64, usize)> = gel
+        .pos
         .par_chunks_mut(CHUNK)
         .zip(gel.vel.par_chunks_mut(CHUNK))
         .zip(gel.force.par_chunks(CHUNK).zip(gel.mobility.par_chunks(CHUNK)))
-        .for_each(|((pos, vel), (force, mobility))| {
-            for (((x, v), f), m) in pos.iter_mut().zip(vel.iter_mut()).zip(force).zip(mobility) {
+        .enumerate()
+        .map(|(c, ((pos, vel), (force, mobility)))| {
+            let mut largest = (0.0, c * CHUNK);
+            for (j, (((x, v), f), m)) in
+                pos.iter_mut().zip(vel.iter_mut()).zip(force).zip(mobility).enumerate()
+            {
                 *v = (keep * *v + kick * *f) * *m;
                 *x += dt * *v;
+                let speed2 = v.length_squared();
+                // `!(a <= b)` is also true for NaN, so a NaN is always reported.
+                if !(speed2 <= largest.0) {
+                    largest = (speed2, c * CHUNK + j);
+                }
             }
-        });
+            largest
+        })
+        .collect();
+    let (speed2, bead) = largest.into_iter().fold((0.0, 0), |a, b| if !(b.0 <= a.0) { b } else { a });
+    (speed2.sqrt() * dt, bead)
 }
 
 /// Beads per parallel chunk: large enough that small gels stay on one thread.

@@ -214,7 +214,7 @@ impl Simulation {
     /// Stages 4-5: move the cylinders (Rapier) and the beads (leap-frog) with those forces.
     pub fn advance(&mut self) -> Result<(), RunError> {
         self.rigid_step();
-        self.gel_step();
+        self.gel_step()?;
         self.step += 1;
         self.time = self.step as f64 * self.dt;
         self.check_state()
@@ -300,8 +300,26 @@ impl Simulation {
         self.rigid.step();
     }
 
-    fn gel_step(&mut self) {
-        leapfrog_step(&mut self.gel, self.dt);
+    /// The leap-frog; a bead that jumps by half a spacing in one step means the integration has
+    /// gone unstable, and the run stops there rather than fling beads across the domain.
+    fn gel_step(&mut self) -> Result<(), RunError> {
+        let (moved, bead) = leapfrog_step(&mut self.gel, self.dt);
+        if !(moved <= 0.5 * self.gel.lattice.spacing) {
+            return Err(RunError::Unstable {
+                step: self.step,
+                time: self.time,
+                particle: format!(
+                    "bead {bead} at ({:.4}, {:.4})",
+                    self.gel.pos[bead].x, self.gel.pos[bead].y
+                ),
+                term: "leap-frog".into(),
+                detail: format!(
+                    ": it moved {moved:.3e} in one step (more than half a lattice spacing), so the run is \
+                     unstable; try a smaller run.dt or lighter cylinders"
+                ),
+            });
+        }
+        Ok(())
     }
 
     fn check_energy(&self, term: &str, energy: f64) -> Result<(), RunError> {
@@ -310,9 +328,9 @@ impl Simulation {
         }
         let bead = (0..self.gel.len())
             .find(|&i| !(self.gel.force[i].is_finite() && self.gel.pos[i].is_finite()))
-            .map(|i| format!("bead {i} at {:?}", self.gel.pos[i]))
+            .map(|i| format!("bead {i} at ({:.4}, {:.4})", self.gel.pos[i].x, self.gel.pos[i].y))
             .unwrap_or_else(|| "a bead".into());
-        Err(RunError::NonFinite {
+        Err(RunError::Unstable {
             step: self.step,
             time: self.time,
             particle: bead,
@@ -322,7 +340,7 @@ impl Simulation {
     }
 
     fn check_state(&self) -> Result<(), RunError> {
-        let err = |particle: String, term: &str| RunError::NonFinite {
+        let err = |particle: String, term: &str| RunError::Unstable {
             step: self.step,
             time: self.time,
             particle,
