@@ -137,3 +137,22 @@ fn pair_coalesces_with_a_monotonically_shrinking_gap() {
     assert!(min_gap > -1e-3, "overlap {min_gap}");
     assert!(gaps[landed] > 9.0, "they should start ~10 apart, gap {}", gaps[landed]);
 }
+
+/// `cylinders.release_time` holds x exactly while the cylinders settle, then lets them go.
+#[test]
+fn held_cylinders_keep_x_until_release() {
+    let s = scenario(
+        "[gel]\nwidth = 40.0\ndepth = 12.0\n[cylinders]\ncount = 2\ngap = 4.0\nrelease_time = 10.0\n\
+         [run]\nduration = 30.0\n[output]\ninterval = 1.0\n",
+    );
+    let (_, rec, _) = run(&s);
+    let x0 = rec.x[0].clone();
+    for (t, x) in rec.t.iter().zip(&rec.x) {
+        if *t <= 10.0 {
+            assert_eq!(x, &x0, "x moved while held, at t = {t}");
+        }
+    }
+    assert!(rec.y[10][0] < rec.y[0][0] - 0.5, "the cylinders did not settle while held");
+    let last = rec.x.last().unwrap();
+    assert!(last[1] - last[0] < x0[1] - x0[0] - 1e-3, "after release the pair did not approach");
+}

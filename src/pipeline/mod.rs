@@ -92,7 +92,7 @@ impl Simulation {
             built.info.period,
             built.pos.len(),
         );
-        let mut gel = Gel::from_lattice(built, g.bead_mass, g.damping, g.gravity);
+        let gel = Gel::from_lattice(built, g.bead_mass, g.damping, g.gravity);
         let dt = scenario.run.dt;
 
         // Stability: the power-iteration estimate converges from below, so keep a 5 % margin.
@@ -155,10 +155,7 @@ impl Simulation {
             relaxation: Relaxation { steps: 0, residual_force: 0.0, converged: true },
             released: !hold,
             outcome: OutcomeTracker::new(scenario.run.arrest_speed, scenario.run.arrest_time),
-            gel: {
-                gel.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
-                gel
-            },
+            gel,
         };
         sim.relaxation = sim.relax_gel(g.relax_tolerance, g.relax_max_steps);
         // The cylinders start above the relaxed surface.
