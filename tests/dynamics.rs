@@ -156,3 +156,36 @@ fn held_cylinders_keep_x_until_release() {
     let last = rec.x.last().unwrap();
     assert!(last[1] - last[0] < x0[1] - x0[0] - 1e-3, "after release the pair did not approach");
 }
+
+/// With damping on both sides, the total energy (bonds + coupling + the cylinders' weight
+/// potential + kinetic) is a Lyapunov function: it may only fall. A sign error in the force
+/// exchange between the gel and Rapier would make it rise. Checked every 0.1 time units while
+/// two cylinders land and start to attract; the tolerance is the O(dt^2) discretisation error
+/// of the energy (~1e-9 of the energy released).
+#[test]
+fn damped_total_energy_never_rises() {
+    let s = scenario("[gel]\nwidth = 50.0\ndepth = 15.0\n[cylinders]\ncount = 2\ngap = 4.0\n");
+    let mut sim = cheerios::Simulation::new(&s).unwrap();
+    let total = |sim: &cheerios::Simulation| {
+        let cyl: f64 = (0..sim.rigid.len())
+            .map(|i| {
+                let st = sim.rigid.state(i);
+                let c = &sim.rigid.cylinders[i];
+                c.weight * st.pos.y + 0.5 * c.mass * st.vel.length_squared()
+            })
+            .sum();
+        sim.energies.gel + sim.energies.coupling + sim.gel.kinetic_energy() + cyl
+    };
+    let mut series = Vec::new();
+    for step in 0..3000 {
+        sim.compute_forces().unwrap();
+        if step % 10 == 0 {
+            series.push(total(&sim));
+        }
+        sim.advance().unwrap();
+    }
+    let released = series[0] - series.last().unwrap();
+    assert!(released > 1.0, "the cylinders should land and release energy, released {released}");
+    let worst_rise = series.windows(2).map(|w| w[1] - w[0]).fold(f64::NEG_INFINITY, f64::max);
+    assert!(worst_rise < 1e-6 * released, "energy rose by {worst_rise} (released {released})");
+}
