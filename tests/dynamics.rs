@@ -189,3 +189,25 @@ fn damped_total_energy_never_rises() {
     let worst_rise = series.windows(2).map(|w| w[1] - w[0]).fold(f64::NEG_INFINITY, f64::max);
     assert!(worst_rise < 1e-6 * released, "energy rose by {worst_rise} (released {released})");
 }
+
+/// Periodic walls: two cylinders facing each other across the seam attract through it, meet
+/// there as one cluster, and Rapier keeps them apart (the ghost colliders one period away).
+#[test]
+fn periodic_pair_coalesces_across_the_seam_without_overlap() {
+    let s = scenario(
+        "[gel]\nwidth = 40.0\ndepth = 12.0\nwalls = \"periodic\"\n\
+         [[cylinders.list]]\nx = 3.0\n[[cylinders.list]]\nx = 35.0\n\
+         [run]\nduration = 1500.0\nstop_when = \"coalesced\"\n[output]\ninterval = 1.0\n",
+    );
+    let (sim, rec, report) = run(&s);
+    let period = sim.gel.period.unwrap();
+    assert_eq!(report.cluster_count, 1, "no coalescence by t = {}", report.simulated_time);
+    // Gaps: [inner gap, gap across the seam]; the seam gap is the one that closed.
+    let first = &rec.gaps[5];
+    let last = rec.gaps.last().unwrap();
+    assert!(first[1] < first[0], "the seam gap {} should be the smaller one", first[1]);
+    assert!(last[1] < s.cluster_gap() && last[0] > 10.0, "closed the wrong gap: {last:?}");
+    let min_seam = rec.gaps.iter().map(|g| g[1]).fold(f64::INFINITY, f64::min);
+    assert!(min_seam > -1e-3, "overlap across the seam: {min_seam}");
+    assert!(rec.x.iter().flatten().all(|&x| (0.0..period).contains(&x)), "a centre left [0, period)");
+}

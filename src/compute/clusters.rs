@@ -9,18 +9,19 @@ pub fn pair_gap(a: Vector, ra: f64, b: Vector, rb: f64, period: Option<f64>) -> 
     separation(a, b, period).length() - ra - rb
 }
 
-/// Gaps between neighbours in order of x (n - 1 values; n with periodic walls, the last
-/// across the seam).
+/// Gaps between neighbours in order of x (n - 1 values; with periodic walls n values for
+/// n >= 2, the last one across the seam).
 pub fn neighbour_gaps(pos: &[Vector], radius: &[f64], period: Option<f64>) -> Vec<f64> {
     let mut order: Vec<usize> = (0..pos.len()).collect();
     order.sort_by(|&a, &b| pos[a].x.total_cmp(&pos[b].x));
-    let mut gaps: Vec<f64> = order
-        .windows(2)
-        .map(|w| pair_gap(pos[w[0]], radius[w[0]], pos[w[1]], radius[w[1]], period))
-        .collect();
-    if let (Some(_), true) = (period, pos.len() > 2) {
+    // Neighbours in x are measured directly (not by minimum image, which for two cylinders
+    // would give the seam gap twice).
+    let mut gaps: Vec<f64> =
+        order.windows(2).map(|w| pair_gap(pos[w[0]], radius[w[0]], pos[w[1]], radius[w[1]], None)).collect();
+    if let (Some(p), true) = (period, pos.len() > 1) {
         let (first, last) = (order[0], order[pos.len() - 1]);
-        gaps.push(pair_gap(pos[last], radius[last], pos[first], radius[first], period));
+        let wrapped = pos[first] + Vector::new(p, 0.0);
+        gaps.push(pair_gap(pos[last], radius[last], wrapped, radius[first], None));
     }
     gaps
 }
