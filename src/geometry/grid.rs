@@ -42,7 +42,8 @@ impl CellGrid {
         let max_cells = (4 * points.len()).max(1024) as f64;
         let span_y = hi.y - lo.y;
         let mut cell = min_cell;
-        if !(span_x / cell * (span_y / cell) <= max_cells) {
+        let cells = span_x / cell * (span_y / cell);
+        if cells.is_nan() || cells > max_cells {
             let grown = (span_x * span_y / max_cells).sqrt();
             cell = if grown.is_finite() { grown.max(min_cell) } else { f64::MAX };
         }

@@ -35,15 +35,16 @@ pub fn leapfrog_step(gel: &mut Gel, dt: f64) -> (f64, usize) {
                 *v = (keep * *v + kick * *f) * *m;
                 *x += dt * *v;
                 let speed2 = v.length_squared();
-                // `!(a <= b)` is also true for NaN, so a NaN is always reported.
-                if !(speed2 <= largest.0) {
+                // A NaN is always reported.
+                if speed2.is_nan() || speed2 > largest.0 {
                     largest = (speed2, c * CHUNK + j);
                 }
             }
             largest
         })
         .collect();
-    let (speed2, bead) = largest.into_iter().fold((0.0, 0), |a, b| if !(b.0 <= a.0) { b } else { a });
+    let (speed2, bead) =
+        largest.into_iter().fold((0.0, 0), |a, b| if b.0.is_nan() || b.0 > a.0 { b } else { a });
     (speed2.sqrt() * dt, bead)
 }
 

@@ -301,7 +301,7 @@ impl Simulation {
     /// gone unstable, and the run stops there rather than fling beads across the domain.
     fn gel_step(&mut self) -> Result<(), RunError> {
         let (moved, bead) = leapfrog_step(&mut self.gel, self.dt);
-        if !(moved <= 0.5 * self.gel.lattice.spacing) {
+        if moved.is_nan() || moved > 0.5 * self.gel.lattice.spacing {
             return Err(RunError::Unstable {
                 step: self.step,
                 time: self.time,
