@@ -211,3 +211,22 @@ fn periodic_pair_coalesces_across_the_seam_without_overlap() {
     assert!(min_seam > -1e-3, "overlap across the seam: {min_seam}");
     assert!(rec.x.iter().flatten().all(|&x| (0.0..period).contains(&x)), "a centre left [0, period)");
 }
+
+/// `prestressed`: built at a = L, every bond is pulled by the r^-6 term, so the free gel sags;
+/// it is relaxed alone before loading (to the tolerance), and that relaxed gel, not the
+/// lattice, is the reference of xi. MODEL.md: the sag is larger than a cylinder's dent.
+#[test]
+fn prestressed_gel_is_relaxed_before_loading_and_is_the_reference() {
+    let s = bundled("single.toml", &["gel.prestressed=true", "run.duration=1"]);
+    let sim = cheerios::Simulation::new(&s).unwrap();
+    assert!(sim.relaxation.converged && sim.relaxation.steps > 0, "{:?}", sim.relaxation);
+    assert!(sim.relaxation.residual_force < s.gel.relax_tolerance);
+    assert_eq!(sim.gel.lattice.spacing, 1.0);
+    let mid = sim.gel.surface[sim.gel.surface.len() / 2];
+    let sag = sim.gel.lattice.top_y - sim.gel.reference[mid].y;
+    assert!(sag > 0.03, "the pre-stressed surface should sag more than a dent (~0.028), sagged {sag}");
+    assert!(
+        sim.gel.pos.iter().zip(&sim.gel.reference).all(|(p, r)| p == r),
+        "the reference is not the relaxed gel"
+    );
+}
