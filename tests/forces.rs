@@ -172,3 +172,23 @@ fn cut_and_shifted_energies_vanish_at_the_cutoff() {
     let e = c.accumulate(&beads, &mut f);
     assert!(e.abs() < 1e-10, "cohesion energy at the cutoff: {e}");
 }
+
+/// Large gels take the parallel two-pass kernel, small ones the one-pass serial kernel: both
+/// must give the same forces and energy to rounding (relative 1e-12: the only difference is the
+/// order of two or six additions per bead).
+#[test]
+fn serial_and_parallel_bond_kernels_agree() {
+    let r0 = rest_length(2000.0, 1.0, 1.0).unwrap();
+    let l = lattice::build(LatticeKind::Triangular, r0, 60.0, 20.0, Walls::Periodic);
+    let mut rng = SplitMix64::new(9);
+    let pos: Vec<Vector> =
+        l.pos.iter().map(|p| *p + Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 0.1).collect();
+    let mut bonds = BondTerm::new(l.bonds, l.bond_scale, 2000.0, 1.0, l.info.period, l.pos.len());
+    let (mut serial, mut parallel) = (vec![Vector::ZERO; pos.len()], vec![Vector::ZERO; pos.len()]);
+    let es = bonds.accumulate_serial(&pos, &mut serial);
+    let ep = bonds.accumulate_parallel(&pos, &mut parallel);
+    assert!((es - ep).abs() <= 1e-12 * es.abs(), "energies {es} vs {ep}");
+    let scale = serial.iter().map(|f| f.length()).fold(0.0, f64::max);
+    let worst = serial.iter().zip(&parallel).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
+    assert!(worst <= 1e-12 * scale, "forces differ by {worst} (scale {scale})");
+}

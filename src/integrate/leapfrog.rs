@@ -8,7 +8,6 @@
 //!
 //! Fixed components (walls, dish) have mobility 0 and never move.
 
-#[cfg(test)]
 use rapier2d_f64::math::Vector;
 
 use crate::gel::Gel;
@@ -18,38 +17,58 @@ use crate::gel::Gel;
 pub fn leapfrog_step(gel: &mut Gel, dt: f64) -> (f64, usize) {
     use rayon::prelude::*;
     let half = 0.5 * gel.damping * dt;
-    let keep = (1.0 - half) / (1.0 + half);
-    let kick = dt / (gel.mass * (1.0 + half));
-    // Bead by bead, independent: parallel chunks give the same bits as a serial loop.
-    let largest: Vec<(f64, usize)> = gel
-        .pos
-        .par_chunks_mut(CHUNK)
-        .zip(gel.vel.par_chunks_mut(CHUNK))
-        .zip(gel.force.par_chunks(CHUNK).zip(gel.mobility.par_chunks(CHUNK)))
-        .enumerate()
-        .map(|(c, ((pos, vel), (force, mobility)))| {
-            let mut largest = (0.0, c * CHUNK);
-            for (j, (((x, v), f), m)) in
-                pos.iter_mut().zip(vel.iter_mut()).zip(force).zip(mobility).enumerate()
-            {
-                *v = (keep * *v + kick * *f) * *m;
-                *x += dt * *v;
-                let speed2 = v.length_squared();
-                // A NaN is always reported.
-                if speed2.is_nan() || speed2 > largest.0 {
-                    largest = (speed2, c * CHUNK + j);
-                }
-            }
-            largest
-        })
-        .collect();
-    let (speed2, bead) =
-        largest.into_iter().fold((0.0, 0), |a, b| if b.0.is_nan() || b.0 > a.0 { b } else { a });
+    let step = Coefficients { dt, keep: (1.0 - half) / (1.0 + half), kick: dt / (gel.mass * (1.0 + half)) };
+    // Bead by bead and independent, so chunks in parallel give the same bits as one loop; a gel
+    // of one chunk stays on this thread (handing work to a pool costs more than it saves).
+    let (speed2, bead) = if gel.len() <= CHUNK {
+        step.chunk(0, &mut gel.pos, &mut gel.vel, &gel.force, &gel.mobility)
+    } else {
+        let largest: Vec<(f64, usize)> = gel
+            .pos
+            .par_chunks_mut(CHUNK)
+            .zip(gel.vel.par_chunks_mut(CHUNK))
+            .zip(gel.force.par_chunks(CHUNK).zip(gel.mobility.par_chunks(CHUNK)))
+            .enumerate()
+            .map(|(c, ((pos, vel), (force, mobility)))| step.chunk(c * CHUNK, pos, vel, force, mobility))
+            .collect();
+        largest.into_iter().fold((0.0, 0), |a, b| if b.0.is_nan() || b.0 > a.0 { b } else { a })
+    };
     (speed2.sqrt() * dt, bead)
 }
 
-/// Beads per parallel chunk: large enough that small gels stay on one thread.
+/// Beads per parallel chunk.
 const CHUNK: usize = 16384;
+
+struct Coefficients {
+    dt: f64,
+    keep: f64,
+    kick: f64,
+}
+
+impl Coefficients {
+    /// Advances one run of beads starting at index `first`; returns its largest squared speed
+    /// and where it is (a NaN is always reported).
+    #[inline]
+    fn chunk(
+        &self,
+        first: usize,
+        pos: &mut [Vector],
+        vel: &mut [Vector],
+        force: &[Vector],
+        mobility: &[Vector],
+    ) -> (f64, usize) {
+        let mut largest = (0.0, first);
+        for (j, (((x, v), f), m)) in pos.iter_mut().zip(vel.iter_mut()).zip(force).zip(mobility).enumerate() {
+            *v = (self.keep * *v + self.kick * *f) * *m;
+            *x += self.dt * *v;
+            let speed2 = v.length_squared();
+            if speed2.is_nan() || speed2 > largest.0 {
+                largest = (speed2, first + j);
+            }
+        }
+        largest
+    }
+}
 
 #[cfg(test)]
 mod tests {
