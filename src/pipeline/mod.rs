@@ -92,14 +92,15 @@ impl Simulation {
             .ok_or_else(|| invalid(scenario, "gel.stiffness", "no stable bond length".into()))?;
         let spacing = if g.prestressed { l } else { r0 };
         let built = lattice::build(g.lattice, spacing, g.width, g.depth, g.walls);
-        let bonds = BondTerm {
-            rest: built.bond_scale.iter().map(|s| s * l).collect(),
-            pairs: built.bonds.clone(),
-            stiffness: g.stiffness,
-            lj_length: l,
-            period: built.info.period,
-        };
-        let mut gel = Gel::from_lattice(built, g.bead_mass, g.damping, g.gravity);
+        let bonds = BondTerm::new(
+            built.bonds.clone(),
+            built.bond_scale.iter().map(|s| s * l).collect(),
+            g.stiffness,
+            l,
+            built.info.period,
+            built.pos.len(),
+        );
+        let gel = Gel::from_lattice(built, g.bead_mass, g.damping, g.gravity);
         let dt = scenario.run.dt;
 
         // Stability: the power-iteration estimate converges from below, so keep a 5 % margin.
@@ -166,10 +167,7 @@ impl Simulation {
             relaxation: Relaxation { steps: 0, residual_force: 0.0, converged: true },
             released: !hold,
             outcome: OutcomeTracker::new(scenario.run.arrest_speed, scenario.run.arrest_time),
-            gel: {
-                gel.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
-                gel
-            },
+            gel,
         };
         sim.relaxation = sim.relax_gel(g.relax_tolerance, g.relax_max_steps);
         // The cylinders start above the relaxed surface.
@@ -225,7 +223,7 @@ impl Simulation {
     /// Stages 4-5: move the cylinders (Rapier) and the beads (leap-frog) with those forces.
     pub fn advance(&mut self) -> Result<(), RunError> {
         self.rigid_step();
-        self.gel_step();
+        self.gel_step()?;
         self.step += 1;
         self.time = self.step as f64 * self.dt;
         self.check_state()
@@ -329,8 +327,26 @@ impl Simulation {
         self.rigid.step();
     }
 
-    fn gel_step(&mut self) {
-        leapfrog_step(&mut self.gel, self.dt);
+    /// The leap-frog; a bead that jumps by half a spacing in one step means the integration has
+    /// gone unstable, and the run stops there rather than fling beads across the domain.
+    fn gel_step(&mut self) -> Result<(), RunError> {
+        let (moved, bead) = leapfrog_step(&mut self.gel, self.dt);
+        if moved.is_nan() || moved > 0.5 * self.gel.lattice.spacing {
+            return Err(RunError::Unstable {
+                step: self.step,
+                time: self.time,
+                particle: format!(
+                    "bead {bead} at ({:.4}, {:.4})",
+                    self.gel.pos[bead].x, self.gel.pos[bead].y
+                ),
+                term: "leap-frog".into(),
+                detail: format!(
+                    ": it moved {moved:.3e} in one step (more than half a lattice spacing), so the run is \
+                     unstable; try a smaller run.dt or lighter cylinders"
+                ),
+            });
+        }
+        Ok(())
     }
 
     fn check_energy(&self, term: &str, energy: f64) -> Result<(), RunError> {
@@ -339,9 +355,9 @@ impl Simulation {
         }
         let bead = (0..self.gel.len())
             .find(|&i| !(self.gel.force[i].is_finite() && self.gel.pos[i].is_finite()))
-            .map(|i| format!("bead {i} at {:?}", self.gel.pos[i]))
+            .map(|i| format!("bead {i} at ({:.4}, {:.4})", self.gel.pos[i].x, self.gel.pos[i].y))
             .unwrap_or_else(|| "a bead".into());
-        Err(RunError::NonFinite {
+        Err(RunError::Unstable {
             step: self.step,
             time: self.time,
             particle: bead,
@@ -351,7 +367,7 @@ impl Simulation {
     }
 
     fn check_state(&self) -> Result<(), RunError> {
-        let err = |particle: String, term: &str| RunError::NonFinite {
+        let err = |particle: String, term: &str| RunError::Unstable {
             step: self.step,
             time: self.time,
             particle,

@@ -1,7 +1,9 @@
 //! Interface friction: no drag on the cylinder as a whole, but a tangential drag between its
 //! surface and each bead it touches, on their relative sliding velocity
 //!
-//!     s_j = (v + omega x r_j - u_j) . t_j,    f_j = -gamma w_j s_j t_j  (on the cylinder),
+//! ```text
+//! s_j = (v + omega x r_j - u_j) . t_j,    f_j = -gamma w_j s_j t_j  (on the cylinder),
+//! ```
 //!
 //! r_j the arm from the centre to bead j, t_j the tangent there, u_j the bead's velocity and
 //! w_j = |F_j| / sum |F_k| the bead's share of the contact load, so a cylinder sliding over a

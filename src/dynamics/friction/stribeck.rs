@@ -1,7 +1,9 @@
 //! Stribeck friction along the surface tangent: a sliding force that falls from static to
 //! kinetic with speed, plus a viscous part,
 //!
-//!     F(v) = [mu_k + (mu_s - mu_k) exp(-(v / v_s)^2)] N + zeta v,
+//! ```text
+//! F(v) = [mu_k + (mu_s - mu_k) exp(-(v / v_s)^2)] N + zeta v,
+//! ```
 //!
 //! with the same true stick state as `coulomb` (`stick_slip`). The normal motion keeps
 //! -zeta v_y, so the viscous part is -zeta v as a whole.
