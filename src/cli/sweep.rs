@@ -18,7 +18,7 @@ pub struct SweepArgs {
     /// axis varies slowest)
     #[arg(long = "grid", value_name = "KEY=VALUES", required = true)]
     pub grid: Vec<String>,
-    /// Runs at the same time (each run is single-threaded; results do not depend on it)
+    /// Runs at the same time (one per thread; the results do not depend on it)
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
     /// Sweep folder (default sweeps/<name>/); an existing one is resumed

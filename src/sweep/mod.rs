@@ -1,5 +1,6 @@
-//! Parameter sweeps: one run folder per grid point, run in parallel (one single-threaded run
-//! per rayon worker, so the results do not depend on the number of jobs), resumable (a point
+//! Parameter sweeps: one run folder per grid point, run in parallel (one run per rayon worker;
+//! runs share nothing and their arithmetic does not depend on the thread count, so the results
+//! do not depend on the number of jobs), resumable (a point
 //! whose folder holds a finished summary.json of the same scenario is not run again), and
 //! summarised in `sweep.csv` (grid order) and a phase diagram (`plot`).
 
@@ -134,7 +135,7 @@ pub fn run(points: &[Point], jobs: usize, monitor: &dyn Monitor) -> Result<(Vec<
     Ok((results.into_iter().map(|(r, _)| r).collect(), tally))
 }
 
-/// One run, single-threaded, into the point's folder (replacing a stale or failed one).
+/// One run into the point's folder (replacing a stale or failed one).
 fn run_point(p: &Point, monitor: &dyn Monitor) {
     let fail = |message: String| {
         // A run that cannot start still leaves a summary, so the sweep shows why.
