@@ -53,6 +53,10 @@ fn sweeps_are_deterministic_and_resume() {
     let csv = read(&one.join("sweep.csv"));
     assert!(csv.starts_with("point,cylinders.gap,friction.mu_static,status,outcome"), "{csv}");
     assert_eq!(csv.lines().count(), 5);
+    // Two axes give a phase diagram.
+    assert!(sweep::plot::draw(&one.join("phase.png"), "test", &axes(), &rows).unwrap());
+    let png = std::fs::read(one.join("phase.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG") && png.len() > 10_000, "not a drawn PNG");
 
     // Resume: a point without a finished summary is the only one run again, and the table
     // comes out the same.
