@@ -149,3 +149,38 @@ fn cli_refuses_a_bad_friction_model_with_exit_code_2() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("friction.model") && err.contains("s.toml"), "{err}");
 }
+
+/// Held while the dents form, then released: returns the simulation right after release.
+fn released_pair(mu_static: f64) -> Simulation {
+    let s = with_model(
+        "coulomb",
+        &[&format!("friction.mu_static={mu_static}"), "friction.mu_kinetic=0", "cylinders.release_time=20"],
+    );
+    let mut sim = Simulation::new(&s).unwrap();
+    while !sim.released() {
+        sim.step().unwrap();
+    }
+    sim
+}
+
+#[test]
+fn the_gel_pull_at_release_is_the_exact_stick_threshold() {
+    // The state at release does not depend on mu_s (x is held until then), so the pull F and
+    // the load N seen at the first free step are the same in every run below.
+    let mut probe = released_pair(0.01);
+    probe.compute_forces().unwrap();
+    let (pull, load) = (probe.gel_force[0].x, probe.gel_force[0].y);
+    assert!(pull > 1e-3 && load > 30.0, "pull {pull}, load {load}");
+    let threshold = pull.abs() / load;
+    let x_after = |mu: f64| {
+        let mut sim = released_pair(mu);
+        let x0 = sim.rigid.states()[0].pos.x;
+        for _ in 0..1000 {
+            sim.step().unwrap();
+        }
+        sim.rigid.states()[0].pos.x - x0
+    };
+    // 0.1 % above the threshold: held exactly; 0.1 % below: it slides towards its neighbour.
+    assert_eq!(x_after(threshold * 1.001), 0.0);
+    assert!(x_after(threshold * 0.999) * pull > 1e-4);
+}
