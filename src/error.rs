@@ -41,6 +41,12 @@ fn format_problems(problems: &[Problem]) -> String {
 pub enum RunError {
     #[error("unstable at step {step} (t = {time}): {particle} after the `{term}` stage{detail}")]
     Unstable { step: u64, time: f64, particle: String, term: String, detail: String },
+    #[error(
+        "cylinder {cylinder} left the gel at step {step} (t = {time}): centre at ({x:.3}, {y:.3}), the gel \
+         spans {lo:.3} <= x <= {hi:.3}; nothing holds a cylinder past a side wall (use a wider gel, \
+         periodic walls, or static friction)"
+    )]
+    LeftGel { step: u64, time: f64, cylinder: usize, x: f64, y: f64, lo: f64, hi: f64 },
     #[error("cannot write output: {0}")]
     Output(#[from] std::io::Error),
     #[error("{0}")]

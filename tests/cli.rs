@@ -250,3 +250,25 @@ fn unstable_run_fails_cleanly_and_keeps_its_output() {
     assert_eq!(summary["status"], "failed");
     assert!(summary["error"].as_str().unwrap().contains("unstable"));
 }
+
+/// A frictionless cylinder placed by a pinned wall slides off the gel's edge; the run stops
+/// there (exit 1) and says so, instead of letting it fall for ever.
+#[test]
+fn cylinder_leaving_the_gel_stops_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("edge.toml");
+    std::fs::write(
+        &file,
+        "[gel]\nwidth = 40.0\ndepth = 12.0\n[[cylinders.list]]\nx = 3.2\n\
+         [friction]\nmodel = \"coulomb\"\nmu_static = 0.0\nmu_kinetic = 0.0\n[run]\nduration = 400.0\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = cheerios(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()], dir.path());
+    let msg = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{msg}");
+    assert!(msg.contains("cylinder 0 left the gel"), "{msg}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+}

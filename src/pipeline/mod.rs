@@ -80,6 +80,8 @@ pub struct Simulation {
     pub relaxation: Relaxation,
     released: bool,
     pub outcome: OutcomeTracker,
+    /// x range of the beads: a cylinder centre outside it has left the gel.
+    gel_span: (f64, f64),
 }
 
 impl Simulation {
@@ -167,6 +169,10 @@ impl Simulation {
             relaxation: Relaxation { steps: 0, residual_force: 0.0, converged: true },
             released: !hold,
             outcome: OutcomeTracker::new(scenario.run.arrest_speed, scenario.run.arrest_time),
+            gel_span: gel
+                .pos
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.x), hi.max(p.x))),
             gel,
         };
         sim.relaxation = sim.relax_gel(g.relax_tolerance, g.relax_max_steps);
@@ -383,6 +389,20 @@ impl Simulation {
             let s = self.rigid.state(i);
             if !(s.pos.is_finite() && s.vel.is_finite() && s.angle.is_finite() && s.omega.is_finite()) {
                 return Err(err(format!("cylinder {i}"), "Rapier step"));
+            }
+            // Off the gel (past a side wall, or below the dish) nothing holds a cylinder: it
+            // would fall for ever and turn the run's outcome into nonsense.
+            let (lo, hi) = self.gel_span;
+            if self.gel.period.is_none() && !(lo..=hi).contains(&s.pos.x) || s.pos.y < 0.0 {
+                return Err(RunError::LeftGel {
+                    step: self.step,
+                    time: self.time,
+                    cylinder: i,
+                    x: s.pos.x,
+                    y: s.pos.y,
+                    lo,
+                    hi,
+                });
             }
         }
         Ok(())
