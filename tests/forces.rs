@@ -173,22 +173,44 @@ fn cut_and_shifted_energies_vanish_at_the_cutoff() {
     assert!(e.abs() < 1e-10, "cohesion energy at the cutoff: {e}");
 }
 
-/// Large gels take the parallel two-pass kernel, small ones the one-pass serial kernel: both
-/// must give the same forces and energy to rounding (relative 1e-12: the only difference is the
-/// order of two or six additions per bead).
+/// The bond kernel on one thread and on two gives the same bits (forces and energy), on a
+/// periodic gel of several blocks (its seam bonds reach a whole row ahead).
 #[test]
 fn serial_and_parallel_bond_kernels_agree() {
     let r0 = rest_length(2000.0, 1.0, 1.0).unwrap();
-    let l = lattice::build(LatticeKind::Triangular, r0, 60.0, 20.0, Walls::Periodic);
+    let l = lattice::build(LatticeKind::Triangular, r0, 200.0, 60.0, Walls::Periodic);
     let mut rng = SplitMix64::new(9);
     let pos: Vec<Vector> =
         l.pos.iter().map(|p| *p + Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 0.1).collect();
-    let mut bonds = BondTerm::new(l.bonds, l.bond_scale, 2000.0, 1.0, l.info.period, l.pos.len());
+    let bonds = BondTerm::new(l.bonds, l.bond_scale, 2000.0, 1.0, l.info.period, l.pos.len());
     let (mut serial, mut parallel) = (vec![Vector::ZERO; pos.len()], vec![Vector::ZERO; pos.len()]);
-    let es = bonds.accumulate_serial(&pos, &mut serial);
-    let ep = bonds.accumulate_parallel(&pos, &mut parallel);
-    assert!((es - ep).abs() <= 1e-12 * es.abs(), "energies {es} vs {ep}");
-    let scale = serial.iter().map(|f| f.length()).fold(0.0, f64::max);
-    let worst = serial.iter().zip(&parallel).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
-    assert!(worst <= 1e-12 * scale, "forces differ by {worst} (scale {scale})");
+    let es = bonds.accumulate_with(&pos, &mut serial, false);
+    let ep = pool(2).install(|| bonds.accumulate_with(&pos, &mut parallel, true));
+    assert_eq!(es.to_bits(), ep.to_bits(), "energies {es} vs {ep}");
+    assert!(serial.iter().zip(&parallel).all(|(a, b)| a == b), "forces differ between one and two threads");
+    // What makes the parallel writes safe: blocks of one parity share no bead.
+    assert!(
+        bonds.block_count() >= 4,
+        "only {} blocks: the test does not exercise the phases",
+        bonds.block_count()
+    );
+    for parity in 0..2 {
+        let mut owner = vec![usize::MAX; pos.len()];
+        for k in (parity..bonds.block_count()).step_by(2) {
+            for &[a, b] in bonds.block(k) {
+                for bead in [a as usize, b as usize] {
+                    assert!(
+                        owner[bead] == usize::MAX || owner[bead] == k,
+                        "bead {bead} in blocks {} and {k}",
+                        owner[bead]
+                    );
+                    owner[bead] = k;
+                }
+            }
+        }
+    }
+}
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap()
 }

@@ -7,6 +7,7 @@ use super::GelForce;
 use crate::geometry::separation;
 
 pub struct BondTerm {
+    /// Bonded pairs (a < b), sorted by a.
     pub pairs: Vec<[u32; 2]>,
     /// Spring rest length l of each bond.
     pub rest: Vec<f64>,
@@ -14,19 +15,21 @@ pub struct BondTerm {
     /// L of the -(L/r)^6 term.
     pub lj_length: f64,
     pub period: Option<f64>,
-    /// Bonds of each bead (CSR: `incident[start[i]..start[i+1]]`), signed +1 for its first bead.
-    start: Vec<u32>,
-    incident: Vec<(u32, f64)>,
-    /// Scratch: each bond's force on its first bead, this evaluation.
-    bond_force: Vec<Vector>,
+    /// Beads per block (B), and the bonds whose first bead lies in block k:
+    /// `block_start[k]..block_start[k + 1]`.
+    block: usize,
+    block_start: Vec<usize>,
 }
 
-/// Below this many bonds one thread does the work in one pass (on the paper's 4.7k-bead gel
-/// that is 1.6x less CPU than two parallel passes). Above it the work is split into chunks of
-/// `CHUNK` bonds (or beads). Both choices depend only on the system size, never on the number
-/// of threads, so results are bit-identical with any number of threads.
+/// Beads per block, at least. A bond reaches at most a row ahead (b - a <= reach), so with
+/// blocks longer than the reach the bonds of block k touch only blocks k and k + 1, and all
+/// even blocks can run at once, then all odd ones. A bead then receives its bonds in the same order
+/// whatever the number of threads, and energies are summed block by block in order, so the
+/// results are bit-identical with any number of threads. Gels of fewer than
+/// `PARALLEL_MIN_BONDS` bonds stay on the calling thread (handing work to a pool costs more
+/// than it saves there).
+const MIN_BLOCK: usize = 4096;
 pub const PARALLEL_MIN_BONDS: usize = 100_000;
-const CHUNK: usize = 8192;
 
 /// Energy and dU/dr of one bond at length r.
 #[inline(always)]
@@ -62,6 +65,7 @@ pub fn rest_length(k: f64, rest: f64, lj_length: f64) -> Option<f64> {
 }
 
 impl BondTerm {
+    /// Sorts the bonds by first bead and cuts them into blocks (see `MIN_BLOCK`).
     pub fn new(
         pairs: Vec<[u32; 2]>,
         rest: Vec<f64>,
@@ -70,35 +74,29 @@ impl BondTerm {
         period: Option<f64>,
         beads: usize,
     ) -> Self {
-        let mut count = vec![0u32; beads + 1];
-        for &[a, b] in &pairs {
-            count[a as usize + 1] += 1;
-            count[b as usize + 1] += 1;
-        }
-        for i in 0..beads {
-            count[i + 1] += count[i];
-        }
-        let mut fill = count.clone();
-        let mut incident = vec![(0, 0.0); 2 * pairs.len()];
-        for (k, &[a, b]) in pairs.iter().enumerate() {
-            for (bead, sign) in [(a, 1.0), (b, -1.0)] {
-                incident[fill[bead as usize] as usize] = (k as u32, sign);
-                fill[bead as usize] += 1;
-            }
-        }
-        let n = pairs.len();
-        Self {
-            pairs,
-            rest,
-            stiffness,
-            lj_length,
-            period,
-            start: count,
-            incident,
-            bond_force: vec![Vector::ZERO; n],
-        }
+        let mut bonds: Vec<([u32; 2], f64)> =
+            pairs.iter().zip(rest).map(|(&[a, b], r)| ([a.min(b), a.max(b)], r)).collect();
+        bonds.sort_by_key(|(p, _)| p[0]); // stable: the lattice's order within a bead
+        let (pairs, rest): (Vec<[u32; 2]>, Vec<f64>) = bonds.into_iter().unzip();
+        let reach = pairs.iter().map(|&[a, b]| (b - a) as usize).max().unwrap_or(0);
+        let block = MIN_BLOCK.max(reach + 1);
+        let blocks = beads.div_ceil(block).max(1);
+        let block_start =
+            (0..=blocks).map(|k| pairs.partition_point(|&[a, _]| (a as usize) < k * block)).collect();
+        Self { pairs, rest, stiffness, lj_length, period, block, block_start }
     }
 
+    pub fn block_count(&self) -> usize {
+        self.block_start.len() - 1
+    }
+
+    /// The bonds of block k.
+    pub fn block(&self, k: usize) -> &[[u32; 2]] {
+        &self.pairs[self.block_start[k]..self.block_start[k + 1]]
+    }
+
+    /// Stiffness d2U/dr2, tension (dU/dr)/r and direction of each bond at the given positions:
+    /// the parts of the Hessian used for the time-step bound.
     pub fn linear_stiffness(&self, pos: &[Vector]) -> Vec<(f64, f64, Vector)> {
         let l6 = self.lj_length.powi(6);
         self.pairs
@@ -113,6 +111,36 @@ impl BondTerm {
             })
             .collect()
     }
+
+    /// The kernel, block by block (even blocks, then odd ones), on this thread or on rayon's
+    /// pool. Both give the same bits (see `MIN_BLOCK`). Block k writes only beads
+    /// `k B .. (k + 2) B`, so each block of a phase gets its own window of the force array.
+    pub fn accumulate_with(&self, pos: &[Vector], force: &mut [Vector], parallel: bool) -> f64 {
+        use rayon::prelude::*;
+        let (k, l6, period) = (self.stiffness, self.lj_length.powi(6), self.period);
+        let b = self.block;
+        let mut energy = 0.0;
+        for parity in 0..2 {
+            let windows = force.get_mut(parity * b..).unwrap_or_default();
+            let block = |(j, window): (usize, &mut [Vector])| {
+                let kb = 2 * j + parity;
+                let range = self.block_start[kb]..self.block_start[kb + 1];
+                let (pairs, rest) = (&self.pairs[range.clone()], &self.rest[range]);
+                let first = kb * b;
+                match period {
+                    Some(_) => bond_block(pairs, rest, pos, window, first, k, l6, period),
+                    None => bond_block(pairs, rest, pos, window, first, k, l6, None),
+                }
+            };
+            let partial: Vec<f64> = if parallel {
+                windows.par_chunks_mut(2 * b).enumerate().map(block).collect()
+            } else {
+                windows.chunks_mut(2 * b).enumerate().map(block).collect()
+            };
+            energy += partial.iter().sum::<f64>();
+        }
+        energy
+    }
 }
 
 impl GelForce for BondTerm {
@@ -121,66 +149,34 @@ impl GelForce for BondTerm {
     }
 
     fn accumulate(&mut self, pos: &[Vector], force: &mut [Vector]) -> f64 {
-        if self.pairs.len() < PARALLEL_MIN_BONDS {
-            self.accumulate_serial(pos, force)
-        } else {
-            self.accumulate_parallel(pos, force)
-        }
+        self.accumulate_with(pos, force, self.pairs.len() >= PARALLEL_MIN_BONDS)
     }
 }
 
-impl BondTerm {
-    /// One pass, scattering each bond's force to its two beads.
-    pub fn accumulate_serial(&mut self, pos: &[Vector], force: &mut [Vector]) -> f64 {
-        let (k, l6, period) = (self.stiffness, self.lj_length.powi(6), self.period);
-        let mut energy = 0.0;
-        let mut kernel = |period: Option<f64>| {
-            for (&[a, b], &rest) in self.pairs.iter().zip(&self.rest) {
-                let (a, b) = (a as usize, b as usize);
-                let (e, f) = bond_force(pos[a], pos[b], rest, k, l6, period);
-                energy += e;
-                force[a] += f;
-                force[b] -= f;
-            }
-        };
-        // Matched so that the non-periodic loop carries no minimum-image rounding.
-        match period {
-            Some(_) => kernel(period),
-            None => kernel(None),
-        }
-        energy
+/// Forces and energy of one block of bonds into its window of the force array, which starts
+/// at bead `first`; the caller matches `period` so that the non-periodic loop carries no
+/// minimum-image rounding.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn bond_block(
+    pairs: &[[u32; 2]],
+    rest: &[f64],
+    pos: &[Vector],
+    window: &mut [Vector],
+    first: usize,
+    k: f64,
+    l6: f64,
+    period: Option<f64>,
+) -> f64 {
+    let mut energy = 0.0;
+    for (&[a, b], &rest) in pairs.iter().zip(rest) {
+        let (a, b) = (a as usize, b as usize);
+        let (e, f) = bond_force(pos[a], pos[b], rest, k, l6, period);
+        energy += e;
+        window[a - first] += f;
+        window[b - first] -= f;
     }
-
-    /// Two passes in parallel chunks: bond by bond with no writes to shared beads, then bead
-    /// by bead, each bead gathering its bonds in a fixed order.
-    pub fn accumulate_parallel(&mut self, pos: &[Vector], force: &mut [Vector]) -> f64 {
-        use rayon::prelude::*;
-        let (k, l6, period) = (self.stiffness, self.lj_length.powi(6), self.period);
-        let energies: Vec<f64> = self
-            .bond_force
-            .par_chunks_mut(CHUNK)
-            .zip(self.pairs.par_chunks(CHUNK).zip(self.rest.par_chunks(CHUNK)))
-            .map(|(out, (pairs, rest))| {
-                let mut energy = 0.0;
-                for ((&[a, b], &rest), out) in pairs.iter().zip(rest).zip(out) {
-                    let (e, f) = bond_force(pos[a as usize], pos[b as usize], rest, k, l6, period);
-                    energy += e;
-                    *out = f;
-                }
-                energy
-            })
-            .collect();
-        let (start, incident, bond_force) = (&self.start, &self.incident, &self.bond_force);
-        force.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
-            for (j, f) in chunk.iter_mut().enumerate() {
-                let i = c * CHUNK + j;
-                for &(bond, sign) in &incident[start[i] as usize..start[i + 1] as usize] {
-                    *f += bond_force[bond as usize] * sign;
-                }
-            }
-        });
-        energies.iter().sum()
-    }
+    energy
 }
 
 /// Energy of one bond and its force on bead a (minus that on b): one square root and one
