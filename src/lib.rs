@@ -8,10 +8,12 @@
 //! - `integrate`: the gel's damped leap-frog and its stability bound;
 //! - `dynamics`: the cylinders in Rapier and the friction models;
 //! - `pipeline`: `Simulation`, its step as named stages, and the run loop with observers;
+//! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3);
 //! - `compute`: observables (surface profile, gaps, clusters, outcome);
 //! - `dump`: writers of the run folder (CSV, extended XYZ, JSON);
 //! - `output`: the run folder itself.
 
+pub mod analysis;
 pub mod compute;
 pub mod dump;
 pub mod dynamics;

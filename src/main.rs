@@ -1,4 +1,4 @@
-//! The `cheerios` command line: `run`, `check`.
+//! The `cheerios` command line: `run`, `check`, `analyze`, `render`, `relax`, `reproduce`.
 
 mod cli;
 
@@ -40,6 +40,30 @@ enum Command {
         #[command(flatten)]
         scenario: ScenarioArgs,
     },
+    /// Measure a run folder: profile fit, depths, coalescence law, clusters; writes analysis.json and figures
+    Analyze {
+        /// The run folder
+        run_dir: PathBuf,
+        /// Single-cylinder run folder on the same gel giving Lc and A for a many-cylinder run
+        /// (default: settle a lone cylinder in-process)
+        #[arg(long)]
+        reference: Option<PathBuf>,
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Draw a run from its frames.xyz: a snapshot of the last frame, or a movie with --gif
+    Render {
+        /// The run folder (it must hold frames.xyz: run with --set output.frames=true)
+        run_dir: PathBuf,
+        /// Write an animated GIF here
+        #[arg(long)]
+        gif: Option<PathBuf>,
+        /// At most this many frames in the movie (evenly spaced)
+        #[arg(long, default_value_t = 200)]
+        max_frames: usize,
+        #[arg(long, short)]
+        quiet: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -54,5 +78,11 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check { scenario } => cli::run::check(&scenario),
         Command::Run { scenario, out, force, quiet } => cli::run::run_command(&scenario, out, force, quiet),
+        Command::Analyze { run_dir, reference, quiet } => {
+            cli::analyze::analyze_command(&run_dir, reference, quiet)
+        }
+        Command::Render { run_dir, gif, max_frames, quiet } => {
+            cli::render::render_command(&run_dir, gif, max_frames, quiet)
+        }
     }
 }

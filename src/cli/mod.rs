@@ -1,5 +1,7 @@
 //! The command line's subcommands, one file each.
 
+pub mod analyze;
+pub mod render;
 pub mod run;
 
 use std::path::PathBuf;

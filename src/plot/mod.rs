@@ -1,6 +1,15 @@
 //! Figures with plotters: the shipped font (assets/fonts, so plots look the same on every
 //! machine and need no system font library), and the sizes and styles all figures share.
 
+pub mod coalescence;
+pub mod depth;
+pub mod figure;
+pub mod figures;
+pub mod movie;
+pub mod profile;
+pub mod snapshot;
+pub mod spacetime;
+
 use std::sync::Once;
 
 /// Font family name every figure uses.

@@ -1,0 +1,90 @@
+//! The coalescence law of two cylinders (paper Fig. 2D): `Y(t) = exp(l_inf/Lc) - exp(l(t)/Lc)`
+//! against t is a straight line while they approach, and the slope that overdamped motion in
+//! the single-cylinder profile predicts.
+//!
+//! Prediction. Linear elasticity with dead loads (Betti): the interaction energy of two
+//! cylinders of weight W at centre distance r is `U = -W |xi_1(r)|` with `xi_1 = -A exp(-r/Lc)`
+//! the lone-cylinder profile, so with r = l + 2R the force on each is `W A / Lc exp(-(l+2R)/Lc)`.
+//! Each drifts at F / zeta (viscous friction), so `dl/dt = -2F/zeta` and
+//! `dY/dt = -(1/Lc) exp(l/Lc) dl/dt = 2 W A exp(-2R/Lc) / (zeta Lc^2)`, a constant: the paper's
+//! `Delta rho g R^2 L xi_0(0) / (zeta Lc^2)` with xi_0(0) = A exp(-2R/Lc) the dent extrapolated to
+//! the cylinder's edge, and the factor 2 because both cylinders move.
+
+use serde::Serialize;
+
+use super::fit::{fit_line, LineFit};
+use super::run_data::CylinderFrame;
+
+/// The fit stops once the gap is below this (length units, about a lattice spacing): closer,
+/// the two dents merge under the cylinders and the far-field exponential no longer holds.
+pub const END_GAP: f64 = 1.0;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct CoalescenceLaw {
+    /// Decay length and amplitude used (from the lone-cylinder profile).
+    pub decay_length: f64,
+    pub amplitude: f64,
+    /// Gap at the start of the window (the paper's l_inf) and the window in t.
+    pub l_inf: f64,
+    pub window: [f64; 2],
+    pub fit: LineFit,
+    pub predicted_slope: f64,
+    /// measured / predicted.
+    pub slope_ratio: f64,
+    /// (t, l, Y) at every output time.
+    pub series: Vec<(f64, f64, f64)>,
+    /// When the gap first fell below the cluster tolerance (None if it never did).
+    pub contact_time: Option<f64>,
+}
+
+/// The first output time at which every cylinder has settled: its vertical speed is below its
+/// horizontal one (the fall onto the gel is over and the drift towards the neighbour dominates).
+pub fn settled_index(frames: &[CylinderFrame]) -> Option<usize> {
+    frames.iter().position(|f| f.t > 0.0 && f.rows.iter().all(|r| r.vy.abs() < r.vx.abs()))
+}
+
+/// The edge-to-edge gap of two cylinders at one output time.
+pub fn pair_gap(f: &CylinderFrame, radius: [f64; 2]) -> f64 {
+    let (a, b) = (&f.rows[0], &f.rows[1]);
+    ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt() - radius[0] - radius[1]
+}
+
+pub struct LawInput<'a> {
+    pub frames: &'a [CylinderFrame],
+    pub radius: [f64; 2],
+    pub weight: f64,
+    pub zeta: f64,
+    pub decay_length: f64,
+    pub amplitude: f64,
+    pub cluster_gap: f64,
+}
+
+pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
+    let lc = input.decay_length;
+    if input.frames.iter().any(|f| f.rows.len() != 2) {
+        return Err("the coalescence law needs exactly two cylinders".into());
+    }
+    let settled = settled_index(input.frames).ok_or("the cylinders never settled into a horizontal drift")?;
+    let gaps: Vec<f64> = input.frames.iter().map(|f| pair_gap(f, input.radius)).collect();
+    let l_inf = gaps[settled];
+    let end = (settled..gaps.len()).take_while(|&k| gaps[k] > END_GAP).last().unwrap_or(settled);
+    let series: Vec<(f64, f64, f64)> =
+        input.frames.iter().zip(&gaps).map(|(f, &l)| (f.t, l, (l_inf / lc).exp() - (l / lc).exp())).collect();
+    let (t, y): (Vec<f64>, Vec<f64>) = series[settled..=end].iter().map(|&(t, _, y)| (t, y)).unzip();
+    let fit = fit_line(&t, &y).ok_or_else(|| {
+        format!("too few output times ({}) between settling and a gap of {END_GAP}", t.len())
+    })?;
+    let r = 0.5 * (input.radius[0] + input.radius[1]);
+    let predicted = 2.0 * input.weight * input.amplitude * (-2.0 * r / lc).exp() / (input.zeta * lc * lc);
+    Ok(CoalescenceLaw {
+        decay_length: lc,
+        amplitude: input.amplitude,
+        l_inf,
+        window: [t[0], t[t.len() - 1]],
+        fit,
+        predicted_slope: predicted,
+        slope_ratio: fit.slope / predicted,
+        contact_time: input.frames.iter().zip(&gaps).find(|(_, &g)| g < input.cluster_gap).map(|(f, _)| f.t),
+        series,
+    })
+}

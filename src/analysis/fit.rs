@@ -1,0 +1,175 @@
+//! Least-squares fits with nalgebra: the decaying exponential `xi = -A exp(-d / Lc)` of the
+//! surface profile (Levenberg-Marquardt on (A, Lc)) and the straight line of the coalescence
+//! law, each with its R^2 in linear space.
+
+use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
+use serde::Serialize;
+
+/// `xi = -A exp(-d / Lc)` fitted to points (d, xi).
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct ExpFit {
+    pub amplitude: f64,
+    pub decay_length: f64,
+    pub r_squared: f64,
+    pub points: usize,
+    pub iterations: usize,
+}
+
+impl ExpFit {
+    pub fn eval(&self, d: f64) -> f64 {
+        -self.amplitude * (-d / self.decay_length).exp()
+    }
+}
+
+/// `y = slope t + intercept`.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct LineFit {
+    pub slope: f64,
+    pub intercept: f64,
+    pub r_squared: f64,
+    pub points: usize,
+}
+
+/// 1 - SS_res / SS_tot (linear space); 1 for a perfect fit, and 0 when the data are constant.
+pub fn r_squared(y: &[f64], model: impl Fn(usize) -> f64) -> f64 {
+    let mean = y.iter().sum::<f64>() / y.len() as f64;
+    let ss_tot: f64 = y.iter().map(|v| (v - mean).powi(2)).sum();
+    let ss_res: f64 = y.iter().enumerate().map(|(i, v)| (v - model(i)).powi(2)).sum();
+    if ss_tot > 0.0 {
+        1.0 - ss_res / ss_tot
+    } else {
+        0.0
+    }
+}
+
+/// Ordinary least squares of a straight line (QR of the design matrix); None with < 2 points.
+pub fn fit_line(t: &[f64], y: &[f64]) -> Option<LineFit> {
+    let n = t.len();
+    if n < 2 || y.len() != n {
+        return None;
+    }
+    let a = DMatrix::from_fn(n, 2, |i, j| if j == 0 { t[i] } else { 1.0 });
+    let b = DVector::from_column_slice(y);
+    let x = a.svd(true, true).solve(&b, 1e-14).ok()?;
+    let (slope, intercept) = (x[0], x[1]);
+    if !(slope.is_finite() && intercept.is_finite()) {
+        return None;
+    }
+    let r2 = r_squared(y, |i| slope * t[i] + intercept);
+    Some(LineFit { slope, intercept, r_squared: r2, points: n })
+}
+
+/// Fits `xi = -A exp(-d / Lc)` by Levenberg-Marquardt, started from a log-linear fit of the
+/// points where xi < 0. None when there are fewer than 3 points or no dent to fit.
+pub fn fit_exponential(d: &[f64], xi: &[f64]) -> Option<ExpFit> {
+    let n = d.len();
+    if n < 3 || xi.len() != n {
+        return None;
+    }
+    let (mut amp, mut lc) = initial_guess(d, xi)?;
+    let cost = |amp: f64, lc: f64| -> f64 {
+        d.iter().zip(xi).map(|(&d, &x)| (x + amp * (-d / lc).exp()).powi(2)).sum()
+    };
+    let mut c = cost(amp, lc);
+    let mut lambda = 1e-3;
+    let mut iterations = 0;
+    for _ in 0..200 {
+        iterations += 1;
+        // Residual r = xi + A e^(-d/Lc); Jacobian columns dr/dA, dr/dLc.
+        let mut jtj = Matrix2::zeros();
+        let mut jtr = Vector2::zeros();
+        for (&d, &x) in d.iter().zip(xi) {
+            let e = (-d / lc).exp();
+            let r = x + amp * e;
+            let j = Vector2::new(e, amp * e * d / (lc * lc));
+            jtj += j * j.transpose();
+            jtr += j * r;
+        }
+        let mut improved = false;
+        while lambda < 1e12 {
+            let mut m = jtj;
+            m[(0, 0)] *= 1.0 + lambda;
+            m[(1, 1)] *= 1.0 + lambda;
+            let Some(step) = m.lu().solve(&(-jtr)) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let (a2, l2) = (amp + step[0], lc + step[1]);
+            let c2 = if l2 > 0.0 { cost(a2, l2) } else { f64::INFINITY };
+            if c2 < c {
+                let converged = (c - c2) <= 1e-15 * c.max(1e-300) || step.norm() < 1e-12 * (amp.abs() + lc);
+                amp = a2;
+                lc = l2;
+                c = c2;
+                lambda = (lambda * 0.3).max(1e-12);
+                improved = !converged;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let fit = ExpFit { amplitude: amp, decay_length: lc, r_squared: 0.0, points: n, iterations };
+    let r2 = r_squared(xi, |i| fit.eval(d[i]));
+    (amp.is_finite() && lc.is_finite()).then_some(ExpFit { r_squared: r2, ..fit })
+}
+
+/// ln(-xi) = ln A - d / Lc on the points with xi < 0 (the far field may cross zero).
+fn initial_guess(d: &[f64], xi: &[f64]) -> Option<(f64, f64)> {
+    let (t, y): (Vec<f64>, Vec<f64>) =
+        d.iter().zip(xi).filter(|(_, &x)| x < 0.0).map(|(&d, &x)| (d, (-x).ln())).unzip();
+    let line = fit_line(&t, &y)?;
+    if line.slope < 0.0 {
+        Some((line.intercept.exp(), -1.0 / line.slope))
+    } else {
+        // No decay in the log data: start from the mean depth and the window's extent.
+        let span = d.iter().cloned().fold(0.0, f64::max).max(1.0);
+        Some((y.iter().map(|v| v.exp()).sum::<f64>() / y.len() as f64, span))
+    }
+}
+
+/// Local decay length -xi / (dxi/dd) = -1 / (d ln|xi| / dd) by centred differences along one
+/// side of a profile (points sorted by d); only where xi keeps the sign of a dent.
+pub fn local_decay_length(d: &[f64], xi: &[f64]) -> Vec<(f64, f64)> {
+    (1..d.len().saturating_sub(1))
+        .filter(|&k| xi[k - 1] < 0.0 && xi[k + 1] < 0.0 && xi[k] < 0.0)
+        .filter_map(|k| {
+            let dlog = (-xi[k + 1]).ln() - (-xi[k - 1]).ln();
+            let lc = -(d[k + 1] - d[k - 1]) / dlog;
+            (lc.is_finite() && dlog != 0.0).then_some((d[k], lc))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The exact exponential is recovered to rounding, whatever the start.
+    #[test]
+    fn exact_exponential_is_recovered() {
+        let d: Vec<f64> = (0..40).map(|k| 3.0 + 0.5 * k as f64).collect();
+        let xi: Vec<f64> = d.iter().map(|d| -0.03 * (-d / 7.23).exp()).collect();
+        let f = fit_exponential(&d, &xi).unwrap();
+        assert!((f.decay_length - 7.23).abs() < 1e-8, "{f:?}");
+        assert!((f.amplitude - 0.03).abs() < 1e-10, "{f:?}");
+        assert!(f.r_squared > 1.0 - 1e-12);
+    }
+
+    #[test]
+    fn line_fit_is_exact_on_a_line_and_refuses_one_point() {
+        let t = [0.0, 1.0, 2.0, 3.0];
+        let y = [1.0, 3.0, 5.0, 7.0];
+        let f = fit_line(&t, &y).unwrap();
+        assert!((f.slope - 2.0).abs() < 1e-12 && (f.intercept - 1.0).abs() < 1e-12);
+        assert!(fit_line(&[1.0], &[1.0]).is_none());
+        // Local decay length of an exact exponential is its Lc everywhere.
+        let d: Vec<f64> = (0..10).map(|k| k as f64).collect();
+        let xi: Vec<f64> = d.iter().map(|d| -(-d / 4.0f64).exp()).collect();
+        for (_, lc) in local_decay_length(&d, &xi) {
+            assert!((lc - 4.0).abs() < 1e-9);
+        }
+    }
+}

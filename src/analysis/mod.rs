@@ -1,0 +1,201 @@
+//! Analysis of a run folder (MODEL.md, "Observables"): the surface profile and its decay
+//! length, settling depths, depth against gap (Fig. 2C), the coalescence law (Fig. 2D) and the
+//! cluster history with the space-time data of Fig. 3. `analyze` reads a folder and returns
+//! everything as one serialisable `Analysis` (`cheerios analyze` writes it to analysis.json).
+//!
+//! - `run_data`: reading the run folder back;
+//! - `frames`: reading frames.xyz frame by frame (movies, snapshots);
+//! - `fit`: least squares (exponential by Levenberg-Marquardt, line), R^2, local decay length;
+//! - `profile`: contact zone, window, fit, settling depth;
+//! - `reference`: the lone-cylinder reference of a many-cylinder run;
+//! - `coalescence`, `depth`, `clusters`: the two- and many-cylinder observables.
+
+pub mod clusters;
+pub mod coalescence;
+pub mod depth;
+pub mod fit;
+pub mod frames;
+pub mod profile;
+pub mod reference;
+pub mod run_data;
+
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+use crate::compute::SurfacePoint;
+use crate::scenario::Walls;
+use clusters::{cluster_history, ClusterHistory};
+use coalescence::{coalescence_law, CoalescenceLaw, LawInput};
+use depth::{depth_vs_gap, DepthInput, DepthVsGap};
+use profile::{analyse_profile, settling_depth, Disk};
+use reference::{simulate_lone, LoneReference};
+use run_data::RunData;
+
+/// A run folder that cannot be analysed; names the file at fault.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{}: {message}", path.display())]
+pub struct AnalysisError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+impl AnalysisError {
+    pub fn new(path: &Path, message: &str) -> Self {
+        Self { path: path.to_path_buf(), message: message.to_string() }
+    }
+}
+
+/// Each cylinder at the last output time.
+#[derive(Debug, Clone, Serialize)]
+pub struct CylinderDepth {
+    pub id: usize,
+    pub x: f64,
+    pub y: f64,
+    /// -xi under the cylinder's centre.
+    pub settling_depth: f64,
+    /// Centre height above the unloaded surface.
+    pub centre_height: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Analysis {
+    pub run: String,
+    pub cylinders: usize,
+    pub final_time: f64,
+    pub outcome: Option<String>,
+    pub outcome_time: Option<f64>,
+    /// The lone-cylinder profile: the run's own for one cylinder, else a reference.
+    pub reference: LoneReference,
+    pub settling: Vec<CylinderDepth>,
+    pub coalescence: Option<CoalescenceLaw>,
+    pub depth_vs_gap: Option<DepthVsGap>,
+    pub clusters: Option<ClusterHistory>,
+    /// Parts that could not be computed, and why (the rest of the analysis stands).
+    pub notes: Vec<String>,
+}
+
+/// Where a many-cylinder run's lone-cylinder reference comes from.
+pub enum ReferenceSource<'a> {
+    /// Settle the lone cylinder in-process (about a second on the default gel).
+    Simulate,
+    /// A single-cylinder run folder on the same gel.
+    RunFolder(&'a Path),
+}
+
+/// The cylinders of the last output time as analysis disks.
+pub fn disks(data: &RunData) -> Vec<Disk> {
+    let specs = data.scenario.cylinder_specs();
+    let c = &data.scenario.cylinders;
+    data.last_cylinders()
+        .rows
+        .iter()
+        .zip(&specs)
+        .map(|(r, s)| Disk {
+            x: r.x,
+            y: r.y,
+            radius: s.radius,
+            sigma: c.sigma_factor * s.radius,
+            cutoff: c.cutoff_factor * c.sigma_factor * s.radius,
+            weight: s.weight,
+        })
+        .collect()
+}
+
+fn surface_points(data: &RunData) -> Vec<SurfacePoint> {
+    data.final_surface.iter().map(|r| SurfacePoint { x: r.x, y: r.y, xi: r.xi }).collect()
+}
+
+fn own_profile(data: &RunData, source: &str) -> Result<LoneReference, AnalysisError> {
+    let d = disks(data);
+    if d.len() != 1 {
+        return Err(AnalysisError::new(
+            &data.dir,
+            &format!("{} cylinders: a reference needs exactly one", d.len()),
+        ));
+    }
+    let g = &data.scenario.gel;
+    let profile = analyse_profile(&surface_points(data), &d[0], g.width, g.walls == Walls::Periodic)
+        .map_err(|m| AnalysisError::new(&data.dir.join("surface.csv"), &m))?;
+    Ok(LoneReference { source: source.into(), profile, centre_y: d[0].y })
+}
+
+/// Reads and analyses a run folder.
+pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, AnalysisError> {
+    let data = RunData::read(dir)?;
+    let s = &data.scenario;
+    let disks = disks(&data);
+    let n = disks.len();
+    let lone = if n == 1 {
+        own_profile(&data, "this run")?
+    } else {
+        match reference {
+            ReferenceSource::RunFolder(other) => {
+                own_profile(&RunData::read(other)?, &other.display().to_string())?
+            }
+            ReferenceSource::Simulate => {
+                simulate_lone(s).map_err(|m| AnalysisError::new(&dir.join("scenario.toml"), &m))?
+            }
+        }
+    };
+    let top_y =
+        data.summary.as_ref().and_then(|v| v["lattice"]["top_y"].as_f64()).unwrap_or_else(|| {
+            data.final_surface.iter().map(|r| r.y - r.xi).fold(f64::NEG_INFINITY, f64::max)
+        });
+    let surface = surface_points(&data);
+    let settling = disks
+        .iter()
+        .enumerate()
+        .map(|(id, d)| CylinderDepth {
+            id,
+            x: d.x,
+            y: d.y,
+            settling_depth: settling_depth(&surface, d.x),
+            centre_height: d.y - top_y,
+        })
+        .collect();
+    let mut notes = Vec::new();
+    let fit = &lone.profile.fit;
+    let (coalescence, depth_vs_gap) = if n == 2 {
+        let radius = [disks[0].radius, disks[1].radius];
+        let law = coalescence_law(&LawInput {
+            frames: &data.cylinders,
+            radius,
+            weight: 0.5 * (disks[0].weight + disks[1].weight),
+            zeta: s.friction.zeta,
+            decay_length: fit.decay_length,
+            amplitude: fit.amplitude,
+            cluster_gap: s.cluster_gap(),
+        });
+        let depth = depth_vs_gap(&DepthInput {
+            frames: &data.cylinders,
+            radius,
+            lone_depth: lone.profile.settling_depth,
+            lone_centre_y: lone.centre_y,
+            decay_length: fit.decay_length,
+            amplitude: fit.amplitude,
+        });
+        (keep(law, "coalescence law", &mut notes), keep(depth, "depth against gap", &mut notes))
+    } else {
+        (None, None)
+    };
+    let radii: Vec<f64> = disks.iter().map(|d| d.radius).collect();
+    let clusters = (n >= 2).then(|| cluster_history(&data.cylinders, &radii));
+    let summary = data.summary.as_ref();
+    Ok(Analysis {
+        run: s.name.clone(),
+        cylinders: n,
+        final_time: data.last_cylinders().t,
+        outcome: summary.and_then(|v| v["outcome"].as_str().map(String::from)),
+        outcome_time: summary.and_then(|v| v["outcome_time"].as_f64()),
+        reference: lone,
+        settling,
+        coalescence,
+        depth_vs_gap,
+        clusters,
+        notes,
+    })
+}
+
+fn keep<T>(r: Result<T, String>, what: &str, notes: &mut Vec<String>) -> Option<T> {
+    r.map_err(|m| notes.push(format!("{what}: {m}"))).ok()
+}

@@ -1,0 +1,148 @@
+//! The surface profile around one cylinder and its decay length (MODEL.md, "Observables"):
+//! contact zone, fit window, the fit of `xi = -A exp(-d / Lc)`, the local decay length along d,
+//! and the settling depth (the dent under a cylinder).
+
+use serde::Serialize;
+
+use super::fit::{fit_exponential, local_decay_length, ExpFit};
+use crate::compute::SurfacePoint;
+use crate::force::coupling::wall_energy;
+
+/// A cylinder as the analysis needs it.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Disk {
+    pub x: f64,
+    pub y: f64,
+    pub radius: f64,
+    pub sigma: f64,
+    pub cutoff: f64,
+    pub weight: f64,
+}
+
+/// The beads that feel more than `CONTACT_FRACTION` of the largest per-bead cylinder force.
+pub const CONTACT_FRACTION: f64 = 0.01;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ContactZone {
+    pub beads: usize,
+    /// Largest |x - x_c| of a contact bead.
+    pub half_width: f64,
+    pub max_bead_force: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ProfileAnalysis {
+    pub cylinder_x: f64,
+    pub contact_zone: ContactZone,
+    /// Fit window in d = |x - x_c|: from the first bead outside the contact zone (the farther
+    /// of the two sides, so the window is the same on both) to half the distance to the nearest
+    /// wall.
+    pub window: [f64; 2],
+    pub fit: ExpFit,
+    /// (d, -xi / xi') along the profile, both sides, sorted by d.
+    pub local_decay_length: Vec<(f64, f64)>,
+    /// Depth of the dent under the cylinder, -xi(x_c) (linear interpolation of the top row).
+    pub settling_depth: f64,
+    /// (x - x_c, xi) of every top-row bead, for plots.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Analyses the profile around `disk`. `width` is the gel width; with `periodic` walls the
+/// nearest "wall" is the midpoint to the next periodic image, W/2 away.
+pub fn analyse_profile(
+    surface: &[SurfacePoint],
+    disk: &Disk,
+    width: f64,
+    periodic: bool,
+) -> Result<ProfileAnalysis, String> {
+    if surface.len() < 5 {
+        return Err(format!("only {} surface beads", surface.len()));
+    }
+    let force: Vec<f64> = surface
+        .iter()
+        .map(|p| {
+            let r = ((p.x - disk.x).powi(2) + (p.y - disk.y).powi(2)).sqrt();
+            if r < disk.cutoff {
+                wall_energy(disk.sigma, disk.cutoff, r).1
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let max_force = force.iter().cloned().fold(0.0, f64::max);
+    if max_force <= 0.0 {
+        return Err(format!(
+            "no bead within the cutoff of the cylinder at x = {:.3}: it is not on the gel",
+            disk.x
+        ));
+    }
+    let contact: Vec<bool> = force.iter().map(|&f| f > CONTACT_FRACTION * max_force).collect();
+    let half_width = surface
+        .iter()
+        .zip(&contact)
+        .filter(|(_, &c)| c)
+        .map(|(p, _)| (p.x - disk.x).abs())
+        .fold(0.0, f64::max);
+    // The first bead outside the zone on each side; the window starts at the farther one.
+    let first_outside = |right: bool| {
+        surface
+            .iter()
+            .zip(&contact)
+            .filter(|(p, &c)| !c && ((p.x > disk.x) == right) && (p.x - disk.x).abs() > half_width)
+            .map(|(p, _)| (p.x - disk.x).abs())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let d_min = first_outside(true).max(first_outside(false));
+    let wall = if periodic { 0.5 * width } else { disk.x.min(width - disk.x) };
+    let d_max = 0.5 * wall;
+    if !(d_min.is_finite() && d_max > d_min) {
+        return Err(format!(
+            "the fit window is empty: the contact zone reaches d = {d_min:.2}, half the distance to the \
+             nearest wall is {d_max:.2}"
+        ));
+    }
+    let (d, xi): (Vec<f64>, Vec<f64>) = surface
+        .iter()
+        .map(|p| ((p.x - disk.x).abs(), p.xi))
+        .filter(|(d, _)| *d >= d_min - 1e-12 && *d <= d_max + 1e-12)
+        .unzip();
+    let fit = fit_exponential(&d, &xi).ok_or_else(|| format!("the fit failed on {} points", d.len()))?;
+    let mut local = Vec::new();
+    for right in [true, false] {
+        let (sd, sxi): (Vec<f64>, Vec<f64>) = sorted_side(surface, disk.x, right).into_iter().unzip();
+        local.extend(local_decay_length(&sd, &sxi));
+    }
+    local.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(ProfileAnalysis {
+        cylinder_x: disk.x,
+        contact_zone: ContactZone {
+            beads: contact.iter().filter(|&&c| c).count(),
+            half_width,
+            max_bead_force: max_force,
+        },
+        window: [d_min, d_max],
+        fit,
+        local_decay_length: local,
+        settling_depth: settling_depth(surface, disk.x),
+        points: surface.iter().map(|p| (p.x - disk.x, p.xi)).collect(),
+    })
+}
+
+/// (d, xi) of one side of the profile, sorted by d.
+fn sorted_side(surface: &[SurfacePoint], xc: f64, right: bool) -> Vec<(f64, f64)> {
+    let mut side: Vec<(f64, f64)> =
+        surface.iter().filter(|p| (p.x >= xc) == right).map(|p| ((p.x - xc).abs(), p.xi)).collect();
+    side.sort_by(|a, b| a.0.total_cmp(&b.0));
+    side
+}
+
+/// -xi at x by linear interpolation between the two nearest top-row beads.
+pub fn settling_depth(surface: &[SurfacePoint], x: f64) -> f64 {
+    let right = surface.iter().filter(|p| p.x >= x).min_by(|a, b| a.x.total_cmp(&b.x));
+    let left = surface.iter().filter(|p| p.x < x).max_by(|a, b| a.x.total_cmp(&b.x));
+    match (left, right) {
+        (Some(l), Some(r)) if r.x > l.x => -(l.xi + (r.xi - l.xi) * (x - l.x) / (r.x - l.x)),
+        (_, Some(p)) | (Some(p), None) => -p.xi,
+        (None, None) => f64::NAN,
+    }
+}

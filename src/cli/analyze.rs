@@ -1,0 +1,88 @@
+//! `cheerios analyze RUN_DIR`: measures a run folder, writes `analysis.json` and the figures
+//! that fit the run (profile for one cylinder; Figs. 2C and 2D for two; Fig. 3 for more).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use super::{BAD_INPUT, FAILED};
+use cheerios::analysis::{analyze, Analysis, ReferenceSource};
+use cheerios::plot::figures;
+
+pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> ExitCode {
+    let source = match &reference {
+        Some(p) => ReferenceSource::RunFolder(p),
+        None => ReferenceSource::Simulate,
+    };
+    let a = match analyze(dir, source) {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
+    let json = serde_json::to_string_pretty(&a).expect("an analysis serialises");
+    let out = dir.join("analysis.json");
+    if let Err(e) = std::fs::write(&out, json + "\n") {
+        eprintln!("error: cannot write {}: {e}", out.display());
+        return ExitCode::from(FAILED);
+    }
+    let drawn = match figures::draw_for_run(&a, dir) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: drawing the figures of {}: {e}", dir.display());
+            return ExitCode::from(FAILED);
+        }
+    };
+    if !quiet {
+        print_analysis(&a);
+        for p in drawn {
+            println!("  figure     {}", p.display());
+        }
+        println!("  wrote      {}", out.display());
+    }
+    ExitCode::SUCCESS
+}
+
+fn print_analysis(a: &Analysis) {
+    let p = &a.reference.profile;
+    println!("analysis of {} ({} cylinder(s), t = {:.2})", a.run, a.cylinders, a.final_time);
+    println!(
+        "  profile    ({}) Lc = {:.4}, A = {:.5}, R^2 = {:.5} over d in [{:.2}, {:.2}] ({} points)",
+        a.reference.source,
+        p.fit.decay_length,
+        p.fit.amplitude,
+        p.fit.r_squared,
+        p.window[0],
+        p.window[1],
+        p.fit.points
+    );
+    println!(
+        "  contact    {} beads within |x - x_c| <= {:.2}; lone settling depth {:.5}",
+        p.contact_zone.beads, p.contact_zone.half_width, p.settling_depth
+    );
+    for c in &a.settling {
+        println!(
+            "  cylinder {} x = {:.3}, settling depth {:.5}, centre {:.4} above the unloaded surface",
+            c.id, c.x, c.settling_depth, c.centre_height
+        );
+    }
+    if let Some(l) = &a.coalescence {
+        println!(
+            "  Fig. 2D    slope {:.5e} (R^2 = {:.5}) over t in [{:.1}, {:.1}], predicted {:.5e} (ratio {:.3})",
+            l.fit.slope, l.fit.r_squared, l.window[0], l.window[1], l.predicted_slope, l.slope_ratio
+        );
+    }
+    if let Some(c) = &a.clusters {
+        for e in &c.events {
+            println!("  t = {:9.2}  cluster of {} forms: {:?}", e.t, e.size, e.members);
+        }
+        println!(
+            "  final      {} cluster(s), outcome {}",
+            c.final_clusters,
+            a.outcome.as_deref().unwrap_or("?")
+        );
+    }
+    for n in &a.notes {
+        println!("  note       {n}");
+    }
+}

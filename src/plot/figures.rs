@@ -1,0 +1,71 @@
+//! The figures of one analysed run, drawn into its folder: Fig. 2B (the lone-cylinder
+//! profile), Figs. 2C and 2D for two cylinders, Fig. 3 for more, and a snapshot of the last
+//! frame when the run wrote `frames.xyz`.
+
+use std::path::{Path, PathBuf};
+
+use super::coalescence::CoalescenceFigure;
+use super::depth::DepthFigure;
+use super::figure::save;
+use super::profile::ProfileFigure;
+use super::snapshot::Snapshot;
+use super::spacetime::SpacetimeFigure;
+use super::FIGURE_SIZE;
+use crate::analysis::frames::FrameReader;
+use crate::analysis::Analysis;
+
+/// Draws every figure that fits the run; returns the files written.
+pub fn draw_for_run(a: &Analysis, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut out = Vec::new();
+    let title = |what: &str| format!("{what} ({})", a.run);
+    let profile_title = if a.cylinders == 1 {
+        title("Fig. 2B: surface profile")
+    } else {
+        title("Fig. 2B: lone-cylinder profile")
+    };
+    out.extend(save(
+        &ProfileFigure { profile: &a.reference.profile, title: profile_title },
+        &dir.join("fig2b_profile"),
+        FIGURE_SIZE,
+    )?);
+    if let Some(d) = &a.depth_vs_gap {
+        out.extend(save(
+            &DepthFigure { depth: d, title: title("Fig. 2C: settling depth against gap") },
+            &dir.join("fig2c_depth"),
+            FIGURE_SIZE,
+        )?);
+    }
+    if let Some(l) = &a.coalescence {
+        out.extend(save(
+            &CoalescenceFigure { law: l, title: title("Fig. 2D: coalescence law") },
+            &dir.join("fig2d_coalescence"),
+            FIGURE_SIZE,
+        )?);
+    }
+    if let Some(h) = &a.clusters {
+        out.extend(save(
+            &SpacetimeFigure { history: h, title: title("Fig. 3: space-time plot") },
+            &dir.join("fig3_spacetime"),
+            FIGURE_SIZE,
+        )?);
+    }
+    let xyz = dir.join("frames.xyz");
+    if xyz.is_file() {
+        out.extend(snapshot_of_last_frame(&xyz, &dir.join("snapshot"), &a.run)?);
+    }
+    Ok(out)
+}
+
+/// A snapshot (PNG and SVG) of the last frame of a frames.xyz file.
+pub fn snapshot_of_last_frame(xyz: &Path, stem: &Path, name: &str) -> Result<Vec<PathBuf>, String> {
+    let mut reader = FrameReader::open(xyz).map_err(|e| e.to_string())?;
+    let mut last = None;
+    while let Some(f) = reader.next_frame(true).map_err(|e| e.to_string())? {
+        last = Some(f);
+    }
+    let frame = last.ok_or_else(|| format!("{}: holds no frame", xyz.display()))?;
+    let dy = frame.beads.iter().map(|b| b.2.abs()).fold(0.0, f64::max);
+    let snap = Snapshot::whole(&frame, format!("gel snapshot ({name}), t = {:.1}", frame.time), dy);
+    let size = snap.size_for_width(FIGURE_SIZE.0);
+    save(&snap, stem, size)
+}
