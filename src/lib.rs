@@ -10,6 +10,7 @@
 //! - `pipeline`: `Simulation`, its step as named stages, and the run loop with observers;
 //! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3);
 //! - `compute`: observables (surface profile, gaps, clusters, outcome);
+//! - `relax`: static equilibria by FIRE energy minimisation;
 //! - `dump`: writers of the run folder (CSV, extended XYZ, JSON);
 //! - `output`: the run folder itself.
 
@@ -25,6 +26,7 @@ pub mod integrate;
 pub mod output;
 pub mod pipeline;
 pub mod plot;
+pub mod relax;
 pub mod scenario;
 pub mod util;
 

@@ -51,6 +51,24 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Find the loaded static equilibrium by FIRE energy minimisation; writes a one-frame run folder
+    Relax {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Output folder (default runs/<name>-relaxed/)
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Replace the files of an existing --out folder
+        #[arg(long)]
+        force: bool,
+        /// Converged when every free force component is below this
+        #[arg(long, default_value_t = 1e-7)]
+        tolerance: f64,
+        #[arg(long, default_value_t = 500_000)]
+        max_steps: u64,
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Draw a run from its frames.xyz: a snapshot of the last frame, or a movie with --gif
     Render {
         /// The run folder (it must hold frames.xyz: run with --set output.frames=true)
@@ -80,6 +98,9 @@ fn main() -> ExitCode {
         Command::Run { scenario, out, force, quiet } => cli::run::run_command(&scenario, out, force, quiet),
         Command::Analyze { run_dir, reference, quiet } => {
             cli::analyze::analyze_command(&run_dir, reference, quiet)
+        }
+        Command::Relax { scenario, out, force, tolerance, max_steps, quiet } => {
+            cli::relax::relax_command(&scenario, out, force, tolerance, max_steps, quiet)
         }
         Command::Render { run_dir, gif, max_frames, quiet } => {
             cli::render::render_command(&run_dir, gif, max_frames, quiet)

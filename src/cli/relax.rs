@@ -1,0 +1,71 @@
+//! `cheerios relax FILE`: the loaded static equilibrium by FIRE energy minimisation, written
+//! as a one-frame run folder (the files of `run`; summary.json holds the FIRE report).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use super::{ScenarioArgs, BAD_INPUT, FAILED};
+use cheerios::output::RunFolder;
+use cheerios::relax::output::write_relaxed;
+use cheerios::relax::{relax, RelaxOptions};
+use cheerios::scenario::default_run_dir;
+use cheerios::{Scenario, Simulation};
+
+pub fn relax_command(
+    args: &ScenarioArgs,
+    out: Option<PathBuf>,
+    force: bool,
+    tolerance: f64,
+    max_steps: u64,
+    quiet: bool,
+) -> ExitCode {
+    let loaded = Scenario::load(&args.file, &args.set).and_then(|s| Simulation::new(&s).map(|sim| (s, sim)));
+    let (s, mut sim) = match loaded {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        eprintln!("error: --tolerance must be a positive number, got {tolerance}");
+        return ExitCode::from(BAD_INPUT);
+    }
+    let dir = out.unwrap_or_else(|| default_run_dir(&format!("{}-relaxed", s.name)));
+    let folder = match RunFolder::create(&dir, force) {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
+    let report = match relax(&mut sim, RelaxOptions { force_tolerance: tolerance, max_steps }) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: relaxation failed: {e}");
+            return ExitCode::from(FAILED);
+        }
+    };
+    if let Err(e) = write_relaxed(&sim, &folder, &report) {
+        eprintln!("error: cannot write {}: {e}", folder.dir.display());
+        return ExitCode::from(FAILED);
+    }
+    if !quiet {
+        println!("cheerios {} · {} (FIRE relaxation)", cheerios::VERSION, s.name);
+        println!(
+            "  {} in {} steps, largest free force {:.3e} (tolerance {:.1e}), energy {:.6}",
+            if report.converged { "converged" } else { "NOT converged" },
+            report.steps,
+            report.residual_force,
+            tolerance,
+            report.energy
+        );
+        println!("  wall {:.2} s; output {}", report.wall_seconds, folder.dir.display());
+    }
+    if report.converged {
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("error: not converged after {max_steps} steps (raise --max-steps or --tolerance)");
+        ExitCode::from(FAILED)
+    }
+}

@@ -1,0 +1,180 @@
+//! Static equilibria without dynamics: the loaded gel and its cylinders relaxed by FIRE energy
+//! minimisation over every bead position and every cylinder position, with each cylinder's
+//! weight as a dead load, far faster than waiting for damped dynamics to settle.
+//!
+//! - `fire`: the minimiser on flat degrees of freedom;
+//! - `output`: the relaxed state written as a one-frame run folder (the files of `run`).
+//!
+//! The energy minimised is U_gel + U_coupling + U_contact + sum_i W_i y_i; forces come from
+//! `Simulation::compute_forces`, the same code as the dynamics, with every velocity zero (so
+//! the viscous friction vanishes). Holds (`release_time`) are ignored: every cylinder is free.
+//! With Rapier contacts, cylinders that would overlap after a step are pushed apart along their
+//! line of centres (the contact is a constraint, not an energy).
+
+pub mod fire;
+pub mod output;
+
+use rapier2d_f64::math::Vector;
+use serde::Serialize;
+
+use crate::error::RunError;
+use crate::force::soft_contact;
+use crate::scenario::ContactModel;
+use crate::Simulation;
+use fire::{Fire, FireParams};
+
+#[derive(Debug, Clone, Copy)]
+pub struct RelaxOptions {
+    /// Converged when every free force component is below this.
+    pub force_tolerance: f64,
+    pub max_steps: u64,
+}
+
+impl Default for RelaxOptions {
+    fn default() -> Self {
+        Self { force_tolerance: 1e-7, max_steps: 500_000 }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct RelaxReport {
+    pub converged: bool,
+    pub steps: u64,
+    /// Largest free force component at the end.
+    pub residual_force: f64,
+    pub force_tolerance: f64,
+    /// Total energy of the minimum (gel + coupling + contact + weights' potential).
+    pub energy: f64,
+    pub wall_seconds: f64,
+}
+
+/// Minimises the simulation's energy in place; the state it leaves has zero velocities and
+/// forces evaluated at the final positions.
+pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, RunError> {
+    let started = std::time::Instant::now();
+    let nb = sim.gel.len();
+    let nc = sim.rigid.len();
+    let mut x = vec![0.0; 2 * (nb + nc)];
+    let mut mass = vec![sim.gel.mass; 2 * (nb + nc)];
+    for (i, p) in sim.gel.pos.iter().enumerate() {
+        x[2 * i] = p.x;
+        x[2 * i + 1] = p.y;
+    }
+    for i in 0..nc {
+        let s = sim.rigid.state(i);
+        x[2 * (nb + i)] = s.pos.x;
+        x[2 * (nb + i) + 1] = s.pos.y;
+        mass[2 * (nb + i)] = sim.rigid.cylinders[i].mass;
+        mass[2 * (nb + i) + 1] = sim.rigid.cylinders[i].mass;
+    }
+    // The MD step of FIRE obeys the same bound as the leap-frog (the gel's stiffest mode). Near
+    // the bound the stiffest modes ring and keep turning the power negative: on the default gel
+    // dt_max = 0.9 bound took 7,500 steps to 1e-7, 0.5-0.8 bound took 490-610; 0.7 is the middle.
+    let mut fire = Fire::new(FireParams::new(sim.dt, 0.7 * sim.dt_bound), x.len());
+    let mut f = vec![0.0; x.len()];
+    let mut steps = 0;
+    let (residual, energy) = loop {
+        load(sim, &x);
+        let energy = forces(sim, &mut f)?;
+        let residual = f.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        if !residual.is_finite() {
+            return Err(RunError::NonFinite {
+                step: steps,
+                time: 0.0,
+                particle: "a bead or cylinder".into(),
+                term: "FIRE relaxation".into(),
+                detail: "; the minimisation diverged".into(),
+            });
+        }
+        if residual < opts.force_tolerance || steps >= opts.max_steps {
+            break (residual, energy);
+        }
+        fire.step(&mut x, &f, &mass);
+        if sim.scenario.cylinders.contact == ContactModel::Rapier {
+            separate_overlaps(sim, nb, &mut x, &mut fire.vel);
+        }
+        steps += 1;
+    };
+    Ok(RelaxReport {
+        converged: residual < opts.force_tolerance,
+        steps,
+        residual_force: residual,
+        force_tolerance: opts.force_tolerance,
+        energy,
+        wall_seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Puts the flat positions into the gel and the Rapier bodies, all at rest.
+fn load(sim: &mut Simulation, x: &[f64]) {
+    let nb = sim.gel.len();
+    for (i, p) in sim.gel.pos.iter_mut().enumerate() {
+        *p = Vector::new(x[2 * i], x[2 * i + 1]);
+    }
+    sim.gel.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
+    for i in 0..sim.rigid.len() {
+        let mut s = sim.rigid.state(i);
+        s.pos = Vector::new(x[2 * (nb + i)], x[2 * (nb + i) + 1]);
+        s.vel = Vector::ZERO;
+        s.omega = 0.0;
+        sim.rigid.set_state(i, s);
+    }
+}
+
+/// Free forces (masked by mobility) into `f`; returns the total energy.
+fn forces(sim: &mut Simulation, f: &mut [f64]) -> Result<f64, RunError> {
+    sim.compute_forces()?;
+    let nb = sim.gel.len();
+    for (i, (force, m)) in sim.gel.force.iter().zip(&sim.gel.mobility).enumerate() {
+        f[2 * i] = force.x * m.x;
+        f[2 * i + 1] = force.y * m.y;
+    }
+    let states = sim.rigid.states();
+    let mut contact = vec![Vector::ZERO; states.len()];
+    let mut energy = sim.energies.gel + sim.energies.coupling;
+    if sim.scenario.cylinders.contact == ContactModel::Soft {
+        let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
+        energy += soft_contact::accumulate(
+            &pos,
+            &sim.radii(),
+            sim.scenario.cylinders.cutoff_factor,
+            sim.gel.period,
+            &mut contact,
+        );
+    }
+    for (i, c) in sim.rigid.cylinders.iter().enumerate() {
+        let total = sim.gel_force[i] + contact[i] - Vector::new(0.0, c.weight);
+        f[2 * (nb + i)] = total.x;
+        f[2 * (nb + i) + 1] = total.y;
+        energy += c.weight * states[i].pos.y;
+    }
+    Ok(energy)
+}
+
+/// Rapier contacts as a constraint: overlapping pairs are moved apart symmetrically along the
+/// line of centres and lose their approaching velocity.
+fn separate_overlaps(sim: &Simulation, nb: usize, x: &mut [f64], v: &mut [f64]) {
+    let n = sim.rigid.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            let (a, b) = (2 * (nb + i), 2 * (nb + j));
+            let d = Vector::new(x[b] - x[a], x[b + 1] - x[a + 1]);
+            let r = d.length();
+            let overlap = sim.rigid.cylinders[i].radius + sim.rigid.cylinders[j].radius - r;
+            if overlap > 0.0 && r > 0.0 {
+                let nrm = d / r;
+                for (k, sign) in [(a, -0.5), (b, 0.5)] {
+                    x[k] += sign * overlap * nrm.x;
+                    x[k + 1] += sign * overlap * nrm.y;
+                }
+                let closing = (Vector::new(v[b], v[b + 1]) - Vector::new(v[a], v[a + 1])).dot(nrm);
+                if closing < 0.0 {
+                    for (k, sign) in [(a, 0.5), (b, -0.5)] {
+                        v[k] += sign * closing * nrm.x;
+                        v[k + 1] += sign * closing * nrm.y;
+                    }
+                }
+            }
+        }
+    }
+}

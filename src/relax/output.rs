@@ -1,0 +1,64 @@
+//! A relaxed state written as a run folder with the files of `run` (one output frame):
+//! `scenario.toml`, `cylinders.csv`, `surface.csv`, `frames.xyz` when asked for, and
+//! `summary.json`, which also records the FIRE report under `relax`.
+
+use serde_json::Value;
+
+use super::RelaxReport;
+use crate::compute::{neighbour_gaps, Outcome};
+use crate::error::RunError;
+use crate::output::{RunFolder, Summary};
+use crate::pipeline::{Observation, RunReport, StopReason};
+use crate::Simulation;
+
+/// Writes the folder from the relaxed simulation (call right after `relax`).
+pub fn write_relaxed(sim: &Simulation, folder: &RunFolder, relax: &RelaxReport) -> Result<(), RunError> {
+    let scenario = &sim.scenario;
+    folder.write_scenario(scenario)?;
+    let mut dumps = folder.dumps(scenario)?;
+    let states = sim.rigid.states();
+    let clusters = sim.clusters();
+    let pos: Vec<_> = states.iter().map(|s| s.pos).collect();
+    let gaps = neighbour_gaps(&pos, &sim.radii(), sim.gel.period);
+    let cluster_count = clusters.iter().max().map_or(0, |m| m + 1);
+    // A static equilibrium: one cluster is complete coalescence, several are arrested.
+    let outcome = if cluster_count <= 1 { Outcome::Complete } else { Outcome::Arrested };
+    let obs = Observation {
+        time: sim.time,
+        step: sim.step,
+        states: &states,
+        gel_force: &sim.gel_force,
+        clusters: &clusters,
+        cluster_count,
+        gaps: &gaps,
+        outcome,
+        is_output: true,
+        is_frame: true,
+    };
+    let report = RunReport {
+        outcome,
+        stopped_because: StopReason::Duration,
+        outcome_time: Some(sim.time),
+        steps: relax.steps,
+        simulated_time: sim.time,
+        wall_seconds: relax.wall_seconds,
+        steps_per_second: relax.steps as f64 / relax.wall_seconds.max(1e-9),
+        bead_steps_per_second: (relax.steps as f64 * sim.gel.len() as f64) / relax.wall_seconds.max(1e-9),
+        clusters: clusters.clone(),
+        cluster_count,
+        final_gaps: gaps.clone(),
+        final_x: pos.iter().map(|p| p.x).collect(),
+    };
+    for d in dumps.iter_mut() {
+        d.observe(sim, &obs)?;
+        d.finish(sim, &report)?;
+    }
+    let mut summary = serde_json::to_value(Summary::new(sim, &Ok(report))).expect("a summary serialises");
+    if let Value::Object(map) = &mut summary {
+        map.insert("stopped_because".into(), Value::String("relaxed".into()));
+        map.insert("relax".into(), serde_json::to_value(relax).expect("a report serialises"));
+    }
+    let text = serde_json::to_string_pretty(&summary).expect("JSON serialises");
+    std::fs::write(folder.dir.join("summary.json"), text + "\n")?;
+    Ok(())
+}
