@@ -93,7 +93,7 @@ fn two_cylinder_coalescence_law_is_linear_and_matches_the_prediction() {
 fn bad_run_folders_are_refused_with_the_file_named() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("nope");
-    let e = analyze(&missing, ReferenceSource::Simulate).err().expect("a missing folder is refused");
+    let e = analyze(&missing, ReferenceSource::Simulate).expect_err("a missing folder is refused");
     assert!(e.to_string().contains("nope"), "{e}");
 
     let run = dir.path().join("run");
@@ -101,14 +101,14 @@ fn bad_run_folders_are_refused_with_the_file_named() {
     let surface = run.join("surface.csv");
     let good = std::fs::read_to_string(&surface).unwrap();
     std::fs::remove_file(&surface).unwrap();
-    let e = analyze(&run, ReferenceSource::Simulate).err().expect("no surface.csv is refused");
+    let e = analyze(&run, ReferenceSource::Simulate).expect_err("no surface.csv is refused");
     assert!(e.to_string().contains("surface.csv"), "{e}");
     let (code, _, err) = common::cheerios(&["analyze", run.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("surface.csv"), "{err}");
 
     std::fs::write(&surface, good.replace("39.7", "3x.7")).unwrap();
-    let e = analyze(&run, ReferenceSource::Simulate).err().expect("a corrupt CSV is refused");
+    let e = analyze(&run, ReferenceSource::Simulate).expect_err("a corrupt CSV is refused");
     assert!(e.to_string().contains("surface.csv") && e.to_string().contains("row"), "{e}");
     std::fs::write(run.join("cylinders.csv"), "t,id\n1,0\n").unwrap();
     let (code, _, err) = common::cheerios(&["analyze", run.to_str().unwrap()]);

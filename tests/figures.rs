@@ -38,7 +38,7 @@ fn figures_of_a_pair_run_have_their_sizes() {
     let opts = MovieOptions { width: 480, max_frames: 5, frame_delay_ms: 50 };
     let mut calls = 0;
     let n = render_gif(&run.join("frames.xyz"), &gif, "pair", &opts, &mut |_, _| calls += 1).unwrap();
-    assert!(n >= 2 && n <= 6 && calls == n, "{n} frames, {calls} progress calls");
+    assert!((2..=6).contains(&n) && calls == n, "{n} frames, {calls} progress calls");
     let b = std::fs::read(&gif).unwrap();
     assert_eq!(&b[..3], b"GIF");
     assert_eq!(u16::from_le_bytes([b[6], b[7]]) as u32, 480);
