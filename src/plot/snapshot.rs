@@ -20,7 +20,7 @@ pub struct Snapshot<'a> {
 }
 
 /// Pixels reserved around the plot area: axes on the left and bottom, colour bar on the right.
-const LEFT: u32 = 90;
+const LEFT: u32 = 110;
 const BOTTOM: u32 = 70;
 const TOP: u32 = 60;
 const RIGHT: u32 = 150;
@@ -32,13 +32,14 @@ impl<'a> Snapshot<'a> {
             frame.beads.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.0), b.max(p.0)));
         let y1 = frame.beads.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
         let rmax = frame.cylinders.iter().map(|c| c.2).fold(0.0, f64::max);
-        let top = frame.cylinders.iter().map(|c| c.1 + c.2).fold(y1, f64::max);
+        // The envelope (about 0.9 sigma) must fit above the cylinders too.
+        let top = frame.cylinders.iter().map(|c| c.1 + c.2.max(c.3)).fold(y1, f64::max);
         Self {
             frame,
             title,
             dy_scale,
             x_range: (x0 - 1.0, x1 + 1.0),
-            y_range: (-1.0, top.max(y1 + 2.0 * rmax) + 3.0),
+            y_range: (-6.0, top.max(y1 + 2.0 * rmax) + 1.0),
         }
     }
 
@@ -69,6 +70,7 @@ impl Figure for Snapshot<'_> {
         let mut chart = ChartBuilder::on(&plot)
             .caption(&self.title, caption())
             .margin_right(10)
+            .margin_left(15)
             .x_label_area_size(BOTTOM)
             .y_label_area_size(LEFT)
             .build_cartesian_2d(self.x_range.0..self.x_range.1, self.y_range.0..self.y_range.1)
@@ -117,8 +119,8 @@ impl Figure for Snapshot<'_> {
                     .map_err(err)?;
             }
         }
-        // Scale bar: 10 bead units, top left.
-        let (x0, y1) = (self.x_range.0 + 2.0, self.y_range.1 - 1.5);
+        // Scale bar and key in the strip below the gel (the region starts 6 units below y = 0).
+        let (x0, y1) = (self.x_range.0 + 2.0, self.y_range.0 + 2.5);
         chart
             .draw_series(LineSeries::new([(x0, y1), (x0 + 10.0, y1)], BLACK.stroke_width(4)))
             .map_err(err)?;
@@ -131,7 +133,7 @@ impl Figure for Snapshot<'_> {
             .map_err(err)?;
         chart
             .draw_series(std::iter::once(Text::new(
-                "solid: cylinder radius R;  dashed: gel exclusion envelope",
+                "solid: radius R;  dashed: exclusion envelope (nearest bead)",
                 (x0 + 30.0, y1 + 0.8),
                 (FONT, 22).into_font(),
             )))
