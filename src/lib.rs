@@ -10,6 +10,7 @@
 //! - `pipeline`: `Simulation`, its step as named stages, and the run loop with observers;
 //! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3);
 //! - `compute`: observables (surface profile, gaps, clusters, outcome);
+//! - `report`: `cheerios reproduce`, every simulated result of the paper and REPORT.md;
 //! - `relax`: static equilibria by FIRE energy minimisation;
 //! - `dump`: writers of the run folder (CSV, extended XYZ, JSON);
 //! - `output`: the run folder itself.
@@ -27,6 +28,7 @@ pub mod output;
 pub mod pipeline;
 pub mod plot;
 pub mod relax;
+pub mod report;
 pub mod scenario;
 pub mod util;
 

@@ -6,7 +6,7 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use cli::ScenarioArgs;
+use cli::{OutputArgs, ScenarioArgs};
 
 #[derive(Parser)]
 #[command(
@@ -25,12 +25,8 @@ enum Command {
     Run {
         #[command(flatten)]
         scenario: ScenarioArgs,
-        /// Output folder (default runs/<name>/, or runs/<name>-2/, ... when taken)
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Replace the files of an existing --out folder
-        #[arg(long)]
-        force: bool,
+        #[command(flatten)]
+        output: OutputArgs,
         /// No progress bar and no summary
         #[arg(long, short)]
         quiet: bool,
@@ -55,12 +51,9 @@ enum Command {
     Relax {
         #[command(flatten)]
         scenario: ScenarioArgs,
-        /// Output folder (default runs/<name>-relaxed/)
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Replace the files of an existing --out folder
-        #[arg(long)]
-        force: bool,
+        /// --out defaults to runs/<name>-relaxed/
+        #[command(flatten)]
+        output: OutputArgs,
         /// Converged when every free force component is below this
         #[arg(long, default_value_t = 1e-7)]
         tolerance: f64,
@@ -68,6 +61,21 @@ enum Command {
         max_steps: u64,
         #[arg(long, short)]
         quiet: bool,
+    },
+    /// Regenerate every simulated result of the paper and write REPORT.md
+    Reproduce {
+        /// A reduced version (sensitivity pairs at gap 4) that takes a few minutes
+        #[arg(long)]
+        quick: bool,
+        /// Report folder
+        #[arg(long, default_value = "report")]
+        out: PathBuf,
+        /// Replace an existing report folder
+        #[arg(long)]
+        force: bool,
+        /// Folder holding single.toml, pair.toml and paper-*.toml
+        #[arg(long, default_value = "scenarios")]
+        scenarios: PathBuf,
     },
     /// Draw a run from its frames.xyz: a snapshot of the last frame, or a movie with --gif
     Render {
@@ -95,12 +103,17 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Check { scenario } => cli::run::check(&scenario),
-        Command::Run { scenario, out, force, quiet } => cli::run::run_command(&scenario, out, force, quiet),
+        Command::Run { scenario, output, quiet } => {
+            cli::run::run_command(&scenario, output.out, output.force, quiet)
+        }
         Command::Analyze { run_dir, reference, quiet } => {
             cli::analyze::analyze_command(&run_dir, reference, quiet)
         }
-        Command::Relax { scenario, out, force, tolerance, max_steps, quiet } => {
-            cli::relax::relax_command(&scenario, out, force, tolerance, max_steps, quiet)
+        Command::Relax { scenario, output, tolerance, max_steps, quiet } => {
+            cli::relax::relax_command(&scenario, output.out, output.force, tolerance, max_steps, quiet)
+        }
+        Command::Reproduce { quick, out, force, scenarios } => {
+            cli::reproduce::reproduce_command(out, quick, force, scenarios)
         }
         Command::Render { run_dir, gif, max_frames, quiet } => {
             cli::render::render_command(&run_dir, gif, max_frames, quiet)

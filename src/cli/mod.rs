@@ -3,6 +3,7 @@
 pub mod analyze;
 pub mod relax;
 pub mod render;
+pub mod reproduce;
 pub mod run;
 
 use std::path::PathBuf;
@@ -18,4 +19,15 @@ pub struct ScenarioArgs {
     /// Override a field, e.g. --set gel.stiffness=500 (repeatable)
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+}
+
+/// Where a command writes its run folder.
+#[derive(clap::Args)]
+pub struct OutputArgs {
+    /// Output folder (default runs/<name>/, or runs/<name>-2/, ... when taken)
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace the files of an existing --out folder
+    #[arg(long)]
+    pub force: bool,
 }

@@ -1,8 +1,10 @@
 //! Damped leap-frog for x'' = F/m - b x' (MODEL.md, "Time stepping"): second order in dt,
 //! with the damping centred on the half steps so that it is second order too.
 //!
-//!     v(n+1/2) = [ (1 - b dt/2) v(n-1/2) + dt F(n)/m ] / (1 + b dt/2)
-//!     x(n+1)   = x(n) + dt v(n+1/2)
+//! ```text
+//! v(n+1/2) = [ (1 - b dt/2) v(n-1/2) + dt F(n)/m ] / (1 + b dt/2)
+//! x(n+1)   = x(n) + dt v(n+1/2)
+//! ```
 //!
 //! Fixed components (walls, dish) have mobility 0 and never move.
 

@@ -134,7 +134,7 @@ impl Figure for Snapshot<'_> {
         chart
             .draw_series(std::iter::once(Text::new(
                 "solid: radius R;  dashed: exclusion envelope (nearest bead)",
-                (x0 + 30.0, y1 + 0.8),
+                (x0 + 0.35 * (self.x_range.1 - self.x_range.0), y1 + 0.8),
                 (FONT, 22).into_font(),
             )))
             .map_err(err)?;
