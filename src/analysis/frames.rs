@@ -80,6 +80,9 @@ impl FrameReader {
                 other => return Err(self.fail(&format!("unknown species `{other}`"))),
             }
         }
+        if keep && frame.beads.is_empty() {
+            return Err(self.fail("a frame without beads"));
+        }
         Ok(Some(frame))
     }
 }

@@ -45,6 +45,7 @@ impl<'a> Snapshot<'a> {
 
     /// A pixel size with equal scales in x and y for a given width.
     pub fn size_for_width(&self, width: u32) -> (u32, u32) {
+        let width = width.max(LEFT + RIGHT + 100);
         let plot_w = (width - LEFT - RIGHT) as f64;
         let scale = plot_w / (self.x_range.1 - self.x_range.0);
         (width, (scale * (self.y_range.1 - self.y_range.0)) as u32 + TOP + BOTTOM)
@@ -66,7 +67,7 @@ pub fn diverging(v: f64) -> RGBColor {
 impl Figure for Snapshot<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let (w, h) = root.dim_in_pixel();
-        let (plot, bar) = root.split_horizontally(w - RIGHT + 20);
+        let (plot, bar) = root.split_horizontally(w.saturating_sub(RIGHT) + 20);
         let mut chart = ChartBuilder::on(&plot)
             .caption(&self.title, caption())
             .margin_right(10)
@@ -84,7 +85,7 @@ impl Figure for Snapshot<'_> {
             .label_style(tick_label())
             .draw()
             .map_err(err)?;
-        let scale = (w - LEFT - RIGHT) as f64 / (self.x_range.1 - self.x_range.0);
+        let scale = w.saturating_sub(LEFT + RIGHT).max(1) as f64 / (self.x_range.1 - self.x_range.0);
         let f = self.frame;
         let bead_px = ((0.9 * f.bead_radius * scale).round() as i32).max(1);
         let ds = self.dy_scale.max(1e-300);
