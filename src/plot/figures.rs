@@ -23,31 +23,37 @@ pub fn draw_for_run(a: &Analysis, dir: &Path) -> Result<Vec<PathBuf>, String> {
     } else {
         title("Fig. 2B: lone-cylinder profile")
     };
-    out.extend(save(
-        &ProfileFigure { profile: &a.reference.profile, title: profile_title },
-        &dir.join("fig2b_profile"),
-        FIGURE_SIZE,
-    )?);
+    let mut put = |fig: &dyn Fn(&Path) -> Result<Vec<PathBuf>, String>, stem: &str| -> Result<(), String> {
+        out.extend(fig(&dir.join(stem))?);
+        Ok(())
+    };
+    put(
+        &|p| {
+            save(
+                &ProfileFigure { profile: &a.reference.profile, title: profile_title.clone() },
+                p,
+                FIGURE_SIZE,
+            )
+        },
+        "fig2b_profile",
+    )?;
     if let Some(d) = &a.depth_vs_gap {
-        out.extend(save(
-            &DepthFigure { depth: d, title: title("Fig. 2C: settling depth against gap") },
-            &dir.join("fig2c_depth"),
-            FIGURE_SIZE,
-        )?);
+        let title = title("Fig. 2C: settling depth against gap");
+        put(&|p| save(&DepthFigure { depth: d, title: title.clone() }, p, FIGURE_SIZE), "fig2c_depth")?;
     }
     if let Some(l) = &a.coalescence {
-        out.extend(save(
-            &CoalescenceFigure { law: l, title: title("Fig. 2D: coalescence law") },
-            &dir.join("fig2d_coalescence"),
-            FIGURE_SIZE,
-        )?);
+        let title = title("Fig. 2D: coalescence law");
+        put(
+            &|p| save(&CoalescenceFigure { law: l, title: title.clone() }, p, FIGURE_SIZE),
+            "fig2d_coalescence",
+        )?;
     }
     if let Some(h) = &a.clusters {
-        out.extend(save(
-            &SpacetimeFigure { history: h, title: title("Fig. 3: space-time plot") },
-            &dir.join("fig3_spacetime"),
-            FIGURE_SIZE,
-        )?);
+        let title = title("Fig. 3: space-time plot");
+        put(
+            &|p| save(&SpacetimeFigure { history: h, title: title.clone() }, p, FIGURE_SIZE),
+            "fig3_spacetime",
+        )?;
     }
     let xyz = dir.join("frames.xyz");
     if xyz.is_file() {
