@@ -273,8 +273,21 @@ fn sensitivity_table(o: &mut String, rows: &[SensitivityRow]) {
             r.r_squared,
             r.settling_depth,
             depth_rel,
-            opt(r.coalescence_time, 0),
+            r.coalescence_time.map_or_else(
+                || format!("no contact by t = {:.0} (gap {:.1} then)", r.final_time, r.final_gap),
+                |t| format!("{t:.0}")
+            ),
             t_rel
+        );
+    }
+    if rows.iter().any(|r| r.coalescence_time.is_none()) {
+        let _ = writeln!(
+            o,
+            "\nA row without a coalescence time: the pair had not touched when the run ended; the gap \
+             it had then says whether it was still closing or drifting apart. A lattice whose gel needs \
+             relaxing before loading (summary.json, `gel_relaxation.steps` > 0) is pre-stressed, and \
+             the pre-stress sag pulls cylinders towards the middle or the walls (MODEL.md, \"Stress-free \
+             by default\")."
         );
     }
     let _ = writeln!(

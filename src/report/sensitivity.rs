@@ -5,6 +5,8 @@
 use serde::Serialize;
 
 use super::{run_study, ReproduceOptions};
+use crate::analysis::disks;
+use crate::analysis::run_data::RunData;
 
 /// One variant: a label and the `--set` overrides that make it.
 pub struct Variant {
@@ -46,6 +48,16 @@ pub struct SensitivityRow {
     /// Time for two cylinders at the study's gap to touch (None if they did not).
     pub coalescence_time: Option<f64>,
     pub gap: f64,
+    /// Gap and time at the end of the pair run (the pair may also drift apart).
+    pub final_gap: f64,
+    pub final_time: f64,
+}
+
+/// Edge-to-edge gap of a two-cylinder run at its last output time.
+fn final_gap(dir: &std::path::Path) -> Result<f64, String> {
+    let data = RunData::read(dir).map_err(|e| e.to_string())?;
+    let d = disks(&data);
+    Ok(((d[1].x - d[0].x).powi(2) + (d[1].y - d[0].y).powi(2)).sqrt() - d[0].radius - d[1].radius)
 }
 
 /// The pair gap of the coalescence-time column: pair.toml's 10, or 4 with --quick.
@@ -81,6 +93,8 @@ pub fn sensitivity(
             settling_depth: p.settling_depth,
             coalescence_time: pair.analysis.coalescence.as_ref().and_then(|c| c.contact_time),
             gap,
+            final_gap: final_gap(&pair.dir)?,
+            final_time: pair.analysis.final_time,
         });
     }
     Ok(rows)
