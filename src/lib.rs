@@ -13,7 +13,8 @@
 //! - `report`: `cheerios reproduce`, every simulated result of the paper and REPORT.md;
 //! - `relax`: static equilibria by FIRE energy minimisation;
 //! - `dump`: writers of the run folder (CSV, extended XYZ, JSON);
-//! - `output`: the run folder itself.
+//! - `output`: the run folder itself;
+//! - `sweep`: parameter sweeps over a grid (parallel, resumable) and their phase diagram.
 
 pub mod analysis;
 pub mod compute;
@@ -30,6 +31,7 @@ pub mod plot;
 pub mod relax;
 pub mod report;
 pub mod scenario;
+pub mod sweep;
 pub mod util;
 
 pub use error::{InputError, RunError};

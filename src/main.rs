@@ -1,4 +1,4 @@
-//! The `cheerios` command line: `run`, `check`, `analyze`, `render`, `relax`, `reproduce`.
+//! The `cheerios` command line: `run`, `sweep`, `check`, `analyze`, `render`, `relax`, `reproduce`.
 
 mod cli;
 
@@ -31,6 +31,9 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Run a scenario over a grid of parameters (parallel, resumable): run folders,
+    /// sweep.csv and a phase diagram
+    Sweep(cli::sweep::SweepArgs),
     /// Validate a scenario and print it fully resolved
     Check {
         #[command(flatten)]
@@ -118,5 +121,6 @@ fn main() -> ExitCode {
         Command::Render { run_dir, gif, max_frames, quiet } => {
             cli::render::render_command(&run_dir, gif, max_frames, quiet)
         }
+        Command::Sweep(args) => cli::sweep::sweep_command(&args),
     }
 }

@@ -5,6 +5,7 @@ pub mod relax;
 pub mod render;
 pub mod reproduce;
 pub mod run;
+pub mod sweep;
 
 use std::path::PathBuf;
 

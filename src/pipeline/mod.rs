@@ -56,11 +56,19 @@ pub struct Simulation {
     gel_terms: Vec<Box<dyn GelForce>>,
     pub coupling: Coupling,
     pub rigid: RigidWorld,
-    friction: Box<dyn FrictionModel>,
+    /// One friction model per cylinder (per-cylinder overrides; a model may hold state).
+    friction: Vec<Box<dyn FrictionModel>>,
     /// Per cylinder, this step: sites for the coupling, the gel's force, the friction force.
     sites: Vec<Site>,
     pub gel_force: Vec<Vector>,
     pub friction_force: Vec<Vector>,
+    pub friction_torque: Vec<f64>,
+    /// Power of friction on each cylinder, bead reactions included (always <= 0).
+    pub friction_power: Vec<f64>,
+    /// Whether static friction holds each cylinder this step.
+    pub stuck: Vec<bool>,
+    /// Load-weighted distance from each centre to the beads it touches (the rolling radius).
+    pub contact_radius: Vec<Option<f64>>,
     pub states: Vec<CylinderState>,
     reactions: Vec<(u32, Vector)>,
     pub energies: Energies,
@@ -72,6 +80,8 @@ pub struct Simulation {
     pub relaxation: Relaxation,
     released: bool,
     pub outcome: OutcomeTracker,
+    /// x range of the beads: a cylinder centre outside it has left the gel.
+    gel_span: (f64, f64),
 }
 
 impl Simulation {
@@ -84,14 +94,15 @@ impl Simulation {
             .ok_or_else(|| invalid(scenario, "gel.stiffness", "no stable bond length".into()))?;
         let spacing = if g.prestressed { l } else { r0 };
         let built = lattice::build(g.lattice, spacing, g.width, g.depth, g.walls);
-        let bonds = BondTerm {
-            rest: built.bond_scale.iter().map(|s| s * l).collect(),
-            pairs: built.bonds.clone(),
-            stiffness: g.stiffness,
-            lj_length: l,
-            period: built.info.period,
-        };
-        let mut gel = Gel::from_lattice(built, g.bead_mass, g.damping, g.gravity);
+        let bonds = BondTerm::new(
+            built.bonds.clone(),
+            built.bond_scale.iter().map(|s| s * l).collect(),
+            g.stiffness,
+            l,
+            built.info.period,
+            built.pos.len(),
+        );
+        let gel = Gel::from_lattice(built, g.bead_mass, g.damping, g.gravity);
         let dt = scenario.run.dt;
 
         // Stability: the power-iteration estimate converges from below, so keep a 5 % margin.
@@ -140,10 +151,14 @@ impl Simulation {
                 hold_x: hold,
                 period: gel.period,
             }),
-            friction: friction::build(&scenario.friction),
+            friction: specs.iter().map(|s| friction::build(&s.friction)).collect(),
             sites: Vec::new(),
             gel_force: vec![Vector::ZERO; specs.len()],
             friction_force: vec![Vector::ZERO; specs.len()],
+            friction_torque: vec![0.0; specs.len()],
+            friction_power: vec![0.0; specs.len()],
+            stuck: vec![false; specs.len()],
+            contact_radius: vec![None; specs.len()],
             states: Vec::new(),
             reactions: Vec::new(),
             energies: Energies::default(),
@@ -154,10 +169,11 @@ impl Simulation {
             relaxation: Relaxation { steps: 0, residual_force: 0.0, converged: true },
             released: !hold,
             outcome: OutcomeTracker::new(scenario.run.arrest_speed, scenario.run.arrest_time),
-            gel: {
-                gel.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
-                gel
-            },
+            gel_span: gel
+                .pos
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.x), hi.max(p.x))),
+            gel,
         };
         sim.relaxation = sim.relax_gel(g.relax_tolerance, g.relax_max_steps);
         // The cylinders start above the relaxed surface.
@@ -213,7 +229,7 @@ impl Simulation {
     /// Stages 4-5: move the cylinders (Rapier) and the beads (leap-frog) with those forces.
     pub fn advance(&mut self) -> Result<(), RunError> {
         self.rigid_step();
-        self.gel_step();
+        self.gel_step()?;
         self.step += 1;
         self.time = self.step as f64 * self.dt;
         self.check_state()
@@ -268,7 +284,6 @@ impl Simulation {
                 &mut contact_force,
             );
         }
-        self.reactions.clear();
         let mut first = 0;
         for (i, &contact) in contact_force.iter().enumerate() {
             let count =
@@ -283,24 +298,61 @@ impl Simulation {
                 contacts: &self.coupling.contacts[first..first + count],
                 bead_pos: &self.gel.pos,
                 bead_vel: &self.gel.vel,
+                period: self.gel.period,
                 dt: self.dt,
             };
             first += count;
-            let out = self.friction.apply(&input, &mut self.reactions);
+            self.reactions.clear();
+            let out = self.friction[i].apply(&input, &mut self.reactions);
+            self.contact_radius[i] = friction::contact_radius(&input);
+            let mut power = out.power(&self.states[i]);
+            for &(bead, f) in &self.reactions {
+                power += f.dot(self.gel.vel[bead as usize]);
+                self.gel.force[bead as usize] += f;
+            }
+            self.friction_power[i] = power;
             self.friction_force[i] = out.force;
+            self.friction_torque[i] = out.torque;
+            self.stuck[i] = out.stick;
+            if out.stick {
+                self.rigid.stop_x(i);
+            }
             self.rigid.set_force(i, self.gel_force[i] + contact + out.force, out.torque);
         }
-        for &(bead, f) in &self.reactions {
-            self.gel.force[bead as usize] += f;
-        }
+    }
+
+    /// Slip ratio of cylinder i: (v_x + omega r_c) / v_x, r_c its contact radius; 0 when it
+    /// rolls without slipping, 1 when it slides without turning. None at rest or off the gel.
+    pub fn slip_ratio(&self, i: usize) -> Option<f64> {
+        let s = self.states[i];
+        let r = self.contact_radius[i]?;
+        (s.vel.x.abs() > 1e-12).then(|| (s.vel.x + s.omega * r) / s.vel.x)
     }
 
     fn rigid_step(&mut self) {
         self.rigid.step();
     }
 
-    fn gel_step(&mut self) {
-        leapfrog_step(&mut self.gel, self.dt);
+    /// The leap-frog; a bead that jumps by half a spacing in one step means the integration has
+    /// gone unstable, and the run stops there rather than fling beads across the domain.
+    fn gel_step(&mut self) -> Result<(), RunError> {
+        let (moved, bead) = leapfrog_step(&mut self.gel, self.dt);
+        if moved.is_nan() || moved > 0.5 * self.gel.lattice.spacing {
+            return Err(RunError::Unstable {
+                step: self.step,
+                time: self.time,
+                particle: format!(
+                    "bead {bead} at ({:.4}, {:.4})",
+                    self.gel.pos[bead].x, self.gel.pos[bead].y
+                ),
+                term: "leap-frog".into(),
+                detail: format!(
+                    ": it moved {moved:.3e} in one step (more than half a lattice spacing), so the run is \
+                     unstable; try a smaller run.dt or lighter cylinders"
+                ),
+            });
+        }
+        Ok(())
     }
 
     fn check_energy(&self, term: &str, energy: f64) -> Result<(), RunError> {
@@ -309,9 +361,9 @@ impl Simulation {
         }
         let bead = (0..self.gel.len())
             .find(|&i| !(self.gel.force[i].is_finite() && self.gel.pos[i].is_finite()))
-            .map(|i| format!("bead {i} at {:?}", self.gel.pos[i]))
+            .map(|i| format!("bead {i} at ({:.4}, {:.4})", self.gel.pos[i].x, self.gel.pos[i].y))
             .unwrap_or_else(|| "a bead".into());
-        Err(RunError::NonFinite {
+        Err(RunError::Unstable {
             step: self.step,
             time: self.time,
             particle: bead,
@@ -321,7 +373,7 @@ impl Simulation {
     }
 
     fn check_state(&self) -> Result<(), RunError> {
-        let err = |particle: String, term: &str| RunError::NonFinite {
+        let err = |particle: String, term: &str| RunError::Unstable {
             step: self.step,
             time: self.time,
             particle,
@@ -337,6 +389,20 @@ impl Simulation {
             let s = self.rigid.state(i);
             if !(s.pos.is_finite() && s.vel.is_finite() && s.angle.is_finite() && s.omega.is_finite()) {
                 return Err(err(format!("cylinder {i}"), "Rapier step"));
+            }
+            // Off the gel (past a side wall, or below the dish) nothing holds a cylinder: it
+            // would fall for ever and turn the run's outcome into nonsense.
+            let (lo, hi) = self.gel_span;
+            if self.gel.period.is_none() && !(lo..=hi).contains(&s.pos.x) || s.pos.y < 0.0 {
+                return Err(RunError::LeftGel {
+                    step: self.step,
+                    time: self.time,
+                    cylinder: i,
+                    x: s.pos.x,
+                    y: s.pos.y,
+                    lo,
+                    hi,
+                });
             }
         }
         Ok(())

@@ -78,7 +78,7 @@ pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, Ru
         let energy = forces(sim, &mut f)?;
         let residual = f.iter().map(|v| v.abs()).fold(0.0, f64::max);
         if !residual.is_finite() {
-            return Err(RunError::NonFinite {
+            return Err(RunError::Unstable {
                 step: steps,
                 time: 0.0,
                 particle: "a bead or cylinder".into(),
