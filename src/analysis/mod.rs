@@ -23,7 +23,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 use crate::compute::SurfacePoint;
-use crate::scenario::Walls;
+use crate::scenario::{FrictionKind, Walls};
 use clusters::{cluster_history, ClusterHistory};
 use coalescence::{coalescence_law, CoalescenceLaw, LawInput};
 use depth::{depth_vs_gap, DepthInput, DepthVsGap};
@@ -174,6 +174,12 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
             decay_length: fit.decay_length,
             amplitude: fit.amplitude,
         });
+        if s.friction.model != FrictionKind::Viscous {
+            notes.push(format!(
+                "the predicted Fig. 2D slope assumes viscous friction (drift F / zeta); this run uses {:?}",
+                s.friction.model
+            ));
+        }
         (keep(law, "coalescence law", &mut notes), keep(depth, "depth against gap", &mut notes))
     } else {
         (None, None)

@@ -6,8 +6,11 @@
 //! - `output`: the relaxed state written as a one-frame run folder (the files of `run`).
 //!
 //! The energy minimised is U_gel + U_coupling + U_contact + sum_i W_i y_i; forces come from
-//! `Simulation::compute_forces`, the same code as the dynamics, with every velocity zero (so
-//! the viscous friction vanishes). Holds (`release_time`) are ignored: every cylinder is free.
+//! `Simulation::compute_forces`, the same code as the dynamics, with every velocity zero.
+//! Friction is left out of the cylinders' forces whatever the model: the result is an
+//! equilibrium of the frictionless energy (viscous and velocity-dependent models only change
+//! how it is reached; static friction could also hold states this does not find).
+//! Holds (`release_time`) are ignored: every cylinder is free.
 //! With Rapier contacts, cylinders that would overlap after a step are pushed apart along their
 //! line of centres (the contact is a constraint, not an energy).
 
