@@ -8,11 +8,15 @@
 //! - `integrate`: the gel's damped leap-frog and its stability bound;
 //! - `dynamics`: the cylinders in Rapier and the friction models;
 //! - `pipeline`: `Simulation`, its step as named stages, and the run loop with observers;
+//! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3);
 //! - `compute`: observables (surface profile, gaps, clusters, outcome);
+//! - `report`: `cheerios reproduce`, every simulated result of the paper and REPORT.md;
+//! - `relax`: static equilibria by FIRE energy minimisation;
 //! - `dump`: writers of the run folder (CSV, extended XYZ, JSON);
 //! - `output`: the run folder itself;
 //! - `sweep`: parameter sweeps over a grid (parallel, resumable) and their phase diagram.
 
+pub mod analysis;
 pub mod compute;
 pub mod dump;
 pub mod dynamics;
@@ -24,6 +28,8 @@ pub mod integrate;
 pub mod output;
 pub mod pipeline;
 pub mod plot;
+pub mod relax;
+pub mod report;
 pub mod scenario;
 pub mod sweep;
 pub mod util;
