@@ -76,7 +76,7 @@ enum Command {
         /// Replace an existing report folder
         #[arg(long)]
         force: bool,
-        /// Folder holding single.toml, pair.toml and paper-*.toml
+        /// Folder holding single.toml, pair.toml, five.toml, complete.toml and arrested.toml
         #[arg(long, default_value = "scenarios")]
         scenarios: PathBuf,
     },

@@ -1,6 +1,5 @@
-//! Cluster histories of the many-cylinder scenarios (scenarios/paper-five, paper-complete,
-//! paper-arrested: our own copies, not the lead's five/complete/arrested): pairs before
-//! triplets, one final cluster, arrest.
+//! Cluster histories of the bundled many-cylinder scenarios (five, complete, arrested):
+//! pairs before triplets, one final cluster, arrest.
 
 #[path = "analysis_common.rs"]
 mod common;
@@ -8,12 +7,12 @@ mod common;
 use cheerios::analysis::run_data::RunData;
 use cheerios::analysis::{analyze, ReferenceSource};
 
-/// paper-five.toml (the paper's Fig. 3 gel): two pairs form before the first triplet, and the
+/// five.toml (the paper's Fig. 3 gel): two pairs form before the first triplet, and the
 /// run ends in one cluster (outcome complete).
 #[test]
 fn five_cylinders_pair_then_form_triplets_then_one_cluster() {
     let dir = tempfile::tempdir().unwrap();
-    common::run_into(&common::scenario("paper-five.toml"), dir.path(), &[]);
+    common::run_into(&common::scenario("five.toml"), dir.path(), &[]);
     let a = analyze(dir.path(), ReferenceSource::Simulate).unwrap();
     let h = a.clusters.as_ref().unwrap();
     assert!(h.pairs_before_triplets, "{:?}", h.events);
@@ -30,19 +29,19 @@ fn five_cylinders_pair_then_form_triplets_then_one_cluster() {
     assert!(hi - lo < 4.0 * 0.05, "spread {}", hi - lo);
 }
 
-/// paper-complete.toml ends in one cluster; paper-arrested.toml ends with more than one and
+/// complete.toml ends in one cluster; arrested.toml ends with more than one and
 /// every cylinder slower than the arrest speed at the end.
 #[test]
 fn complete_and_arrested_outcomes() {
     let dir = tempfile::tempdir().unwrap();
     let complete = dir.path().join("complete");
-    common::run_into(&common::scenario("paper-complete.toml"), &complete, &[]);
+    common::run_into(&common::scenario("complete.toml"), &complete, &[]);
     let a = analyze(&complete, ReferenceSource::Simulate).unwrap();
     assert_eq!(a.clusters.as_ref().unwrap().final_clusters, 1);
     assert_eq!(a.outcome.as_deref(), Some("complete"));
 
     let arrested = dir.path().join("arrested");
-    common::run_into(&common::scenario("paper-arrested.toml"), &arrested, &[]);
+    common::run_into(&common::scenario("arrested.toml"), &arrested, &[]);
     let a = analyze(&arrested, ReferenceSource::Simulate).unwrap();
     assert!(a.clusters.as_ref().unwrap().final_clusters > 1);
     assert_eq!(a.outcome.as_deref(), Some("arrested"));

@@ -11,7 +11,11 @@ use rapier2d_f64::math::Vector;
 pub fn separation(a: Vector, b: Vector, period: Option<f64>) -> Vector {
     let mut d = b - a;
     if let Some(p) = period {
-        d.x -= p * (d.x / p).round();
+        // Most pairs are already nearest images; `round` is a library call on baseline x86-64,
+        // so it is made only for the few that cross the seam.
+        if d.x.abs() > 0.5 * p {
+            d.x -= p * (d.x / p).round();
+        }
     }
     d
 }

@@ -82,23 +82,23 @@ pub fn report(r: &Reproduction) -> String {
     }
     let _ = writeln!(
         o,
-        "| Lc, five-cylinder gel (R = 3, K = 500, rho = 0.25), Fig. 3 | 10.03 | {:.2} (R^2 = {:.4}) | paper-five.toml (lone reference) |",
+        "| Lc, five-cylinder gel (R = 3, K = 500, rho = 0.25), Fig. 3 | 10.03 | {:.2} (R^2 = {:.4}) | five.toml (lone reference) |",
         five_ref.fit.decay_length, five_ref.fit.r_squared
     );
     let _ = writeln!(
         o,
-        "| five cylinders, Fig. 3 | pairs, then triplets, then one cluster | {} | paper-five.toml |",
+        "| five cylinders, Fig. 3 | pairs, then triplets, then one cluster | {} | five.toml |",
         events(&r.five)
     );
     let _ = writeln!(
         o,
-        "| arrested coalescence, Movie 5 | several clusters stop | {}; outcome {} | paper-arrested.toml |",
+        "| arrested coalescence, Movie 5 | several clusters stop | {}; outcome {} | arrested.toml |",
         events(&r.arrested),
         r.arrested.analysis.outcome.as_deref().unwrap_or("?")
     );
     let _ = writeln!(
         o,
-        "| complete coalescence, Movie 6 | one cluster | {}; outcome {} | paper-complete.toml |",
+        "| complete coalescence, Movie 6 | one cluster | {}; outcome {} | complete.toml |",
         events(&r.complete),
         r.complete.analysis.outcome.as_deref().unwrap_or("?")
     );

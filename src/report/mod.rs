@@ -24,7 +24,7 @@ pub struct ReproduceOptions {
     pub quick: bool,
     /// The `cheerios` executable that runs each scenario.
     pub exe: PathBuf,
-    /// The scenarios folder (single.toml, pair.toml, paper-*.toml).
+    /// The scenarios folder (single.toml, pair.toml, five.toml, complete.toml, arrested.toml).
     pub scenarios: PathBuf,
 }
 

@@ -1,6 +1,6 @@
 //! The paper's simulated results as studies: Fig. 2B (single.toml), Figs. 2C and 2D and
-//! Movie 4 (pair.toml), Fig. 3 and Movie 6 (paper-five.toml), Movies 5 and 6
-//! (paper-arrested.toml, paper-complete.toml), the FIRE check on single.toml, and the
+//! Movie 4 (pair.toml), Fig. 3 and Movie 6 (five.toml), Movies 5 and 6
+//! (arrested.toml, complete.toml), the FIRE check on single.toml, and the
 //! sensitivity study; `reproduce` runs them all in that order.
 
 use std::time::Instant;
@@ -55,18 +55,18 @@ pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<R
     let relax = relax_check(opts, &single)?;
     log("Figs. 2C, 2D, Movie 4: pair.toml");
     let pair = run_study(opts, "pair", "pair.toml", &frames_every(20.0), true)?;
-    log("Fig. 3, Movie 6: paper-five.toml");
-    let five = run_study(opts, "five", "paper-five.toml", &frames_every(10.0), true)?;
-    log("Movie 6: paper-complete.toml");
-    let complete = run_study(opts, "complete", "paper-complete.toml", &frames_every(10.0), true)?;
-    log("Movie 5: paper-arrested.toml");
-    let arrested = run_study(opts, "arrested", "paper-arrested.toml", &frames_every(1.0), true)?;
+    log("Fig. 3, Movie 6: five.toml");
+    let five = run_study(opts, "five", "five.toml", &frames_every(10.0), true)?;
+    log("Movie 6: complete.toml");
+    let complete = run_study(opts, "complete", "complete.toml", &frames_every(10.0), true)?;
+    log("Movie 5: arrested.toml");
+    let arrested = run_study(opts, "arrested", "arrested.toml", &frames_every(1.0), true)?;
     let mut movies = Vec::new();
     for (study, caption) in [
         (&pair, "Movie 4: two cylinders coalescing (pair.toml)"),
-        (&arrested, "Movie 5: arrested coalescence (paper-arrested.toml)"),
-        (&complete, "Movie 6: complete coalescence (paper-complete.toml)"),
-        (&five, "Movie 6 (five cylinders, Fig. 3's run: paper-five.toml)"),
+        (&arrested, "Movie 5: arrested coalescence (arrested.toml)"),
+        (&complete, "Movie 6: complete coalescence (complete.toml)"),
+        (&five, "Movie 6 (five cylinders, Fig. 3's run: five.toml)"),
     ] {
         log(&format!("rendering {caption}"));
         let rel = format!("movies/{}.gif", study.name);
