@@ -153,8 +153,9 @@ pub fn report(r: &Reproduction) -> String {
         o,
         "**Arrest.** With the paper's viscous friction a cylinder never stops exactly: the attraction \
          decays as exp(-l/Lc) but never vanishes. `arrested` here means every cylinder slower than the \
-         arrest speed (1e-4) for the arrest time (50), which at gaps of five decay lengths holds. An arrest \
-         that lasts needs a friction model with a threshold (another issue of this project).\n"
+         arrest speed (1e-4) for the arrest time (50), which at gaps of four to five decay lengths holds. \
+         An exact arrest needs static friction: with `friction.model = \"coulomb\"` a pair stops for good \
+         where the gel's pull falls below mu_s N (docs/friction.md maps where).\n"
     );
 
     let _ = writeln!(o, "## Figures\n");
