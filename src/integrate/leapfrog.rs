@@ -18,9 +18,9 @@ pub fn leapfrog_step(gel: &mut Gel, dt: f64) -> (f64, usize) {
     use rayon::prelude::*;
     let half = 0.5 * gel.damping * dt;
     let step = Coefficients { dt, keep: (1.0 - half) / (1.0 + half), kick: dt / (gel.mass * (1.0 + half)) };
-    // Bead by bead and independent, so chunks in parallel give the same bits as one loop; a gel
-    // of one chunk stays on this thread (handing work to a pool costs more than it saves).
-    let (speed2, bead) = if gel.len() <= CHUNK {
+    // Bead by bead and independent, so chunks in parallel give the same bits as one loop; a
+    // small gel stays on this thread (handing work to a pool costs more than it saves).
+    let (speed2, bead) = if gel.len() < PARALLEL_MIN_BEADS {
         step.chunk(0, &mut gel.pos, &mut gel.vel, &gel.force, &gel.mobility)
     } else {
         let largest: Vec<(f64, usize)> = gel
@@ -36,8 +36,10 @@ pub fn leapfrog_step(gel: &mut Gel, dt: f64) -> (f64, usize) {
     (speed2.sqrt() * dt, bead)
 }
 
-/// Beads per parallel chunk.
+/// Beads per parallel chunk, and the gel size from which chunks go to rayon's pool (about
+/// where the bond kernel goes parallel too).
 const CHUNK: usize = 16384;
+const PARALLEL_MIN_BEADS: usize = 2 * CHUNK;
 
 struct Coefficients {
     dt: f64,
