@@ -380,11 +380,8 @@ impl Simulation {
             term: term.into(),
             detail: "; the state is unstable: try a smaller run.dt".into(),
         };
-        let sum: Vector = self.gel.pos.iter().copied().sum();
-        if !sum.is_finite() {
-            let i = self.gel.pos.iter().position(|p| !p.is_finite()).unwrap_or(0);
-            return Err(err(format!("bead {i}"), "leap-frog"));
-        }
+        // Beads need no pass here: `gel_step` already stopped on any non-finite or runaway
+        // velocity, the only way a position can go bad.
         for i in 0..self.rigid.len() {
             let s = self.rigid.state(i);
             if !(s.pos.is_finite() && s.vel.is_finite() && s.angle.is_finite() && s.omega.is_finite()) {
@@ -414,7 +411,13 @@ impl Simulation {
 
     /// Cluster label of each cylinder now.
     pub fn clusters(&self) -> Vec<usize> {
-        let pos: Vec<Vector> = self.rigid.states().iter().map(|s| s.pos).collect();
+        self.clusters_of(&self.rigid.states())
+    }
+
+    /// Cluster labels of the given cylinder states (the run loop passes this step's `states`,
+    /// read once in the coupling stage, instead of reading Rapier again).
+    pub(crate) fn clusters_of(&self, states: &[CylinderState]) -> Vec<usize> {
+        let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
         cluster_labels(&pos, &self.radii(), self.scenario.cluster_gap(), self.gel.period)
     }
 

@@ -138,7 +138,7 @@ impl Simulation {
         is_output: bool,
         is_frame: bool,
     ) -> Result<(), RunError> {
-        let clusters = self.clusters();
+        let clusters = self.clusters_of(&self.states);
         let pos: Vec<Vector> = self.states.iter().map(|s| s.pos).collect();
         let gaps = neighbour_gaps(&pos, &self.radii(), self.gel.period);
         let obs = Observation {
@@ -161,7 +161,7 @@ impl Simulation {
 
     /// Updates the outcome tracker with the state at the current step.
     fn update_outcome(&mut self) -> Outcome {
-        let count = self.clusters().iter().max().map_or(0, |m| m + 1);
+        let count = self.clusters_of(&self.states).iter().max().map_or(0, |m| m + 1);
         let max_speed = self.states.iter().map(|s| s.vel.length()).fold(0.0, f64::max);
         let released = self.released();
         self.outcome.update(self.time, count, max_speed, released)
