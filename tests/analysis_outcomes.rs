@@ -1,11 +1,11 @@
 //! Cluster histories of the bundled many-cylinder scenarios (five, complete, arrested):
-//! pairs before triplets, one final cluster, arrest.
+//! pairs before triplets, one final cluster, an exact arrest and what it needs.
 
 #[path = "analysis_common.rs"]
 mod common;
 
-use cheerios::analysis::run_data::RunData;
 use cheerios::analysis::{analyze, ReferenceSource};
+use cheerios::compute::Outcome;
 
 /// five.toml (the paper's Fig. 3 gel): two pairs form before the first triplet, and the
 /// run ends in one cluster (outcome complete).
@@ -29,25 +29,64 @@ fn five_cylinders_pair_then_form_triplets_then_one_cluster() {
     assert!(hi - lo < 4.0 * 0.05, "spread {}", hi - lo);
 }
 
-/// complete.toml ends in one cluster; arrested.toml ends with more than one and
-/// every cylinder slower than the arrest speed at the end.
+/// complete.toml and arrested.toml: the same physics (gel, friction model, coefficients),
+/// only the starting positions differ, and both ends are reached exactly.
 #[test]
 fn complete_and_arrested_outcomes() {
-    let dir = tempfile::tempdir().unwrap();
-    let complete = dir.path().join("complete");
-    common::run_into(&common::scenario("complete.toml"), &complete, &[]);
-    let a = analyze(&complete, ReferenceSource::Simulate).unwrap();
-    assert_eq!(a.clusters.as_ref().unwrap().final_clusters, 1);
-    assert_eq!(a.outcome.as_deref(), Some("complete"));
+    let complete = bundled("complete.toml", &[]);
+    let arrested = bundled("arrested.toml", &[]);
+    assert_eq!((&complete.gel, &complete.friction), (&arrested.gel, &arrested.friction), "same physics");
 
-    let arrested = dir.path().join("arrested");
-    common::run_into(&common::scenario("arrested.toml"), &arrested, &[]);
-    let a = analyze(&arrested, ReferenceSource::Simulate).unwrap();
-    assert!(a.clusters.as_ref().unwrap().final_clusters > 1);
-    assert_eq!(a.outcome.as_deref(), Some("arrested"));
-    let data = RunData::read(&arrested).unwrap();
-    let speed = data.scenario.run.arrest_speed;
-    for r in &data.last_cylinders().rows {
-        assert!(r.vx.hypot(r.vy) < speed, "cylinder {} at {}", r.id, r.vx.hypot(r.vy));
+    let (_, report) = run(&complete);
+    assert_eq!(report.outcome, Outcome::Complete);
+    assert_eq!(report.cluster_count, 1);
+
+    let (mut sim, report) = run(&arrested);
+    assert_eq!(report.outcome, Outcome::Arrested, "{report:?}");
+    // Some neighbours coalesced first: the final clusters have different sizes.
+    let mut sizes = vec![0; report.cluster_count];
+    report.clusters.iter().for_each(|&c| sizes[c] += 1);
+    sizes.sort();
+    assert!(sizes.len() > 1 && sizes.first() != sizes.last(), "cluster sizes {sizes:?}");
+    // The state cannot change: every cylinder is held by static friction, with margin, and
+    // 2000 more steps move no cylinder. A held cylinder's x is frozen up to the rounding of
+    // the contact force it is handed (Rapier's contacts inside a cluster), ~1e-16 of forces of
+    // ~0.05 over dt^2 steps; a real creep at the rest speed 1e-9 would move 2e-8 in 20 time units.
+    let use_ = report.static_friction_use.expect("an arrest reports its use of static friction");
+    assert!(use_ > 0.0 && use_ < 1.0, "static friction use {use_}");
+    let x: Vec<f64> = sim.rigid.states().iter().map(|s| s.pos.x).collect();
+    for _ in 0..2000 {
+        sim.step().unwrap();
+        assert!(sim.held.iter().all(|&h| h), "a cylinder slipped at t = {}", sim.time);
     }
+    for (i, s) in sim.rigid.states().iter().enumerate() {
+        assert!((s.pos.x - x[i]).abs() < 1e-12, "cylinder {i} moved by {:e}", s.pos.x - x[i]);
+    }
+}
+
+/// The arrest is the attraction held by static friction: with the gel's attraction switched
+/// off (weightless cylinders make no dent) or with the friction removed, arrested.toml does not
+/// arrest. Both runs go to twice the time the real arrest takes.
+#[test]
+fn no_arrest_without_attraction_or_without_friction() {
+    let arrest_time = run(&bundled("arrested.toml", &[])).1.outcome_time.unwrap();
+    let duration = format!("run.duration={}", 2.0 * arrest_time);
+    for change in ["cylinders.weight=0", "friction.mu_static=0"] {
+        let extra: &[&str] = if change.contains("mu_static") { &["friction.mu_kinetic=0"] } else { &[] };
+        let mut set = vec![change, duration.as_str()];
+        set.extend(extra);
+        let (_, report) = run(&bundled("arrested.toml", &set));
+        assert_ne!(report.outcome, Outcome::Arrested, "{change}: {report:?}");
+    }
+}
+
+fn bundled(name: &str, set: &[&str]) -> cheerios::Scenario {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    cheerios::Scenario::load(&common::scenario(name), &set).unwrap()
+}
+
+fn run(s: &cheerios::Scenario) -> (cheerios::Simulation, cheerios::RunReport) {
+    let mut sim = cheerios::Simulation::new(s).unwrap();
+    let report = sim.run(&mut [], &mut |_| {}).unwrap();
+    (sim, report)
 }

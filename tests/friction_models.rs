@@ -38,6 +38,7 @@ impl Rig {
             solver_iterations: 4,
             hold_x: false,
             period: None,
+            rotation: true,
         });
         Rig {
             world,

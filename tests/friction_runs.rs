@@ -58,7 +58,7 @@ fn static_friction_arrests_exactly() {
         &[
             "friction.mu_static=0.002",
             "friction.mu_kinetic=0.001",
-            "run.stop_when=arrested",
+            "run.stop_when=decided",
             "run.duration=500",
         ],
     );
@@ -72,7 +72,7 @@ fn static_friction_arrests_exactly() {
     for (i, s) in sim.rigid.states().iter().enumerate() {
         assert_eq!(s.vel.x, 0.0, "cylinder {i}");
         assert_eq!(s.pos.x, x[i], "cylinder {i} crept");
-        assert!(sim.stuck[i]);
+        assert!(sim.held[i]);
     }
     // The same pair with viscous drag is still moving at that time: its arrest is not exact.
     let mut viscous = Simulation::new(&pair("")).unwrap();

@@ -5,8 +5,8 @@ use cheerios::sweep::{self, Axis, Tally};
 use std::path::Path;
 
 const SCENARIO: &str = "[gel]\nwidth = 30.0\ndepth = 8.0\n[cylinders]\ncount = 2\ngap = 4.0\n\
-    [friction]\nmodel = \"coulomb\"\nmu_kinetic = 0.0\n[run]\nduration = 60.0\nstop_when = \"arrested\"\n\
-    arrest_time = 5.0\n[output]\ninterval = 0.5\n";
+    [friction]\nmodel = \"coulomb\"\nmu_kinetic = 0.0\n[run]\nduration = 60.0\nstop_when = \"decided\"\n\
+    [output]\ninterval = 0.5\n";
 
 fn axes() -> Vec<Axis> {
     vec![Axis::parse("cylinders.gap=2:4:2").unwrap(), Axis::parse("friction.mu_static=0,0.002").unwrap()]
@@ -66,7 +66,7 @@ fn sweeps_are_deterministic_and_resume() {
     assert_eq!(again, rows);
     assert_eq!(read(&one.join("sweep.csv")), read(&two.join("sweep.csv")));
     // A changed scenario is not mistaken for the finished one.
-    let (_, tally) = sweep_into(&file, &one, 2, &["run.arrest_time=4".into()]);
+    let (_, tally) = sweep_into(&file, &one, 2, &["run.rest_speed=1e-8".into()]);
     assert_eq!(tally.ran, 4);
 }
 

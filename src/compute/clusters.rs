@@ -9,21 +9,28 @@ pub fn pair_gap(a: Vector, ra: f64, b: Vector, rb: f64, period: Option<f64>) -> 
     separation(a, b, period).length() - ra - rb
 }
 
-/// Gaps between neighbours in order of x (n - 1 values; with periodic walls n values for
-/// n >= 2, the last one across the seam).
-pub fn neighbour_gaps(pos: &[Vector], radius: &[f64], period: Option<f64>) -> Vec<f64> {
+/// Neighbours in order of x with their gap (n - 1 pairs; with periodic walls n pairs for
+/// n >= 2, the last one across the seam, from the rightmost cylinder to the leftmost).
+pub fn neighbour_pairs(pos: &[Vector], radius: &[f64], period: Option<f64>) -> Vec<([usize; 2], f64)> {
     let mut order: Vec<usize> = (0..pos.len()).collect();
     order.sort_by(|&a, &b| pos[a].x.total_cmp(&pos[b].x));
     // Neighbours in x are measured directly (not by minimum image, which for two cylinders
     // would give the seam gap twice).
-    let mut gaps: Vec<f64> =
-        order.windows(2).map(|w| pair_gap(pos[w[0]], radius[w[0]], pos[w[1]], radius[w[1]], None)).collect();
+    let mut pairs: Vec<([usize; 2], f64)> = order
+        .windows(2)
+        .map(|w| ([w[0], w[1]], pair_gap(pos[w[0]], radius[w[0]], pos[w[1]], radius[w[1]], None)))
+        .collect();
     if let (Some(p), true) = (period, pos.len() > 1) {
         let (first, last) = (order[0], order[pos.len() - 1]);
         let wrapped = pos[first] + Vector::new(p, 0.0);
-        gaps.push(pair_gap(pos[last], radius[last], wrapped, radius[first], None));
+        pairs.push(([last, first], pair_gap(pos[last], radius[last], wrapped, radius[first], None)));
     }
-    gaps
+    pairs
+}
+
+/// The gaps of `neighbour_pairs`.
+pub fn neighbour_gaps(pos: &[Vector], radius: &[f64], period: Option<f64>) -> Vec<f64> {
+    neighbour_pairs(pos, radius, period).into_iter().map(|(_, g)| g).collect()
 }
 
 /// A cluster label per cylinder: 0, 1, ... numbered by each cluster's leftmost member.

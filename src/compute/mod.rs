@@ -2,8 +2,9 @@
 
 mod clusters;
 mod outcome;
+pub mod prediction;
 mod surface;
 
-pub use clusters::{cluster_labels, neighbour_gaps, pair_gap};
-pub use outcome::{Outcome, OutcomeTracker};
+pub use clusters::{cluster_labels, neighbour_gaps, neighbour_pairs, pair_gap};
+pub use outcome::{Outcome, OutcomeInput, OutcomeTracker};
 pub use surface::{surface_profile, SurfacePoint};

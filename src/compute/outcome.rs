@@ -1,5 +1,12 @@
-//! The outcome of a many-cylinder run: `complete` (one cluster), `arrested` (several clusters,
-//! every cylinder slower than the arrest speed for the arrest time), or `running`.
+//! The outcome of a many-cylinder run (docs/model.md, "Outcome"):
+//!
+//! - `complete`: one cluster;
+//! - `arrested`: several clusters in a state that cannot change: every cylinder held by static
+//!   friction (the exact stick state of `coulomb` / `stribeck`), static friction carrying a
+//!   load (the gel pulls and friction resists), and the gel and the cylinders at rest;
+//! - `running`: anything else. With drag-only friction a run that has not coalesced is always
+//!   `running` (nothing ever stops exactly); the run reports when each open pair is predicted
+//!   to touch instead (`compute::prediction`).
 
 use serde::Serialize;
 
@@ -21,40 +28,88 @@ impl std::fmt::Display for Outcome {
     }
 }
 
+/// What the outcome is decided from, at one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutcomeInput {
+    pub clusters: usize,
+    /// Every cylinder is held by static friction this step.
+    pub all_held: bool,
+    /// Some cylinder's static friction carries a non-zero tangential load (without one,
+    /// nothing is being held back: no attraction to arrest).
+    pub friction_loaded: bool,
+    /// Largest bead speed (the last leap-frog step) and largest cylinder speed.
+    pub gel_speed: f64,
+    pub cylinder_speed: f64,
+    /// False while the cylinders' x is still held by the scenario (`release_time`).
+    pub released: bool,
+}
+
 #[derive(Debug, Clone)]
 pub struct OutcomeTracker {
-    pub arrest_speed: f64,
-    pub arrest_time: f64,
-    slow_since: Option<f64>,
-    /// When the current outcome was first reached.
+    /// The gel and the cylinders are at rest when nothing moves faster than this.
+    pub rest_speed: f64,
+    /// When the current outcome was first reached (None while running).
     pub decided_at: Option<f64>,
+    current: Outcome,
 }
 
 impl OutcomeTracker {
-    pub fn new(arrest_speed: f64, arrest_time: f64) -> Self {
-        Self { arrest_speed, arrest_time, slow_since: None, decided_at: None }
+    pub fn new(rest_speed: f64) -> Self {
+        Self { rest_speed, decided_at: None, current: Outcome::Running }
     }
 
-    /// Updates with the state at time t; `active` is false while cylinders are held.
-    pub fn update(&mut self, t: f64, clusters: usize, max_speed: f64, active: bool) -> Outcome {
-        if active && max_speed < self.arrest_speed {
-            self.slow_since.get_or_insert(t);
-        } else {
-            self.slow_since = None;
-        }
-        let outcome = if clusters <= 1 {
+    /// Updates with the state at time t.
+    pub fn update(&mut self, t: f64, s: &OutcomeInput) -> Outcome {
+        let at_rest = s.gel_speed <= self.rest_speed && s.cylinder_speed <= self.rest_speed;
+        let outcome = if s.clusters <= 1 {
             Outcome::Complete
-        } else if self.slow_since.is_some_and(|t0| t - t0 >= self.arrest_time) {
+        } else if s.released && s.all_held && s.friction_loaded && at_rest {
             Outcome::Arrested
         } else {
             Outcome::Running
         };
-        match outcome {
-            Outcome::Running => self.decided_at = None,
-            Outcome::Complete if self.decided_at.is_none() => self.decided_at = Some(t),
-            Outcome::Arrested if self.decided_at.is_none() => self.decided_at = self.slow_since,
-            _ => {}
+        if outcome != self.current {
+            self.decided_at = (outcome != Outcome::Running).then_some(t);
+            self.current = outcome;
         }
         outcome
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn input(clusters: usize, all_held: bool, loaded: bool, speed: f64) -> OutcomeInput {
+        OutcomeInput {
+            clusters,
+            all_held,
+            friction_loaded: loaded,
+            gel_speed: speed,
+            cylinder_speed: speed,
+            released: true,
+        }
+    }
+
+    /// Each clause of the arrest is necessary: held, loaded, at rest; one cluster is complete
+    /// whatever else holds, and the decision time is when the outcome was first reached.
+    #[test]
+    fn arrest_needs_every_clause() {
+        let mut t = OutcomeTracker::new(1e-9);
+        assert_eq!(t.update(0.0, &input(2, true, true, 1e-6)), Outcome::Running, "gel moving");
+        assert_eq!(t.update(1.0, &input(2, false, true, 0.0)), Outcome::Running, "not held");
+        assert_eq!(t.update(2.0, &input(2, true, false, 0.0)), Outcome::Running, "nothing pulls");
+        assert_eq!(t.decided_at, None);
+        assert_eq!(t.update(3.0, &input(2, true, true, 0.0)), Outcome::Arrested);
+        assert_eq!(t.update(4.0, &input(2, true, true, 0.0)), Outcome::Arrested);
+        assert_eq!(t.decided_at, Some(3.0));
+        let held = OutcomeInput { released: false, ..input(2, true, true, 0.0) };
+        assert_eq!(
+            OutcomeTracker::new(1e-9).update(0.0, &held),
+            Outcome::Running,
+            "still held by the scenario"
+        );
+        assert_eq!(t.update(5.0, &input(1, false, false, 1.0)), Outcome::Complete);
+        assert_eq!(t.decided_at, Some(5.0));
     }
 }

@@ -43,6 +43,16 @@ pub struct RigidWorld {
     ccd: CCDSolver,
     pipeline: PhysicsPipeline,
     period: Option<f64>,
+    /// Whether Rapier resolves cylinder-cylinder contacts (false with `contact = "soft"`).
+    contacts: bool,
+    held_x: bool,
+    /// The user force of each cylinder for the coming step, and its velocity before it.
+    user_force: Vec<Vector>,
+    before: Vec<Vector>,
+    /// The contact force on each cylinder over the last step (see `contact_force`).
+    contact_force: Vec<Vector>,
+    /// Rotation locked for good: nothing exerts a torque on the cylinder (see `RigidSetup`).
+    no_rotation: bool,
     pub cylinders: Vec<Cylinder>,
 }
 
@@ -58,6 +68,12 @@ pub struct RigidSetup<'a> {
     pub solver_iterations: usize,
     pub hold_x: bool,
     pub period: Option<f64>,
+    /// Whether anything exerts a torque on the cylinders (a friction model with a torque, or
+    /// friction in cylinder-cylinder contacts). Without one the rotation is locked: it is then
+    /// no degree of freedom of the model, and Rapier's contact solver was seen to spin
+    /// periodic cylinders (5e-6 to 5e-5 rad per time unit after an impact; the ghost
+    /// colliders one period away are involved) with nothing to stop them.
+    pub rotation: bool,
 }
 
 impl RigidWorld {
@@ -80,7 +96,7 @@ impl RigidWorld {
                 .gravity_scale(spec.weight / spec.mass)
                 .can_sleep(false)
                 .soft_ccd_prediction(1.0)
-                .locked_axes(if s.hold_x { held_axes() } else { LockedAxes::empty() });
+                .locked_axes(if s.hold_x { held_axes() } else { free_axes(!s.rotation) });
             let handle = bodies.insert(body);
             let ball = |offset: f64, mass: f64| {
                 ColliderBuilder::ball(spec.radius)
@@ -120,6 +136,12 @@ impl RigidWorld {
             ccd: CCDSolver::new(),
             pipeline: PhysicsPipeline::new(),
             period: s.period,
+            contacts: s.contact == ContactModel::Rapier,
+            held_x: s.hold_x,
+            user_force: vec![Vector::ZERO; cylinders.len()],
+            before: vec![Vector::ZERO; cylinders.len()],
+            contact_force: vec![Vector::ZERO; cylinders.len()],
+            no_rotation: !s.rotation,
             cylinders,
         }
     }
@@ -153,6 +175,14 @@ impl RigidWorld {
         rb.reset_torques(false);
         rb.add_force(force, true);
         rb.add_torque(torque, true);
+        self.user_force[i] = force;
+    }
+
+    /// The mean force Rapier's contacts exerted on cylinder i during the last step: what its
+    /// momentum change leaves after the user force and the weight (Rapier's own damping is
+    /// off, so nothing else acts). Zero with soft contact and while x is held.
+    pub fn contact_force(&self, i: usize) -> Vector {
+        self.contact_force[i]
     }
 
     /// Zeroes cylinder i's x velocity (static friction holding it; see `FrictionOutput::stick`).
@@ -164,9 +194,11 @@ impl RigidWorld {
 
     /// Frees the cylinders' x and rotation after the settling hold.
     pub fn release(&mut self) {
+        let axes = free_axes(self.no_rotation);
         for c in &self.cylinders {
-            self.bodies[c.handle].set_locked_axes(LockedAxes::empty(), true);
+            self.bodies[c.handle].set_locked_axes(axes, true);
         }
+        self.held_x = false;
     }
 
     /// Moves a state by hand (tests and set-up only).
@@ -180,6 +212,12 @@ impl RigidWorld {
 
     /// One Rapier step of dt with the forces set since the last one.
     pub fn step(&mut self) {
+        let measure = self.contacts && !self.held_x;
+        if measure {
+            for (v, c) in self.before.iter_mut().zip(&self.cylinders) {
+                *v = self.bodies[c.handle].linvel();
+            }
+        }
         self.pipeline.step(
             Vector::new(0.0, -1.0),
             &self.params,
@@ -195,6 +233,13 @@ impl RigidWorld {
             &(),
             &(),
         );
+        if measure {
+            let dt = self.params.dt;
+            for (i, c) in self.cylinders.iter().enumerate() {
+                let dv = self.bodies[c.handle].linvel() - self.before[i];
+                self.contact_force[i] = dv * (c.mass / dt) - self.user_force[i] + Vector::new(0.0, c.weight);
+            }
+        }
         if let Some(p) = self.period {
             for c in &self.cylinders {
                 let rb = &mut self.bodies[c.handle];
@@ -204,6 +249,15 @@ impl RigidWorld {
                 }
             }
         }
+    }
+}
+
+/// The axes locked once a cylinder is free: none, or its rotation when nothing can turn it.
+fn free_axes(no_rotation: bool) -> LockedAxes {
+    if no_rotation {
+        LockedAxes::ROTATION_LOCKED
+    } else {
+        LockedAxes::empty()
     }
 }
 

@@ -65,8 +65,10 @@ pub struct Simulation {
     pub friction_torque: Vec<f64>,
     /// Power of friction on each cylinder, bead reactions included (always <= 0).
     pub friction_power: Vec<f64>,
-    /// Whether static friction holds each cylinder this step.
-    pub stuck: Vec<bool>,
+    /// Whether static friction holds each cylinder this step (`FrictionOutput::held`).
+    pub held: Vec<bool>,
+    /// The fraction of static friction each held cylinder uses this step (`FrictionOutput::static_use`).
+    pub static_use: Vec<Option<f64>>,
     /// Load-weighted distance from each centre to the beads it touches (the rolling radius).
     pub contact_radius: Vec<Option<f64>>,
     pub states: Vec<CylinderState>,
@@ -80,6 +82,8 @@ pub struct Simulation {
     pub relaxation: Relaxation,
     released: bool,
     pub outcome: OutcomeTracker,
+    /// Largest bead speed of the last leap-frog step (infinite before the first).
+    pub gel_speed: f64,
     /// x range of the beads: a cylinder centre outside it has left the gel.
     gel_span: (f64, f64),
 }
@@ -135,6 +139,10 @@ impl Simulation {
         let specs = scenario.cylinder_specs();
         let c = &scenario.cylinders;
         let hold = c.release_time > 0.0;
+        let friction: Vec<Box<dyn FrictionModel>> =
+            specs.iter().map(|s| friction::build(&s.friction)).collect();
+        let rotation = friction.iter().any(|f| f.exerts_torque())
+            || (c.contact == ContactModel::Rapier && c.contact_friction > 0.0);
         let mut sim = Simulation {
             scenario: scenario.clone(),
             gel_terms,
@@ -150,14 +158,16 @@ impl Simulation {
                 solver_iterations: scenario.run.solver_iterations,
                 hold_x: hold,
                 period: gel.period,
+                rotation,
             }),
-            friction: specs.iter().map(|s| friction::build(&s.friction)).collect(),
+            friction,
             sites: Vec::new(),
             gel_force: vec![Vector::ZERO; specs.len()],
             friction_force: vec![Vector::ZERO; specs.len()],
             friction_torque: vec![0.0; specs.len()],
             friction_power: vec![0.0; specs.len()],
-            stuck: vec![false; specs.len()],
+            held: vec![false; specs.len()],
+            static_use: vec![None; specs.len()],
             contact_radius: vec![None; specs.len()],
             states: Vec::new(),
             reactions: Vec::new(),
@@ -168,7 +178,8 @@ impl Simulation {
             dt_bound,
             relaxation: Relaxation { steps: 0, residual_force: 0.0, converged: true },
             released: !hold,
-            outcome: OutcomeTracker::new(scenario.run.arrest_speed, scenario.run.arrest_time),
+            outcome: OutcomeTracker::new(scenario.run.rest_speed),
+            gel_speed: f64::INFINITY,
             gel_span: gel
                 .pos
                 .iter()
@@ -294,7 +305,8 @@ impl Simulation {
                 mass: cyl.mass,
                 radius: cyl.radius,
                 gel_force: self.gel_force[i],
-                driving_force: self.gel_force[i] + contact - Vector::new(0.0, cyl.weight),
+                driving_force: self.gel_force[i] + contact + self.rigid.contact_force(i)
+                    - Vector::new(0.0, cyl.weight),
                 contacts: &self.coupling.contacts[first..first + count],
                 bead_pos: &self.gel.pos,
                 bead_vel: &self.gel.vel,
@@ -313,7 +325,8 @@ impl Simulation {
             self.friction_power[i] = power;
             self.friction_force[i] = out.force;
             self.friction_torque[i] = out.torque;
-            self.stuck[i] = out.stick;
+            self.held[i] = out.held;
+            self.static_use[i] = out.static_use();
             if out.stick {
                 self.rigid.stop_x(i);
             }
@@ -337,6 +350,7 @@ impl Simulation {
     /// gone unstable, and the run stops there rather than fling beads across the domain.
     fn gel_step(&mut self) -> Result<(), RunError> {
         let (moved, bead) = leapfrog_step(&mut self.gel, self.dt);
+        self.gel_speed = moved / self.dt;
         if moved.is_nan() || moved > 0.5 * self.gel.lattice.spacing {
             return Err(RunError::Unstable {
                 step: self.step,

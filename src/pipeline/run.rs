@@ -5,7 +5,8 @@ use serde::Serialize;
 use std::time::Instant;
 
 use super::Simulation;
-use crate::compute::{neighbour_gaps, Outcome};
+use crate::compute::prediction::{predict_contacts, ContactPrediction, LoneLaw, OpenPair};
+use crate::compute::{neighbour_gaps, neighbour_pairs, Outcome, OutcomeInput};
 use crate::dynamics::CylinderState;
 use crate::error::RunError;
 use crate::scenario::StopWhen;
@@ -50,8 +51,8 @@ pub enum StopReason {
 pub struct RunReport {
     pub outcome: Outcome,
     pub stopped_because: StopReason,
-    /// Time the outcome was reached (complete: when one cluster formed; arrested: when the
-    /// cylinders became slower than the arrest speed), if it was.
+    /// Time the outcome was reached (complete: when one cluster formed; arrested: when every
+    /// cylinder was first held with the gel at rest), if it was.
     pub outcome_time: Option<f64>,
     pub steps: u64,
     pub simulated_time: f64,
@@ -62,6 +63,14 @@ pub struct RunReport {
     pub cluster_count: usize,
     pub final_gaps: Vec<f64>,
     pub final_x: Vec<f64>,
+    /// Arrested runs: the largest fraction of static friction any cylinder uses to stay put
+    /// (how close the arrest is to breaking; 1 would be the point of slipping).
+    pub static_friction_use: Option<f64>,
+    /// The lone-cylinder law the predictions use (runs that end `running` with several
+    /// cylinders; see `Simulation::predict_contacts`).
+    pub lone_law: Option<LoneLaw>,
+    /// When each neighbouring pair not in contact is predicted to touch.
+    pub predicted_contacts: Vec<ContactPrediction>,
 }
 
 impl Simulation {
@@ -85,10 +94,10 @@ impl Simulation {
             self.compute_forces()?;
             outcome = self.update_outcome();
             let stop = match (stop_when, outcome) {
-                (StopWhen::Coalesced | StopWhen::Arrested, Outcome::Complete) if self.rigid.len() > 1 => {
+                (StopWhen::Coalesced | StopWhen::Decided, Outcome::Complete) if self.rigid.len() > 1 => {
                     Some(StopReason::Coalesced)
                 }
-                (StopWhen::Arrested, Outcome::Arrested) => Some(StopReason::Arrested),
+                (StopWhen::Decided, Outcome::Arrested) => Some(StopReason::Arrested),
                 _ if self.step >= last_step => Some(StopReason::Duration),
                 _ => None,
             };
@@ -124,6 +133,10 @@ impl Simulation {
             clusters,
             final_gaps: neighbour_gaps(&pos, &self.radii(), self.gel.period),
             final_x: pos.iter().map(|p| p.x).collect(),
+            static_friction_use: (outcome == Outcome::Arrested)
+                .then(|| self.static_use.iter().flatten().copied().fold(0.0, f64::max)),
+            lone_law: None,
+            predicted_contacts: Vec::new(),
         };
         for o in observers.iter_mut() {
             o.finish(self, &report)?;
@@ -159,11 +172,57 @@ impl Simulation {
         Ok(())
     }
 
+    /// When each neighbouring pair not in contact now would touch, by the two-body law of the
+    /// lone profile `law` and each cylinder's drift law (`compute::prediction`); `Err` says why
+    /// there is no lone profile, and each pair then carries that as its note.
+    pub fn predict_contacts(&self, law: Result<&LoneLaw, &str>) -> Vec<ContactPrediction> {
+        let states = self.rigid.states();
+        let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
+        let cyl = &self.rigid.cylinders;
+        let open: Vec<OpenPair> = neighbour_pairs(&pos, &self.radii(), self.gel.period)
+            .into_iter()
+            .filter(|&(_, gap)| gap >= self.scenario.cluster_gap())
+            .map(|(pair, gap)| OpenPair {
+                pair,
+                gap,
+                weights: pair.map(|i| cyl[i].weight),
+                radii: cyl[pair[0]].radius + cyl[pair[1]].radius,
+            })
+            .collect();
+        let drift = |p: &OpenPair, k: usize, force: f64| {
+            let model = &self.friction[p.pair[k]];
+            model.drift_speed(force, p.weights[k]).ok_or_else(|| {
+                format!(
+                    "the {} friction model has no drift law (a cylinder sticks or accelerates)",
+                    model.name()
+                )
+            })
+        };
+        match law {
+            Ok(law) => predict_contacts(&open, law, self.scenario.cluster_gap(), self.time, &drift),
+            Err(why) => open
+                .iter()
+                .map(|p| ContactPrediction {
+                    pair: p.pair,
+                    gap: p.gap,
+                    pull: None,
+                    time: None,
+                    note: Some(format!("no lone-cylinder profile: {why}")),
+                })
+                .collect(),
+        }
+    }
+
     /// Updates the outcome tracker with the state at the current step.
     fn update_outcome(&mut self) -> Outcome {
-        let count = self.clusters_of(&self.states).iter().max().map_or(0, |m| m + 1);
-        let max_speed = self.states.iter().map(|s| s.vel.length()).fold(0.0, f64::max);
-        let released = self.released();
-        self.outcome.update(self.time, count, max_speed, released)
+        let input = OutcomeInput {
+            clusters: self.clusters_of(&self.states).iter().max().map_or(0, |m| m + 1),
+            all_held: self.held.iter().all(|&h| h),
+            friction_loaded: self.held.iter().zip(&self.friction_force).any(|(&h, f)| h && f.x != 0.0),
+            gel_speed: self.gel_speed,
+            cylinder_speed: self.states.iter().map(|s| s.vel.length()).fold(0.0, f64::max),
+            released: self.released(),
+        };
+        self.outcome.update(self.time, &input)
     }
 }

@@ -21,8 +21,9 @@ pub fn write_relaxed(sim: &Simulation, folder: &RunFolder, relax: &RelaxReport) 
     let pos: Vec<_> = states.iter().map(|s| s.pos).collect();
     let gaps = neighbour_gaps(&pos, &sim.radii(), sim.gel.period);
     let cluster_count = clusters.iter().max().map_or(0, |m| m + 1);
-    // A static equilibrium: one cluster is complete coalescence, several are arrested.
-    let outcome = if cluster_count <= 1 { Outcome::Complete } else { Outcome::Arrested };
+    // Friction is left out of the minimisation, so nothing is held: several clusters at a
+    // force balance are not an arrest (docs/model.md, "Outcome").
+    let outcome = if cluster_count <= 1 { Outcome::Complete } else { Outcome::Running };
     let obs = Observation {
         time: sim.time,
         step: sim.step,
@@ -48,6 +49,9 @@ pub fn write_relaxed(sim: &Simulation, folder: &RunFolder, relax: &RelaxReport) 
         cluster_count,
         final_gaps: gaps.clone(),
         final_x: pos.iter().map(|p| p.x).collect(),
+        static_friction_use: None,
+        lone_law: None,
+        predicted_contacts: Vec::new(),
     };
     for d in dumps.iter_mut() {
         d.observe(sim, &obs)?;

@@ -324,8 +324,8 @@ pub enum StopWhen {
     Never,
     /// Stop when all cylinders form one cluster.
     Coalesced,
-    /// Stop when the outcome is decided: one cluster, or arrest.
-    Arrested,
+    /// Stop when the outcome is decided: one cluster, or an arrest (docs/model.md, "Outcome").
+    Decided,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -337,10 +337,9 @@ pub struct RunConfig {
     pub stop_when: StopWhen,
     /// Two cylinders whose gap is below this are in one cluster; default 0.05 (rapier), 2.5 (soft).
     pub cluster_gap: Option<f64>,
-    /// A cylinder slower than this counts as arrested...
-    pub arrest_speed: f64,
-    /// ...once all are that slow for this long (and several clusters remain).
-    pub arrest_time: f64,
+    /// The gel and the cylinders are at rest (one clause of an arrest) when no bead and no
+    /// cylinder moves faster than this.
+    pub rest_speed: f64,
     /// Rapier substeps per step (IntegrationParameters::num_solver_iterations).
     pub solver_iterations: usize,
     /// Seed of the (only) random draw: the initial jitter.
@@ -354,8 +353,7 @@ impl Default for RunConfig {
             duration: 1000.0,
             stop_when: StopWhen::Never,
             cluster_gap: None,
-            arrest_speed: 1e-4,
-            arrest_time: 50.0,
+            rest_speed: 1e-9,
             solver_iterations: 4,
             seed: 0,
         }

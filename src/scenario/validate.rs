@@ -115,8 +115,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     if let Some(v) = r.cluster_gap {
         c.non_negative("run.cluster_gap", v);
     }
-    c.positive("run.arrest_speed", r.arrest_speed);
-    c.non_negative("run.arrest_time", r.arrest_time);
+    c.positive("run.rest_speed", r.rest_speed);
     if r.solver_iterations == 0 {
         c.fail("run.solver_iterations", "must be >= 1, got 0".into());
     }

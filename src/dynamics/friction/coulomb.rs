@@ -25,6 +25,8 @@ impl FrictionModel for Coulomb {
             force: Vector::new(t.force, normal_damping(input, self.zeta)),
             torque: 0.0,
             stick: t.stick,
+            held: t.held,
+            static_limit: t.limit,
         }
     }
 }

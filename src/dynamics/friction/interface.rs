@@ -43,4 +43,8 @@ impl FrictionModel for Interface {
         }
         out
     }
+
+    fn exerts_torque(&self) -> bool {
+        true
+    }
 }

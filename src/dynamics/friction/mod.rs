@@ -40,7 +40,9 @@ pub struct FrictionInput<'a> {
     pub radius: f64,
     /// Sum of the gel's (normal) forces on the cylinder this step.
     pub gel_force: Vector,
-    /// Every other force this step, weight included (what friction has to hold).
+    /// Every other force this step, weight included (what friction has to hold): the gel's,
+    /// soft contact, and the Rapier contact force of the previous step (contacts are solved
+    /// inside Rapier's step, so friction sees them one step late, as it sees the velocity).
     pub driving_force: Vector,
     /// Beads within the cylinder's cutoff, with their forces on it.
     pub contacts: &'a [Contact],
@@ -72,9 +74,20 @@ pub struct FrictionOutput {
     /// step. The impulse that does it removes kinetic energy and is within mu_s N dt; `force`
     /// then acts on a cylinder at rest in x, so its tangential power is zero.
     pub stick: bool,
+    /// Static friction holds the cylinder: the tangential force needed to keep it at rest is
+    /// within mu_s N. Only models with a static coefficient ever set it; an arrest is a state
+    /// in which it holds for every cylinder.
+    pub held: bool,
+    /// The static friction force available, mu_s N (0 for models without static friction).
+    pub static_limit: f64,
 }
 
 impl FrictionOutput {
+    /// The fraction of static friction a held cylinder uses (1 at the point of slipping).
+    pub fn static_use(&self) -> Option<f64> {
+        (self.held && self.static_limit > 0.0).then(|| self.force.x.abs() / self.static_limit)
+    }
+
     /// The power this output exerts on a cylinder moving with `state` (stick accounted for).
     pub fn power(&self, state: &CylinderState) -> f64 {
         let vx = if self.stick { 0.0 } else { state.vel.x };
@@ -86,6 +99,18 @@ pub trait FrictionModel: Send {
     fn name(&self) -> &'static str;
     /// Friction on one cylinder; reactions on beads (if any) go to `bead_reactions`.
     fn apply(&mut self, input: &FrictionInput, bead_reactions: &mut Vec<(u32, Vector)>) -> FrictionOutput;
+    /// The steady tangential speed of a cylinder pushed along the surface by a constant force
+    /// `force` (> 0) under the normal load `load`, if the model has a drift law (drag models);
+    /// None for models without one (static friction: a cylinder either sticks or accelerates).
+    /// The predicted time to contact of a run that has not coalesced integrates it.
+    fn drift_speed(&self, _force: f64, _load: f64) -> Option<f64> {
+        None
+    }
+    /// Whether the model can exert a torque (the cylinder's rotation is then a degree of
+    /// freedom; without any torque it is locked).
+    fn exerts_torque(&self) -> bool {
+        false
+    }
 }
 
 /// The model a `[friction]` table (or a cylinder's own) selects, with rolling resistance on

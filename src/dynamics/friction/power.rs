@@ -30,4 +30,10 @@ impl FrictionModel for Power {
             ..Default::default()
         }
     }
+
+    /// c v^n = F.
+    fn drift_speed(&self, force: f64, _load: f64) -> Option<f64> {
+        (self.coefficient > 0.0 && self.exponent > 0.0)
+            .then(|| (force / self.coefficient).powf(1.0 / self.exponent))
+    }
 }

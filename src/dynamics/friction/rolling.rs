@@ -20,4 +20,14 @@ impl FrictionModel for Rolling {
         out.torque -= self.coefficient * input.state.omega;
         out
     }
+
+    /// A cylinder drifting at a steady speed need not turn, so rolling resistance leaves the
+    /// drift law of the model it wraps.
+    fn drift_speed(&self, force: f64, load: f64) -> Option<f64> {
+        self.inner.drift_speed(force, load)
+    }
+
+    fn exerts_torque(&self) -> bool {
+        true
+    }
 }

@@ -1,8 +1,9 @@
 //! Static and kinetic friction along the surface tangent (x), shared by `coulomb` and
 //! `stribeck`: a true stick state, so an arrest is exact (the velocity is exactly zero).
 //!
-//! Each step, with v the tangential velocity, F the tangential driving force and m/dt the
-//! force that removes momentum m v in one step:
+//! Each step, with v the tangential velocity, F the tangential driving force (every other
+//! force on the cylinder: the gel's, contact forces, weight) and m/dt the force that removes
+//! momentum m v in one step:
 //! - stick when the force that would stop the cylinder within this step, |F + m v / dt|, is
 //!   at most mu_s N: the velocity is zeroed and the friction cancels F exactly;
 //! - else slide: kinetic friction opposes v; if friction would reverse v within the step,
@@ -13,10 +14,14 @@
 
 use super::FrictionInput;
 
-/// The tangential friction force, and whether the tangential velocity is zeroed first.
+/// The tangential friction force, whether the tangential velocity is zeroed first, and
+/// whether static friction holds the cylinder (a break-away from rest is zeroed but not held).
 pub(super) struct Tangential {
     pub force: f64,
     pub stick: bool,
+    pub held: bool,
+    /// mu_s N.
+    pub limit: f64,
 }
 
 /// `kinetic(speed)` is the magnitude of the sliding friction at that speed.
@@ -25,7 +30,7 @@ pub(super) fn stick_slip(input: &FrictionInput, mu_static: f64, kinetic: impl Fn
     let (v, drive) = (input.state.vel.x, input.driving_force.x);
     let rate = input.mass / input.dt;
     if (drive + rate * v).abs() <= limit {
-        return Tangential { force: -drive, stick: true };
+        return Tangential { force: -drive, stick: true, held: true, limit };
     }
     if v != 0.0 {
         let force = -v.signum() * kinetic(v.abs());
@@ -34,13 +39,13 @@ pub(super) fn stick_slip(input: &FrictionInput, mu_static: f64, kinetic: impl Fn
         // zero (with zero friction the cylinder then moves exactly as if there were none).
         let stopped_by_friction = (v + drive / rate) * v > 0.0 && (v + (drive + force) / rate) * v <= 0.0;
         if !stopped_by_friction {
-            return Tangential { force, stick: false };
+            return Tangential { force, stick: false, held: false, limit };
         }
     }
     // At rest, or stopping within this step: hold, or break away along the drive.
     if drive.abs() <= limit {
-        Tangential { force: -drive, stick: true }
+        Tangential { force: -drive, stick: true, held: true, limit }
     } else {
-        Tangential { force: -drive.signum() * kinetic(0.0), stick: true }
+        Tangential { force: -drive.signum() * kinetic(0.0), stick: true, held: false, limit }
     }
 }

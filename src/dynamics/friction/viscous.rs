@@ -21,4 +21,8 @@ impl FrictionModel for Viscous {
     fn apply(&mut self, input: &FrictionInput, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
         FrictionOutput { force: -self.zeta * input.state.vel, ..Default::default() }
     }
+
+    fn drift_speed(&self, force: f64, _load: f64) -> Option<f64> {
+        (self.zeta > 0.0).then(|| force / self.zeta)
+    }
 }
