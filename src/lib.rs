@@ -28,6 +28,7 @@ pub mod integrate;
 pub mod output;
 pub mod pipeline;
 pub mod plot;
+pub mod plugin;
 pub mod relax;
 pub mod report;
 pub mod scenario;

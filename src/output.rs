@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::analysis::reference::simulate_lone;
 use crate::compute::prediction::LoneLaw;
 use crate::compute::Outcome;
-use crate::dump::{CylindersCsv, ExtendedXyz, SurfaceCsv};
+use crate::dump::{WriterContext, ALL_FILES};
 use crate::error::RunError;
 use crate::gel::LatticeInfo;
 use crate::pipeline::{Observer, Relaxation, RunReport, Simulation};
@@ -27,7 +27,7 @@ impl RunFolder {
                     dir.display()
                 ));
             }
-            for name in ["scenario.toml", "cylinders.csv", "surface.csv", "frames.xyz", "summary.json"] {
+            for name in ["scenario.toml", "summary.json"].iter().chain(ALL_FILES) {
                 let p = dir.join(name);
                 if p.exists() {
                     std::fs::remove_file(&p).map_err(|e| format!("cannot replace {}: {e}", p.display()))?;
@@ -48,16 +48,11 @@ impl RunFolder {
         std::fs::write(self.dir.join("scenario.toml"), header + &scenario.resolved().to_toml())
     }
 
-    /// The writers a scenario asks for.
-    pub fn dumps(&self, scenario: &Scenario) -> Result<Vec<Box<dyn Observer>>, RunError> {
-        let mut dumps: Vec<Box<dyn Observer>> = vec![
-            Box::new(CylindersCsv::create(&self.dir.join("cylinders.csv"))?),
-            Box::new(SurfaceCsv::create(&self.dir.join("surface.csv"))?),
-        ];
-        if scenario.output.frames {
-            dumps.push(Box::new(ExtendedXyz::create(&self.dir.join("frames.xyz"))?));
-        }
-        Ok(dumps)
+    /// The writers a scenario asks for, for a simulation on `gel`.
+    pub fn dumps(&self, scenario: &Scenario, sim: &Simulation) -> Result<Vec<Box<dyn Observer>>, RunError> {
+        let tallest = sim.cylinders().iter().map(|c| c.radius).fold(0.0, f64::max);
+        let cell = [sim.gel().period().unwrap_or(scenario.gel.width), scenario.gel.depth + 4.0 * tallest];
+        scenario.output.writers(&WriterContext { dir: &self.dir, cell })
     }
 
     /// Runs `sim` into this folder: the resolved scenario, the dumps, the run, and
@@ -65,24 +60,24 @@ impl RunFolder {
     /// both run through here.
     pub fn execute(
         &self,
+        scenario: &Scenario,
         sim: &mut Simulation,
         progress: &mut dyn FnMut(&Simulation),
     ) -> Result<RunReport, RunError> {
-        let scenario = sim.scenario.clone();
-        self.write_scenario(&scenario)?;
-        let mut dumps = self.dumps(&scenario)?;
+        self.write_scenario(scenario)?;
+        let mut dumps = self.dumps(scenario, sim)?;
         let mut observers: Vec<&mut dyn Observer> =
             dumps.iter_mut().map(|d| d.as_mut() as &mut dyn Observer).collect();
-        let mut result = sim.run(&mut observers, progress);
+        let mut result = sim.run(&scenario.run_plan(), &mut observers, progress);
         if let Ok(report) = &mut result {
-            if report.outcome == Outcome::Running && sim.rigid.len() > 1 {
+            if report.outcome == Outcome::Running && sim.cylinder_count() > 1 {
                 // The run has not decided: say when its open pairs would touch.
-                let law = lone_law(&scenario);
+                let law = lone_law(scenario);
                 report.predicted_contacts = sim.predict_contacts(law.as_ref().map_err(String::as_str));
                 report.lone_law = law.ok();
             }
         }
-        self.write_summary(&Summary::new(sim, &result))?;
+        self.write_summary(&Summary::new(scenario, sim, &result))?;
         result
     }
 
@@ -122,20 +117,19 @@ pub struct CylinderSummary {
 }
 
 impl Summary {
-    pub fn new(sim: &Simulation, result: &Result<RunReport, RunError>) -> Summary {
+    pub fn new(scenario: &Scenario, sim: &Simulation, result: &Result<RunReport, RunError>) -> Summary {
         Summary {
             cheerios_version: crate::VERSION,
-            scenario: sim.scenario.name.clone(),
+            scenario: scenario.name.clone(),
             status: if result.is_ok() { "finished" } else { "failed" },
             error: result.as_ref().err().map(|e| e.to_string()),
             report: result.as_ref().ok().cloned(),
-            lattice: sim.gel.lattice.clone(),
-            gel_relaxation: sim.relaxation,
-            dt: sim.dt,
-            dt_stability_bound: sim.dt_bound,
+            lattice: sim.gel().lattice().clone(),
+            gel_relaxation: sim.relaxation(),
+            dt: sim.dt(),
+            dt_stability_bound: sim.dt_bound(),
             cylinders: sim
-                .rigid
-                .cylinders
+                .cylinders()
                 .iter()
                 .enumerate()
                 .map(|(id, c)| CylinderSummary {

@@ -23,7 +23,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 use crate::compute::SurfacePoint;
-use crate::scenario::{FrictionKind, Walls};
+use crate::scenario::Walls;
 use clusters::{cluster_history, ClusterHistory};
 use coalescence::{coalescence_law, CoalescenceLaw, LawInput};
 use depth::{depth_vs_gap, DepthInput, DepthVsGap};
@@ -161,7 +161,7 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
             frames: &data.cylinders,
             radius,
             weight: 0.5 * (disks[0].weight + disks[1].weight),
-            zeta: s.friction.zeta,
+            zeta: s.friction.number("zeta").unwrap_or(f64::NAN),
             decay_length: fit.decay_length,
             amplitude: fit.amplitude,
             cluster_gap: s.cluster_gap(),
@@ -174,10 +174,9 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
             decay_length: fit.decay_length,
             amplitude: fit.amplitude,
         });
-        if s.friction.model != FrictionKind::Viscous {
+        if let Some(model) = s.friction.model().filter(|&m| m != "viscous") {
             notes.push(format!(
-                "the predicted Fig. 2D slope assumes viscous friction (drift F / zeta); this run uses {:?}",
-                s.friction.model
+                "the predicted Fig. 2D slope assumes viscous friction (drift F / zeta); this run uses {model}"
             ));
         }
         (keep(law, "coalescence law", &mut notes), keep(depth, "depth against gap", &mut notes))

@@ -36,26 +36,30 @@ pub fn lone_scenario(s: &Scenario) -> Result<Scenario, String> {
 
 /// The analysis disk of cylinder i of a simulation, where it is now.
 pub fn disk_of(sim: &Simulation, i: usize) -> Disk {
-    let c = &sim.rigid.cylinders[i];
-    let s = sim.rigid.state(i);
+    let c = &sim.cylinders()[i];
+    let s = sim.cylinder_state(i);
     Disk { x: s.pos.x, y: s.pos.y, radius: c.radius, sigma: c.sigma, cutoff: c.cutoff, weight: c.weight }
 }
 
-/// Profile analysis of cylinder 0 of a simulation in its current state.
-pub fn profile_of(sim: &Simulation) -> Result<ProfileAnalysis, String> {
-    let g = &sim.scenario.gel;
-    analyse_profile(&surface_profile(&sim.gel), &disk_of(sim, 0), g.width, g.walls == Walls::Periodic)
+/// Profile analysis of cylinder 0 of a simulation of `s` in its current state.
+pub fn profile_of(sim: &Simulation, s: &Scenario) -> Result<ProfileAnalysis, String> {
+    analyse_profile(
+        &surface_profile(sim.gel()),
+        &disk_of(sim, 0),
+        s.gel.width,
+        s.gel.walls == Walls::Periodic,
+    )
 }
 
 /// Settles the lone cylinder with the run's own damped dynamics and analyses its profile.
 pub fn simulate_lone(s: &Scenario) -> Result<LoneReference, String> {
     let lone = lone_scenario(s)?;
-    let mut sim = Simulation::new(&lone).map_err(|e| e.to_string())?;
-    sim.run(&mut [], &mut |_| {}).map_err(|e| format!("lone-cylinder run failed: {e}"))?;
-    let profile = profile_of(&sim)?;
+    let mut sim = lone.simulation().map_err(|e| e.to_string())?;
+    sim.run(&lone.run_plan(), &mut [], &mut |_| {}).map_err(|e| format!("lone-cylinder run failed: {e}"))?;
+    let profile = profile_of(&sim, &lone)?;
     Ok(LoneReference {
         source: "lone-cylinder simulation".into(),
         profile,
-        centre_y: sim.rigid.state(0).pos.y,
+        centre_y: sim.cylinder_state(0).pos.y,
     })
 }

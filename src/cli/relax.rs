@@ -9,7 +9,7 @@ use cheerios::output::RunFolder;
 use cheerios::relax::output::write_relaxed;
 use cheerios::relax::{relax, RelaxOptions};
 use cheerios::scenario::default_run_dir;
-use cheerios::{Scenario, Simulation};
+use cheerios::Scenario;
 
 pub fn relax_command(
     args: &ScenarioArgs,
@@ -19,7 +19,7 @@ pub fn relax_command(
     max_steps: u64,
     quiet: bool,
 ) -> ExitCode {
-    let loaded = Scenario::load(&args.file, &args.set).and_then(|s| Simulation::new(&s).map(|sim| (s, sim)));
+    let loaded = Scenario::load(&args.file, &args.set).and_then(|s| s.simulation().map(|sim| (s, sim)));
     let (s, mut sim) = match loaded {
         Ok(v) => v,
         Err(e) => {
@@ -46,7 +46,7 @@ pub fn relax_command(
             return ExitCode::from(FAILED);
         }
     };
-    if let Err(e) = write_relaxed(&sim, &folder, &report) {
+    if let Err(e) = write_relaxed(&s, &sim, &folder, &report) {
         eprintln!("error: cannot write {}: {e}", folder.dir.display());
         return ExitCode::from(FAILED);
     }

@@ -9,16 +9,22 @@ use cheerios::output::RunFolder;
 use cheerios::scenario::default_run_dir;
 use cheerios::{InputError, RunReport, Scenario, Simulation};
 
+/// Validates and prints the resolved scenario; builds the lattice and checks the time step
+/// (the first two build steps), without relaxing the gel or running anything.
 pub fn check(args: &ScenarioArgs) -> ExitCode {
-    match load(args) {
-        Ok((s, sim)) => {
+    let checked = Scenario::load(&args.file, &args.set).and_then(|s| {
+        let b = s.builder()?.check_time_step().map_err(|e| s.build_error(e))?;
+        Ok((s, b))
+    });
+    match checked {
+        Ok((s, b)) => {
             print!("{}", s.resolved().to_toml());
             eprintln!(
                 "ok: {} beads, {} cylinders, dt = {} (stability bound {:.5})",
-                sim.gel.len(),
-                sim.rigid.len(),
+                b.gel().map_or(0, |g| g.len()),
+                b.params().cylinders.len(),
                 s.run.dt,
-                sim.dt_bound
+                b.dt_bound().unwrap_or(f64::NAN)
             );
             ExitCode::SUCCESS
         }
@@ -44,7 +50,7 @@ pub fn run_command(args: &ScenarioArgs, out: Option<PathBuf>, force: bool, quiet
 
 fn load(args: &ScenarioArgs) -> Result<(Scenario, Simulation), InputError> {
     let s = Scenario::load(&args.file, &args.set)?;
-    let sim = Simulation::new(&s)?;
+    let sim = s.simulation()?;
     Ok((s, sim))
 }
 
@@ -58,10 +64,10 @@ fn run(s: &Scenario, sim: &mut Simulation, folder: &RunFolder, quiet: bool) -> E
     let started = std::time::Instant::now();
     let mut progress = |sim: &Simulation| {
         let wall = started.elapsed().as_secs_f64().max(1e-9);
-        bar.set_position((sim.time * 100.0).round() as u64);
-        bar.set_message(format!("t = {:.1}  {:.0} steps/s", sim.time, sim.step as f64 / wall));
+        bar.set_position((sim.time() * 100.0).round() as u64);
+        bar.set_message(format!("t = {:.1}  {:.0} steps/s", sim.time(), sim.step_count() as f64 / wall));
     };
-    let result = folder.execute(sim, &mut progress);
+    let result = folder.execute(s, sim, &mut progress);
     bar.finish_and_clear();
     match result {
         Ok(report) => {
@@ -97,10 +103,10 @@ fn print_summary(s: &Scenario, sim: &Simulation, r: &RunReport, folder: &RunFold
     println!("cheerios {} · {}", cheerios::VERSION, s.name);
     println!(
         "  gel        {} beads ({:?}, spacing {:.5}), {} cylinders",
-        sim.gel.len(),
-        sim.gel.lattice.kind,
-        sim.gel.lattice.spacing,
-        sim.rigid.len()
+        sim.gel().len(),
+        sim.gel().lattice().kind,
+        sim.gel().lattice().spacing,
+        sim.cylinder_count()
     );
     println!(
         "  outcome    {} ({} cluster(s)), stopped by {:?}",

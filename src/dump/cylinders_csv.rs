@@ -4,9 +4,35 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
 
+use serde::{Deserialize, Serialize};
+
+use super::{WriterContext, WriterParams};
 use crate::error::RunError;
 use crate::pipeline::{Observation, Observer, Simulation};
+use crate::plugin::PluginParams;
 
+/// `cylinders.csv` has no settings: it is always written.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderRows {}
+
+impl PluginParams for CylinderRows {
+    const KEYS: &'static [&'static str] = &[];
+}
+
+impl WriterParams for CylinderRows {
+    const FILE: &'static str = "cylinders.csv";
+
+    fn enabled(&self) -> bool {
+        true
+    }
+
+    fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
+        Ok(Box::new(CylindersCsv::create(&ctx.dir.join(Self::FILE))?))
+    }
+}
+
+/// The writer of `cylinders.csv`.
 pub struct CylindersCsv {
     out: csv::Writer<BufWriter<File>>,
 }
@@ -29,6 +55,7 @@ impl CylindersCsv {
         "slip_ratio",
     ];
 
+    /// A new file with its header.
     pub fn create(path: &Path) -> Result<Self, RunError> {
         let mut out = csv::Writer::from_writer(super::create(path)?);
         out.write_record(Self::HEADER)?;
@@ -44,7 +71,7 @@ impl Observer for CylindersCsv {
         }
         for (i, s) in obs.states.iter().enumerate() {
             let f = obs.gel_force[i];
-            let fr = sim.friction_force[i];
+            let fr = sim.friction_forces()[i];
             self.out.write_record(&[
                 fmt(obs.time),
                 i.to_string(),

@@ -1,6 +1,10 @@
 //! Dumps: writers of a run folder, each an `Observer`, each in its own file. Every row is
 //! flushed at the interval it belongs to, so a run stopped by Ctrl-C or a crash leaves valid
-//! files up to its last interval. A new format is one new file implementing `Observer`.
+//! files up to its last interval.
+//!
+//! A new format is one new file and one registry line: the file defines the writer's settings
+//! (a struct whose fields are its keys of `[output]`, with their defaults: `WriterParams`), its
+//! constructor and the `Observer` that writes; the line in `writers!` below names it.
 
 mod cylinders_csv;
 mod surface_csv;
@@ -15,9 +19,145 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use crate::error::RunError;
+use crate::pipeline::Observer;
+use crate::plugin::{read_params, union, KeyRegistry, KeyTable, PluginParams};
 
 /// Creates a new file; refuses to replace one (run folders are never silently overwritten).
 pub(crate) fn create(path: &Path) -> Result<BufWriter<File>, RunError> {
     let file = std::fs::OpenOptions::new().write(true).create_new(true).open(path)?;
     Ok(BufWriter::new(file))
+}
+
+/// What a writer is made with.
+pub struct WriterContext<'a> {
+    /// The run folder.
+    pub dir: &'a Path,
+    /// The simulation box for formats that record one: the gel's width (or period), and its
+    /// depth plus room for the cylinders above it.
+    pub cell: [f64; 2],
+}
+
+/// A writer's settings, defined in the writer's own file.
+pub trait WriterParams: PluginParams {
+    /// The file it writes in the run folder.
+    const FILE: &'static str;
+    /// Whether these settings turn it on.
+    fn enabled(&self) -> bool;
+    /// The interval of the frames it writes, if it writes frames (it is then called at frame
+    /// times; rows are written at the output interval).
+    fn frame_interval(&self, _output_interval: f64) -> Option<f64> {
+        None
+    }
+    /// Range checks; `dt` is the time step.
+    fn check(&self, _dt: f64, _out: &mut Vec<(&'static str, String)>) {}
+    /// The writer, on a new file.
+    fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError>;
+}
+
+/// The key of `[output]` every writer shares: the interval of rows.
+const INTERVAL: &str = "interval";
+
+/// The registry: one line per writer (its settings struct, defined in its file).
+macro_rules! writers {
+    ($($params:ty),* $(,)?) => {
+        /// The keys of `[output]`: `interval`, then every writer's keys in registry order.
+        pub struct OutputKeys;
+
+        impl KeyRegistry for OutputKeys {
+            fn keys() -> Vec<&'static str> {
+                union([&[INTERVAL][..], $(<$params>::KEYS),*])
+            }
+
+            fn defaults() -> Vec<(&'static str, toml::Value)> {
+                let mut d = vec![(INTERVAL, toml::Value::Float(1.0))];
+                $(d.extend(crate::plugin::values_of(&<$params>::default()));)*
+                d
+            }
+        }
+
+        impl KeyTable<OutputKeys> {
+            /// The writers these settings turn on, each on a new file in `ctx.dir`.
+            pub fn writers(&self, ctx: &WriterContext) -> Result<Vec<Box<dyn Observer>>, RunError> {
+                let values = self.filled().entries().to_vec();
+                let mut out: Vec<Box<dyn Observer>> = Vec::new();
+                $(
+                    let p: $params = read_params(&values).map_err(|(k, m)| bad_setting(&k, &m))?;
+                    if p.enabled() {
+                        out.push(p.create(ctx)?);
+                    }
+                )*
+                Ok(out)
+            }
+
+            /// The frame interval of the first writer that writes frames, if one is on.
+            pub fn frame_interval(&self) -> Option<f64> {
+                let values = self.filled().entries().to_vec();
+                let interval = self.interval();
+                let mut frames = None;
+                $(
+                    if let Ok(p) = read_params::<$params>(&values) {
+                        if p.enabled() {
+                            frames = frames.or(p.frame_interval(interval));
+                        }
+                    }
+                )*
+                frames
+            }
+
+            /// Problems with the writers' settings, each named by key; `dt` is the time step.
+            pub fn problems(&self, dt: f64) -> Vec<(String, String)> {
+                let values = self.filled().entries().to_vec();
+                let mut out: Vec<(String, String)> = Vec::new();
+                $(
+                    match read_params::<$params>(&values) {
+                        Ok(p) => {
+                            let mut v = Vec::new();
+                            p.check(dt, &mut v);
+                            out.extend(v.into_iter().map(|(k, m)| (k.to_string(), m)));
+                        }
+                        Err(e) => out.push(e),
+                    }
+                )*
+                out
+            }
+
+            /// The files the writers of these settings write (the ones that are on).
+            pub fn files(&self) -> Vec<&'static str> {
+                let values = self.filled().entries().to_vec();
+                let mut files = Vec::new();
+                $(
+                    if read_params::<$params>(&values).is_ok_and(|p| p.enabled()) {
+                        files.push(<$params>::FILE);
+                    }
+                )*
+                files
+            }
+        }
+
+        /// Every file a writer may write, whatever the settings.
+        pub const ALL_FILES: &[&str] = &[$(<$params>::FILE),*];
+    };
+}
+
+writers! {
+    cylinders_csv::CylinderRows,
+    surface_csv::SurfaceRows,
+    xyz::Frames,
+}
+
+/// The `[output]` table.
+pub type OutputTable = KeyTable<OutputKeys>;
+
+impl KeyTable<OutputKeys> {
+    /// Simulated time between rows.
+    pub fn interval(&self) -> f64 {
+        self.number(INTERVAL).unwrap_or(f64::NAN)
+    }
+}
+
+fn bad_setting(key: &str, message: &str) -> RunError {
+    RunError::Output(std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!("output.{key}: {message}"),
+    ))
 }

@@ -6,16 +6,63 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
+use serde::{Deserialize, Serialize};
+
+use super::{WriterContext, WriterParams};
 use crate::error::RunError;
 use crate::pipeline::{Observation, Observer, Simulation};
+use crate::plugin::PluginParams;
+
+/// The settings of `frames.xyz` (keys of `[output]`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Frames {
+    /// Write every particle at each frame.
+    pub frames: bool,
+    /// Simulated time between frames; default the output interval.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame_interval: Option<f64>,
+}
+
+impl PluginParams for Frames {
+    const KEYS: &'static [&'static str] = &["frames", "frame_interval"];
+}
+
+impl WriterParams for Frames {
+    const FILE: &'static str = "frames.xyz";
+
+    fn enabled(&self) -> bool {
+        self.frames
+    }
+
+    fn frame_interval(&self, output_interval: f64) -> Option<f64> {
+        Some(self.frame_interval.unwrap_or(output_interval))
+    }
+
+    fn check(&self, dt: f64, out: &mut Vec<(&'static str, String)>) {
+        if let Some(v) = self.frame_interval {
+            if !(v.is_finite() && v >= dt) {
+                out.push(("frame_interval", format!("must be >= {dt} (at least one step), got {v}")));
+            }
+        }
+    }
+
+    fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
+        Ok(Box::new(ExtendedXyz::create(&ctx.dir.join(Self::FILE), ctx.cell)?))
+    }
+}
 
 pub struct ExtendedXyz {
     out: BufWriter<File>,
+    /// The box written in each frame's `Lattice`: the gel's width (or period) and its depth
+    /// plus room for the cylinders above it.
+    cell: [f64; 2],
 }
 
 impl ExtendedXyz {
-    pub fn create(path: &Path) -> Result<Self, RunError> {
-        Ok(Self { out: super::create(path)? })
+    /// A new file at `path` with the given box.
+    pub fn create(path: &Path, cell: [f64; 2]) -> Result<Self, RunError> {
+        Ok(Self { out: super::create(path)?, cell })
     }
 }
 
@@ -24,13 +71,11 @@ impl Observer for ExtendedXyz {
         if !obs.is_frame {
             return Ok(());
         }
-        let gel = &sim.gel;
-        let g = &sim.scenario.gel;
+        let gel = sim.gel();
         let n = gel.len() + obs.states.len();
-        let bead_radius = 0.5 * gel.lattice.spacing;
-        let pbc = if gel.period.is_some() { "T F F" } else { "F F F" };
-        let w = gel.period.unwrap_or(g.width);
-        let h = g.depth + 4.0 * sim.rigid.cylinders.iter().map(|c| c.radius).fold(0.0, f64::max);
+        let bead_radius = 0.5 * gel.lattice().spacing;
+        let pbc = if gel.period().is_some() { "T F F" } else { "F F F" };
+        let [w, h] = self.cell;
         let o = &mut self.out;
         writeln!(o, "{n}")?;
         writeln!(
@@ -39,10 +84,10 @@ impl Observer for ExtendedXyz {
              Time={} step={} pbc=\"{pbc}\"",
             obs.time, obs.step
         )?;
-        for (p, r) in gel.pos.iter().zip(&gel.reference) {
+        for (p, r) in gel.positions().zip(gel.reference_positions()) {
             writeln!(o, "B {} {} 0 {bead_radius} {} 0", p.x, p.y, p.y - r.y)?;
         }
-        for (s, c) in obs.states.iter().zip(&sim.rigid.cylinders) {
+        for (s, c) in obs.states.iter().zip(sim.cylinders()) {
             writeln!(o, "C {} {} 0 {} 0 {}", s.pos.x, s.pos.y, c.radius, c.sigma)?;
         }
         o.flush()?;

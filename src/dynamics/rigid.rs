@@ -1,18 +1,19 @@
 //! Rapier's side of the coupling: one dynamic body with a ball collider per cylinder.
 //!
-//! Settings that matter (MODEL.md, notes/rapier-0.36.md): exact mass, no sleeping (a creeping
+//! Settings that matter (docs/model.md, "Cylinders"): exact mass, no sleeping (a creeping
 //! cylinder must not freeze into a fake arrest), Rapier's linear damping off (the drag is a
 //! friction-model force, so the drift under F is exactly F / zeta), weight through Rapier's
 //! gravity with a per-body scale, user forces reset and set every step.
 
 use rapier2d_f64::prelude::*;
 
-use crate::scenario::{ContactModel, CylinderSpec};
+use crate::force::Body;
+use crate::pipeline::params::{ContactModel, ContactParams, CylinderParams};
 
 /// Static properties of one cylinder.
 #[derive(Debug, Clone)]
 pub struct Cylinder {
-    pub handle: RigidBodyHandle,
+    pub(crate) handle: RigidBodyHandle,
     pub radius: f64,
     pub mass: f64,
     pub weight: f64,
@@ -21,12 +22,30 @@ pub struct Cylinder {
     pub cutoff: f64,
 }
 
+impl Cylinder {
+    /// The cylinder at `pos`, as the force terms see it.
+    pub fn body(&self, pos: Vector) -> Body {
+        Body {
+            pos,
+            radius: self.radius,
+            mass: self.mass,
+            weight: self.weight,
+            sigma: self.sigma,
+            cutoff: self.cutoff,
+        }
+    }
+}
+
 /// A cylinder's kinematic state as Rapier holds it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CylinderState {
+    /// Centre.
     pub pos: Vector,
+    /// Rotation angle.
     pub angle: f64,
+    /// Velocity of the centre.
     pub vel: Vector,
+    /// Angular velocity.
     pub omega: f64,
 }
 
@@ -53,41 +72,43 @@ pub struct RigidWorld {
     contact_force: Vec<Vector>,
     /// Rotation locked for good: nothing exerts a torque on the cylinder (see `RigidSetup`).
     no_rotation: bool,
-    pub cylinders: Vec<Cylinder>,
+    pub(crate) cylinders: Vec<Cylinder>,
 }
 
-/// How the world is built from a scenario.
+/// How the world is built.
 pub struct RigidSetup<'a> {
-    pub specs: &'a [CylinderSpec],
+    pub cylinders: &'a [CylinderParams],
+    pub contact: &'a ContactParams,
+    /// y of the surface the cylinders' heights are measured from.
     pub surface_y: f64,
-    pub sigma_factor: f64,
-    pub cutoff_factor: f64,
-    pub contact: ContactModel,
-    pub contact_friction: f64,
     pub dt: f64,
-    pub solver_iterations: usize,
+    /// Hold every cylinder's x and rotation until `release`.
     pub hold_x: bool,
     pub period: Option<f64>,
-    /// Whether anything exerts a torque on the cylinders (a friction model with a torque, or
-    /// friction in cylinder-cylinder contacts). Without one the rotation is locked: it is then
-    /// no degree of freedom of the model, and Rapier's contact solver was seen to spin
-    /// periodic cylinders (5e-6 to 5e-5 rad per time unit after an impact; the ghost
-    /// colliders one period away are involved) with nothing to stop them.
-    pub rotation: bool,
 }
 
 impl RigidWorld {
+    /// One dynamic body with a ball collider (and, with periodic walls, ghost copies one
+    /// period to either side) per cylinder.
+    ///
+    /// The rotation is locked when nothing exerts a torque on the cylinders (no friction
+    /// model with a torque, no friction in cylinder-cylinder contacts): it is then no degree
+    /// of freedom of the model, and Rapier's contact solver was seen to spin periodic
+    /// cylinders (5e-6 to 5e-5 rad per time unit after an impact; the ghost colliders one
+    /// period away are involved) with nothing to stop them.
     pub fn new(s: RigidSetup) -> Self {
+        let rotation = s.cylinders.iter().any(|c| c.friction.build().exerts_torque())
+            || (s.contact.model == ContactModel::Rapier && s.contact.friction > 0.0);
         let mut params = IntegrationParameters { dt: s.dt, ..Default::default() };
-        params.num_solver_iterations = s.solver_iterations;
+        params.num_solver_iterations = s.contact.solver_iterations;
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
-        let contacts = match s.contact {
+        let contacts = match s.contact.model {
             ContactModel::Rapier => InteractionGroups::all(),
             ContactModel::Soft => InteractionGroups::none(),
         };
-        let mut cylinders = Vec::with_capacity(s.specs.len());
-        for spec in s.specs {
+        let mut cylinders = Vec::with_capacity(s.cylinders.len());
+        for spec in s.cylinders {
             let body = RigidBodyBuilder::dynamic()
                 .translation(Vector::new(spec.x, s.surface_y + spec.height))
                 .linear_damping(0.0)
@@ -96,13 +117,13 @@ impl RigidWorld {
                 .gravity_scale(spec.weight / spec.mass)
                 .can_sleep(false)
                 .soft_ccd_prediction(1.0)
-                .locked_axes(if s.hold_x { held_axes() } else { free_axes(!s.rotation) });
+                .locked_axes(if s.hold_x { held_axes() } else { free_axes(!rotation) });
             let handle = bodies.insert(body);
             let ball = |offset: f64, mass: f64| {
                 ColliderBuilder::ball(spec.radius)
                     .translation(Vector::new(offset, 0.0))
                     .mass(mass)
-                    .friction(s.contact_friction)
+                    .friction(s.contact.friction)
                     .restitution(0.0)
                     .solver_groups(contacts)
             };
@@ -119,8 +140,8 @@ impl RigidWorld {
                 radius: spec.radius,
                 mass: spec.mass,
                 weight: spec.weight,
-                sigma: s.sigma_factor * spec.radius,
-                cutoff: s.cutoff_factor * s.sigma_factor * spec.radius,
+                sigma: spec.sigma,
+                cutoff: spec.cutoff,
             });
         }
         Self {
@@ -136,16 +157,33 @@ impl RigidWorld {
             ccd: CCDSolver::new(),
             pipeline: PhysicsPipeline::new(),
             period: s.period,
-            contacts: s.contact == ContactModel::Rapier,
+            contacts: s.contact.model == ContactModel::Rapier,
             held_x: s.hold_x,
             user_force: vec![Vector::ZERO; cylinders.len()],
             before: vec![Vector::ZERO; cylinders.len()],
             contact_force: vec![Vector::ZERO; cylinders.len()],
-            no_rotation: !s.rotation,
+            no_rotation: !rotation,
             cylinders,
         }
     }
 
+    /// The cylinders' static properties, in id order.
+    pub fn cylinders(&self) -> &[Cylinder] {
+        &self.cylinders
+    }
+
+    /// What friction has to hold on cylinder i: the field's forces `other`, the contact force
+    /// of the last step and the weight.
+    pub fn driving_force(&self, i: usize, other: Vector) -> Vector {
+        other + self.contact_force[i] - Vector::new(0.0, self.cylinders[i].weight)
+    }
+
+    /// Whether Rapier resolves the cylinders' contacts (`contact = "rapier"`).
+    pub fn rapier_contacts(&self) -> bool {
+        self.contacts
+    }
+
+    /// Number of cylinders.
     pub fn len(&self) -> usize {
         self.cylinders.len()
     }

@@ -4,7 +4,9 @@
 use rapier2d_f64::math::Vector;
 
 use super::GelForce;
+use crate::gel::Gel;
 use crate::geometry::separation;
+use crate::integrate::power_iteration_rate;
 
 pub struct BondTerm {
     /// Bonded pairs (a < b), sorted by a.
@@ -150,6 +152,12 @@ impl GelForce for BondTerm {
 
     fn accumulate(&mut self, pos: &[Vector], force: &mut [Vector]) -> f64 {
         self.accumulate_with(pos, force, self.pairs.len() >= PARALLEL_MIN_BONDS)
+    }
+
+    /// Power iteration on the network's mass-weighted Hessian (`integrate::stability`): it
+    /// converges from below, so a 5 % margin is added.
+    fn max_mode_rate(&self, gel: &Gel) -> f64 {
+        power_iteration_rate(gel, self, 300) * 1.05
     }
 }
 

@@ -5,6 +5,7 @@ use rapier2d_f64::math::Vector;
 use std::collections::HashSet;
 
 use super::GelForce;
+use crate::gel::Gel;
 use crate::geometry::{separation, CellGrid};
 
 pub struct CohesionTerm {
@@ -91,5 +92,27 @@ impl GelForce for CohesionTerm {
             force[b] -= f;
         }
         energy
+    }
+
+    /// Gershgorin's bound on the term's Hessian at the gel's positions: per bead, each pair
+    /// within the cutoff adds at most |U''| + |U'/r| (42 and 6 L^6 / r^8) to its row twice.
+    fn max_mode_rate(&self, gel: &Gel) -> f64 {
+        let pos = &gel.pos;
+        let l6 = self.lj_length.powi(6);
+        let mut grid = CellGrid::default();
+        grid.build(pos, self.cutoff, self.period);
+        let mut worst: f64 = 0.0;
+        for (i, &p) in pos.iter().enumerate() {
+            let mut row = 0.0;
+            grid.for_each_near(p, self.cutoff, |j| {
+                let r = separation(p, pos[j], self.period).length();
+                let pair = (i.min(j) as u32, i.max(j) as u32);
+                if j != i && r < self.cutoff && r > 0.0 && !self.bonded.contains(&pair) {
+                    row += 2.0 * 48.0 * l6 / r.powi(8);
+                }
+            });
+            worst = worst.max(row);
+        }
+        worst / gel.mass
     }
 }

@@ -4,18 +4,11 @@
 
 use rapier2d_f64::math::Vector;
 
+use super::Body;
 use crate::geometry::{separation, CellGrid};
 
 /// Verlet skin of the bead grid (length units).
 const SKIN: f64 = 1.0;
-
-/// A cylinder as the coupling sees it.
-#[derive(Debug, Clone, Copy)]
-pub struct Site {
-    pub pos: Vector,
-    pub sigma: f64,
-    pub cutoff: f64,
-}
 
 /// A bead within a cylinder's cutoff this step, with the force it exerts on the cylinder.
 #[derive(Debug, Clone, Copy)]
@@ -66,7 +59,7 @@ impl Coupling {
         &mut self,
         beads: &[Vector],
         bead_force: &mut [Vector],
-        sites: &[Site],
+        sites: &[Body],
         site_force: &mut [Vector],
         period: Option<f64>,
     ) -> f64 {
@@ -98,5 +91,25 @@ impl Coupling {
             site_force[ci] += self.contacts[first..].iter().map(|c| c.force_on_cylinder).sum::<Vector>();
         }
         energy
+    }
+}
+
+impl Coupling {
+    /// A bound on the wall's share of omega_max^2, for the loaded state: the wall is stiffest
+    /// where it carries the most, and no bead can carry more than a whole cylinder's weight W.
+    /// At the distance r where the wall pushes with W, U'' = 13 W / r (U = (sigma/r)^12); by
+    /// Gershgorin a bead's row of M^-1 H is at most 2 U'' / m_bead, and a cylinder's, whose
+    /// beads together carry W, at most 2 * 13 W / (r m_cylinder).
+    pub fn max_mode_rate(bodies: &[Body], bead_mass: f64) -> f64 {
+        bodies
+            .iter()
+            .filter(|b| b.weight > 0.0)
+            .map(|b| {
+                // 12 sigma^12 / r^13 = W (the cutoff's shift does not change the force).
+                let r = (b.sigma * (12.0 / (b.weight * b.sigma)).powf(1.0 / 13.0)).min(b.cutoff);
+                let curvature = 13.0 * b.weight / r;
+                2.0 * curvature * (1.0 / bead_mass).max(1.0 / b.mass)
+            })
+            .fold(0.0, f64::max)
     }
 }

@@ -1,39 +1,60 @@
 //! Force terms, LAMMPS-style: each term adds its forces into a force array and returns its
-//! energy, so every term can be checked against a finite-difference gradient of that energy.
+//! energy, so every term can be checked against a finite-difference gradient of that energy,
+//! and each reports its stiffness, so the time-step bound covers every term.
 //!
 //! - `bond`: the network's springs with the paper's -(L/r)^6 term (eq. 5);
 //! - `cohesion`: optional -(L/r)^6 between non-bonded beads;
+//! - `gravity`: optional gravity on the beads;
 //! - `coupling`: the (sigma/r)^12 gel-cylinder repulsion (eqs. 5-6), equal and opposite;
-//! - `soft_contact`: the paper's (2R/r)^12 cylinder-cylinder pair, for `contact = "soft"`.
+//! - `soft_contact`: the paper's (2R/r)^12 cylinder-cylinder pair, for `contact = "soft"`;
+//! - `field`: `ForceField`, every term of a simulation built from its parameters in one place
+//!   and evaluated in one call, by the dynamics and by the minimiser alike.
+//!
+//! Adding a term: a type implementing `GelForce` (among beads) or `CylinderForce` (among
+//! cylinders, or on them from outside), and one line in `ForceField::new`.
 
 pub mod bond;
 pub mod cohesion;
 pub mod coupling;
+pub mod field;
+pub mod gravity;
 pub mod soft_contact;
+
+pub use field::{CylinderForces, Energies, ForceField, Mode};
 
 use rapier2d_f64::math::Vector;
 
+use crate::gel::Gel;
+
 /// A force term acting among the gel's beads only.
 pub trait GelForce: Send {
-    /// The name used in error messages (`non-finite value ... after the bond stage`).
+    /// The name used in energies and error messages (`... after the bond stage`).
     fn name(&self) -> &'static str;
     /// Adds this term's forces on `pos` into `force` and returns its energy.
     fn accumulate(&mut self, pos: &[Vector], force: &mut [Vector]) -> f64;
+    /// An upper bound of this term's share of omega_max^2, the largest eigenvalue of the
+    /// mass-weighted Hessian (M^-1 H), on this gel: the time-step bound sums them.
+    fn max_mode_rate(&self, gel: &Gel) -> f64;
 }
 
-/// Body force on every bead (gravity on the gel, off by default).
-pub struct BodyForce(pub Vector);
+/// A cylinder as the force terms see it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Body {
+    pub pos: Vector,
+    pub radius: f64,
+    pub mass: f64,
+    pub weight: f64,
+    /// Length scale and cutoff of the gel-cylinder wall.
+    pub sigma: f64,
+    pub cutoff: f64,
+}
 
-impl GelForce for BodyForce {
-    fn name(&self) -> &'static str {
-        "gel gravity"
-    }
-    fn accumulate(&mut self, pos: &[Vector], force: &mut [Vector]) -> f64 {
-        let mut e = 0.0;
-        for (p, f) in pos.iter().zip(force.iter_mut()) {
-            *f += self.0;
-            e -= self.0.dot(*p);
-        }
-        e
-    }
+/// A force term acting on the cylinders: among them (soft contact) or from outside.
+pub trait CylinderForce: Send {
+    /// The name used in energies and error messages.
+    fn name(&self) -> &'static str;
+    /// Adds this term's forces on the `bodies` into `force` and returns its energy.
+    fn accumulate(&mut self, bodies: &[Body], force: &mut [Vector]) -> f64;
+    /// An upper bound of this term's share of omega_max^2 for these bodies.
+    fn max_mode_rate(&self, bodies: &[Body]) -> f64;
 }

@@ -4,31 +4,50 @@
 use rapier2d_f64::math::Vector;
 
 use super::coupling::wall_energy;
+use super::{Body, CylinderForce};
 use crate::geometry::separation;
 
-/// Adds the pair forces between cylinder centres into `force`; returns the energy.
-pub fn accumulate(
-    pos: &[Vector],
-    radius: &[f64],
-    cutoff_factor: f64,
-    period: Option<f64>,
-    force: &mut [Vector],
-) -> f64 {
-    let mut energy = 0.0;
-    for i in 0..pos.len() {
-        for j in i + 1..pos.len() {
-            let sigma = radius[i] + radius[j];
-            let cutoff = cutoff_factor * sigma;
-            let d = separation(pos[i], pos[j], period);
-            let r = d.length();
-            if r < cutoff {
-                let (e, push) = wall_energy(sigma, cutoff, r);
-                energy += e;
-                let f = d * (push / r);
-                force[j] += f;
-                force[i] -= f;
+/// The soft pair between every two cylinders.
+pub struct SoftContact {
+    pub cutoff_factor: f64,
+    pub period: Option<f64>,
+}
+
+impl CylinderForce for SoftContact {
+    fn name(&self) -> &'static str {
+        "soft contact"
+    }
+
+    fn accumulate(&mut self, bodies: &[Body], force: &mut [Vector]) -> f64 {
+        let mut energy = 0.0;
+        for i in 0..bodies.len() {
+            for j in i + 1..bodies.len() {
+                let sigma = bodies[i].radius + bodies[j].radius;
+                let cutoff = self.cutoff_factor * sigma;
+                let d = separation(bodies[i].pos, bodies[j].pos, self.period);
+                let r = d.length();
+                if r < cutoff {
+                    let (e, push) = wall_energy(sigma, cutoff, r);
+                    energy += e;
+                    let f = d * (push / r);
+                    force[j] += f;
+                    force[i] -= f;
+                }
             }
         }
+        energy
     }
-    energy
+
+    /// At touching, r = Ri + Rj = s, U'' = 156 / s^2; a disk touches at most six others, so
+    /// by Gershgorin its row of M^-1 H is at most 12 U'' / m (the same at any r >= s).
+    fn max_mode_rate(&self, bodies: &[Body]) -> f64 {
+        let mut worst: f64 = 0.0;
+        for (i, a) in bodies.iter().enumerate() {
+            for b in &bodies[i + 1..] {
+                let s = a.radius + b.radius;
+                worst = worst.max(12.0 * 156.0 / (s * s) / a.mass.min(b.mass));
+            }
+        }
+        worst
+    }
 }

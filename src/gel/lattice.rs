@@ -3,7 +3,7 @@
 use rapier2d_f64::math::Vector;
 use serde::Serialize;
 
-use crate::scenario::{LatticeKind, Walls};
+use super::{LatticeKind, Walls};
 
 /// What the builder made, echoed into `summary.json` so a run's geometry is on record.
 #[derive(Debug, Clone, Serialize)]

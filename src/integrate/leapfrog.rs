@@ -76,14 +76,14 @@ impl Coefficients {
 mod tests {
     use super::*;
     use crate::gel::lattice;
-    use crate::scenario::{LatticeKind, Walls};
+    use crate::gel::{LatticeKind, Walls};
 
     /// One free bead under a constant force reaches the terminal speed F/(m b) exactly, and its
     /// approach follows the exact discrete recursion of the formula above.
     #[test]
     fn terminal_velocity_is_f_over_mb() {
         let l = lattice::build(LatticeKind::Triangular, 1.0, 4.0, 2.0, Walls::Free);
-        let mut gel = Gel::from_lattice(l, 2.0, 10.0, 0.0);
+        let mut gel = Gel::from_lattice(l, 2.0, 10.0);
         gel.mobility.iter_mut().for_each(|m| *m = Vector::ONE);
         for _ in 0..2000 {
             gel.force.iter_mut().for_each(|f| *f = Vector::new(3.0, 0.0));

@@ -4,4 +4,4 @@ mod leapfrog;
 mod stability;
 
 pub use leapfrog::leapfrog_step;
-pub use stability::max_mode_rate;
+pub use stability::{power_iteration_rate, time_step_bound};

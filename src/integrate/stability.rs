@@ -1,8 +1,10 @@
-//! The time-step bound of the gel: leap-frog is stable while omega_max dt < 2, omega_max^2 the
-//! largest eigenvalue of M^-1 H (H the Hessian of the bond energy at the current positions,
-//! restricted to mobile components). Found by power iteration: no lattice factor is assumed,
-//! so the square lattice, walls and pre-stress are all covered. (Centred damping does not
-//! change the bound.)
+//! The time-step bound: leap-frog is stable while omega_max dt < 2, omega_max^2 the largest
+//! eigenvalue of M^-1 H (H the Hessian of the energy, restricted to mobile components). Each
+//! force term bounds its own share (`GelForce::max_mode_rate`, ...); the eigenvalue of a sum
+//! of symmetric terms is at most the sum of theirs (Weyl), so the shares add. The bond
+//! network's share, by far the largest, is found here by power iteration: no lattice factor is
+//! assumed, so the square lattice, walls and pre-stress are all covered. (Centred damping does
+//! not change the bound.)
 
 use rapier2d_f64::math::Vector;
 
@@ -10,9 +12,14 @@ use crate::force::bond::BondTerm;
 use crate::gel::Gel;
 use crate::util::SplitMix64;
 
+/// The leap-frog's largest stable time step for a summed omega_max^2 of `rate`.
+pub fn time_step_bound(rate: f64) -> f64 {
+    2.0 / rate.sqrt()
+}
+
 /// Estimated omega_max^2 of the bond network. Power iteration converges from below; the
 /// caller adds a margin.
-pub fn max_mode_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
+pub fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
     let blocks = bonds.linear_stiffness(&gel.pos);
     let n = gel.len();
     let mut rng = SplitMix64::new(0x5eed);
@@ -49,7 +56,7 @@ pub fn max_mode_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
 mod tests {
     use super::*;
     use crate::gel::lattice;
-    use crate::scenario::{LatticeKind, Walls};
+    use crate::gel::{LatticeKind, Walls};
 
     /// A triangular network of springs K has omega_max^2 = 6 K / m in the bulk (the M point of
     /// the Brillouin zone); with the small -(L/r)^6 softening and walls the estimate sits within
@@ -60,8 +67,8 @@ mod tests {
         let r0 = crate::force::bond::rest_length(k, 1.0, 1.0).unwrap();
         let l = lattice::build(LatticeKind::Triangular, r0, 40.0, 20.0, Walls::Periodic);
         let bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, l.info.period, l.pos.len());
-        let gel = Gel::from_lattice(l, 1.0, 10.0, 0.0);
-        let rate = max_mode_rate(&gel, &bonds, 400);
+        let gel = Gel::from_lattice(l, 1.0, 10.0);
+        let rate = power_iteration_rate(&gel, &bonds, 400);
         let exact = 6.0 * (k - 42.0 / r0.powi(8)); // along-bond curvature at r0 (tension 0)
         assert!(rate <= exact * 1.0001, "rate {rate} above the analytic band edge {exact}");
         assert!(rate > 0.95 * exact, "rate {rate} far below the band edge {exact}");

@@ -4,12 +4,12 @@ use rapier2d_f64::math::Vector;
 use serde::Serialize;
 use std::time::Instant;
 
+use super::params::{RunPlan, StopWhen};
 use super::Simulation;
 use crate::compute::prediction::{predict_contacts, ContactPrediction, LoneLaw, OpenPair};
 use crate::compute::{neighbour_gaps, neighbour_pairs, Outcome, OutcomeInput};
 use crate::dynamics::CylinderState;
 use crate::error::RunError;
-use crate::scenario::StopWhen;
 
 /// The state at one output time, with forces evaluated at the same positions.
 pub struct Observation<'a> {
@@ -74,21 +74,22 @@ pub struct RunReport {
 }
 
 impl Simulation {
-    /// Runs to `run.duration` or the stop condition, calling `observers` at each output
-    /// interval and `progress` about every 200 steps.
+    /// Runs for `plan.duration` or to its stop condition, calling `observers` at each output
+    /// interval (and frame) and `progress` about every 200 steps.
     pub fn run(
         &mut self,
+        plan: &RunPlan,
         observers: &mut [&mut dyn Observer],
         progress: &mut dyn FnMut(&Simulation),
     ) -> Result<RunReport, RunError> {
         let started = Instant::now();
         let first_step = self.step;
         let every = |interval: f64| ((interval / self.dt).round() as u64).max(1);
-        let (output_every, frame_every) =
-            (every(self.scenario.output.interval), every(self.scenario.frame_interval()));
-        let last_step = first_step + (self.scenario.run.duration / self.dt).round() as u64;
-        let frames = self.scenario.output.frames;
-        let stop_when = self.scenario.run.stop_when;
+        let output_every = every(plan.output_interval);
+        let frame_every = every(plan.frame_interval.unwrap_or(plan.output_interval));
+        let last_step = first_step + (plan.duration / self.dt).round() as u64;
+        let frames = plan.frame_interval.is_some();
+        let stop_when = plan.stop_when;
         let mut outcome;
         let stop = loop {
             self.compute_forces()?;
@@ -158,7 +159,7 @@ impl Simulation {
             time: self.time,
             step: self.step,
             states: &self.states,
-            gel_force: &self.gel_force,
+            gel_force: &self.forces.gel,
             cluster_count: clusters.iter().max().map_or(0, |m| m + 1),
             clusters: &clusters,
             gaps: &gaps,
@@ -181,7 +182,7 @@ impl Simulation {
         let cyl = &self.rigid.cylinders;
         let open: Vec<OpenPair> = neighbour_pairs(&pos, &self.radii(), self.gel.period)
             .into_iter()
-            .filter(|&(_, gap)| gap >= self.scenario.cluster_gap())
+            .filter(|&(_, gap)| gap >= self.cluster_gap)
             .map(|(pair, gap)| OpenPair {
                 pair,
                 gap,
@@ -199,7 +200,7 @@ impl Simulation {
             })
         };
         match law {
-            Ok(law) => predict_contacts(&open, law, self.scenario.cluster_gap(), self.time, &drift),
+            Ok(law) => predict_contacts(&open, law, self.cluster_gap, self.time, &drift),
             Err(why) => open
                 .iter()
                 .map(|p| ContactPrediction {

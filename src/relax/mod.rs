@@ -6,7 +6,8 @@
 //! - `output`: the relaxed state written as a one-frame run folder (the files of `run`).
 //!
 //! The energy minimised is U_gel + U_coupling + U_contact + sum_i W_i y_i; forces come from
-//! `Simulation::compute_forces`, the same code as the dynamics, with every velocity zero.
+//! the simulation's force field in its minimisation mode (`force::Mode`): the same terms as the
+//! dynamics, with each weight as a dead load instead of Rapier's gravity.
 //! Friction is left out of the cylinders' forces whatever the model: the result is an
 //! equilibrium of the frictionless energy (viscous and velocity-dependent models only change
 //! how it is reached; static friction could also hold states this does not find).
@@ -21,8 +22,7 @@ use rapier2d_f64::math::Vector;
 use serde::Serialize;
 
 use crate::error::RunError;
-use crate::force::soft_contact;
-use crate::scenario::ContactModel;
+use crate::force::Mode;
 use crate::Simulation;
 use fire::{Fire, FireParams};
 
@@ -54,26 +54,27 @@ pub struct RelaxReport {
 /// Minimises the simulation's energy in place; the state it leaves has zero velocities and
 /// forces evaluated at the final positions.
 pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, RunError> {
+    let rapier_contacts = sim.rapier_contacts();
     let started = std::time::Instant::now();
-    let nb = sim.gel.len();
-    let nc = sim.rigid.len();
+    let nb = sim.gel().len();
+    let nc = sim.cylinder_count();
     let mut x = vec![0.0; 2 * (nb + nc)];
-    let mut mass = vec![sim.gel.mass; 2 * (nb + nc)];
-    for (i, p) in sim.gel.pos.iter().enumerate() {
+    let mut mass = vec![sim.gel().bead_mass(); 2 * (nb + nc)];
+    for (i, p) in sim.gel().positions().enumerate() {
         x[2 * i] = p.x;
         x[2 * i + 1] = p.y;
     }
     for i in 0..nc {
-        let s = sim.rigid.state(i);
+        let s = sim.cylinder_state(i);
         x[2 * (nb + i)] = s.pos.x;
         x[2 * (nb + i) + 1] = s.pos.y;
-        mass[2 * (nb + i)] = sim.rigid.cylinders[i].mass;
-        mass[2 * (nb + i) + 1] = sim.rigid.cylinders[i].mass;
+        mass[2 * (nb + i)] = sim.cylinders()[i].mass;
+        mass[2 * (nb + i) + 1] = sim.cylinders()[i].mass;
     }
     // The MD step of FIRE obeys the same bound as the leap-frog (the gel's stiffest mode). Near
     // the bound the stiffest modes ring and keep turning the power negative: on the default gel
     // dt_max = 0.9 bound took 7,500 steps to 1e-7, 0.5-0.8 bound took 490-610; 0.7 is the middle.
-    let mut fire = Fire::new(FireParams::new(sim.dt, 0.7 * sim.dt_bound), x.len());
+    let mut fire = Fire::new(FireParams::new(sim.dt(), 0.7 * sim.dt_bound()), x.len());
     let mut f = vec![0.0; x.len()];
     let mut steps = 0;
     let (residual, energy) = loop {
@@ -93,7 +94,7 @@ pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, Ru
             break (residual, energy);
         }
         fire.step(&mut x, &f, &mass);
-        if sim.scenario.cylinders.contact == ContactModel::Rapier {
+        if rapier_contacts {
             separate_overlaps(sim, nb, &mut x, &mut fire.vel);
         }
         steps += 1;
@@ -110,60 +111,48 @@ pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, Ru
 
 /// Puts the flat positions into the gel and the Rapier bodies, all at rest.
 fn load(sim: &mut Simulation, x: &[f64]) {
-    let nb = sim.gel.len();
-    for (i, p) in sim.gel.pos.iter_mut().enumerate() {
+    let nb = sim.gel().len();
+    let (gel, rigid) = sim.parts_mut();
+    for (i, p) in gel.pos.iter_mut().enumerate() {
         *p = Vector::new(x[2 * i], x[2 * i + 1]);
     }
-    sim.gel.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
-    for i in 0..sim.rigid.len() {
-        let mut s = sim.rigid.state(i);
+    gel.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
+    for i in 0..rigid.len() {
+        let mut s = rigid.state(i);
         s.pos = Vector::new(x[2 * (nb + i)], x[2 * (nb + i) + 1]);
         s.vel = Vector::ZERO;
         s.omega = 0.0;
-        sim.rigid.set_state(i, s);
+        rigid.set_state(i, s);
     }
 }
 
-/// Free forces (masked by mobility) into `f`; returns the total energy.
+/// Free forces (masked by mobility) into `f`, from the force field in its minimisation mode
+/// (the dynamics' own terms, each cylinder's weight as a dead load); returns the total energy.
 fn forces(sim: &mut Simulation, f: &mut [f64]) -> Result<f64, RunError> {
-    sim.compute_forces()?;
-    let nb = sim.gel.len();
-    for (i, (force, m)) in sim.gel.force.iter().zip(&sim.gel.mobility).enumerate() {
+    sim.field_forces(Mode::Minimisation)?;
+    let gel = sim.gel();
+    let nb = gel.len();
+    for (i, (force, m)) in gel.force.iter().zip(&gel.mobility).enumerate() {
         f[2 * i] = force.x * m.x;
         f[2 * i + 1] = force.y * m.y;
     }
-    let states = sim.rigid.states();
-    let mut contact = vec![Vector::ZERO; states.len()];
-    let mut energy = sim.energies.gel + sim.energies.coupling;
-    if sim.scenario.cylinders.contact == ContactModel::Soft {
-        let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
-        energy += soft_contact::accumulate(
-            &pos,
-            &sim.radii(),
-            sim.scenario.cylinders.cutoff_factor,
-            sim.gel.period,
-            &mut contact,
-        );
-    }
-    for (i, c) in sim.rigid.cylinders.iter().enumerate() {
-        let total = sim.gel_force[i] + contact[i] - Vector::new(0.0, c.weight);
+    for (i, total) in sim.field_cylinder_forces().total.iter().enumerate() {
         f[2 * (nb + i)] = total.x;
         f[2 * (nb + i) + 1] = total.y;
-        energy += c.weight * states[i].pos.y;
     }
-    Ok(energy)
+    Ok(sim.energies().total())
 }
 
 /// Rapier contacts as a constraint: overlapping pairs are moved apart symmetrically along the
 /// line of centres and lose their approaching velocity.
 fn separate_overlaps(sim: &Simulation, nb: usize, x: &mut [f64], v: &mut [f64]) {
-    let n = sim.rigid.len();
+    let n = sim.cylinder_count();
     for i in 0..n {
         for j in i + 1..n {
             let (a, b) = (2 * (nb + i), 2 * (nb + j));
             let d = Vector::new(x[b] - x[a], x[b + 1] - x[a + 1]);
             let r = d.length();
-            let overlap = sim.rigid.cylinders[i].radius + sim.rigid.cylinders[j].radius - r;
+            let overlap = sim.cylinders()[i].radius + sim.cylinders()[j].radius - r;
             if overlap > 0.0 && r > 0.0 {
                 let nrm = d / r;
                 for (k, sign) in [(a, -0.5), (b, 0.5)] {

@@ -9,26 +9,30 @@ use crate::compute::{neighbour_gaps, Outcome};
 use crate::error::RunError;
 use crate::output::{RunFolder, Summary};
 use crate::pipeline::{Observation, RunReport, StopReason};
-use crate::Simulation;
+use crate::{Scenario, Simulation};
 
-/// Writes the folder from the relaxed simulation (call right after `relax`).
-pub fn write_relaxed(sim: &Simulation, folder: &RunFolder, relax: &RelaxReport) -> Result<(), RunError> {
-    let scenario = &sim.scenario;
+/// Writes the folder from the relaxed simulation of `scenario` (call right after `relax`).
+pub fn write_relaxed(
+    scenario: &Scenario,
+    sim: &Simulation,
+    folder: &RunFolder,
+    relax: &RelaxReport,
+) -> Result<(), RunError> {
     folder.write_scenario(scenario)?;
-    let mut dumps = folder.dumps(scenario)?;
-    let states = sim.rigid.states();
+    let mut dumps = folder.dumps(scenario, sim)?;
+    let states: Vec<_> = (0..sim.cylinder_count()).map(|i| sim.cylinder_state(i)).collect();
     let clusters = sim.clusters();
     let pos: Vec<_> = states.iter().map(|s| s.pos).collect();
-    let gaps = neighbour_gaps(&pos, &sim.radii(), sim.gel.period);
+    let gaps = neighbour_gaps(&pos, &sim.radii(), sim.gel().period());
     let cluster_count = clusters.iter().max().map_or(0, |m| m + 1);
     // Friction is left out of the minimisation, so nothing is held: several clusters at a
     // force balance are not an arrest (docs/model.md, "Outcome").
     let outcome = if cluster_count <= 1 { Outcome::Complete } else { Outcome::Running };
     let obs = Observation {
-        time: sim.time,
-        step: sim.step,
+        time: sim.time(),
+        step: sim.step_count(),
         states: &states,
-        gel_force: &sim.gel_force,
+        gel_force: sim.gel_forces_on_cylinders(),
         clusters: &clusters,
         cluster_count,
         gaps: &gaps,
@@ -39,12 +43,12 @@ pub fn write_relaxed(sim: &Simulation, folder: &RunFolder, relax: &RelaxReport) 
     let report = RunReport {
         outcome,
         stopped_because: StopReason::Duration,
-        outcome_time: Some(sim.time),
+        outcome_time: Some(sim.time()),
         steps: relax.steps,
-        simulated_time: sim.time,
+        simulated_time: sim.time(),
         wall_seconds: relax.wall_seconds,
         steps_per_second: relax.steps as f64 / relax.wall_seconds.max(1e-9),
-        bead_steps_per_second: (relax.steps as f64 * sim.gel.len() as f64) / relax.wall_seconds.max(1e-9),
+        bead_steps_per_second: (relax.steps as f64 * sim.gel().len() as f64) / relax.wall_seconds.max(1e-9),
         clusters: clusters.clone(),
         cluster_count,
         final_gaps: gaps.clone(),
@@ -57,7 +61,8 @@ pub fn write_relaxed(sim: &Simulation, folder: &RunFolder, relax: &RelaxReport) 
         d.observe(sim, &obs)?;
         d.finish(sim, &report)?;
     }
-    let mut summary = serde_json::to_value(Summary::new(sim, &Ok(report))).expect("a summary serialises");
+    let mut summary =
+        serde_json::to_value(Summary::new(scenario, sim, &Ok(report))).expect("a summary serialises");
     if let Value::Object(map) = &mut summary {
         map.insert("stopped_because".into(), Value::String("relaxed".into()));
         map.insert("relax".into(), serde_json::to_value(relax).expect("a report serialises"));

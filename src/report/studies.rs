@@ -14,7 +14,7 @@ use crate::output::RunFolder;
 use crate::plot::movie::{render_gif, MovieOptions};
 use crate::relax::output::write_relaxed;
 use crate::relax::{relax, RelaxOptions};
-use crate::{Scenario, Simulation};
+use crate::Scenario;
 
 /// FIRE against the damped dynamics of single.toml.
 pub struct RelaxCheck {
@@ -97,13 +97,13 @@ pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<R
 
 fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, String> {
     let s = Scenario::load(&opts.scenarios.join("single.toml"), &[]).map_err(|e| e.to_string())?;
-    let mut sim = Simulation::new(&s).map_err(|e| e.to_string())?;
+    let mut sim = s.simulation().map_err(|e| e.to_string())?;
     let report = relax(&mut sim, RelaxOptions::default()).map_err(|e| e.to_string())?;
     let folder = RunFolder::create(&opts.out.join("runs").join("single-relaxed"), true)?;
-    write_relaxed(&sim, &folder, &report).map_err(|e| e.to_string())?;
+    write_relaxed(&s, &sim, &folder, &report).map_err(|e| e.to_string())?;
     let relaxed = analyze(&folder.dir, ReferenceSource::Simulate).map_err(|e| e.to_string())?;
     let dynamics = RunData::read(&single.dir).map_err(|e| e.to_string())?;
-    let fire_xi = surface_profile(&sim.gel);
+    let fire_xi = surface_profile(sim.gel());
     let scale = fire_xi.iter().map(|p| p.xi.abs()).fold(0.0, f64::max);
     let diff =
         fire_xi.iter().zip(&dynamics.final_surface).map(|(p, q)| (p.xi - q.xi).abs()).fold(0.0, f64::max);

@@ -5,6 +5,7 @@
 //! (all defaults filled in, cylinders listed one by one) into its output folder.
 
 mod overrides;
+mod params;
 mod validate;
 
 pub use overrides::apply_override;
@@ -12,7 +13,11 @@ pub use overrides::apply_override;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+use crate::dump::OutputTable;
+use crate::dynamics::friction::FrictionTable;
 use crate::error::InputError;
+pub use crate::gel::{LatticeKind, Walls};
+pub use crate::pipeline::params::{ContactModel, StopWhen};
 
 /// A whole scenario: the gel, the cylinders on it, friction, the run and its output.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -29,9 +34,11 @@ pub struct Scenario {
     pub origin: PathBuf,
     pub gel: GelConfig,
     pub cylinders: CylindersConfig,
-    pub friction: FrictionConfig,
+    /// Friction between a cylinder and the gel (docs/friction.md): `model` and its keys.
+    pub friction: FrictionTable,
     pub run: RunConfig,
-    pub output: OutputConfig,
+    /// The run folder's writers (`interval`, and each writer's keys: docs/architecture.md).
+    pub output: OutputTable,
 }
 
 impl Default for Scenario {
@@ -43,27 +50,11 @@ impl Default for Scenario {
             origin: PathBuf::new(),
             gel: GelConfig::default(),
             cylinders: CylindersConfig::default(),
-            friction: FrictionConfig::default(),
+            friction: FrictionTable::full_default(),
             run: RunConfig::default(),
-            output: OutputConfig::default(),
+            output: OutputTable::full_default(),
         }
     }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LatticeKind {
-    Triangular,
-    Square,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Walls {
-    Pinned,
-    Roller,
-    Free,
-    Periodic,
 }
 
 /// The bead-network gel (MODEL.md, "Gel").
@@ -117,15 +108,6 @@ impl Default for GelConfig {
             relax_max_steps: 200_000,
         }
     }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ContactModel {
-    /// Rapier's contact pipeline (no overlap, restitution 0, Coulomb friction).
-    Rapier,
-    /// The paper's pair energy (2R/r)^12 between cylinder centres.
-    Soft,
 }
 
 /// Properties shared by all cylinders; each entry of `list` may override them.
@@ -200,132 +182,7 @@ pub struct CylinderEntry {
     pub mass: Option<f64>,
     /// Friction of this cylinder, over the `[friction]` table.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub friction: Option<FrictionOverride>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FrictionKind {
-    /// The paper's linear drag -zeta v on the whole body.
-    Viscous,
-    /// Static/kinetic Coulomb friction against the gel's normal load, with a true stick state.
-    Coulomb,
-    /// Coulomb friction whose kinetic part falls from static to kinetic with speed, plus -zeta v.
-    Stribeck,
-    /// -c |v|^n v/|v| in the tangential direction.
-    Power,
-    /// No drag on the body: a tangential drag per touching bead on the relative sliding speed.
-    Interface,
-}
-
-/// Friction between a cylinder and the gel (docs/friction.md). The tangent of the gel surface
-/// is x and its normal y; `zeta` also damps the normal (sinking) motion for `coulomb`, `stribeck`
-/// and `power`, whose laws act along the tangent.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct FrictionConfig {
-    pub model: FrictionKind,
-    /// Drag coefficient zeta of the viscous model (paper: b = 10 with mass 1); the normal
-    /// damping of coulomb/stribeck/power and the viscous part of stribeck.
-    pub zeta: f64,
-    /// Static friction coefficient (coulomb, stribeck): sticking while the tangential force
-    /// needed to hold the cylinder is at most mu_static N.
-    pub mu_static: f64,
-    /// Kinetic friction coefficient (coulomb, stribeck), <= mu_static.
-    pub mu_kinetic: f64,
-    /// Stribeck speed v_s: the kinetic force is [mu_k + (mu_s - mu_k) exp(-(v/v_s)^2)] N.
-    pub stribeck_speed: f64,
-    /// Coefficient c of the power model.
-    pub power_coefficient: f64,
-    /// Exponent n of the power model (n = 1 is viscous).
-    pub exponent: f64,
-    /// Interface drag: a cylinder sliding at v over a still gel feels about -gamma v, shared
-    /// over the touching beads by their share of the contact load.
-    pub gamma: f64,
-    /// Rolling resistance: torque -rolling * omega, added to any model.
-    pub rolling: f64,
-}
-
-impl Default for FrictionConfig {
-    fn default() -> Self {
-        Self {
-            model: FrictionKind::Viscous,
-            zeta: 10.0,
-            mu_static: 0.001,
-            mu_kinetic: 0.0008,
-            stribeck_speed: 1e-3,
-            power_coefficient: 10.0,
-            exponent: 1.0,
-            gamma: 10.0,
-            rolling: 0.0,
-        }
-    }
-}
-
-/// A per-cylinder `friction` table: every field it leaves out comes from `[friction]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct FrictionOverride {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub model: Option<FrictionKind>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub zeta: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mu_static: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mu_kinetic: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub stribeck_speed: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub power_coefficient: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub exponent: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub gamma: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub rolling: Option<f64>,
-}
-
-impl FrictionOverride {
-    /// `base` with this table's fields put in.
-    pub fn over(&self, base: &FrictionConfig) -> FrictionConfig {
-        FrictionConfig {
-            model: self.model.unwrap_or(base.model),
-            zeta: self.zeta.unwrap_or(base.zeta),
-            mu_static: self.mu_static.unwrap_or(base.mu_static),
-            mu_kinetic: self.mu_kinetic.unwrap_or(base.mu_kinetic),
-            stribeck_speed: self.stribeck_speed.unwrap_or(base.stribeck_speed),
-            power_coefficient: self.power_coefficient.unwrap_or(base.power_coefficient),
-            exponent: self.exponent.unwrap_or(base.exponent),
-            gamma: self.gamma.unwrap_or(base.gamma),
-            rolling: self.rolling.unwrap_or(base.rolling),
-        }
-    }
-
-    /// The full table (every field set), as a resolved scenario writes it.
-    pub fn full(c: &FrictionConfig) -> FrictionOverride {
-        FrictionOverride {
-            model: Some(c.model),
-            zeta: Some(c.zeta),
-            mu_static: Some(c.mu_static),
-            mu_kinetic: Some(c.mu_kinetic),
-            stribeck_speed: Some(c.stribeck_speed),
-            power_coefficient: Some(c.power_coefficient),
-            exponent: Some(c.exponent),
-            gamma: Some(c.gamma),
-            rolling: Some(c.rolling),
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum StopWhen {
-    Never,
-    /// Stop when all cylinders form one cluster.
-    Coalesced,
-    /// Stop when the outcome is decided: one cluster, or an arrest (docs/model.md, "Outcome").
-    Decided,
+    pub friction: Option<FrictionTable>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -360,23 +217,6 @@ impl Default for RunConfig {
     }
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct OutputConfig {
-    /// Simulated time between rows of cylinders.csv and surface.csv.
-    pub interval: f64,
-    /// Write every particle at each frame to frames.xyz (extended XYZ).
-    pub frames: bool,
-    /// Simulated time between frames; default equals `interval`.
-    pub frame_interval: Option<f64>,
-}
-
-impl Default for OutputConfig {
-    fn default() -> Self {
-        Self { interval: 1.0, frames: false, frame_interval: None }
-    }
-}
-
 /// A cylinder with every property resolved.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CylinderSpec {
@@ -385,7 +225,12 @@ pub struct CylinderSpec {
     pub radius: f64,
     pub weight: f64,
     pub mass: f64,
-    pub friction: FrictionConfig,
+    /// The gel-cylinder length scale, `sigma_factor` R, and the wall's cutoff, `cutoff_factor`
+    /// sigma: the one place these are computed.
+    pub sigma: f64,
+    pub cutoff: f64,
+    /// Its whole friction table (`[friction]`, with its own table over it).
+    pub friction: FrictionTable,
 }
 
 impl Scenario {
@@ -431,6 +276,9 @@ impl Scenario {
         let mut scenario: Scenario = serde_path_to_error::deserialize(table)
             .map_err(|e| schema_error(e, " (after the --set overrides)"))?;
         scenario.origin = file.clone();
+        // Tables of plug-in keys hold what the file gave; the rest takes its defaults.
+        scenario.friction = scenario.friction.filled();
+        scenario.output = scenario.output.filled();
         scenario.validate(&file)?;
         Ok(scenario)
     }
@@ -453,8 +301,9 @@ impl Scenario {
         })
     }
 
-    pub fn frame_interval(&self) -> f64 {
-        self.output.frame_interval.unwrap_or(self.output.interval)
+    /// The frame interval of the writer that writes frames, if one is on.
+    pub fn frame_interval(&self) -> Option<f64> {
+        self.output.frame_interval()
     }
 
     /// Every cylinder with its own properties resolved, in order of x.
@@ -474,6 +323,8 @@ impl Scenario {
                     radius: c.radius,
                     weight: weight_of(c.radius, c.density, c.weight),
                     mass: c.mass,
+                    sigma: c.sigma_factor * c.radius,
+                    cutoff: c.cutoff_factor * c.sigma_factor * c.radius,
                     friction: self.friction.clone(),
                 })
                 .collect()
@@ -488,6 +339,8 @@ impl Scenario {
                         radius,
                         weight: weight_of(radius, e.density.unwrap_or(c.density), e.weight.or(c.weight)),
                         mass: e.mass.unwrap_or(c.mass),
+                        sigma: c.sigma_factor * radius,
+                        cutoff: c.cutoff_factor * c.sigma_factor * radius,
                         friction: e
                             .friction
                             .as_ref()
@@ -509,6 +362,7 @@ impl Scenario {
     pub fn resolved(&self) -> Scenario {
         let mut s = self.clone();
         s.cheerios_version = crate::VERSION.to_string();
+        s.friction = self.friction.normalised();
         s.cylinders.list = self
             .cylinder_specs()
             .into_iter()
@@ -520,13 +374,17 @@ impl Scenario {
                 weight: Some(c.weight),
                 mass: Some(c.mass),
                 // Written out in full where it differs from [friction], absent where it does not.
-                friction: (c.friction != self.friction).then(|| FrictionOverride::full(&c.friction)),
+                friction: (c.friction != self.friction).then(|| c.friction.normalised()),
             })
             .collect();
         s.cylinders.count = None;
         s.cylinders.jitter = 0.0;
         s.run.cluster_gap = Some(self.cluster_gap());
-        s.output.frame_interval = Some(self.frame_interval());
+        let frames =
+            self.output.get("frame_interval").cloned().or_else(|| self.output.get("interval").cloned());
+        if let Some(v) = frames {
+            s.output.set("frame_interval", toml::Value::Float(number(&v))).expect("a registered key");
+        }
         s
     }
 
@@ -546,4 +404,9 @@ pub fn default_run_dir(name: &str) -> PathBuf {
         .map(|k| base.join(format!("{name}-{k}")))
         .find(|p| !p.exists())
         .expect("an unused folder name exists")
+}
+
+/// A TOML number as f64 (integers included).
+fn number(v: &toml::Value) -> f64 {
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).unwrap_or(f64::NAN)
 }

@@ -1,10 +1,11 @@
 //! Range and geometry checks of a scenario; each problem names its field and what was expected.
 //!
-//! The time-step bound needs the built lattice and is checked in `Simulation::new`.
+//! Physics that needs the built gel (a stable bond length, the time-step bound) is checked by
+//! `SimulationBuilder`; `Scenario::simulation` names the field of its errors.
 
-use super::{ContactModel, FrictionConfig, FrictionKind, Scenario, Walls};
+use super::{ContactModel, CylinderSpec, Scenario, Walls};
+use crate::dynamics::friction::FrictionContext;
 use crate::error::Problem;
-use crate::force::bond::rest_length;
 
 struct Checker(Vec<Problem>);
 
@@ -48,16 +49,6 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     c.finite("gel.gravity", g.gravity);
     c.positive("gel.relax_tolerance", g.relax_tolerance);
     if g.stiffness > 0.0 && g.bond_length > 0.0 && g.stiffness.is_finite() {
-        if rest_length(g.stiffness, g.bond_length, g.bond_length).is_none() {
-            c.fail(
-                "gel.stiffness",
-                format!(
-                    "K = {} is too soft for L = {}: the -(L/r)^6 term then has no stable rest \
-                     length and bonds collapse (K L^2 must exceed about 120)",
-                    g.stiffness, g.bond_length
-                ),
-            );
-        }
         if g.width.is_finite() && g.width < 4.0 * g.bond_length {
             c.fail("gel.width", format!("must hold at least 4 bond lengths, got {}", g.width));
         }
@@ -121,9 +112,9 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     }
     check_friction(s, &mut c);
     if r.dt > 0.0 {
-        c.at_least("output.interval", s.output.interval, r.dt, "at least one step");
-        if let Some(v) = s.output.frame_interval {
-            c.at_least("output.frame_interval", v, r.dt, "at least one step");
+        c.at_least("output.interval", s.output.interval(), r.dt, "at least one step");
+        for (key, message) in s.output.problems(r.dt) {
+            c.fail(&format!("output.{key}"), message);
         }
     }
     c.0
@@ -203,80 +194,38 @@ fn check_geometry(s: &Scenario, c: &mut Checker) {
 }
 
 /// The `[friction]` table, then each cylinder's own table (named by its list entry), each
-/// checked against that cylinder's mass, inertia and the time step.
+/// resolved against that cylinder's mass, inertia and the time step: every model's keys are
+/// range-checked, the selected model's stability too.
 fn check_friction(s: &Scenario, c: &mut Checker) {
     let specs = s.cylinder_specs();
     let cy = &s.cylinders;
-    check_friction_table(c, "friction", &s.friction, s, cy.mass, cy.radius);
-    for (i, e) in cy.list.iter().enumerate() {
-        if e.friction.is_some() {
-            let spec = &specs[i];
-            check_friction_table(
-                c,
-                &format!("cylinders.list[{i}].friction"),
-                &spec.friction,
-                s,
-                spec.mass,
-                spec.radius,
-            );
-        }
-    }
-}
-
-fn check_friction_table(
-    c: &mut Checker,
-    table: &str,
-    f: &FrictionConfig,
-    s: &Scenario,
-    mass: f64,
-    radius: f64,
-) {
-    let field = |name: &str| format!("{table}.{name}");
-    c.non_negative(&field("zeta"), f.zeta);
-    c.non_negative(&field("mu_static"), f.mu_static);
-    c.non_negative(&field("mu_kinetic"), f.mu_kinetic);
-    c.positive(&field("stribeck_speed"), f.stribeck_speed);
-    c.non_negative(&field("power_coefficient"), f.power_coefficient);
-    c.non_negative(&field("exponent"), f.exponent);
-    c.non_negative(&field("gamma"), f.gamma);
-    c.non_negative(&field("rolling"), f.rolling);
-    if f.mu_kinetic.is_finite() && f.mu_static.is_finite() && f.mu_kinetic > f.mu_static {
-        c.fail(
-            &field("mu_kinetic"),
-            format!(
-                "must not exceed {table}.mu_static = {} (kinetic friction is at most static), got {}",
-                f.mu_static, f.mu_kinetic
-            ),
-        );
-    }
-    let dt = s.run.dt;
-    if !(dt > 0.0 && dt.is_finite()) {
-        return;
-    }
-    // Explicit drags are stable for rate * dt < 2 (rate = coefficient / inertia).
-    let mut rate_check = |name: &str, coefficient: f64, per_inertia: f64, what: &str| {
-        let rate = coefficient * per_inertia;
-        if rate.is_finite() && rate * dt >= 2.0 {
-            c.fail(
-                &field(name),
-                format!(
-                    "{table}.{name} = {coefficient} is unstable with run.dt = {dt}: {what} must be < 2, \
-                     so {name} < {:.4} (or dt < {:.5})",
-                    2.0 / (per_inertia * dt),
-                    2.0 / rate
-                ),
-            );
+    let mut report = |table: &str, spec: &CylinderSpec| {
+        let ctx = FrictionContext { mass: spec.mass, radius: spec.radius, sigma: spec.sigma, dt: s.run.dt };
+        if let Err(keys) = spec.friction.resolve(&ctx) {
+            for k in keys {
+                let field = format!("{table}.{}", k.key);
+                if !c.0.iter().any(|p| p.field == field) {
+                    c.fail(&field, k.message);
+                }
+            }
         }
     };
-    let inertia = 0.5 * mass * radius * radius;
-    if f.model != FrictionKind::Interface {
-        rate_check("zeta", f.zeta, 1.0 / mass, "zeta dt / m");
+    // [friction] itself, against the default cylinder (every cylinder reads it unless it has
+    // its own table).
+    let base = CylinderSpec {
+        x: 0.0,
+        height: 0.0,
+        radius: cy.radius,
+        weight: 0.0,
+        mass: cy.mass,
+        sigma: cy.sigma_factor * cy.radius,
+        cutoff: 0.0,
+        friction: s.friction.clone(),
+    };
+    report("friction", &base);
+    for (i, e) in cy.list.iter().enumerate() {
+        if e.friction.is_some() {
+            report(&format!("cylinders.list[{i}].friction"), &specs[i]);
+        }
     }
-    if f.model == FrictionKind::Interface {
-        // The load-weighted contact sits near r = sigma (5.96 for sigma = 6); the drag acts on the slip
-        // v + omega r, whose inertia is 1/m + r^2/I, so sigma stands in for r.
-        let sigma = s.cylinders.sigma_factor * radius;
-        rate_check("gamma", f.gamma, 1.0 / mass + sigma * sigma / inertia, "gamma dt (1/m + sigma^2/I)");
-    }
-    rate_check("rolling", f.rolling, 1.0 / inertia, "rolling dt / I (I = m R^2 / 2)");
 }

@@ -143,7 +143,7 @@ fn run_point(p: &Point, monitor: &dyn Monitor) {
         let text = serde_json::json!({ "status": "failed", "error": message }).to_string();
         let _ = std::fs::write(p.dir.join("summary.json"), text);
     };
-    let mut sim = match Simulation::new(&p.scenario) {
+    let mut sim = match p.scenario.simulation() {
         Ok(sim) => sim,
         Err(e) => return fail(e.to_string()),
     };
@@ -153,11 +153,11 @@ fn run_point(p: &Point, monitor: &dyn Monitor) {
     };
     let mut reported = 0;
     let mut progress = |sim: &Simulation| {
-        monitor.steps(sim.step - reported);
-        reported = sim.step;
+        monitor.steps(sim.step_count() - reported);
+        reported = sim.step_count();
     };
     // A failed run writes its own summary.json (status "failed", the error).
-    let _ = folder.execute(&mut sim, &mut progress);
+    let _ = folder.execute(&p.scenario, &mut sim, &mut progress);
     monitor.steps(planned_steps(p).saturating_sub(reported));
 }
 

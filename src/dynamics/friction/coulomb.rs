@@ -3,14 +3,50 @@
 //! motion keeps the viscous -zeta v_y, the gel's own dissipation in the paper's model.
 
 use rapier2d_f64::math::Vector;
+use serde::{Deserialize, Serialize};
 
-use super::stick_slip::stick_slip;
-use super::{normal_damping, FrictionInput, FrictionModel, FrictionOutput};
+use crate::plugin::PluginParams;
 
+use super::stick_slip::{check_coefficients, stick_slip};
+use super::{
+    check, normal_damping, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams,
+    KeyProblem,
+};
+
+/// `model = "coulomb"`: static and kinetic friction along the tangent, viscous normal damping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Coulomb {
+    /// Static coefficient: held while the force needed to hold the cylinder is <= mu_s N.
     pub mu_static: f64,
+    /// Kinetic coefficient, <= mu_static.
     pub mu_kinetic: f64,
+    /// Damping of the normal (sinking) motion.
     pub zeta: f64,
+}
+
+impl Default for Coulomb {
+    fn default() -> Self {
+        Self { mu_static: 0.001, mu_kinetic: 0.0008, zeta: 10.0 }
+    }
+}
+
+impl PluginParams for Coulomb {
+    const KEYS: &'static [&'static str] = &["zeta", "mu_static", "mu_kinetic"];
+}
+
+impl FrictionParams for Coulomb {
+    fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
+        check_coefficients(self.mu_static, self.mu_kinetic, out);
+        check::non_negative("zeta", self.zeta, out);
+        if selected {
+            check::stable_rate("zeta", self.zeta, 1.0 / ctx.mass, ctx.dt, "zeta dt / m", out);
+        }
+    }
+
+    fn build(&self) -> Box<dyn FrictionModel> {
+        Box::new(self.clone())
+    }
 }
 
 impl FrictionModel for Coulomb {

@@ -13,10 +13,47 @@
 
 use rapier2d_f64::math::Vector;
 
-use super::{FrictionInput, FrictionModel, FrictionOutput};
+use serde::{Deserialize, Serialize};
 
+use crate::plugin::PluginParams;
+
+use super::{
+    check, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams, KeyProblem,
+};
+
+/// `model = "interface"`: a tangential drag between the cylinder's surface and each bead it
+/// touches; no drag on the body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Interface {
+    /// Total drag of a cylinder sliding over a still gel, shared over the touching beads by load.
     pub gamma: f64,
+}
+
+impl Default for Interface {
+    fn default() -> Self {
+        Self { gamma: 10.0 }
+    }
+}
+
+impl PluginParams for Interface {
+    const KEYS: &'static [&'static str] = &["gamma"];
+}
+
+impl FrictionParams for Interface {
+    fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
+        check::non_negative("gamma", self.gamma, out);
+        if selected {
+            // The load-weighted contact sits near r = sigma (5.96 for sigma = 6); the drag acts
+            // on the slip v + omega r, whose inertia is 1/m + r^2/I, so sigma stands in for r.
+            let per_inertia = 1.0 / ctx.mass + ctx.sigma * ctx.sigma / ctx.inertia();
+            check::stable_rate("gamma", self.gamma, per_inertia, ctx.dt, "gamma dt (1/m + sigma^2/I)", out);
+        }
+    }
+
+    fn build(&self) -> Box<dyn FrictionModel> {
+        Box::new(self.clone())
+    }
 }
 
 impl FrictionModel for Interface {

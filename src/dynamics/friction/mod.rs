@@ -4,19 +4,26 @@
 //! touches, and returns a force and torque on the cylinder; it may also push back on beads
 //! (equal and opposite reactions), so a model acting at the interface conserves momentum.
 //! Each cylinder owns its model (per-cylinder overrides; stick state lives in the model).
-//! Adding a model is one new file implementing `FrictionModel` and one arm in `build`.
+//!
+//! Adding a model is one new file and one registry line: the file defines the model's
+//! parameter struct (its TOML keys, defaults, documentation and checks: `FrictionParams`) and
+//! implements `FrictionModel` on it; the line in `friction_models!` below names it. The
+//! `[friction]` table (`FrictionTable`) then accepts its keys, `model = "<name>"` selects it,
+//! and the resolved scenario writes its defaults.
 //!
 //! Geometry: the gel's free surface is flat to within a few per cent of a lattice spacing, so
 //! its tangent is x and its normal y; the normal load N is the y component of the gel's force
 //! on the cylinder (never negative). Every model only removes energy: with the velocities it
 //! is handed, the power F.v + torque omega (plus the beads' share for `interface`) is <= 0.
 
+mod check;
 mod coulomb;
 mod interface;
 mod power;
 mod rolling;
 mod stick_slip;
 mod stribeck;
+mod table;
 mod viscous;
 
 pub use coulomb::Coulomb;
@@ -24,14 +31,15 @@ pub use interface::Interface;
 pub use power::Power;
 pub use rolling::Rolling;
 pub use stribeck::{stribeck_force, Stribeck};
+pub use table::{FrictionKeys, FrictionTable};
 pub use viscous::Viscous;
 
+use crate::plugin::{values_of, PluginParams};
 use rapier2d_f64::math::Vector;
 
 use super::CylinderState;
 use crate::force::coupling::Contact;
 use crate::geometry::separation;
-use crate::scenario::{FrictionConfig, FrictionKind};
 
 /// What a friction model may look at.
 pub struct FrictionInput<'a> {
@@ -113,30 +121,139 @@ pub trait FrictionModel: Send {
     }
 }
 
-/// The model a `[friction]` table (or a cylinder's own) selects, with rolling resistance on
-/// top when `rolling > 0`.
-pub fn build(config: &FrictionConfig) -> Box<dyn FrictionModel> {
-    let c = config;
-    let model: Box<dyn FrictionModel> = match c.model {
-        FrictionKind::Viscous => Box::new(Viscous { zeta: c.zeta }),
-        FrictionKind::Coulomb => {
-            Box::new(Coulomb { mu_static: c.mu_static, mu_kinetic: c.mu_kinetic, zeta: c.zeta })
+/// The parameters of one model, defined in the model's own file with their defaults, their
+/// documentation and their checks: a `[friction]` table with `model = "<name>"` reads them.
+pub trait FrictionParams: PluginParams + 'static {
+    /// Range checks of every key, and stability checks when the model is the one `selected`.
+    fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>);
+    /// The model these parameters make.
+    fn build(&self) -> Box<dyn FrictionModel>;
+}
+
+/// What the checks of a model may need: the cylinder it acts on and the time step.
+#[derive(Debug, Clone, Copy)]
+pub struct FrictionContext {
+    pub mass: f64,
+    pub radius: f64,
+    /// The gel-cylinder length scale sigma (where the touching beads sit).
+    pub sigma: f64,
+    pub dt: f64,
+}
+
+impl FrictionContext {
+    /// Moment of inertia of the disk, m R^2 / 2.
+    pub fn inertia(&self) -> f64 {
+        0.5 * self.mass * self.radius * self.radius
+    }
+}
+
+/// A bad value of one key of a friction table: the key and what was expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeyProblem {
+    pub key: String,
+    pub message: String,
+}
+
+/// The registry: one line per model (its variant, its parameter struct, its TOML name). It
+/// makes `FrictionConfig`, whose variants are the models' parameter structs, and the
+/// functions that dispatch over them.
+macro_rules! friction_models {
+    ($($variant:ident($params:ty) = $name:literal),* $(,)?) => {
+        /// A friction model with its parameters: one variant per model file.
+        #[derive(Debug, Clone, PartialEq)]
+        pub enum FrictionConfig {
+            $(
+                #[doc = concat!("`model = \"", $name, "\"`")]
+                $variant($params),
+            )*
         }
-        FrictionKind::Stribeck => Box::new(Stribeck {
-            mu_static: c.mu_static,
-            mu_kinetic: c.mu_kinetic,
-            speed: c.stribeck_speed,
-            zeta: c.zeta,
-        }),
-        FrictionKind::Power => {
-            Box::new(Power { coefficient: c.power_coefficient, exponent: c.exponent, zeta: c.zeta })
+
+        impl FrictionConfig {
+            /// Every model's TOML name, in registry order.
+            pub const NAMES: &'static [&'static str] = &[$($name),*];
+
+            /// The model's TOML name.
+            pub fn name(&self) -> &'static str {
+                match self {
+                    $(Self::$variant(_) => $name,)*
+                }
+            }
+
+            /// The model these parameters make.
+            pub fn build(&self) -> Box<dyn FrictionModel> {
+                match self {
+                    $(Self::$variant(p) => p.build(),)*
+                }
+            }
+
+            /// This model's keys with their values, typed.
+            fn values(&self) -> Vec<(&'static str, toml::Value)> {
+                match self {
+                    $(Self::$variant(p) => values_of(p),)*
+                }
+            }
+
+            /// Every model's keys with their defaults, in registry order (a key several models
+            /// share appears once per model).
+            fn defaults() -> Vec<(&'static str, toml::Value)> {
+                let mut out = Vec::new();
+                $(out.extend(values_of(&<$params>::default()));)*
+                out
+            }
+
+            /// Reads every model from `values` (each its own keys), checks them, and returns
+            /// the one called `name`.
+            fn read(
+                name: &str,
+                values: &[(String, toml::Value)],
+                ctx: &FrictionContext,
+                out: &mut Vec<KeyProblem>,
+            ) -> Option<FrictionConfig> {
+                let mut selected = None;
+                $(
+                    if let Some(p) = table::read::<$params>(values, ctx, name == $name, out) {
+                        if name == $name {
+                            selected = Some(Self::$variant(p));
+                        }
+                    }
+                )*
+                selected
+            }
         }
-        FrictionKind::Interface => Box::new(Interface { gamma: c.gamma }),
     };
-    if c.rolling > 0.0 {
-        Box::new(Rolling { inner: model, coefficient: c.rolling })
-    } else {
-        model
+}
+
+friction_models! {
+    Viscous(Viscous) = "viscous",
+    Coulomb(Coulomb) = "coulomb",
+    Stribeck(Stribeck) = "stribeck",
+    Power(Power) = "power",
+    Interface(Interface) = "interface",
+}
+
+/// A cylinder's friction: a model, with rolling resistance on top when `rolling > 0`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Friction {
+    pub model: FrictionConfig,
+    /// Rolling-resistance coefficient (torque -rolling omega), 0 for none.
+    pub rolling: f64,
+}
+
+impl Default for Friction {
+    fn default() -> Self {
+        Self { model: FrictionConfig::Viscous(Viscous::default()), rolling: 0.0 }
+    }
+}
+
+impl Friction {
+    /// The model, wrapped in rolling resistance when there is some.
+    pub fn build(&self) -> Box<dyn FrictionModel> {
+        let model = self.model.build();
+        if self.rolling > 0.0 {
+            Box::new(Rolling { inner: model, coefficient: self.rolling })
+        } else {
+            model
+        }
     }
 }
 

@@ -7,12 +7,51 @@
 
 use rapier2d_f64::math::Vector;
 
-use super::{normal_damping, FrictionInput, FrictionModel, FrictionOutput};
+use serde::{Deserialize, Serialize};
 
+use crate::plugin::PluginParams;
+
+use super::{
+    check, normal_damping, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams,
+    KeyProblem,
+};
+
+/// `model = "power"`: a power-law drag along the tangent, viscous normal damping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Power {
+    /// c of -c |v|^n.
+    #[serde(rename = "power_coefficient")]
     pub coefficient: f64,
+    /// n (1 is viscous).
     pub exponent: f64,
+    /// Damping of the normal motion.
     pub zeta: f64,
+}
+
+impl Default for Power {
+    fn default() -> Self {
+        Self { coefficient: 10.0, exponent: 1.0, zeta: 10.0 }
+    }
+}
+
+impl PluginParams for Power {
+    const KEYS: &'static [&'static str] = &["zeta", "power_coefficient", "exponent"];
+}
+
+impl FrictionParams for Power {
+    fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
+        check::non_negative("power_coefficient", self.coefficient, out);
+        check::non_negative("exponent", self.exponent, out);
+        check::non_negative("zeta", self.zeta, out);
+        if selected {
+            check::stable_rate("zeta", self.zeta, 1.0 / ctx.mass, ctx.dt, "zeta dt / m", out);
+        }
+    }
+
+    fn build(&self) -> Box<dyn FrictionModel> {
+        Box::new(self.clone())
+    }
 }
 
 impl FrictionModel for Power {

@@ -12,7 +12,7 @@
 //!
 //! The force therefore either opposes v or acts on a cylinder at rest: it never does work.
 
-use super::FrictionInput;
+use super::{check, FrictionInput, KeyProblem};
 
 /// The tangential friction force, whether the tangential velocity is zeroed first, and
 /// whether static friction holds the cylinder (a break-away from rest is zeroed but not held).
@@ -47,5 +47,19 @@ pub(super) fn stick_slip(input: &FrictionInput, mu_static: f64, kinetic: impl Fn
         Tangential { force: -drive, stick: true, held: true, limit }
     } else {
         Tangential { force: -drive.signum() * kinetic(0.0), stick: true, held: false, limit }
+    }
+}
+
+/// The two coefficients of a stick-slip model: both >= 0, kinetic at most static.
+pub(super) fn check_coefficients(mu_static: f64, mu_kinetic: f64, out: &mut Vec<KeyProblem>) {
+    check::non_negative("mu_static", mu_static, out);
+    check::non_negative("mu_kinetic", mu_kinetic, out);
+    if mu_kinetic.is_finite() && mu_static.is_finite() && mu_kinetic > mu_static {
+        out.push(KeyProblem {
+            key: "mu_kinetic".into(),
+            message: format!(
+                "must not exceed mu_static = {mu_static} (kinetic friction is at most static), got {mu_kinetic}"
+            ),
+        });
     }
 }

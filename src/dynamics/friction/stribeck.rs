@@ -9,16 +9,54 @@
 //! -zeta v_y, so the viscous part is -zeta v as a whole.
 
 use rapier2d_f64::math::Vector;
+use serde::{Deserialize, Serialize};
 
-use super::stick_slip::stick_slip;
-use super::{normal_damping, FrictionInput, FrictionModel, FrictionOutput};
+use crate::plugin::PluginParams;
 
+use super::stick_slip::{check_coefficients, stick_slip};
+use super::{
+    check, normal_damping, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams,
+    KeyProblem,
+};
+
+/// `model = "stribeck"`: Coulomb friction falling from static to kinetic with speed, plus zeta v.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Stribeck {
+    /// Static coefficient (the curve at rest, and the stick threshold).
     pub mu_static: f64,
+    /// Kinetic coefficient (the curve at high speed), <= mu_static.
     pub mu_kinetic: f64,
     /// Stribeck speed v_s.
+    #[serde(rename = "stribeck_speed")]
     pub speed: f64,
+    /// The viscous part, and the damping of the normal motion.
     pub zeta: f64,
+}
+
+impl Default for Stribeck {
+    fn default() -> Self {
+        Self { mu_static: 0.001, mu_kinetic: 0.0008, speed: 1e-3, zeta: 10.0 }
+    }
+}
+
+impl PluginParams for Stribeck {
+    const KEYS: &'static [&'static str] = &["zeta", "mu_static", "mu_kinetic", "stribeck_speed"];
+}
+
+impl FrictionParams for Stribeck {
+    fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
+        check_coefficients(self.mu_static, self.mu_kinetic, out);
+        check::non_negative("zeta", self.zeta, out);
+        check::positive("stribeck_speed", self.speed, out);
+        if selected {
+            check::stable_rate("zeta", self.zeta, 1.0 / ctx.mass, ctx.dt, "zeta dt / m", out);
+        }
+    }
+
+    fn build(&self) -> Box<dyn FrictionModel> {
+        Box::new(self.clone())
+    }
 }
 
 /// The Stribeck curve: magnitude of the sliding force at `speed` under normal load `load`.

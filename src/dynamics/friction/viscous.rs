@@ -6,11 +6,43 @@
 //! damping, stable for zeta dt / m < 2 (checked when a scenario is read).
 
 use rapier2d_f64::math::Vector;
+use serde::{Deserialize, Serialize};
 
-use super::{FrictionInput, FrictionModel, FrictionOutput};
+use crate::plugin::PluginParams;
 
+use super::{
+    check, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams, KeyProblem,
+};
+
+/// `model = "viscous"`: the paper's drag.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Viscous {
+    /// Drag coefficient zeta (the paper's b = 10 for a cylinder of mass 1).
     pub zeta: f64,
+}
+
+impl Default for Viscous {
+    fn default() -> Self {
+        Self { zeta: 10.0 }
+    }
+}
+
+impl PluginParams for Viscous {
+    const KEYS: &'static [&'static str] = &["zeta"];
+}
+
+impl FrictionParams for Viscous {
+    fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
+        check::non_negative("zeta", self.zeta, out);
+        if selected {
+            check::stable_rate("zeta", self.zeta, 1.0 / ctx.mass, ctx.dt, "zeta dt / m", out);
+        }
+    }
+
+    fn build(&self) -> Box<dyn FrictionModel> {
+        Box::new(self.clone())
+    }
 }
 
 impl FrictionModel for Viscous {

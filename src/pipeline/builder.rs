@@ -1,0 +1,227 @@
+//! `SimulationBuilder`: a simulation made from its parameters in explicit steps, each of which
+//! can be called (and inspected) on its own: build the lattice, check the time step, relax the
+//! gel, place the cylinders. A step called before the one it needs runs that one first.
+
+use rapier2d_f64::math::Vector;
+use serde::Serialize;
+
+use super::params::SimulationParams;
+use super::Simulation;
+use crate::compute::OutcomeTracker;
+use crate::dynamics::{RigidSetup, RigidWorld};
+use crate::force::bond::{rest_length, BondTerm};
+use crate::force::{Body, CylinderForces, ForceField, Mode};
+use crate::gel::{lattice, Gel};
+use crate::integrate::{leapfrog_step, time_step_bound};
+
+/// What the gel-only relaxation before loading did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Relaxation {
+    /// Leap-frog steps taken (0 for a stress-free lattice).
+    pub steps: u64,
+    /// Largest force on a mobile bead at the end.
+    pub residual_force: f64,
+    pub converged: bool,
+}
+
+/// Why a simulation cannot be built from its parameters.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BuildError {
+    /// The bond has no stable rest length: the -(L/r)^6 term collapses it.
+    #[error(
+        "K = {stiffness} is too soft for L = {bond_length}: the -(L/r)^6 term then has no stable rest \
+         length and bonds collapse (K L^2 must exceed about 120)"
+    )]
+    NoRestLength { stiffness: f64, bond_length: f64 },
+    /// dt is above the stability bound of the stiffest terms.
+    #[error(
+        "dt = {dt} is above the leap-frog stability bound {bound:.5} of this gel and its cylinders \
+         (2 / omega_max, omega_max^2 = {rate:.1}, the sum of every force term's bound; K = {stiffness}, \
+         bead mass {bead_mass}): use dt <= {:.4}", 0.9 * bound
+    )]
+    TimeStep { dt: f64, bound: f64, rate: f64, stiffness: f64, bead_mass: f64 },
+    /// The stability bound is not a finite positive number.
+    #[error(
+        "the stability bound of this gel is {bound} (omega_max^2 = {rate}): the parameters are not physical"
+    )]
+    NoBound { bound: f64, rate: f64 },
+}
+
+/// A simulation under construction.
+pub struct SimulationBuilder {
+    params: SimulationParams,
+    gel: Option<Gel>,
+    field: Option<ForceField>,
+    dt_bound: Option<f64>,
+    relaxation: Option<Relaxation>,
+}
+
+impl SimulationBuilder {
+    /// Starts from the parameters; nothing is built yet.
+    pub fn new(params: SimulationParams) -> Self {
+        Self { params, gel: None, field: None, dt_bound: None, relaxation: None }
+    }
+
+    /// Step 1: the lattice (at the stress-free spacing r0, or at L when pre-stressed), its
+    /// beads and the force field.
+    pub fn build_lattice(mut self) -> Result<Self, BuildError> {
+        if self.gel.is_some() {
+            return Ok(self);
+        }
+        let g = &self.params.gel;
+        let l = g.bond_length;
+        let r0 = rest_length(g.stiffness, l, l)
+            .ok_or(BuildError::NoRestLength { stiffness: g.stiffness, bond_length: l })?;
+        let spacing = if g.prestressed { l } else { r0 };
+        let built = lattice::build(g.lattice, spacing, g.width, g.depth, g.walls);
+        let bonds = BondTerm::new(
+            built.bonds.clone(),
+            built.bond_scale.iter().map(|s| s * l).collect(),
+            g.stiffness,
+            l,
+            built.info.period,
+            built.pos.len(),
+        );
+        let gel = Gel::from_lattice(built, g.bead_mass, g.damping);
+        self.field = Some(ForceField::new(g, bonds, &self.params.contact, &gel));
+        self.gel = Some(gel);
+        Ok(self)
+    }
+
+    /// Step 2: dt against the leap-frog's bound, 2 / omega_max with omega_max^2 the sum of
+    /// every term's bound (the cylinders counted as loaded on the gel).
+    pub fn check_time_step(mut self) -> Result<Self, BuildError> {
+        self = self.build_lattice()?;
+        if self.dt_bound.is_some() {
+            return Ok(self);
+        }
+        let gel = self.gel.as_ref().expect("built");
+        let bodies: Vec<Body> = self
+            .params
+            .cylinders
+            .iter()
+            .map(|c| Body {
+                pos: Vector::new(c.x, 0.0),
+                radius: c.radius,
+                mass: c.mass,
+                weight: c.weight,
+                sigma: c.sigma,
+                cutoff: c.cutoff,
+            })
+            .collect();
+        let rate = self.field.as_ref().expect("built").max_mode_rate(gel, &bodies);
+        let bound = time_step_bound(rate);
+        if !(bound.is_finite() && bound > 0.0) {
+            return Err(BuildError::NoBound { bound, rate });
+        }
+        let g = &self.params.gel;
+        if self.params.dt > bound {
+            return Err(BuildError::TimeStep {
+                dt: self.params.dt,
+                bound,
+                rate,
+                stiffness: g.stiffness,
+                bead_mass: g.bead_mass,
+            });
+        }
+        self.dt_bound = Some(bound);
+        Ok(self)
+    }
+
+    /// Step 3: relaxes the gel alone (no cylinders) with its damped dynamics until the largest
+    /// force on a mobile bead is below the tolerance; the result becomes the unloaded
+    /// reference. A stress-free lattice is already there and takes no step.
+    pub fn relax_gel(mut self) -> Result<Self, BuildError> {
+        self = self.check_time_step()?;
+        if self.relaxation.is_some() {
+            return Ok(self);
+        }
+        let (tolerance, max_steps) = (self.params.gel.relax_tolerance, self.params.gel.relax_max_steps);
+        let dt = self.params.dt;
+        let gel = self.gel.as_mut().expect("built");
+        let field = self.field.as_mut().expect("built");
+        let mut none = CylinderForces::default();
+        let mut steps = 0;
+        let relaxation = loop {
+            // A non-finite energy shows in the residual, which ends the loop.
+            let _ = field.compute(gel, &[], &mut none, Mode::Dynamics);
+            let residual = gel.max_free_force();
+            if residual < tolerance || steps >= max_steps || !residual.is_finite() {
+                gel.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
+                gel.reference = gel.pos.clone();
+                break Relaxation { steps, residual_force: residual, converged: residual < tolerance };
+            }
+            leapfrog_step(gel, dt);
+            steps += 1;
+        };
+        self.relaxation = Some(relaxation);
+        Ok(self)
+    }
+
+    /// Step 4: the cylinders in Rapier, at rest, each centre its height above the relaxed
+    /// surface; the simulation is ready to step.
+    pub fn place_cylinders(self) -> Result<Simulation, BuildError> {
+        let mut b = self.relax_gel()?;
+        let p = b.params;
+        let gel = b.gel.take().expect("built");
+        let top = gel.surface.iter().map(|&i| gel.pos[i].y).fold(f64::NEG_INFINITY, f64::max);
+        let hold = p.release_time > 0.0;
+        let rigid = RigidWorld::new(RigidSetup {
+            cylinders: &p.cylinders,
+            contact: &p.contact,
+            surface_y: top,
+            dt: p.dt,
+            hold_x: hold,
+            period: gel.period,
+        });
+        let n = p.cylinders.len();
+        let states = rigid.states();
+        Ok(Simulation {
+            field: b.field.take().expect("built"),
+            friction: p.cylinders.iter().map(|c| c.friction.build()).collect(),
+            bodies: Vec::with_capacity(n),
+            forces: CylinderForces::default(),
+            friction_force: vec![Vector::ZERO; n],
+            friction_torque: vec![0.0; n],
+            friction_power: vec![0.0; n],
+            held: vec![false; n],
+            static_use: vec![None; n],
+            contact_radius: vec![None; n],
+            states,
+            reactions: Vec::new(),
+            time: 0.0,
+            step: 0,
+            dt: p.dt,
+            dt_bound: b.dt_bound.expect("checked"),
+            relaxation: b.relaxation.expect("relaxed"),
+            released: !hold,
+            release_time: p.release_time,
+            cluster_gap: p.cluster_gap,
+            outcome: OutcomeTracker::new(p.rest_speed),
+            gel_speed: f64::INFINITY,
+            gel_span: gel.span(),
+            gel,
+            rigid,
+        })
+    }
+
+    /// All four steps.
+    pub fn build(self) -> Result<Simulation, BuildError> {
+        self.place_cylinders()
+    }
+
+    /// The gel, once step 1 has run.
+    pub fn gel(&self) -> Option<&Gel> {
+        self.gel.as_ref()
+    }
+
+    /// The stability bound dt was checked against, once step 2 has run.
+    pub fn dt_bound(&self) -> Option<f64> {
+        self.dt_bound
+    }
+
+    /// The parameters being built.
+    pub fn params(&self) -> &SimulationParams {
+        &self.params
+    }
+}

@@ -1,0 +1,124 @@
+//! The one place a scenario becomes the engine's parameters, and the engine's build errors
+//! become messages that name the scenario's fields.
+
+use super::{Scenario, Walls};
+use crate::dynamics::friction::FrictionContext;
+use crate::error::{InputError, Problem};
+use crate::pipeline::params::{ContactParams, CylinderParams, GelParams, RunPlan, SimulationParams};
+use crate::pipeline::{BuildError, Simulation, SimulationBuilder};
+
+impl Scenario {
+    /// The engine's parameters. The scenario should be validated (`Scenario::load` does it);
+    /// a friction table that does not resolve is refused with its field named.
+    pub fn simulation_params(&self) -> Result<SimulationParams, InputError> {
+        let g = &self.gel;
+        let c = &self.cylinders;
+        let mut problems = Vec::new();
+        let cylinders = self
+            .cylinder_specs()
+            .into_iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let ctx = FrictionContext { mass: s.mass, radius: s.radius, sigma: s.sigma, dt: self.run.dt };
+                let friction = s.friction.resolve(&ctx).unwrap_or_else(|keys| {
+                    let table = self.friction_table_name(i);
+                    for k in keys {
+                        let p = Problem { field: format!("{table}.{}", k.key), message: k.message };
+                        if !problems.contains(&p) {
+                            problems.push(p);
+                        }
+                    }
+                    Default::default()
+                });
+                CylinderParams {
+                    x: s.x,
+                    height: s.height,
+                    radius: s.radius,
+                    weight: s.weight,
+                    mass: s.mass,
+                    sigma: s.sigma,
+                    cutoff: s.cutoff,
+                    friction,
+                }
+            })
+            .collect();
+        if !problems.is_empty() {
+            return Err(InputError::Invalid { path: self.origin.clone(), problems });
+        }
+        Ok(SimulationParams {
+            gel: GelParams {
+                lattice: g.lattice,
+                walls: g.walls,
+                stiffness: g.stiffness,
+                bond_length: g.bond_length,
+                width: g.width,
+                depth: g.depth,
+                prestressed: g.prestressed,
+                damping: g.damping,
+                bead_mass: g.bead_mass,
+                cohesion_cutoff: g.cohesion.then_some(g.cohesion_cutoff * g.bond_length),
+                gravity: g.gravity,
+                relax_tolerance: g.relax_tolerance,
+                relax_max_steps: g.relax_max_steps,
+            },
+            cylinders,
+            contact: ContactParams {
+                model: c.contact,
+                friction: c.contact_friction,
+                soft_cutoff_factor: c.cutoff_factor,
+                solver_iterations: self.run.solver_iterations,
+            },
+            dt: self.run.dt,
+            release_time: c.release_time,
+            cluster_gap: self.cluster_gap(),
+            rest_speed: self.run.rest_speed,
+        })
+    }
+
+    /// How long the scenario runs, when it stops, and when its output is written.
+    pub fn run_plan(&self) -> RunPlan {
+        RunPlan {
+            duration: self.run.duration,
+            stop_when: self.run.stop_when,
+            output_interval: self.output.interval(),
+            frame_interval: self.frame_interval(),
+        }
+    }
+
+    /// A builder at the scenario's parameters (for the steps one at a time: `check` stops after
+    /// the time-step check).
+    pub fn builder(&self) -> Result<SimulationBuilder, InputError> {
+        Ok(SimulationBuilder::new(self.simulation_params()?))
+    }
+
+    /// The simulation of this scenario, every build step done; a build error names the field
+    /// it comes from.
+    pub fn simulation(&self) -> Result<Simulation, InputError> {
+        self.builder()?.build().map_err(|e| self.build_error(e))
+    }
+
+    /// The field a build error is about, with the engine's message.
+    pub fn build_error(&self, e: BuildError) -> InputError {
+        let field = match e {
+            BuildError::NoRestLength { .. } => "gel.stiffness",
+            BuildError::TimeStep { .. } | BuildError::NoBound { .. } => "run.dt",
+        };
+        InputError::Invalid {
+            path: self.origin.clone(),
+            problems: vec![Problem { field: field.into(), message: e.to_string() }],
+        }
+    }
+
+    /// The name of the friction table cylinder i reads (its own, or `[friction]`).
+    fn friction_table_name(&self, i: usize) -> String {
+        match self.cylinders.list.get(i) {
+            Some(e) if e.friction.is_some() => format!("cylinders.list[{i}].friction"),
+            _ => "friction".into(),
+        }
+    }
+
+    /// Whether the gel's walls are periodic.
+    pub fn periodic(&self) -> bool {
+        self.gel.walls == Walls::Periodic
+    }
+}
