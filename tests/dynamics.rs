@@ -214,7 +214,7 @@ fn periodic_pair_coalesces_across_the_seam_without_overlap() {
 
 /// `prestressed`: built at a = L, every bond is pulled by the r^-6 term, so the free gel sags;
 /// it is relaxed alone before loading (to the tolerance), and that relaxed gel, not the
-/// lattice, is the reference of xi. MODEL.md: the sag is larger than a cylinder's dent.
+/// lattice, is the reference of xi. docs/model.md: the sag is larger than a cylinder's dent.
 #[test]
 fn prestressed_gel_is_relaxed_before_loading_and_is_the_reference() {
     let s = bundled("single.toml", &["gel.prestressed=true", "run.duration=1"]);

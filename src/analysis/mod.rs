@@ -1,4 +1,4 @@
-//! Analysis of a run folder (MODEL.md, "Observables"): the surface profile and its decay
+//! Analysis of a run folder (docs/model.md, "Observables"): the surface profile and its decay
 //! length, settling depths, depth against gap (Fig. 2C), the coalescence law (Fig. 2D) and the
 //! cluster history with the space-time data of Fig. 3. `analyze` reads a folder and returns
 //! everything as one serialisable `Analysis` (`cheerios analyze` writes it to analysis.json).

@@ -1,4 +1,4 @@
-//! The surface profile around one cylinder and its decay length (MODEL.md, "Observables"):
+//! The surface profile around one cylinder and its decay length (docs/model.md, "Observables"):
 //! contact zone, fit window, the fit of `xi = -A exp(-d / Lc)`, the local decay length along d,
 //! and the settling depth (the dent under a cylinder).
 

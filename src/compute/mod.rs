@@ -1,4 +1,5 @@
-//! Computes: observables derived from the state (MODEL.md, "Observables"), no side effects.
+//! Computes: observables derived from the state (docs/model.md, "Observables"), no side
+//! effects.
 
 mod clusters;
 mod outcome;

@@ -1,7 +1,7 @@
 //! Rapier's side of the coupling: one dynamic body with a ball collider per cylinder.
 //!
-//! Settings that matter (MODEL.md, notes/rapier-0.36.md): exact mass, no sleeping (a creeping
-//! cylinder must not freeze into a fake arrest), Rapier's linear damping off (the drag is a
+//! Settings that matter (docs/model.md, "Rigid bodies in Rapier"): exact mass, no sleeping (a
+//! creeping cylinder must not freeze into a fake arrest), Rapier's linear damping off (the drag is a
 //! friction-model force, so the drift under F is exactly F / zeta), weight through Rapier's
 //! gravity with a per-body scale, user forces reset and set every step.
 

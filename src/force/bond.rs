@@ -200,7 +200,7 @@ fn bond_force(pa: Vector, pb: Vector, rest: f64, k: f64, l6: f64, period: Option
 mod tests {
     use super::*;
 
-    /// MODEL.md: r0 is about L - 6/(K L); the exact root must satisfy U'(r0) = 0.
+    /// docs/model.md: r0 is about L - 6/(K L); the exact root must satisfy U'(r0) = 0.
     #[test]
     fn rest_length_is_the_stable_root() {
         let r0 = rest_length(2000.0, 1.0, 1.0).unwrap();

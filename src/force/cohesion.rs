@@ -1,4 +1,5 @@
-//! Cohesion between non-bonded beads (the surface-tension term T of eq. 1, MODEL.md option):
+//! Cohesion between non-bonded beads (the surface-tension term T of eq. 1, an option of
+//! docs/model.md):
 //! U(r) = -(L/r)^6 + (L/rc)^6 for r < rc, found through a Verlet list with a skin.
 
 use rapier2d_f64::math::Vector;

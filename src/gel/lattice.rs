@@ -1,4 +1,5 @@
-//! Lattice construction (MODEL.md, "Lattice"): bead positions, wall constraints, bond topology.
+//! Lattice construction (docs/model.md, "Lattice"): bead positions, wall constraints, bond
+//! topology.
 
 use rapier2d_f64::math::Vector;
 use serde::Serialize;
@@ -149,7 +150,8 @@ fn topology(
 mod tests {
     use super::*;
 
-    /// MODEL.md's worked example: W = 100, H = 40, a = 1 gives 47 rows, 4,724 beads, top at 39.837.
+    /// docs/model.md's worked example: W = 100, H = 40, a = 1 gives 47 rows, 4,724 beads, top at
+    /// 39.837.
     #[test]
     fn triangular_lattice_matches_model_md_counts() {
         let l = build(LatticeKind::Triangular, 1.0, 100.0, 40.0, Walls::Pinned);

@@ -1,4 +1,4 @@
-//! Damped leap-frog for x'' = F/m - b x' (MODEL.md, "Time stepping"): second order in dt,
+//! Damped leap-frog for x'' = F/m - b x' (docs/model.md, "Time stepping"): second order in dt,
 //! with the damping centred on the half steps so that it is second order too.
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! Integrators of the gel: the damped leap-frog of MODEL.md and its stability bound.
+//! Integrators of the gel: the damped leap-frog of docs/model.md and its stability bound.
 
 mod leapfrog;
 mod stability;

@@ -287,8 +287,8 @@ fn sensitivity_table(o: &mut String, rows: &[SensitivityRow]) {
             "\nA row without a coalescence time: the pair had not touched when the run ended; the gap \
              it had then says whether it was still closing or drifting apart. A lattice whose gel needs \
              relaxing before loading (summary.json, `gel_relaxation.steps` > 0) is pre-stressed, and \
-             the pre-stress sag pulls cylinders towards the middle or the walls (MODEL.md, \"Stress-free \
-             by default\")."
+             the pre-stress sag pulls cylinders towards the middle or the walls (docs/model.md, decision 1 \
+             \"Stress-free lattice\")."
         );
     }
     let _ = writeln!(

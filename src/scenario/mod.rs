@@ -66,7 +66,7 @@ pub enum Walls {
     Periodic,
 }
 
-/// The bead-network gel (MODEL.md, "Gel").
+/// The bead-network gel (docs/model.md, "The gel").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GelConfig {
@@ -142,7 +142,7 @@ pub struct CylindersConfig {
     pub g: f64,
     /// Weight given directly (overrides density * g * radius^2).
     pub weight: Option<f64>,
-    /// Inertial mass of a cylinder (MODEL.md: 1).
+    /// Inertial mass of a cylinder (docs/model.md: 1).
     pub mass: f64,
     /// Gel-cylinder length scale sigma, in units of the radius (paper: 2).
     pub sigma_factor: f64,
