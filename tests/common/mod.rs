@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod markers;
+
 use cheerios::{Observation, Observer, RunError, Scenario, Simulation};
 use std::path::Path;
 
