@@ -9,8 +9,9 @@
 //!
 //! - the default test runs single.toml, pair.toml and five.toml (each analysed as `cheerios
 //!   analyze` does), the FIRE checks, a pre-stressed, a periodic and a 300-wide gel (~40 s);
-//! - `sens.*`, the sensitivity table of `cheerios reproduce` (24 runs, ~4 min), only with
-//!   `-- --ignored` (CI runs it; bless it with the same variable and `-- --ignored`);
+//! - `sens.*`, the sensitivity table of `cheerios reproduce` (25 runs, 4-9 min on a shared
+//!   2-core machine), only with `-- --ignored` (CI runs it; bless it with the same variable
+//!   and `-- --ignored`);
 //! - `reference.*` by `tests/reference.rs` (the LAMMPS comparison).
 
 #[path = "analysis_common.rs"]
@@ -292,7 +293,7 @@ fn sens_keys() -> Vec<String> {
 /// single-cylinder and one pair run per variant, the pair at gap 10 for up to 10,000 time
 /// units), two at a time, and the square lattice's pair at gap 4.
 #[test]
-#[ignore = "24 runs, about 4 minutes on two cores: run with -- --ignored (CI does)"]
+#[ignore = "25 runs, 4-9 minutes on two cores: run with -- --ignored (CI does)"]
 fn sensitivity_numbers_match_fresh_runs() {
     assert_eq!(VARIANTS.len(), SENS.len(), "the sensitivity study changed: update SENS and the docs");
     for (v, (id, sets)) in VARIANTS.iter().zip(SENS) {

@@ -79,7 +79,7 @@ fn pair_with_soft_contact_follows_the_lammps_trajectory() {
     assert_eq!(compared, 307);
 
     // Tolerances. The two programs integrate the same equations differently: LAMMPS by
-    // velocity Verlet with the viscous force -10 v as a force of the half-step velocity, tabulated
+    // velocity Verlet with the viscous force -10 v as an ordinary force on every particle, tabulated
     // bonds (20,001 points); cheerios the beads by a leap-frog with centred damping, the cylinders
     // by Rapier's symplectic Euler with an explicit drag of the previous step's velocity. Both are
     // consistent, but the cylinders' drag differs by O(zeta dt) = 10 % in the decay rate of a
@@ -110,6 +110,7 @@ fn pair_with_soft_contact_follows_the_lammps_trajectory() {
         ("reference.gap_diff", gap.0),
         ("reference.gap_diff_t", gap.1),
         ("reference.final_gap_diff", final_gap),
+        ("reference.final_gap", rec.gaps.last().unwrap()[0]),
         ("reference.y_landing_diff", y_landing.0),
         ("reference.y_landing_diff_t", y_landing.1),
         ("reference.y_settled_diff", y_settled.0),
