@@ -31,6 +31,11 @@ pub struct CoalescenceLaw {
     pub predicted_slope: f64,
     /// measured / predicted.
     pub slope_ratio: f64,
+    /// Standard error of the ratio from the line fit's slope alone (`fit.slope_se / predicted`).
+    pub slope_ratio_se: f64,
+    /// [smallest, largest] ratio when Lc and A come from the lone profile's alternative fit
+    /// windows (both Y and the prediction recomputed), the default window included.
+    pub slope_ratio_window_range: [f64; 2],
     /// (t, l, Y) at every output time.
     pub series: Vec<(f64, f64, f64)>,
     /// When the gap first fell below the cluster tolerance (None if it never did).
@@ -56,6 +61,8 @@ pub struct LawInput<'a> {
     pub zeta: f64,
     pub decay_length: f64,
     pub amplitude: f64,
+    /// (Lc, A) of the lone profile's alternative fit windows.
+    pub window_variants: &'a [(f64, f64)],
     pub cluster_gap: f64,
 }
 
@@ -75,7 +82,20 @@ pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
         format!("too few output times ({}) between settling and a gap of {END_GAP}", t.len())
     })?;
     let r = 0.5 * (input.radius[0] + input.radius[1]);
-    let predicted = 2.0 * input.weight * input.amplitude * (-2.0 * r / lc).exp() / (input.zeta * lc * lc);
+    let prediction =
+        |lc: f64, amp: f64| 2.0 * input.weight * amp * (-2.0 * r / lc).exp() / (input.zeta * lc * lc);
+    let predicted = prediction(lc, input.amplitude);
+    let ratio = fit.slope / predicted;
+    // The same window of output times, Y and the prediction with another window's Lc and A.
+    let mut range = [ratio, ratio];
+    for &(lc_v, amp_v) in input.window_variants {
+        let y: Vec<f64> =
+            gaps[settled..=end].iter().map(|&l| (l_inf / lc_v).exp() - (l / lc_v).exp()).collect();
+        if let Some(f) = fit_line(&t, &y) {
+            let q = f.slope / prediction(lc_v, amp_v);
+            range = [range[0].min(q), range[1].max(q)];
+        }
+    }
     Ok(CoalescenceLaw {
         decay_length: lc,
         amplitude: input.amplitude,
@@ -83,7 +103,9 @@ pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
         window: [t[0], t[t.len() - 1]],
         fit,
         predicted_slope: predicted,
-        slope_ratio: fit.slope / predicted,
+        slope_ratio: ratio,
+        slope_ratio_se: fit.slope_se / predicted,
+        slope_ratio_window_range: range,
         contact_time: input.frames.iter().zip(&gaps).find(|(_, &g)| g < input.cluster_gap).map(|(f, _)| f.t),
         series,
     })

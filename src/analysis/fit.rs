@@ -1,6 +1,10 @@
 //! Least-squares fits with nalgebra: the decaying exponential `xi = -A exp(-d / Lc)` of the
 //! surface profile (Levenberg-Marquardt on (A, Lc)) and the straight line of the coalescence
-//! law, each with its R^2 in linear space.
+//! law, each with its R^2 in linear space and the standard errors of its parameters from the
+//! least-squares covariance `s^2 (J^T J)^-1`, `s^2 = SS_res / (n - 2)`. Those standard errors
+//! treat the residuals as independent noise; the residuals of a fitted profile or coalescence
+//! series are systematic (the model is not exactly exponential or linear), so they are a fit
+//! statistic (how well the points pin the parameters of this model), not a confidence interval.
 
 use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
 use serde::Serialize;
@@ -10,6 +14,9 @@ use serde::Serialize;
 pub struct ExpFit {
     pub amplitude: f64,
     pub decay_length: f64,
+    /// Standard errors of A and Lc from `s^2 (J^T J)^-1` at the fitted parameters (module doc).
+    pub amplitude_se: f64,
+    pub decay_length_se: f64,
     pub r_squared: f64,
     pub points: usize,
     pub iterations: usize,
@@ -26,6 +33,9 @@ impl ExpFit {
 pub struct LineFit {
     pub slope: f64,
     pub intercept: f64,
+    /// Standard errors from `s^2 (A^T A)^-1` (module doc); NaN with two points.
+    pub slope_se: f64,
+    pub intercept_se: f64,
     pub r_squared: f64,
     pub points: usize,
 }
@@ -39,6 +49,16 @@ pub fn r_squared(y: &[f64], model: impl Fn(usize) -> f64) -> f64 {
         1.0 - ss_res / ss_tot
     } else {
         0.0
+    }
+}
+
+/// s^2 = SS_res / (n - 2), the residual variance of a two-parameter fit (NaN for n <= 2).
+fn residual_variance(y: &[f64], model: impl Fn(usize) -> f64) -> f64 {
+    let ss_res: f64 = y.iter().enumerate().map(|(i, v)| (v - model(i)).powi(2)).sum();
+    if y.len() > 2 {
+        ss_res / (y.len() - 2) as f64
+    } else {
+        f64::NAN
     }
 }
 
@@ -56,7 +76,19 @@ pub fn fit_line(t: &[f64], y: &[f64]) -> Option<LineFit> {
         return None;
     }
     let r2 = r_squared(y, |i| slope * t[i] + intercept);
-    Some(LineFit { slope, intercept, r_squared: r2, points: n })
+    // (A^T A)^-1 of the design [t, 1] in closed form: var(slope) = s^2 / Sxx,
+    // var(intercept) = s^2 (1/n + mean^2 / Sxx).
+    let mean = t.iter().sum::<f64>() / n as f64;
+    let sxx: f64 = t.iter().map(|v| (v - mean).powi(2)).sum();
+    let s2 = residual_variance(y, |i| slope * t[i] + intercept);
+    Some(LineFit {
+        slope,
+        intercept,
+        slope_se: (s2 / sxx).sqrt(),
+        intercept_se: (s2 * (1.0 / n as f64 + mean * mean / sxx)).sqrt(),
+        r_squared: r2,
+        points: n,
+    })
 }
 
 /// Fits `xi = -A exp(-d / Lc)` by Levenberg-Marquardt, started from a log-linear fit of the
@@ -111,9 +143,26 @@ pub fn fit_exponential(d: &[f64], xi: &[f64]) -> Option<ExpFit> {
             break;
         }
     }
-    let fit = ExpFit { amplitude: amp, decay_length: lc, r_squared: 0.0, points: n, iterations };
-    let r2 = r_squared(xi, |i| fit.eval(d[i]));
-    (amp.is_finite() && lc.is_finite()).then_some(ExpFit { r_squared: r2, ..fit })
+    // Covariance s^2 (J^T J)^-1 at the fitted parameters.
+    let mut jtj = Matrix2::zeros();
+    for &d in d {
+        let e = (-d / lc).exp();
+        let j = Vector2::new(e, amp * e * d / (lc * lc));
+        jtj += j * j.transpose();
+    }
+    let model = |d: f64| -amp * (-d / lc).exp();
+    let s2 = residual_variance(xi, |i| model(d[i]));
+    let cov = jtj.try_inverse().map(|m| m * s2).unwrap_or_else(|| Matrix2::repeat(f64::NAN));
+    let fit = ExpFit {
+        amplitude: amp,
+        decay_length: lc,
+        amplitude_se: cov[(0, 0)].sqrt(),
+        decay_length_se: cov[(1, 1)].sqrt(),
+        r_squared: r_squared(xi, |i| model(d[i])),
+        points: n,
+        iterations,
+    };
+    (amp.is_finite() && lc.is_finite()).then_some(fit)
 }
 
 /// ln(-xi) = ln A - d / Lc on the points with xi < 0 (the far field may cross zero).
@@ -156,6 +205,20 @@ mod tests {
         assert!((f.decay_length - 7.23).abs() < 1e-8, "{f:?}");
         assert!((f.amplitude - 0.03).abs() < 1e-10, "{f:?}");
         assert!(f.r_squared > 1.0 - 1e-12);
+        // No residual, no scatter: the standard errors vanish (to rounding).
+        assert!(f.decay_length_se < 1e-9 && f.amplitude_se < 1e-11, "{f:?}");
+    }
+
+    /// Standard errors of a line against the textbook closed form: residuals -0.03, 0.09,
+    /// -0.09, 0.03 about y = 1.98 t + 1.03 give s^2 = 0.018 / 2, Sxx = 5, so se(slope) =
+    /// sqrt(0.009 / 5) and se(intercept) = sqrt(0.009 (1/4 + 1.5^2 / 5)).
+    #[test]
+    fn line_fit_standard_errors_match_the_closed_form() {
+        let f = fit_line(&[0.0, 1.0, 2.0, 3.0], &[1.0, 3.1, 4.9, 7.0]).unwrap();
+        assert!((f.slope - 1.98).abs() < 1e-12 && (f.intercept - 1.03).abs() < 1e-12, "{f:?}");
+        assert!((f.slope_se - (0.009f64 / 5.0).sqrt()).abs() < 1e-12, "{f:?}");
+        assert!((f.intercept_se - (0.009f64 * 0.7).sqrt()).abs() < 1e-12, "{f:?}");
+        assert!(fit_line(&[0.0, 1.0], &[0.0, 1.0]).unwrap().slope_se.is_nan());
     }
 
     #[test]

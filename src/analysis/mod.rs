@@ -157,6 +157,13 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
     let fit = &lone.profile.fit;
     let (coalescence, depth_vs_gap) = if n == 2 {
         let radius = [disks[0].radius, disks[1].radius];
+        let variants: Vec<(f64, f64)> = lone
+            .profile
+            .window_sensitivity
+            .variants
+            .iter()
+            .map(|v| (v.fit.decay_length, v.fit.amplitude))
+            .collect();
         let law = coalescence_law(&LawInput {
             frames: &data.cylinders,
             radius,
@@ -164,6 +171,7 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
             zeta: s.friction.zeta,
             decay_length: fit.decay_length,
             amplitude: fit.amplitude,
+            window_variants: &variants,
             cluster_gap: s.cluster_gap(),
         });
         let depth = depth_vs_gap(&DepthInput {

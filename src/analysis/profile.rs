@@ -1,6 +1,7 @@
 //! The surface profile around one cylinder and its decay length (MODEL.md, "Observables"):
-//! contact zone, fit window, the fit of `xi = -A exp(-d / Lc)`, the local decay length along d,
-//! and the settling depth (the dent under a cylinder).
+//! contact zone, fit window, the fit of `xi = -A exp(-d / Lc)` with the standard errors of A
+//! and Lc, the same fit over shifted windows (the window sensitivity), the local decay length
+//! along d, and the settling depth (the dent under a cylinder).
 
 use serde::Serialize;
 
@@ -22,6 +23,47 @@ pub struct Disk {
 /// The beads that feel more than `CONTACT_FRACTION` of the largest per-bead cylinder force.
 pub const CONTACT_FRACTION: f64 = 0.01;
 
+/// The default window ends at this fraction of the distance to the nearest wall (MODEL.md:
+/// "half the distance to the nearest wall").
+pub const END_FRACTION: f64 = 0.5;
+
+/// Window sensitivity: the window starting this many top-row beads (lattice spacings) further
+/// out on each side than the default start, the default end kept...
+pub const START_SHIFTS: [usize; 3] = [1, 2, 3];
+/// ...and the window ending at these fractions of the wall distance, the default start kept.
+pub const END_FRACTIONS: [f64; 2] = [0.4, 0.6];
+
+/// The fit over one alternative window.
+#[derive(Debug, Clone, Serialize)]
+pub struct WindowVariant {
+    /// Beads dropped at the start of the default window on each side (one lattice spacing each).
+    pub start_shift: usize,
+    /// End of the window as a fraction of the distance to the nearest wall.
+    pub end_fraction: f64,
+    /// [first d used, last d allowed].
+    pub window: [f64; 2],
+    pub fit: ExpFit,
+}
+
+/// How much Lc and A move when the window moves (docs/analysis.md, "Uncertainty of Lc").
+#[derive(Debug, Clone, Serialize)]
+pub struct WindowSensitivity {
+    /// One entry per alternative window (`START_SHIFTS`, then `END_FRACTIONS`); a window left
+    /// with fewer than 3 points is skipped.
+    pub variants: Vec<WindowVariant>,
+    /// [smallest, largest] Lc over the default window and every variant: the window spread.
+    pub decay_length_range: [f64; 2],
+    /// The same for A.
+    pub amplitude_range: [f64; 2],
+}
+
+impl WindowSensitivity {
+    /// The largest distance of a variant's Lc from `lc` (the default window's).
+    pub fn decay_length_deviation(&self, lc: f64) -> f64 {
+        (self.decay_length_range[1] - lc).max(lc - self.decay_length_range[0])
+    }
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct ContactZone {
     pub beads: usize,
@@ -39,6 +81,8 @@ pub struct ProfileAnalysis {
     /// wall.
     pub window: [f64; 2],
     pub fit: ExpFit,
+    /// The fit over shifted windows.
+    pub window_sensitivity: WindowSensitivity,
     /// (d, -xi / xi') along the profile, both sides, sorted by d.
     pub local_decay_length: Vec<(f64, f64)>,
     /// Depth of the dent under the cylinder, -xi(x_c) (linear interpolation of the top row).
@@ -94,19 +138,31 @@ pub fn analyse_profile(
     };
     let d_min = first_outside(true).max(first_outside(false));
     let wall = if periodic { 0.5 * width } else { disk.x.min(width - disk.x) };
-    let d_max = 0.5 * wall;
+    let d_max = END_FRACTION * wall;
     if !(d_min.is_finite() && d_max > d_min) {
         return Err(format!(
             "the fit window is empty: the contact zone reaches d = {d_min:.2}, half the distance to the \
              nearest wall is {d_max:.2}"
         ));
     }
-    let (d, xi): (Vec<f64>, Vec<f64>) = surface
-        .iter()
-        .map(|p| ((p.x - disk.x).abs(), p.xi))
-        .filter(|(d, _)| *d >= d_min - 1e-12 && *d <= d_max + 1e-12)
-        .unzip();
-    let fit = fit_exponential(&d, &xi).ok_or_else(|| format!("the fit failed on {} points", d.len()))?;
+    let fit = fit_window(surface, disk.x, d_min, 0, d_max)
+        .ok_or_else(|| format!("the fit failed on the window {d_min:.2} <= d <= {d_max:.2}"))?;
+    let mut variants = Vec::new();
+    let shifted = START_SHIFTS.iter().map(|&k| (k, END_FRACTION));
+    for (k, f) in shifted.chain(END_FRACTIONS.iter().map(|&f| (0, f))) {
+        if let Some(v) = fit_window(surface, disk.x, d_min, k, f * wall) {
+            variants.push(WindowVariant { start_shift: k, end_fraction: f, window: v.1, fit: v.0 });
+        }
+    }
+    let range = |g: fn(&ExpFit) -> f64| {
+        variants.iter().map(|v| g(&v.fit)).fold([g(&fit.0), g(&fit.0)], |[lo, hi], x| [lo.min(x), hi.max(x)])
+    };
+    let window_sensitivity = WindowSensitivity {
+        decay_length_range: range(|f| f.decay_length),
+        amplitude_range: range(|f| f.amplitude),
+        variants,
+    };
+    let fit = fit.0;
     let mut local = Vec::new();
     for right in [true, false] {
         let (sd, sxi): (Vec<f64>, Vec<f64>) = sorted_side(surface, disk.x, right).into_iter().unzip();
@@ -122,10 +178,38 @@ pub fn analyse_profile(
         },
         window: [d_min, d_max],
         fit,
+        window_sensitivity,
         local_decay_length: local,
         settling_depth: settling_depth(surface, disk.x),
         points: surface.iter().map(|p| (p.x - disk.x, p.xi)).collect(),
     })
+}
+
+/// The fit over d_min <= d <= d_max with the first `skip` beads of each side dropped (each
+/// side's beads are one lattice spacing apart, so the start moves out by `skip` spacings),
+/// and the window [first d used, d_max]. None when fewer than 3 points remain or the fit fails.
+fn fit_window(
+    surface: &[SurfacePoint],
+    xc: f64,
+    d_min: f64,
+    skip: usize,
+    d_max: f64,
+) -> Option<(ExpFit, [f64; 2])> {
+    let in_window = |d: f64| d >= d_min - 1e-12 && d <= d_max + 1e-12;
+    // Each side's start: its (skip + 1)-th bead inside the window (none: the side is left out).
+    let start_of = |right: bool| {
+        let side = sorted_side(surface, xc, right);
+        side.into_iter().map(|q| q.0).filter(|&d| in_window(d)).nth(skip).unwrap_or(f64::INFINITY)
+    };
+    let (right_start, left_start) = (start_of(true), start_of(false));
+    let (d, xi): (Vec<f64>, Vec<f64>) = surface
+        .iter()
+        .map(|p| ((p.x - xc).abs(), p.xi, p.x >= xc))
+        .filter(|&(d, _, right)| in_window(d) && d >= if right { right_start } else { left_start })
+        .map(|(d, x, _)| (d, x))
+        .unzip();
+    let start = d.iter().cloned().fold(f64::INFINITY, f64::min);
+    fit_exponential(&d, &xi).map(|f| (f, [start, d_max]))
 }
 
 /// (d, xi) of one side of the profile, sorted by d.

@@ -46,15 +46,26 @@ pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> E
 fn print_analysis(a: &Analysis) {
     let p = &a.reference.profile;
     println!("analysis of {} ({} cylinder(s), t = {:.2})", a.run, a.cylinders, a.final_time);
+    let w = &p.window_sensitivity;
     println!(
-        "  profile    ({}) Lc = {:.4}, A = {:.5}, R^2 = {:.5} over d in [{:.2}, {:.2}] ({} points)",
+        "  profile    ({}) Lc = {:.4} ± {:.4}, A = {:.5} ± {:.5}, R^2 = {:.5} over d in [{:.2}, {:.2}] ({} points)",
         a.reference.source,
         p.fit.decay_length,
+        p.fit.decay_length_se,
         p.fit.amplitude,
+        p.fit.amplitude_se,
         p.fit.r_squared,
         p.window[0],
         p.window[1],
         p.fit.points
+    );
+    println!(
+        "  window     spread over {} other windows: Lc {:.4}-{:.4}, A {:.5}-{:.5} (± is the fit's standard error)",
+        w.variants.len(),
+        w.decay_length_range[0],
+        w.decay_length_range[1],
+        w.amplitude_range[0],
+        w.amplitude_range[1]
     );
     println!(
         "  contact    {} beads within |x - x_c| <= {:.2}; lone settling depth {:.5}",
@@ -68,8 +79,12 @@ fn print_analysis(a: &Analysis) {
     }
     if let Some(l) = &a.coalescence {
         println!(
-            "  Fig. 2D    slope {:.5e} (R^2 = {:.5}) over t in [{:.1}, {:.1}], predicted {:.5e} (ratio {:.3})",
-            l.fit.slope, l.fit.r_squared, l.window[0], l.window[1], l.predicted_slope, l.slope_ratio
+            "  Fig. 2D    slope {:.5e} ± {:.1e} (R^2 = {:.5}) over t in [{:.1}, {:.1}], predicted {:.5e}",
+            l.fit.slope, l.fit.slope_se, l.fit.r_squared, l.window[0], l.window[1], l.predicted_slope
+        );
+        println!(
+            "  Fig. 2D    measured/predicted {:.4} ± {:.4} ({:.4}-{:.4} over the Lc fit windows)",
+            l.slope_ratio, l.slope_ratio_se, l.slope_ratio_window_range[0], l.slope_ratio_window_range[1]
         );
     }
     if let Some(c) = &a.clusters {

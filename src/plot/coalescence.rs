@@ -49,7 +49,10 @@ impl Figure for CoalescenceFigure<'_> {
                 red.stroke_width(3),
             ))
             .map_err(err)?
-            .label(format!("least squares: slope {:.3e}, R^2 = {:.4}", f.slope, f.r_squared))
+            .label(format!(
+                "least squares: slope {:.3e} ± {:.1e}, R^2 = {:.4}",
+                f.slope, f.slope_se, f.r_squared
+            ))
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], red.stroke_width(3)));
         let green = RGBColor(44, 160, 44);
         let y_start = f.slope * w0 + f.intercept;
@@ -61,7 +64,13 @@ impl Figure for CoalescenceFigure<'_> {
                 green.stroke_width(3),
             ))
             .map_err(err)?
-            .label(format!("predicted 2WA exp(-2R/Lc)/(zeta Lc^2) = {:.3e}", l.predicted_slope))
+            .label(format!(
+                "predicted 2WA exp(-2R/Lc)/(zeta Lc^2) = {:.3e}; ratio {:.3} ({:.3}-{:.3} over Lc windows)",
+                l.predicted_slope,
+                l.slope_ratio,
+                l.slope_ratio_window_range[0],
+                l.slope_ratio_window_range[1]
+            ))
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], green.stroke_width(3)));
         legend(&mut chart, SeriesLabelPosition::UpperLeft)
     }

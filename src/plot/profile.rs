@@ -16,6 +16,7 @@ impl Figure for ProfileFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let p = self.profile;
         let fit = p.fit;
+        let spread = p.window_sensitivity.decay_length_range;
         let (left, right) = root.split_horizontally((root.dim_in_pixel().0 as f64 * 0.62) as u32);
         let (x0, x1) = bounds(p.points.iter().map(|q| q.0));
         let (y0, y1) = bounds(p.points.iter().map(|q| q.1));
@@ -66,12 +67,21 @@ impl Figure for ProfileFigure<'_> {
             let s = chart.draw_series(LineSeries::new(curve, red.stroke_width(3))).map_err(err)?;
             if side > 0.0 {
                 s.label(format!(
-                    "fit -A exp(-|d|/Lc): Lc = {:.2}, A = {:.4}, R^2 = {:.4}",
-                    fit.decay_length, fit.amplitude, fit.r_squared
+                    "fit -A exp(-|d|/Lc): Lc = {:.2} ± {:.2}, R^2 = {:.4}",
+                    fit.decay_length, fit.decay_length_se, fit.r_squared
                 ))
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], red.stroke_width(3)));
             }
         }
+        let band = red.mix(0.15).filled();
+        chart
+            .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+            .map_err(err)?
+            .label(format!(
+                "A = {:.4} ± {:.4}; Lc {:.2}-{:.2} over other windows",
+                fit.amplitude, fit.amplitude_se, spread[0], spread[1]
+            ))
+            .legend(move |(x, y)| Rectangle::new([(x, y - 8), (x + 20, y + 8)], band));
         legend(&mut chart, SeriesLabelPosition::LowerRight)?;
 
         // Right: local decay length -xi / xi' against d.
@@ -106,6 +116,11 @@ impl Figure for ProfileFigure<'_> {
             .map_err(err)?
             .label("local, both sides")
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, blue.filled()));
+        chart
+            .draw_series(std::iter::once(Rectangle::new([(d0, spread[0]), (d1, spread[1])], band)))
+            .map_err(err)?
+            .label("Lc, other windows")
+            .legend(move |(x, y)| Rectangle::new([(x, y - 8), (x + 20, y + 8)], band));
         chart
             .draw_series(LineSeries::new(
                 [(d0, fit.decay_length), (d1, fit.decay_length)],
