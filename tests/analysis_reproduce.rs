@@ -1,27 +1,139 @@
 //! `cheerios reproduce --quick` end to end. It takes about 4-5 minutes on a 2-core machine,
 //! beyond this suite's budget, so it is ignored here and meant for the CI script:
 //! `cargo test --release --test analysis_reproduce -- --ignored`.
+//!
+//! The reproduction runs in-process (the library call `cheerios reproduce` makes), so the test
+//! holds the `Reproduction` and checks that REPORT.md is computed from it: every number of the
+//! paper-against-model table is a number of the data at the precision printed, and the same
+//! report rendered from altered data says the altered things.
 
 #[path = "analysis_common.rs"]
 mod common;
 
+use cheerios::report::markdown::report;
+use cheerios::report::sensitivity::VARIANTS;
+use cheerios::report::studies::{reproduce, Reproduction};
+use cheerios::report::{report_data, write_report, ReproduceOptions};
+
+/// Every number of a JSON value (strings are not read: a number printed in a sentence must
+/// come from a number of the data).
+fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
+    match v {
+        serde_json::Value::Number(n) => out.extend(n.as_f64()),
+        serde_json::Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
+        serde_json::Value::Object(m) => m.values().for_each(|x| numbers(x, out)),
+        _ => {}
+    }
+}
+
+/// The numbers printed in a piece of text, each with half a unit of its last printed digit:
+/// "10.10" -> (10.1, 0.005), "7.54e-4" -> (7.54e-4, 5e-7), "+39.7" -> (39.7, 0.05); a '-'
+/// between two digits ("10.05-10.35") separates two numbers.
+fn printed_numbers(text: &str) -> Vec<(f64, f64)> {
+    let c: Vec<char> = text.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < c.len() {
+        let signed = (c[i] == '-' || c[i] == '+')
+            && i + 1 < c.len()
+            && c[i + 1].is_ascii_digit()
+            && (i == 0 || !c[i - 1].is_ascii_alphanumeric());
+        if !(c[i].is_ascii_digit() || signed)
+            || (i > 0 && (c[i - 1].is_ascii_alphabetic() || c[i - 1] == '^'))
+        {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        i += 1;
+        while i < c.len() && c[i].is_ascii_digit() {
+            i += 1;
+        }
+        let mut decimals = 0i32;
+        if i + 1 < c.len() && c[i] == '.' && c[i + 1].is_ascii_digit() {
+            i += 1;
+            while i < c.len() && c[i].is_ascii_digit() {
+                i += 1;
+                decimals += 1;
+            }
+        }
+        let mantissa_end = i;
+        let mut exponent = 0i32;
+        if i + 1 < c.len() && c[i] == 'e' && (c[i + 1] == '-' || c[i + 1].is_ascii_digit()) {
+            let e_start = i + 1;
+            i += 2;
+            while i < c.len() && c[i].is_ascii_digit() {
+                i += 1;
+            }
+            exponent = c[e_start..i].iter().collect::<String>().parse().unwrap();
+        }
+        let mantissa: f64 = c[start..mantissa_end].iter().collect::<String>().parse().unwrap();
+        out.push((mantissa * 10f64.powi(exponent), 0.5 * 10f64.powi(exponent - decimals)));
+    }
+    out
+}
+
+/// The third column (this model) of every row of the paper-against-model table.
+fn model_column(report: &str) -> Vec<String> {
+    let table = report.split("## The paper against this model").nth(1).expect("the table");
+    table
+        .lines()
+        .skip_while(|l| !l.starts_with("|---"))
+        .skip(1)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| l.split('|').nth(3).expect("a model column").trim().to_string())
+        .collect()
+}
+
+fn assert_report_computed_from(r: &Reproduction, text: &str) {
+    let mut data = Vec::new();
+    numbers(&report_data(r), &mut data);
+    let cells = model_column(text);
+    assert!(cells.len() >= 10, "{} rows in the table", cells.len());
+    for cell in &cells {
+        for (x, half) in printed_numbers(cell) {
+            let found = data.iter().any(|v| (v - x).abs() <= half * (1.0 + 1e-9) + 1e-12 * x.abs());
+            assert!(found, "{x} (printed in \"{cell}\") is no number of the reproduction's data");
+        }
+    }
+}
+
+#[test]
+fn printed_numbers_reads_ranges_signs_and_exponents() {
+    let got = printed_numbers("10.10 ± 0.05 (10.05-10.35; +39.7 %, 7.54e-4, R^2 = -3)");
+    let want = [
+        (10.10, 0.005),
+        (0.05, 0.005),
+        (10.05, 0.005),
+        (10.35, 0.005),
+        (39.7, 0.05),
+        (7.54e-4, 5e-7),
+        (-3.0, 0.5),
+    ];
+    assert_eq!(got.len(), want.len(), "{got:?}");
+    for ((x, h), (y, k)) in got.iter().zip(want) {
+        assert!((x - y).abs() < 1e-12 && (h - k).abs() < 1e-15, "{got:?}");
+    }
+}
+
 /// The report folder holds REPORT.md with both tables, every figure it embeds, the movies,
-/// and one sensitivity row per variant; a second run without --force is refused (exit 2).
+/// one sensitivity row per variant and reproduction.json; every number of the paper table is
+/// in the data; altered data give an altered report (no hand-typed depth, step count or
+/// verdict survives); `cheerios reproduce` refuses an existing folder without --force (exit 2).
 #[test]
 #[ignore = "about 4-5 minutes: run from the CI script"]
-fn reproduce_quick_writes_the_report() {
+fn reproduce_quick_writes_a_report_computed_from_its_runs() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("report");
-    let scenarios = common::scenario("");
-    let args =
-        ["reproduce", "--quick", "--out", out.to_str().unwrap(), "--scenarios", scenarios.to_str().unwrap()];
-    let (code, _, err) = common::cheerios(&args);
-    assert_eq!(code, 0, "{err}");
-    let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    let opts = ReproduceOptions { out: out.clone(), quick: true, scenarios: common::scenario("") };
+    let r = reproduce(&opts, &mut |what| eprintln!("{what}")).expect("reproduce --quick runs");
+    write_report(&r, &out).unwrap();
+    let text = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert_eq!(text, report(&r));
     for heading in ["## The paper against this model", "## Sensitivity to what the paper leaves unstated"] {
-        assert!(report.contains(heading), "{heading} missing");
+        assert!(text.contains(heading), "{heading} missing");
     }
-    for line in report.lines().filter(|l| l.starts_with("![")) {
+    for line in text.lines().filter(|l| l.starts_with("![")) {
         let path = &line[line.find("](").unwrap() + 2..line.len() - 1];
         let (w, h) = common::png_size(&out.join(path));
         assert!(w >= 800 && h >= 300, "{path}: {w}x{h}");
@@ -31,7 +143,51 @@ fn reproduce_quick_writes_the_report() {
     }
     let rows: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("sensitivity.json")).unwrap()).unwrap();
-    assert_eq!(rows.as_array().unwrap().len(), cheerios::report::sensitivity::VARIANTS.len());
-    let (code, _, _) = common::cheerios(&args);
-    assert_eq!(code, 2);
+    assert_eq!(rows.as_array().unwrap().len(), VARIANTS.len());
+    let data: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("reproduction.json")).unwrap()).unwrap();
+    assert!(data["comparisons"]["lc_fig2b"]["model"].is_number());
+    assert!(out.join("runs/single/analysis.json").is_file());
+
+    assert_report_computed_from(&r, &text);
+    // The FIRE paragraph carries the counts of these runs.
+    let rc = &r.relax;
+    assert!(text.contains(&format!("in {} steps", rc.fire_steps)));
+    assert!(text.contains(&format!("ran {} steps", rc.dynamics_steps)));
+    let matched = rc.dynamics_steps_to_match.expect("the dynamics reaches FIRE's minimum");
+    assert!(text.contains(&format!("after {matched} steps")));
+
+    // Altered data, altered report: another gel depth, other FIRE counts, an Lc at the paper's.
+    let mut m = r.clone();
+    let depth = m.single.scenario.gel.depth;
+    m.single.scenario.gel.depth = 37.5;
+    m.sensitivity.iter_mut().filter(|row| row.depth == depth).for_each(|row| row.depth = 37.5);
+    m.relax.fire_steps = 4321;
+    m.relax.dynamics_steps_to_match = Some(1234);
+    let p = &mut m.single.analysis.reference.profile;
+    let shift = 7.25 - p.fit.decay_length;
+    p.fit.decay_length += shift;
+    p.window_sensitivity.decay_length_range.iter_mut().for_each(|v| *v += shift);
+    let altered = report(&m);
+    assert_report_computed_from(&m, &altered);
+    let old_depth = format!("H = {depth}");
+    for gone in [old_depth.as_str(), "2,800", "about 600", &format!("in {} steps", rc.fire_steps)] {
+        assert!(!altered.contains(gone), "\"{gone}\" survives in the report of altered data");
+    }
+    assert!(
+        altered.contains("at H = 37.5")
+            && altered.contains("in 4321 steps")
+            && altered.contains("after 1234 steps")
+    );
+    assert!(
+        text.contains("Lc = 10.") && text.contains("does not reproduce: 10."),
+        "the default verdict on Fig. 2B"
+    );
+    assert!(altered.contains("**Lc = 7.25 ± ") && altered.contains("against 7.23: agrees to 0.3 %"));
+    assert!(!altered.contains("misses the Fig. 2B one"));
+
+    let args = ["reproduce", "--quick", "--out", out.to_str().unwrap()];
+    let (code, _, err) = common::cheerios(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--force"), "{err}");
 }

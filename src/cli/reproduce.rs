@@ -1,14 +1,14 @@
 //! `cheerios reproduce [--quick] --out report/`: regenerates every simulated result of the
-//! paper and writes REPORT.md (the work is in `cheerios::report`).
+//! paper in-process and writes REPORT.md, sensitivity.json and reproduction.json (the work is
+//! in `cheerios::report`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use super::{BAD_INPUT, FAILED};
-use cheerios::report::markdown::report;
 use cheerios::report::studies::reproduce;
-use cheerios::report::ReproduceOptions;
+use cheerios::report::{write_report, ReproduceOptions};
 
 pub fn reproduce_command(out: PathBuf, quick: bool, force: bool, scenarios: PathBuf) -> ExitCode {
     if out.exists() && !force {
@@ -24,14 +24,7 @@ pub fn reproduce_command(out: PathBuf, quick: bool, force: bool, scenarios: Path
             return ExitCode::from(BAD_INPUT);
         }
     }
-    let exe = match std::env::current_exe() {
-        Ok(e) => e,
-        Err(e) => {
-            eprintln!("error: cannot locate the cheerios executable: {e}");
-            return ExitCode::from(FAILED);
-        }
-    };
-    let opts = ReproduceOptions { out: out.clone(), quick, exe, scenarios };
+    let opts = ReproduceOptions { out: out.clone(), quick, scenarios };
     let started = Instant::now();
     let mut log = |what: &str| eprintln!("[{:7.1} s] {what}", started.elapsed().as_secs_f64());
     let r = match reproduce(&opts, &mut log) {
@@ -41,14 +34,13 @@ pub fn reproduce_command(out: PathBuf, quick: bool, force: bool, scenarios: Path
             return ExitCode::from(FAILED);
         }
     };
-    let path = out.join("REPORT.md");
-    let json = serde_json::to_string_pretty(&r.sensitivity).expect("rows serialise");
-    let written =
-        std::fs::write(&path, report(&r)).and_then(|_| std::fs::write(out.join("sensitivity.json"), json));
-    if let Err(e) = written {
-        eprintln!("error: cannot write {}: {e}", path.display());
-        return ExitCode::from(FAILED);
-    }
+    let path = match write_report(&r, &out) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot write the report: {e}");
+            return ExitCode::from(FAILED);
+        }
+    };
     println!("wrote {} ({:.0} s)", path.display(), r.wall_seconds);
     ExitCode::SUCCESS
 }

@@ -1,44 +1,62 @@
 //! `cheerios reproduce`: every simulated result of the paper regenerated from scratch into
-//! one folder: the runs (each a run folder, made by this same program's `run`), their
-//! analyses and figures, the movies, the FIRE-against-dynamics check, the sensitivity study,
-//! and `REPORT.md` with the paper-against-model table.
+//! one folder: the runs (each a run folder, written in-process by the same `RunFolder` as
+//! `cheerios run`), their analyses and figures, the movies, the FIRE-against-dynamics check,
+//! the sensitivity study, and `REPORT.md` with the paper-against-model table. Every number and
+//! every conclusion of REPORT.md is computed from the `Reproduction` (`reproduction.json`
+//! holds it, with the comparisons and findings derived from it).
 //!
 //! - `studies`: the runs and what is measured on each;
-//! - `sensitivity`: one unstated parameter at a time around the defaults;
+//! - `sensitivity`: one unstated parameter at a time around the defaults, and what the rows say;
+//! - `compare`: the paper's numbers and the one function that compares a model value with them;
 //! - `markdown`: REPORT.md.
 
+pub mod compare;
 pub mod markdown;
 pub mod sensitivity;
 pub mod studies;
 
+use serde::Serialize;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::Instant;
 
 use crate::analysis::{analyze, Analysis, ReferenceSource};
+use crate::output::RunFolder;
 use crate::plot::figures::draw_for_run;
+use crate::{Scenario, Simulation};
+use studies::Reproduction;
 
 pub struct ReproduceOptions {
     pub out: PathBuf,
     /// Reduced version: sensitivity pairs at gap 4 instead of 10.
     pub quick: bool,
-    /// The `cheerios` executable that runs each scenario.
-    pub exe: PathBuf,
     /// The scenarios folder (single.toml, pair.toml, five.toml, complete.toml, arrested.toml).
     pub scenarios: PathBuf,
 }
 
 /// One run and its analysis.
+#[derive(Debug, Clone, Serialize)]
 pub struct Study {
     pub name: String,
     pub dir: PathBuf,
+    /// The scenario as run (file plus overrides, every default filled in).
+    pub scenario: Scenario,
+    /// Lattice spacing of the gel as built (r0 by default, L when pre-stressed).
+    pub spacing: f64,
+    /// Steps of gel-only relaxation before loading (0 for a stress-free lattice).
+    pub relaxation_steps: u64,
+    /// Steps of the run itself.
+    pub steps: u64,
     pub analysis: Analysis,
+    /// Wall time of the run loop (RunReport), and of the whole study (run, files, analysis).
+    pub run_wall_seconds: f64,
     pub wall_seconds: f64,
     /// Figures copied into the report's figures/ folder (paths relative to the report).
     pub figures: Vec<String>,
 }
 
-/// Runs `cheerios run FILE --out DIR -q --force --set ...` and analyses the folder.
+/// Loads `file` from the scenarios folder with `sets` applied, runs it in-process into
+/// `runs/NAME/` (the run folder of `cheerios run`), analyses it (writing `analysis.json`
+/// there as `cheerios analyze` does) and, with `figures`, draws and copies its figures.
 pub fn run_study(
     opts: &ReproduceOptions,
     name: &str,
@@ -46,11 +64,19 @@ pub fn run_study(
     sets: &[String],
     figures: bool,
 ) -> Result<Study, String> {
+    let path = opts.scenarios.join(file);
+    let scenario = Scenario::load(&path, sets).map_err(|e| e.to_string())?;
+    let mut sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
     let dir = opts.out.join("runs").join(name);
+    let folder = RunFolder::create(&dir, true)?;
     let started = Instant::now();
-    run_scenario(&opts.exe, &opts.scenarios.join(file), sets, &dir)?;
-    let wall_seconds = started.elapsed().as_secs_f64();
+    let run = folder.execute(&mut sim, &mut |_| {}).map_err(|e| {
+        format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
+    })?;
     let analysis = analyze(&dir, ReferenceSource::Simulate).map_err(|e| e.to_string())?;
+    let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
+    let analysis_path = dir.join("analysis.json");
+    std::fs::write(&analysis_path, json + "\n").map_err(|e| format!("{}: {e}", analysis_path.display()))?;
     let mut copied = Vec::new();
     if figures {
         std::fs::create_dir_all(opts.out.join("figures")).map_err(|e| e.to_string())?;
@@ -62,23 +88,41 @@ pub fn run_study(
             }
         }
     }
-    Ok(Study { name: name.into(), dir, analysis, wall_seconds, figures: copied })
+    let wall_seconds = started.elapsed().as_secs_f64();
+    Ok(Study {
+        name: name.into(),
+        dir,
+        scenario: scenario.resolved(),
+        spacing: sim.gel.lattice.spacing,
+        relaxation_steps: sim.relaxation.steps,
+        steps: run.steps,
+        analysis,
+        run_wall_seconds: run.wall_seconds,
+        wall_seconds,
+        figures: copied,
+    })
 }
 
-pub fn run_scenario(exe: &Path, file: &Path, sets: &[String], dir: &Path) -> Result<(), String> {
-    let mut cmd = Command::new(exe);
-    cmd.arg("run").arg(file).arg("--out").arg(dir).arg("--force").arg("-q");
-    for s in sets {
-        cmd.arg("--set").arg(s);
-    }
-    let out = cmd.output().map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
-    if out.status.success() {
-        Ok(())
-    } else {
-        Err(format!(
-            "cheerios run {} failed: {}",
-            file.display(),
-            String::from_utf8_lossy(&out.stderr).trim()
-        ))
-    }
+/// Everything REPORT.md is computed from: the reproduction, and the comparisons and findings
+/// derived from it (what `reproduction.json` holds).
+pub fn report_data(r: &Reproduction) -> serde_json::Value {
+    serde_json::json!({
+        "reproduction": r,
+        "comparisons": compare::comparisons(r),
+        "sensitivity_findings": sensitivity::findings(&r.sensitivity),
+    })
+}
+
+/// Writes REPORT.md, sensitivity.json and reproduction.json into `out`; returns REPORT.md's path.
+pub fn write_report(r: &Reproduction, out: &Path) -> Result<PathBuf, String> {
+    let path = out.join("REPORT.md");
+    let write =
+        |p: PathBuf, text: String| std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()));
+    write(path.clone(), markdown::report(r))?;
+    write(
+        out.join("sensitivity.json"),
+        serde_json::to_string_pretty(&r.sensitivity).expect("rows serialise"),
+    )?;
+    write(out.join("reproduction.json"), serde_json::to_string_pretty(&report_data(r)).expect("serialises"))?;
+    Ok(path)
 }

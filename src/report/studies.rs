@@ -3,31 +3,49 @@
 //! (arrested.toml, complete.toml), the FIRE check on single.toml, and the
 //! sensitivity study; `reproduce` runs them all in that order.
 
+use serde::Serialize;
 use std::time::Instant;
 
 use super::sensitivity::{sensitivity, SensitivityRow};
 use super::{run_study, ReproduceOptions, Study};
-use crate::analysis::run_data::RunData;
+use crate::analysis::run_data::{RunData, SurfaceRow};
 use crate::analysis::{analyze, ReferenceSource};
 use crate::compute::surface_profile;
 use crate::output::RunFolder;
 use crate::plot::movie::{render_gif, MovieOptions};
 use crate::relax::output::write_relaxed;
 use crate::relax::{relax, RelaxOptions};
-use crate::{Scenario, Simulation};
+use crate::Simulation;
+
+/// The dynamics counts as having reached FIRE's minimum once its profile is within this
+/// fraction of the dent depth of FIRE's (max |xi_FIRE - xi_dynamics| / max |xi_FIRE|).
+pub const MATCH_TOLERANCE: f64 = 1e-5;
 
 /// FIRE against the damped dynamics of single.toml.
+#[derive(Debug, Clone, Serialize)]
 pub struct RelaxCheck {
     pub fire_steps: u64,
     pub fire_wall: f64,
+    pub fire_converged: bool,
+    /// FIRE stops when every free force component is below this.
+    pub fire_force_tolerance: f64,
     pub dynamics_steps: u64,
     pub dynamics_wall: f64,
-    /// max |xi_FIRE - xi_dynamics| / max |xi| over the top row.
+    /// The first output step of the single.toml run at which its profile is within
+    /// `MATCH_TOLERANCE` of FIRE's (None if it never is); outputs come every
+    /// `dynamics_output_steps` steps, so this is counted to that resolution.
+    pub dynamics_steps_to_match: Option<u64>,
+    pub dynamics_output_steps: u64,
+    pub match_tolerance: f64,
+    /// max |xi_FIRE - xi_dynamics| / max |xi| over the top row at the end of the run.
     pub max_rel_diff: f64,
     pub lc_fire: f64,
+    pub lc_fire_se: f64,
     pub lc_dynamics: f64,
+    pub lc_dynamics_se: f64,
 }
 
+#[derive(Debug, Clone, Serialize)]
 pub struct Reproduction {
     pub quick: bool,
     pub single: Study,
@@ -96,25 +114,44 @@ pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<R
 }
 
 fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, String> {
-    let s = Scenario::load(&opts.scenarios.join("single.toml"), &[]).map_err(|e| e.to_string())?;
-    let mut sim = Simulation::new(&s).map_err(|e| e.to_string())?;
-    let report = relax(&mut sim, RelaxOptions::default()).map_err(|e| e.to_string())?;
+    let mut sim = Simulation::new(&single.scenario).map_err(|e| e.to_string())?;
+    let options = RelaxOptions::default();
+    let report = relax(&mut sim, options).map_err(|e| e.to_string())?;
     let folder = RunFolder::create(&opts.out.join("runs").join("single-relaxed"), true)?;
     write_relaxed(&sim, &folder, &report).map_err(|e| e.to_string())?;
     let relaxed = analyze(&folder.dir, ReferenceSource::Simulate).map_err(|e| e.to_string())?;
     let dynamics = RunData::read(&single.dir).map_err(|e| e.to_string())?;
     let fire_xi = surface_profile(&sim.gel);
     let scale = fire_xi.iter().map(|p| p.xi.abs()).fold(0.0, f64::max);
-    let diff =
-        fire_xi.iter().zip(&dynamics.final_surface).map(|(p, q)| (p.xi - q.xi).abs()).fold(0.0, f64::max);
-    let summary = dynamics.summary.as_ref();
+    let rel_diff = |rows: &[SurfaceRow]| {
+        fire_xi.iter().zip(rows).map(|(p, q)| (p.xi - q.xi).abs()).fold(0.0, f64::max) / scale
+    };
+    // Every output time of the dynamics against FIRE's minimum.
+    let path = single.dir.join("surface.csv");
+    let mut reader = csv::Reader::from_path(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let rows: Vec<SurfaceRow> =
+        reader.deserialize().collect::<Result<_, _>>().map_err(|e| format!("{}: {e}", path.display()))?;
+    let dt = single.scenario.run.dt;
+    let steps_to_match = rows
+        .chunk_by(|a, b| a.t == b.t)
+        .find(|frame| frame.len() == fire_xi.len() && rel_diff(frame) < MATCH_TOLERANCE)
+        .map(|frame| (frame[0].t / dt).round() as u64);
+    let p = &single.analysis.reference.profile;
+    let q = &relaxed.reference.profile;
     Ok(RelaxCheck {
         fire_steps: report.steps,
         fire_wall: report.wall_seconds,
-        dynamics_steps: summary.and_then(|v| v["steps"].as_u64()).unwrap_or(0),
-        dynamics_wall: summary.and_then(|v| v["wall_seconds"].as_f64()).unwrap_or(f64::NAN),
-        max_rel_diff: diff / scale,
-        lc_fire: relaxed.reference.profile.fit.decay_length,
-        lc_dynamics: single.analysis.reference.profile.fit.decay_length,
+        fire_converged: report.converged,
+        fire_force_tolerance: options.force_tolerance,
+        dynamics_steps: single.steps,
+        dynamics_wall: single.run_wall_seconds,
+        dynamics_steps_to_match: steps_to_match,
+        dynamics_output_steps: (single.scenario.output.interval / dt).round() as u64,
+        match_tolerance: MATCH_TOLERANCE,
+        max_rel_diff: rel_diff(&dynamics.final_surface),
+        lc_fire: q.fit.decay_length,
+        lc_fire_se: q.fit.decay_length_se,
+        lc_dynamics: p.fit.decay_length,
+        lc_dynamics_se: p.fit.decay_length_se,
     })
 }
