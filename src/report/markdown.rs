@@ -205,12 +205,22 @@ fn paper_table(o: &mut String, r: &Reproduction, cmp: &super::compare::Compariso
     let _ = writeln!(o, "| Lc, experiment (mu = {MU_EXPERIMENT_PA} Pa) | {LC_EXPERIMENT_MM} mm | not simulated (no unit map from the bead model to the gel) | — |\n");
 }
 
-/// "agrees" / "does not agree" for a sentence that names the comparison without its numbers.
+/// "agrees with" / "does not reproduce", for a sentence that names the comparison without
+/// its numbers.
 fn verdict(c: &Comparison) -> &'static str {
     if c.agrees {
-        "agrees with it"
+        "agrees with"
     } else {
-        "does not reproduce it"
+        "does not reproduce"
+    }
+}
+
+/// "depth H = 20", "lattice: square + diagonals".
+fn label(parameter: &str, value: &str) -> String {
+    if value.starts_with(|c: char| c.is_ascii_digit()) {
+        format!("{parameter} = {value}")
+    } else {
+        format!("{parameter}: {value}")
     }
 }
 
@@ -226,12 +236,12 @@ fn disagreements(
 
     // Lc of Fig. 2B and what sets it in this model.
     let mut lc = format!(
-        "**Lc = {:.2} ± {:.2} against {LC_FIG2B}: {}.** The paper's lattice, spacing, walls and cutoff are \
-         unstated. In this model the dent under a lone cylinder is {:.4} deep, {:.1} % of the lattice \
-         spacing",
+        "**Lc, Fig. 2B: {}.** The paper's lattice, spacing, walls and cutoff are unstated. In this \
+         model Lc = {:.2} ± {:.2} on this gel, the dent under a lone cylinder is {:.4} deep, {:.1} % of the \
+         lattice spacing",
+        cmp.lc_fig2b.sentence(2),
         single.fit.decay_length,
         single.fit.decay_length_se,
-        cmp.lc_fig2b.sentence(2),
         single.settling_depth,
         100.0 * single.settling_depth / r.single.spacing
     );
@@ -249,16 +259,16 @@ fn disagreements(
     if let Some(top) = found.lc_changes.first() {
         let _ = write!(
             lc,
-            " Of the one-at-a-time changes in the sensitivity table below, {} = {} moves Lc most ({:+.0} %)",
-            top.parameter, top.value, top.percent
+            " Of the one-at-a-time changes in the sensitivity table below, {} moves Lc most ({:+.0} %)",
+            label(&top.parameter, &top.value),
+            top.percent
         );
         if let Some(next) = &found.next_parameter {
             let _ = write!(
                 lc,
-                "; no other parameter moves it by more than {:.0} % ({} = {})",
+                "; no other parameter moves it by more than {:.0} % ({})",
                 next.percent.abs(),
-                next.parameter,
-                next.value
+                label(&next.parameter, &next.value)
             );
         }
         lc.push('.');
@@ -286,7 +296,7 @@ fn disagreements(
     let between = &cmp.lc_between_gels;
     let mut gels = format!(
         "**Lc on the Fig. 3 gel ({}) is {:.2} ± {:.2} against the paper's {LC_FIG3}: {}**, and on the \
-         Fig. 2 gel ({}) it is {:.2} against {LC_FIG2B} ({}). In this model the two gels' decay lengths {}, \
+         Fig. 2 gel ({}) it is {:.2} against {LC_FIG2B}, which it {}. In this model the two gels' decay lengths {}, \
          while their dents differ by a factor {:.2} (settling depth {:.4} against {:.4}).",
         gel_label(&r.five.scenario),
         five_ref.fit.decay_length,
@@ -366,7 +376,7 @@ fn disagreements(
         let _ = writeln!(
             o,
             "**Fig. 2D.** The law is linear (R^2 = {:.4}); its slope is {:.3} ± {:.4} of the slope predicted \
-             from the lone profile and the friction zeta alone, which {} 1: {}. With Lc and A from the other \
+             from the lone profile and the friction zeta alone; against 1 it {}. With Lc and A from the other \
              fit windows of the lone profile the ratio is {lo:.3}-{hi:.3}{}. The prediction superposes lone \
              profiles and moves each cylinder at F / zeta; it leaves out the gel's own dissipation as the \
              dents move. The paper gives the slope only as a proportionality, so there is no paper number \
@@ -374,7 +384,6 @@ fn disagreements(
             l.fit.r_squared,
             l.slope_ratio,
             l.slope_ratio_se,
-            if c.agrees { "agrees with" } else { "differs from" },
             c.sentence(3),
             if lo <= 1.0 && hi >= 1.0 { ", a range that holds 1" } else { ", a range that does not hold 1" }
         );
@@ -502,7 +511,7 @@ fn sensitivity_table(o: &mut String, r: &Reproduction, found: &SensitivityFindin
     let stressed: Vec<String> = rows
         .iter()
         .filter(|row| row.relaxation_steps > 0)
-        .map(|row| format!("{} = {} ({} steps)", row.parameter, row.value, row.relaxation_steps))
+        .map(|row| format!("{} ({} steps)", label(&row.parameter, &row.value), row.relaxation_steps))
         .collect();
     if rows.iter().any(|row| row.coalescence_time.is_none()) {
         let _ = writeln!(
@@ -524,20 +533,15 @@ fn sensitivity_table(o: &mut String, r: &Reproduction, found: &SensitivityFindin
         if let Some(next) = &found.next_parameter {
             let _ = write!(
                 what,
-                "; every other parameter moves it by at most {:.1} % ({} = {})",
+                "; every other parameter moves it by at most {:.1} % ({})",
                 next.percent.abs(),
-                next.parameter,
-                next.value
+                label(&next.parameter, &next.value)
             );
         }
         what.push('.');
     }
-    let unresolved: Vec<String> = found
-        .lc_changes
-        .iter()
-        .filter(|c| !c.resolved)
-        .map(|c| format!("{} = {}", c.parameter, c.value))
-        .collect();
+    let unresolved: Vec<String> =
+        found.lc_changes.iter().filter(|c| !c.resolved).map(|c| label(&c.parameter, &c.value)).collect();
     let _ = write!(
         what,
         " The defaults' Lc is uncertain by {:.1} % (the larger of 3 standard errors and its window spread); \
@@ -556,15 +560,15 @@ fn sensitivity_table(o: &mut String, r: &Reproduction, found: &SensitivityFindin
         let _ = write!(
             what,
             " K = {} instead of {} multiplies the settling depth by {:.2} and changes Lc by {:+.1} %: K sets \
-             the depth of the dent{}.",
+             the depth of the dent{}",
             k.stiffness,
             k.stiffness_defaults,
             k.depth_ratio,
             k.lc_percent,
             if k.lc_unresolved {
-                ", and its range not beyond the uncertainty of Lc"
+                "; its change of the range is within the uncertainty of Lc."
             } else {
-                " and also, measurably, its range"
+                " and, beyond the uncertainty of Lc, also its range."
             }
         );
     }
