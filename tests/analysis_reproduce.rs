@@ -123,8 +123,10 @@ fn printed_numbers_reads_ranges_signs_and_exponents() {
 #[test]
 #[ignore = "about 4-5 minutes: run from the CI script"]
 fn reproduce_quick_writes_a_report_computed_from_its_runs() {
+    // CHEERIOS_REPRODUCE_OUT=DIR keeps the report folder (for CI artifacts or a look at it).
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("report");
+    let out =
+        std::env::var_os("CHEERIOS_REPRODUCE_OUT").map_or_else(|| dir.path().join("report"), Into::into);
     let opts = ReproduceOptions { out: out.clone(), quick: true, scenarios: common::scenario("") };
     let r = reproduce(&opts, &mut |what| eprintln!("{what}")).expect("reproduce --quick runs");
     write_report(&r, &out).unwrap();
@@ -179,12 +181,14 @@ fn reproduce_quick_writes_a_report_computed_from_its_runs() {
             && altered.contains("in 4321 steps")
             && altered.contains("after 1234 steps")
     );
+    let paragraph = |t: &str| t.lines().find(|l| l.starts_with("**Lc, Fig. 2B")).unwrap_or("").to_string();
+    assert!(text.contains("**Lc, Fig. 2B: does not reproduce: 10."), "{}", paragraph(&text));
     assert!(
-        text.contains("Lc = 10.") && text.contains("does not reproduce: 10."),
-        "the default verdict on Fig. 2B"
+        altered.contains("**Lc, Fig. 2B: agrees to 0.3 %") && altered.contains("model Lc = 7.25 ± "),
+        "{}",
+        paragraph(&altered)
     );
-    assert!(altered.contains("**Lc = 7.25 ± ") && altered.contains("against 7.23: agrees to 0.3 %"));
-    assert!(!altered.contains("misses the Fig. 2B one"));
+    assert!(!altered.contains("misses the Fig. 2B one"), "{altered}");
 
     let args = ["reproduce", "--quick", "--out", out.to_str().unwrap()];
     let (code, _, err) = common::cheerios(&args);
