@@ -332,7 +332,6 @@ fn sensitivity_numbers_match_fresh_runs() {
     let opts = ReproduceOptions {
         out: dir.path().to_path_buf(),
         quick: false,
-        exe: PathBuf::from(env!("CARGO_BIN_EXE_cheerios")),
         scenarios: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios"),
     };
     // Jobs: each variant, then the square lattice's pair at gap 4 (index SENS.len()).

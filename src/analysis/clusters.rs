@@ -24,6 +24,8 @@ pub struct ClusterHistory {
     /// (size, first time a cluster of at least that size existed), for sizes 2..=n.
     pub first_time_of_size: Vec<(usize, Option<f64>)>,
     pub final_clusters: usize,
+    /// The sizes of the final clusters, largest first.
+    pub final_sizes: Vec<usize>,
     /// Pairs formed before any triplet (vacuously true when no triplet formed).
     pub pairs_before_triplets: bool,
     /// Fig. 3: (t, [s_i]) with i in order of x.
@@ -87,6 +89,12 @@ pub fn cluster_history(frames: &[CylinderFrame], radius: &[f64]) -> ClusterHisto
         events,
         first_time_of_size,
         final_clusters: frames.last().map_or(0, |f| partition(f).len()),
+        final_sizes: {
+            let mut sizes: Vec<usize> =
+                frames.last().map_or_else(Vec::new, |f| partition(f).iter().map(Vec::len).collect());
+            sizes.sort_unstable_by(|a, b| b.cmp(a));
+            sizes
+        },
         pairs_before_triplets,
         spacetime,
     }

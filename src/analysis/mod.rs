@@ -64,6 +64,8 @@ pub struct Analysis {
     pub final_time: f64,
     pub outcome: Option<String>,
     pub outcome_time: Option<f64>,
+    /// Arrested runs: the largest fraction of static friction a cylinder uses (summary.json).
+    pub static_friction_use: Option<f64>,
     /// The lone-cylinder profile: the run's own for one cylinder, else a reference.
     pub reference: LoneReference,
     pub settling: Vec<CylinderDepth>,
@@ -157,6 +159,13 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
     let fit = &lone.profile.fit;
     let (coalescence, depth_vs_gap) = if n == 2 {
         let radius = [disks[0].radius, disks[1].radius];
+        let variants: Vec<(f64, f64)> = lone
+            .profile
+            .window_sensitivity
+            .variants
+            .iter()
+            .map(|v| (v.fit.decay_length, v.fit.amplitude))
+            .collect();
         let law = coalescence_law(&LawInput {
             frames: &data.cylinders,
             radius,
@@ -164,6 +173,7 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
             zeta: s.friction.zeta,
             decay_length: fit.decay_length,
             amplitude: fit.amplitude,
+            window_variants: &variants,
             cluster_gap: s.cluster_gap(),
         });
         let depth = depth_vs_gap(&DepthInput {
@@ -193,6 +203,7 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
         final_time: data.last_cylinders().t,
         outcome: summary.and_then(|v| v["outcome"].as_str().map(String::from)),
         outcome_time: summary.and_then(|v| v["outcome_time"].as_f64()),
+        static_friction_use: summary.and_then(|v| v["static_friction_use"].as_f64()),
         reference: lone,
         settling,
         coalescence,
