@@ -10,7 +10,7 @@ use cheerios::force::bond::{rest_length, BondTerm};
 use cheerios::force::GelForce;
 use cheerios::gel::lattice;
 use cheerios::scenario::{LatticeKind, Walls};
-use cheerios::{Scenario, Simulation};
+use cheerios::Scenario;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rapier2d_f64::math::Vector;
 use std::hint::black_box;
@@ -68,7 +68,7 @@ fn coupled_step(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/pair.toml");
     for width in ["100", "400"] {
         let s = Scenario::load(&path, &[format!("gel.width={width}")]).unwrap();
-        let mut sim = Simulation::new(&s).unwrap();
+        let mut sim = s.simulation().unwrap();
         for _ in 0..200 {
             sim.step().unwrap(); // land the cylinders first
         }

@@ -22,11 +22,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/pair.toml");
     let overrides = ["run.duration=100".to_string(), "output.interval=10".to_string()];
     let scenario = Scenario::load(&path, &overrides)?;
-    let mut sim = Simulation::new(&scenario)?;
-    println!("{} beads; dt = {} (bound {:.4})", sim.gel.len(), sim.dt, sim.dt_bound);
-    let report = sim.run(&mut [&mut GapLog], &mut |_| {})?;
-    let deepest =
-        cheerios::compute::surface_profile(&sim.gel).iter().map(|p| p.xi).fold(f64::INFINITY, f64::min);
+    let mut sim = scenario.simulation()?;
+    println!("{} beads; dt = {} (bound {:.4})", sim.gel().len(), sim.dt(), sim.dt_bound());
+    let report = sim.run(&scenario.run_plan(), &mut [&mut GapLog], &mut |_| {})?;
+    let deepest = sim.gel().surface_profile().iter().map(|p| p.xi).fold(f64::INFINITY, f64::min);
     println!("{} after {} steps; deepest dent {deepest:.4}", report.outcome, report.steps);
     Ok(())
 }

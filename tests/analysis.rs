@@ -4,7 +4,6 @@
 //! spread, the coalescence law of two cylinders against the slope the lone profile predicts,
 //! and bad input. Each tolerance says what it is derived from and which wrong model fails it.
 
-#[path = "analysis_common.rs"]
 mod common;
 
 use cheerios::analysis::fit::fit_exponential;
@@ -13,7 +12,7 @@ use cheerios::output::RunFolder;
 use cheerios::relax::output::write_relaxed;
 use cheerios::relax::{relax, RelaxOptions};
 use cheerios::util::SplitMix64;
-use cheerios::{Scenario, Simulation};
+use cheerios::Scenario;
 use nalgebra::Matrix2;
 
 /// Standard normal deviates (Box-Muller) from the project's seeded generator.
@@ -85,16 +84,16 @@ const A_DEFAULT: f64 = 0.02283;
 fn single_cylinder_profile_dynamics_against_fire_and_its_uncertainty() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("dynamics");
-    common::run_into(&common::scenario("single.toml"), &run, &[]);
+    common::run_into(&common::scenario_path("single.toml"), &run, &[]);
     let a = analyze(&run, ReferenceSource::Simulate).expect("the run analyses");
     let p = &a.reference.profile;
 
-    let s = Scenario::load(&common::scenario("single.toml"), &[]).unwrap();
-    let mut sim = Simulation::new(&s).unwrap();
+    let s = Scenario::load(&common::scenario_path("single.toml"), &[]).unwrap();
+    let mut sim = s.simulation().unwrap();
     let report = relax(&mut sim, RelaxOptions::default()).unwrap();
     assert!(report.converged, "{report:?}");
     let folder = RunFolder::create(&dir.path().join("fire"), false).unwrap();
-    write_relaxed(&sim, &folder, &report).unwrap();
+    write_relaxed(&s, &sim, &folder, &report).unwrap();
     let q = analyze(&folder.dir, ReferenceSource::Simulate).unwrap().reference.profile;
     let (lc, se) = (p.fit.decay_length, p.fit.decay_length_se);
     assert!(se > 0.0 && p.fit.amplitude_se > 0.0, "{:?}", p.fit);
@@ -149,7 +148,7 @@ fn single_cylinder_profile_dynamics_against_fire_and_its_uncertainty() {
 #[test]
 fn two_cylinder_coalescence_law_is_linear_and_matches_the_prediction() {
     let dir = tempfile::tempdir().unwrap();
-    common::run_into(&common::scenario("pair.toml"), dir.path(), &[]);
+    common::run_into(&common::scenario_path("pair.toml"), dir.path(), &[]);
     let a = analyze(dir.path(), ReferenceSource::Simulate).expect("the run analyses");
     let law = a.coalescence.as_ref().expect("two cylinders have a coalescence law");
     assert!(1.0 - law.fit.r_squared < 1e-3, "R^2 = {}", law.fit.r_squared);
@@ -179,7 +178,7 @@ fn bad_run_folders_are_refused_with_the_file_named() {
     assert!(e.to_string().contains("nope"), "{e}");
 
     let run = dir.path().join("run");
-    common::run_into(&common::scenario("single.toml"), &run, &["run.duration=2"]);
+    common::run_into(&common::scenario_path("single.toml"), &run, &["run.duration=2"]);
     let surface = run.join("surface.csv");
     let good = std::fs::read_to_string(&surface).unwrap();
     std::fs::remove_file(&surface).unwrap();

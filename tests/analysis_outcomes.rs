@@ -1,7 +1,6 @@
 //! Cluster histories of the bundled many-cylinder scenarios (five, complete, arrested):
 //! pairs before triplets, one final cluster, an exact arrest and what it needs.
 
-#[path = "analysis_common.rs"]
 mod common;
 
 use cheerios::analysis::{analyze, ReferenceSource};
@@ -12,7 +11,7 @@ use cheerios::compute::Outcome;
 #[test]
 fn five_cylinders_pair_then_form_triplets_then_one_cluster() {
     let dir = tempfile::tempdir().unwrap();
-    common::run_into(&common::scenario("five.toml"), dir.path(), &[]);
+    common::run_into(&common::scenario_path("five.toml"), dir.path(), &[]);
     let a = analyze(dir.path(), ReferenceSource::Simulate).unwrap();
     let h = a.clusters.as_ref().unwrap();
     assert!(h.pairs_before_triplets, "{:?}", h.events);
@@ -33,15 +32,15 @@ fn five_cylinders_pair_then_form_triplets_then_one_cluster() {
 /// only the starting positions differ, and both ends are reached exactly.
 #[test]
 fn complete_and_arrested_outcomes() {
-    let complete = bundled("complete.toml", &[]);
-    let arrested = bundled("arrested.toml", &[]);
+    let complete = common::bundled("complete.toml", &[]);
+    let arrested = common::bundled("arrested.toml", &[]);
     assert_eq!((&complete.gel, &complete.friction), (&arrested.gel, &arrested.friction), "same physics");
 
-    let (_, report) = run(&complete);
+    let (_, report) = common::run_quietly(&complete);
     assert_eq!(report.outcome, Outcome::Complete);
     assert_eq!(report.cluster_count, 1);
 
-    let (mut sim, report) = run(&arrested);
+    let (mut sim, report) = common::run_quietly(&arrested);
     assert_eq!(report.outcome, Outcome::Arrested, "{report:?}");
     // Some neighbours coalesced first: the final clusters have different sizes.
     let mut sizes = vec![0; report.cluster_count];
@@ -54,12 +53,12 @@ fn complete_and_arrested_outcomes() {
     // ~0.05 over dt^2 steps; a real creep at the rest speed 1e-9 would move 2e-8 in 20 time units.
     let use_ = report.static_friction_use.expect("an arrest reports its use of static friction");
     assert!(use_ > 0.0 && use_ < 1.0, "static friction use {use_}");
-    let x: Vec<f64> = sim.rigid.states().iter().map(|s| s.pos.x).collect();
+    let x: Vec<f64> = sim.current_states().iter().map(|s| s.pos.x).collect();
     for _ in 0..2000 {
         sim.step().unwrap();
-        assert!(sim.held.iter().all(|&h| h), "a cylinder slipped at t = {}", sim.time);
+        assert!(sim.held().iter().all(|&h| h), "a cylinder slipped at t = {}", sim.time());
     }
-    for (i, s) in sim.rigid.states().iter().enumerate() {
+    for (i, s) in sim.current_states().iter().enumerate() {
         assert!((s.pos.x - x[i]).abs() < 1e-12, "cylinder {i} moved by {:e}", s.pos.x - x[i]);
     }
 }
@@ -69,24 +68,13 @@ fn complete_and_arrested_outcomes() {
 /// arrest. Both runs go to twice the time the real arrest takes.
 #[test]
 fn no_arrest_without_attraction_or_without_friction() {
-    let arrest_time = run(&bundled("arrested.toml", &[])).1.outcome_time.unwrap();
+    let arrest_time = common::run_quietly(&common::bundled("arrested.toml", &[])).1.outcome_time.unwrap();
     let duration = format!("run.duration={}", 2.0 * arrest_time);
     for change in ["cylinders.weight=0", "friction.mu_static=0"] {
         let extra: &[&str] = if change.contains("mu_static") { &["friction.mu_kinetic=0"] } else { &[] };
         let mut set = vec![change, duration.as_str()];
         set.extend(extra);
-        let (_, report) = run(&bundled("arrested.toml", &set));
+        let (_, report) = common::run_quietly(&common::bundled("arrested.toml", &set));
         assert_ne!(report.outcome, Outcome::Arrested, "{change}: {report:?}");
     }
-}
-
-fn bundled(name: &str, set: &[&str]) -> cheerios::Scenario {
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    cheerios::Scenario::load(&common::scenario(name), &set).unwrap()
-}
-
-fn run(s: &cheerios::Scenario) -> (cheerios::Simulation, cheerios::RunReport) {
-    let mut sim = cheerios::Simulation::new(s).unwrap();
-    let report = sim.run(&mut [], &mut |_| {}).unwrap();
-    (sim, report)
 }

@@ -7,7 +7,6 @@
 //! paper-against-model table is a number of the data at the precision printed, and the same
 //! report rendered from altered data says the altered things.
 
-#[path = "analysis_common.rs"]
 mod common;
 
 use cheerios::report::markdown::report;
@@ -127,7 +126,7 @@ fn reproduce_quick_writes_a_report_computed_from_its_runs() {
     let dir = tempfile::tempdir().unwrap();
     let out =
         std::env::var_os("CHEERIOS_REPRODUCE_OUT").map_or_else(|| dir.path().join("report"), Into::into);
-    let opts = ReproduceOptions { out: out.clone(), quick: true, scenarios: common::scenario("") };
+    let opts = ReproduceOptions { out: out.clone(), quick: true, scenarios: common::scenario_path("") };
     let r = reproduce(&opts, &mut |what| eprintln!("{what}")).expect("reproduce --quick runs");
     write_report(&r, &out).unwrap();
     let text = std::fs::read_to_string(out.join("REPORT.md")).unwrap();

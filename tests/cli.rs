@@ -73,9 +73,11 @@ fn broken_scenarios_exit_2_naming_the_field() {
             "unstable dt",
             "[cylinders]\ncount = 1\n[run]\ndt = 0.05",
             &[],
-            &["run.dt", "stability bound", "0.018"],
+            &["run.dt", "stability bound", "0.0179"],
         ),
         ("unstable drag", "[cylinders]\ncount = 1\n[friction]\nzeta = 300.0", &[], &["run.dt", "zeta"]),
+        // The gel-cylinder wall under a load 3e5 times the default is in the time-step bound.
+        ("too heavy for dt", "[cylinders]\ncount = 1\nweight = 1e7", &[], &["run.dt", "stability bound"]),
         ("empty cylinder list", "[gel]\nstiffness = 500.0", &[], &["cylinders.count", "no cylinders"]),
         (
             "bad model name",
@@ -230,10 +232,12 @@ fn bundled_scenarios_check() {
 #[test]
 fn unstable_run_fails_cleanly_and_keeps_its_output() {
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("heavy.toml");
-    // A cylinder ten million times too heavy: dt is fine for the gel, not for this load.
-    std::fs::write(&file, "[gel]\nwidth = 40.0\ndepth = 12.0\n[cylinders]\ncount = 1\nweight = 1e7\n")
-        .unwrap();
+    let file = dir.path().join("fall.toml");
+    // A cylinder dropped from 5000 with no drag hits the gel at Rapier's speed cap (400): dt
+    // is fine for the gel under a resting cylinder (the check passes), not for this impact.
+    let toml = "[gel]\nwidth = 40.0\ndepth = 12.0\n[cylinders]\ncount = 1\nheight = 5000.0\n\
+                [friction]\nzeta = 0.0\n[run]\nduration = 100.0\n";
+    std::fs::write(&file, toml).unwrap();
     let out = dir.path().join("out");
     let o = cheerios(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()], dir.path());
     let msg = text(&o);

@@ -3,20 +3,19 @@
 
 mod common;
 
-use cheerios::Simulation;
 use common::bundled;
 
 fn positions_after(threads: usize, steps: usize) -> Vec<u64> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
         let s = bundled("pair.toml", &["gel.width=400", "gel.depth=80"]);
-        let mut sim = Simulation::new(&s).unwrap();
+        let mut sim = s.simulation().unwrap();
         for _ in 0..steps {
             sim.step().unwrap();
         }
-        let mut bits: Vec<u64> = sim.gel.pos.iter().flat_map(|p| [p.x.to_bits(), p.y.to_bits()]).collect();
-        bits.extend(sim.rigid.states().iter().flat_map(|s| [s.pos.x.to_bits(), s.pos.y.to_bits()]));
-        bits.push(sim.energies.gel.to_bits());
+        let mut bits: Vec<u64> = sim.gel().positions().flat_map(|p| [p.x.to_bits(), p.y.to_bits()]).collect();
+        bits.extend(sim.current_states().iter().flat_map(|s| [s.pos.x.to_bits(), s.pos.y.to_bits()]));
+        bits.push(sim.energies().gel().to_bits());
         bits
     })
 }

@@ -14,8 +14,6 @@
 //!   and `-- --ignored`);
 //! - `reference.*` by `tests/reference.rs` (the LAMMPS comparison).
 
-#[path = "analysis_common.rs"]
-mod analysis_common;
 mod common;
 
 use cheerios::analysis::{analyze, Analysis, ReferenceSource};
@@ -36,15 +34,15 @@ type Values = BTreeMap<String, f64>;
 
 fn load(file: &str, sets: &[&str]) -> Scenario {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    Scenario::load(&analysis_common::scenario(file), &sets).expect("a bundled scenario loads")
+    Scenario::load(&common::scenario_path(file), &sets).expect("a bundled scenario loads")
 }
 
 /// Runs a scenario into `dir` as `cheerios run` does, and analyses it as `cheerios analyze`
 /// does (a many-cylinder run settles its own lone reference).
 fn run_and_analyze(s: &Scenario, dir: &Path) -> (Simulation, Analysis) {
-    let mut sim = Simulation::new(s).expect("the scenario builds");
+    let mut sim = s.simulation().expect("the scenario builds");
     let folder = RunFolder::create(dir, true).unwrap();
-    folder.execute(&mut sim, &mut |_| {}).expect("the run finishes");
+    folder.execute(s, &mut sim, &mut |_| {}).expect("the run finishes");
     let a = analyze(dir, ReferenceSource::Simulate).expect("the run folder analyses");
     (sim, a)
 }
@@ -106,38 +104,38 @@ fn single(dir: &Path, v: &mut Values) {
     put(v, "single.local_lc_wall", wall.1);
 
     // FIRE against these dynamics, as `reproduce` measures it.
-    let mut fire = Simulation::new(&s).unwrap();
+    let mut fire = s.simulation().unwrap();
     let report = relax(&mut fire, RelaxOptions::default()).unwrap();
     assert!(report.converged, "{report:?}");
     put(v, "fire.steps", report.steps as f64);
-    let xi_fire = surface_profile(&fire.gel);
-    let xi_dyn = surface_profile(&sim.gel);
+    let xi_fire = surface_profile(fire.gel());
+    let xi_dyn = surface_profile(sim.gel());
     let scale = xi_fire.iter().map(|p| p.xi.abs()).fold(0.0, f64::max);
     let diff = xi_fire.iter().zip(&xi_dyn).map(|(p, q)| (p.xi - q.xi).abs()).fold(0.0, f64::max);
     put(v, "fire.rel_diff", diff / scale);
     let folder = RunFolder::create(&dir.join("single-relaxed"), true).unwrap();
-    write_relaxed(&fire, &folder, &report).unwrap();
+    write_relaxed(&s, &fire, &folder, &report).unwrap();
     let relaxed = analyze(&folder.dir, ReferenceSource::Simulate).unwrap();
     put(v, "fire.lc", relaxed.reference.profile.fit.decay_length);
 
     // The step counts of tests/relax.rs: FIRE to forces below 1e-8; the dynamics, checked every
     // 100 steps, until its profile is within 1e-5 of the dent of FIRE's.
-    let mut fire = Simulation::new(&s).unwrap();
+    let mut fire = s.simulation().unwrap();
     let report = relax(&mut fire, RelaxOptions { force_tolerance: 1e-8, max_steps: 200_000 }).unwrap();
     put(v, "relax.fire_steps", report.steps as f64);
-    let target = surface_profile(&fire.gel);
+    let target = surface_profile(fire.gel());
     let scale = target.iter().map(|p| p.xi.abs()).fold(0.0, f64::max);
-    let mut dynamics = Simulation::new(&s).unwrap();
+    let mut dynamics = s.simulation().unwrap();
     let reached = loop {
         for _ in 0..100 {
             dynamics.step().unwrap();
         }
-        let now = surface_profile(&dynamics.gel);
+        let now = surface_profile(dynamics.gel());
         let diff = target.iter().zip(&now).map(|(p, q)| (p.xi - q.xi).abs()).fold(0.0, f64::max);
         if diff / scale < 1e-5 {
-            break dynamics.step;
+            break dynamics.step_count();
         }
-        assert!(dynamics.time < s.run.duration, "the dynamics never came within 1e-5");
+        assert!(dynamics.time() < s.run.duration, "the dynamics never came within 1e-5");
     };
     put(v, "relax.dynamics_steps", reached as f64);
 }
@@ -166,7 +164,7 @@ fn five(dir: &Path, v: &mut Values) {
     put(v, "five.pair1", pairs[0]);
     put(v, "five.pair2", pairs[1]);
     put(v, "five.triplet", of_size(3).next().expect("a triplet"));
-    put(v, "five.all", of_size(sim.rigid.len()).next().expect("one cluster"));
+    put(v, "five.all", of_size(sim.cylinder_count()).next().expect("one cluster"));
 }
 
 /// complete.toml and arrested.toml (Movies 6 and 5): the cluster events, when each outcome
@@ -200,28 +198,28 @@ fn many(dir: &Path, v: &mut Values) {
 /// Gels other than the default: the pre-stressed sag, the periodic period, FIRE on a periodic
 /// gel, and the far field of a 300-wide gel.
 fn other_gels(dir: &Path, v: &mut Values) {
-    let sim = Simulation::new(&load("single.toml", &["gel.prestressed=true"])).unwrap();
-    let mid = sim.gel.surface[sim.gel.surface.len() / 2];
-    let sag = sim.gel.lattice.top_y - sim.gel.reference[mid].y;
+    let sim = load("single.toml", &["gel.prestressed=true"]).simulation().unwrap();
+    let mid = sim.gel().surface()[sim.gel().surface().len() / 2];
+    let sag = sim.gel().lattice().top_y - sim.gel().reference_position(mid).y;
     put(v, "prestress.sag", sag);
     let dent = *v.get("single.depth").expect("single.toml runs first");
     put(v, "prestress.sag_over_dent", sag / dent);
 
-    let sim = Simulation::new(&load("single.toml", &["gel.width=200", "gel.walls=\"periodic\""])).unwrap();
-    let period = sim.gel.period.expect("a periodic gel");
+    let sim = load("single.toml", &["gel.width=200", "gel.walls=\"periodic\""]).simulation().unwrap();
+    let period = sim.gel().period().expect("a periodic gel");
     put(v, "periodic200.period", period);
-    put(v, "periodic200.spacings", (period / sim.gel.lattice.spacing).round());
+    put(v, "periodic200.spacings", (period / sim.gel().lattice().spacing).round());
 
     // A periodic gel: the gel's sideways push after 200 time units of dynamics, and FIRE's
     // slide and residual after 20,000 steps.
     let s = load("single.toml", &["gel.walls=\"periodic\"", "run.duration=200"]);
-    let mut sim = Simulation::new(&s).unwrap();
-    sim.run(&mut [], &mut |_| {}).unwrap();
-    put(v, "periodic.push", sim.gel_force[0].x.abs());
-    let mut fire = Simulation::new(&s).unwrap();
-    let x0 = fire.rigid.state(0).pos.x;
+    let mut sim = s.simulation().unwrap();
+    sim.run(&s.run_plan(), &mut [], &mut |_| {}).unwrap();
+    put(v, "periodic.push", sim.gel_forces_on_cylinders()[0].x.abs());
+    let mut fire = s.simulation().unwrap();
+    let x0 = fire.cylinder_state(0).pos.x;
     let report = relax(&mut fire, RelaxOptions { force_tolerance: 1e-7, max_steps: 20_000 }).unwrap();
-    put(v, "periodic.fire_slide", (fire.rigid.state(0).pos.x - x0).abs());
+    put(v, "periodic.fire_slide", (fire.cylinder_state(0).pos.x - x0).abs());
     put(v, "periodic.fire_residual", report.residual_force);
 
     // A 300-wide gel: where the dent crosses zero on the right of the cylinder, and its

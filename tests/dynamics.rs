@@ -1,59 +1,11 @@
-//! Dynamics against analytic results: leap-frog energy conservation, the drift speed F/zeta of
+//! Dynamics against analytic results (the leap-frog's energy conservation is a unit test of
+//! `integrate::leapfrog`): the drift speed F/zeta of
 //! a Rapier cylinder (and no sleeping while it creeps), a settled cylinder's mirror-symmetric
 //! dent, and two cylinders coalescing.
 
 mod common;
 
-use cheerios::force::bond::{rest_length, BondTerm};
-use cheerios::force::GelForce;
-use cheerios::gel::{lattice, Gel};
-use cheerios::integrate::leapfrog_step;
-use cheerios::scenario::{LatticeKind, Walls};
-use cheerios::util::SplitMix64;
 use common::{bundled, run, scenario};
-use rapier2d_f64::math::Vector;
-
-/// Without damping, leap-frog conserves a shadow energy: the energy error oscillates but does
-/// not grow. A free 8x4 network (nothing pinned) with random initial velocities, 100,000 steps.
-#[test]
-fn undamped_leapfrog_energy_error_stays_bounded() {
-    let k = 2000.0;
-    let r0 = rest_length(k, 1.0, 1.0).unwrap();
-    let l = lattice::build(LatticeKind::Triangular, r0, 8.0, 4.0, Walls::Free);
-    let mut bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, None, l.pos.len());
-    let mut gel = Gel::from_lattice(l, 1.0, 0.0, 0.0);
-    gel.mobility.iter_mut().for_each(|m| *m = Vector::ONE);
-    let mut rng = SplitMix64::new(11);
-    gel.vel.iter_mut().for_each(|v| *v = Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 0.2);
-    let dt = 0.005;
-    let mut errors = Vec::new();
-    let mut e0 = None;
-    for step in 0..100_000 {
-        // At step n: U and F at x(n); v(n) = mean of v(n-1/2) and v(n+1/2).
-        gel.force.iter_mut().for_each(|f| *f = Vector::ZERO);
-        let u = bonds.accumulate(&gel.pos, &mut gel.force);
-        let before = gel.vel.clone();
-        leapfrog_step(&mut gel, dt);
-        if step % 100 == 0 {
-            let ke: f64 =
-                gel.vel.iter().zip(&before).map(|(a, b)| (0.5 * (*a + *b)).length_squared()).sum::<f64>()
-                    * 0.5;
-            let e = u + ke;
-            errors.push(e - *e0.get_or_insert(e));
-        }
-    }
-    // Initial kinetic energy: velocities uniform in [-0.1, 0.1]^2, mean square 0.01/3 each.
-    let ke0 = 0.5 * gel.len() as f64 * 2.0 * 0.01 / 3.0;
-    let max_err = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
-    let n = errors.len() / 10;
-    let early: f64 = errors[..n].iter().sum::<f64>() / n as f64;
-    let late: f64 = errors[errors.len() - n..].iter().sum::<f64>() / n as f64;
-    // Leap-frog's energy error is bounded, O((omega dt)^2 / 8) of the energy in the fastest modes
-    // (omega dt ~ 0.55 here): a few percent. 10 % of the initial kinetic energy is the bound; a
-    // first-order integrator, or any stray damping, drifts by far more over 1e5 steps.
-    assert!(max_err < 0.1 * ke0, "energy error {max_err} vs kinetic energy {ke0}");
-    assert!((late - early).abs() < 0.02 * ke0, "energy drifts: early mean {early}, late mean {late}");
-}
 
 /// A cylinder far above the gel falls under its weight W with drag zeta: after the transient
 /// (time scale m/zeta = 0.1) it moves at exactly W/zeta. Rapier's own linear_damping would give
@@ -64,8 +16,8 @@ fn cylinder_drifts_at_force_over_drag() {
         "[cylinders]\ncount = 1\nheight = 200.0\n[run]\nduration = 10.0\n[output]\ninterval = 1.0\n",
     );
     let (sim, rec, _) = run(&s);
-    let w = sim.rigid.cylinders[0].weight;
-    let v = sim.rigid.state(0).vel.y;
+    let w = sim.cylinders()[0].weight;
+    let v = sim.cylinder_state(0).vel.y;
     assert!((v + w / 10.0).abs() < 1e-9 * w, "drift {v} vs -W/zeta = {}", -w / 10.0);
     // Positions advance at that speed between outputs (not only the stored velocity).
     let dy = rec.y[10][0] - rec.y[9][0];
@@ -80,7 +32,7 @@ fn creeping_cylinder_never_sleeps() {
         "[cylinders]\ncount = 1\nheight = 200.0\nweight = 1e-3\n[run]\nduration = 100.0\n[output]\ninterval = 10.0\n",
     );
     let (sim, rec, _) = run(&s);
-    let v = sim.rigid.state(0).vel.y;
+    let v = sim.cylinder_state(0).vel.y;
     assert!((v + 1e-4).abs() < 1e-12, "speed {v}, expected -1e-4");
     let moved = rec.y[0][0] - rec.y.last().unwrap()[0];
     // 100 time units at 1e-4, less the 0.1-unit start-up transient.
@@ -93,9 +45,9 @@ fn creeping_cylinder_never_sleeps() {
 fn single_cylinder_dent_is_symmetric_and_downward() {
     let s = bundled("single.toml", &["run.duration=60"]);
     let (sim, _, _) = run(&s);
-    let xc = sim.rigid.state(0).pos.x;
+    let xc = sim.cylinder_state(0).pos.x;
     assert!((xc - 0.5 * s.gel.width).abs() < 1e-9, "cylinder drifted off the mirror line: x = {xc}");
-    let profile = cheerios::compute::surface_profile(&sim.gel);
+    let profile = cheerios::compute::surface_profile(sim.gel());
     let deepest = profile.iter().map(|p| p.xi).fold(f64::INFINITY, f64::min);
     let n = profile.len();
     let centre = profile.iter().min_by(|a, b| (a.x - xc).abs().total_cmp(&(b.x - xc).abs())).unwrap();
@@ -165,16 +117,16 @@ fn held_cylinders_keep_x_until_release() {
 #[test]
 fn damped_total_energy_never_rises() {
     let s = scenario("[gel]\nwidth = 50.0\ndepth = 15.0\n[cylinders]\ncount = 2\ngap = 4.0\n");
-    let mut sim = cheerios::Simulation::new(&s).unwrap();
+    let mut sim = s.simulation().unwrap();
     let total = |sim: &cheerios::Simulation| {
-        let cyl: f64 = (0..sim.rigid.len())
+        let cyl: f64 = (0..sim.cylinder_count())
             .map(|i| {
-                let st = sim.rigid.state(i);
-                let c = &sim.rigid.cylinders[i];
+                let st = sim.cylinder_state(i);
+                let c = &sim.cylinders()[i];
                 c.weight * st.pos.y + 0.5 * c.mass * st.vel.length_squared()
             })
             .sum();
-        sim.energies.gel + sim.energies.coupling + sim.gel.kinetic_energy() + cyl
+        sim.energies().gel() + sim.energies().get("coupling") + sim.gel().kinetic_energy() + cyl
     };
     let mut series = Vec::new();
     for step in 0..3000 {
@@ -200,7 +152,7 @@ fn periodic_pair_coalesces_across_the_seam_without_overlap() {
          [run]\nduration = 1500.0\nstop_when = \"coalesced\"\n[output]\ninterval = 1.0\n",
     );
     let (sim, rec, report) = run(&s);
-    let period = sim.gel.period.unwrap();
+    let period = sim.gel().period().unwrap();
     assert_eq!(report.cluster_count, 1, "no coalescence by t = {}", report.simulated_time);
     // Gaps: [inner gap, gap across the seam]; the seam gap is the one that closed.
     let first = &rec.gaps[5];
@@ -218,15 +170,15 @@ fn periodic_pair_coalesces_across_the_seam_without_overlap() {
 #[test]
 fn prestressed_gel_is_relaxed_before_loading_and_is_the_reference() {
     let s = bundled("single.toml", &["gel.prestressed=true", "run.duration=1"]);
-    let sim = cheerios::Simulation::new(&s).unwrap();
-    assert!(sim.relaxation.converged && sim.relaxation.steps > 0, "{:?}", sim.relaxation);
-    assert!(sim.relaxation.residual_force < s.gel.relax_tolerance);
-    assert_eq!(sim.gel.lattice.spacing, 1.0);
-    let mid = sim.gel.surface[sim.gel.surface.len() / 2];
-    let sag = sim.gel.lattice.top_y - sim.gel.reference[mid].y;
+    let sim = s.simulation().unwrap();
+    assert!(sim.relaxation().converged && sim.relaxation().steps > 0, "{:?}", sim.relaxation());
+    assert!(sim.relaxation().residual_force < s.gel.relax_tolerance);
+    assert_eq!(sim.gel().lattice().spacing, 1.0);
+    let mid = sim.gel().surface()[sim.gel().surface().len() / 2];
+    let sag = sim.gel().lattice().top_y - sim.gel().reference_position(mid).y;
     assert!(sag > 0.03, "the pre-stressed surface should sag more than a dent (~0.028), sagged {sag}");
     assert!(
-        sim.gel.pos.iter().zip(&sim.gel.reference).all(|(p, r)| p == r),
+        sim.gel().positions().zip(sim.gel().reference_positions()).all(|(p, r)| p == r),
         "the reference is not the relaxed gel"
     );
 }

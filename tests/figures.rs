@@ -1,7 +1,6 @@
 //! Every figure is produced, non-empty and of the expected pixel size: Fig. 2B from a single
 //! run, Figs. 2C, 2D and 3 from a short pair run, a snapshot and a GIF from frames.xyz.
 
-#[path = "analysis_common.rs"]
 mod common;
 
 use cheerios::analysis::{analyze, ReferenceSource};
@@ -16,7 +15,7 @@ fn figures_of_a_pair_run_have_their_sizes() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("pair");
     common::run_into(
-        &common::scenario("pair.toml"),
+        &common::scenario_path("pair.toml"),
         &run,
         &["cylinders.gap=3", "output.frames=true", "output.frame_interval=50"],
     );
@@ -48,7 +47,7 @@ fn figures_of_a_pair_run_have_their_sizes() {
 #[test]
 fn render_without_frames_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    common::run_into(&common::scenario("single.toml"), dir.path(), &["run.duration=1"]);
+    common::run_into(&common::scenario_path("single.toml"), dir.path(), &["run.duration=1"]);
     let (code, _, err) = common::cheerios(&["render", dir.path().to_str().unwrap(), "--gif", "x.gif"]);
     assert_eq!(code, 2);
     assert!(err.contains("frames.xyz"), "{err}");

@@ -3,8 +3,10 @@
 
 use cheerios::force::bond::{rest_length, BondTerm};
 use cheerios::force::cohesion::CohesionTerm;
-use cheerios::force::coupling::{Coupling, Site};
-use cheerios::force::{soft_contact, BodyForce, GelForce};
+use cheerios::force::coupling::Coupling;
+use cheerios::force::gravity::GelGravity;
+use cheerios::force::soft_contact::SoftContact;
+use cheerios::force::{Body, CylinderForce, GelForce};
 use cheerios::gel::lattice;
 use cheerios::scenario::{LatticeKind, Walls};
 use cheerios::util::SplitMix64;
@@ -100,7 +102,7 @@ fn cohesion_forces_are_minus_the_energy_gradient() {
 #[test]
 fn gravity_force_is_minus_the_energy_gradient() {
     let (pos, _) = jittered(LatticeKind::Triangular, Walls::Free, 0.1, 5);
-    let mut g = BodyForce(Vector::new(0.0, -0.3));
+    let mut g = GelGravity(Vector::new(0.0, -0.3));
     let (_, f) = term_forces(&mut g, &pos);
     assert_gradient("gravity", pos.len(), &mut |p| term_forces(&mut g, p).0, &f, &pos);
 }
@@ -114,11 +116,16 @@ fn coupling_forces_are_minus_the_energy_gradient_and_cancel() {
         let period = bonds.period;
         // Centres near the surface (top at y ~ 3.5), sigma 2, cutoff 4: many beads in range,
         // none closer than ~1.2 sigma where r^-12 would dwarf the test's resolution.
-        let sites = [
-            Site { pos: Vector::new(2.0, 6.0), sigma: 2.0, cutoff: 4.0 },
-            Site { pos: Vector::new(7.6, 5.8), sigma: 2.0, cutoff: 4.0 },
-        ];
-        let energy_and_forces = |beads: &[Vector], sites: &[Site]| {
+        let site = |x: f64, y: f64| Body {
+            pos: Vector::new(x, y),
+            radius: 1.0,
+            mass: 1.0,
+            weight: 1.0,
+            sigma: 2.0,
+            cutoff: 4.0,
+        };
+        let sites = [site(2.0, 6.0), site(7.6, 5.8)];
+        let energy_and_forces = |beads: &[Vector], sites: &[Body]| {
             let mut c = Coupling::default();
             let mut fb = vec![Vector::ZERO; beads.len()];
             let mut fs = vec![Vector::ZERO; sites.len()];
@@ -136,7 +143,7 @@ fn coupling_forces_are_minus_the_energy_gradient_and_cancel() {
         );
         let centres: Vec<Vector> = sites.iter().map(|s| s.pos).collect();
         let mut as_sites = |p: &[Vector]| {
-            let moved: Vec<Site> = sites.iter().zip(p).map(|(s, &pos)| Site { pos, ..*s }).collect();
+            let moved: Vec<Body> = sites.iter().zip(p).map(|(s, &pos)| Body { pos, ..*s }).collect();
             energy_and_forces(&beads, &moved).0
         };
         assert_gradient("coupling (cylinders)", 2, &mut as_sites, &fs, &centres);
@@ -151,8 +158,13 @@ fn soft_cylinder_contact_is_minus_the_energy_gradient() {
     let pos = vec![Vector::new(0.0, 0.0), Vector::new(6.7, 0.4), Vector::new(12.0, -0.3)];
     let radius = [3.0, 3.0, 2.5];
     let run = |p: &[Vector]| {
+        let bodies: Vec<Body> = p
+            .iter()
+            .zip(radius)
+            .map(|(&pos, radius)| Body { pos, radius, mass: 1.0, weight: 1.0, sigma: 2.0, cutoff: 4.0 })
+            .collect();
         let mut f = vec![Vector::ZERO; p.len()];
-        let e = soft_contact::accumulate(p, &radius, 2.0, None, &mut f);
+        let e = SoftContact { cutoff_factor: 2.0, period: None }.accumulate(&bodies, &mut f);
         (e, f)
     };
     let (_, f) = run(&pos);

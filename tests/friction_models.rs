@@ -1,11 +1,15 @@
 //! Each friction model against its analytic behaviour, on one Rapier cylinder with no gel:
 //! a constant "gel" force holds its weight (normal load N = weight) and a constant tangential
-//! drive F pushes it, exactly as `Simulation::cylinder_forces` hands them to a model.
+//! drive F pushes it, through the engine's own friction stage (`dynamics::apply_friction`, with
+//! the driving force `RigidWorld::driving_force` gives), exactly as the step hands them over.
 
-use cheerios::dynamics::friction::{self, stribeck_force, FrictionInput, FrictionModel};
-use cheerios::dynamics::{CylinderState, RigidSetup, RigidWorld};
+use cheerios::dynamics::friction::{
+    stribeck_force, Coulomb, Friction, FrictionConfig, FrictionInput, FrictionModel, FrictionParams,
+    Interface, Power, Stribeck, Viscous,
+};
+use cheerios::dynamics::{apply_friction, CylinderState, RigidSetup, RigidWorld};
 use cheerios::force::coupling::Contact;
-use cheerios::scenario::{ContactModel, CylinderSpec, FrictionConfig, FrictionKind};
+use cheerios::pipeline::params::{ContactModel, ContactParams, CylinderParams};
 use rapier2d_f64::math::Vector;
 
 const DT: f64 = 0.01;
@@ -24,25 +28,34 @@ struct Rig {
 }
 
 impl Rig {
-    fn new(config: FrictionConfig, weight: f64, drive: f64) -> Rig {
-        let spec =
-            CylinderSpec { x: 50.0, height: 10.0, radius: 3.0, weight, mass: 1.0, friction: config.clone() };
-        let world = RigidWorld::new(RigidSetup {
-            specs: &[spec],
-            surface_y: 0.0,
-            sigma_factor: 2.0,
-            cutoff_factor: 2.0,
-            contact: ContactModel::Rapier,
-            contact_friction: 0.0,
-            dt: DT,
+    fn new(friction: Friction, weight: f64, drive: f64) -> Rig {
+        let cylinder = CylinderParams {
+            x: 50.0,
+            height: 10.0,
+            radius: 3.0,
+            weight,
+            mass: 1.0,
+            sigma: 6.0,
+            cutoff: 12.0,
+            friction: friction.clone(),
+        };
+        let contact = ContactParams {
+            model: ContactModel::Rapier,
+            friction: 0.0,
+            soft_cutoff_factor: 2.0,
             solver_iterations: 4,
+        };
+        let world = RigidWorld::new(RigidSetup {
+            cylinders: &[cylinder],
+            contact: &contact,
+            surface_y: 0.0,
+            dt: DT,
             hold_x: false,
             period: None,
-            rotation: true,
         });
         Rig {
             world,
-            model: friction::build(&config),
+            model: friction.build(),
             weight,
             drive,
             torque: 0.0,
@@ -77,19 +90,19 @@ impl Rig {
             mass: 1.0,
             radius: 3.0,
             gel_force,
-            driving_force: gel_force - Vector::new(0.0, self.weight),
+            driving_force: self.world.driving_force(0, gel_force),
             contacts: &contacts,
             bead_pos: &bead_pos,
             bead_vel: &[Vector::ZERO],
             period: None,
             dt: DT,
         };
-        self.reactions.clear();
-        let out = self.model.apply(&input, &mut self.reactions);
-        if out.stick {
-            self.world.stop_x(0);
+        let out =
+            apply_friction(&mut self.world, 0, self.model.as_mut(), &input, gel_force, &mut self.reactions);
+        if self.torque != 0.0 {
+            // An external torque on top (rolling-resistance test): set the user force again.
+            self.world.set_force(0, gel_force + out.force, out.torque + self.torque);
         }
-        self.world.set_force(0, gel_force + out.force, out.torque + self.torque);
         self.world.step();
         // Beads here are at rest, so reactions do no work.
         out.power(&state)
@@ -100,8 +113,8 @@ impl Rig {
     }
 }
 
-fn config(model: FrictionKind) -> FrictionConfig {
-    FrictionConfig { model, ..Default::default() }
+fn model(m: FrictionConfig) -> Friction {
+    Friction { model: m, rolling: 0.0 }
 }
 
 /// Relative difference.
@@ -111,7 +124,7 @@ fn rel(a: f64, b: f64) -> f64 {
 
 #[test]
 fn viscous_drifts_at_force_over_zeta() {
-    let mut rig = Rig::new(config(FrictionKind::Viscous), 10.0, 0.5);
+    let mut rig = Rig::new(model(FrictionConfig::Viscous(Viscous::default())), 10.0, 0.5);
     let max_power = rig.run(2000);
     // The explicit drag's fixed point is exactly F / zeta; 2000 steps are 200 relaxation
     // times (m / zeta = 0.1), so only rounding is left.
@@ -122,7 +135,7 @@ fn viscous_drifts_at_force_over_zeta() {
 #[test]
 fn power_law_drifts_at_the_root_of_c_v_to_the_n() {
     for (n, c) in [(0.5, 2.0), (2.0, 20.0), (1.0, 10.0)] {
-        let cfg = FrictionConfig { power_coefficient: c, exponent: n, ..config(FrictionKind::Power) };
+        let cfg = model(FrictionConfig::Power(Power { coefficient: c, exponent: n, ..Power::default() }));
         let mut rig = Rig::new(cfg, 10.0, 0.5);
         let max_power = rig.run(5000);
         let expected = (0.5 / c).powf(1.0 / n);
@@ -135,8 +148,9 @@ fn power_law_drifts_at_the_root_of_c_v_to_the_n() {
 
 #[test]
 fn power_law_with_n_one_is_viscous_step_for_step() {
-    let cfg = FrictionConfig { power_coefficient: 10.0, exponent: 1.0, ..config(FrictionKind::Power) };
-    let (mut a, mut b) = (Rig::new(cfg, 10.0, 0.3), Rig::new(config(FrictionKind::Viscous), 10.0, 0.3));
+    let cfg = model(FrictionConfig::Power(Power { coefficient: 10.0, exponent: 1.0, ..Power::default() }));
+    let viscous = model(FrictionConfig::Viscous(Viscous::default()));
+    let (mut a, mut b) = (Rig::new(cfg, 10.0, 0.3), Rig::new(viscous, 10.0, 0.3));
     for _ in 0..500 {
         a.step();
         b.step();
@@ -144,8 +158,8 @@ fn power_law_with_n_one_is_viscous_step_for_step() {
     }
 }
 
-fn coulomb(mu_static: f64, mu_kinetic: f64) -> FrictionConfig {
-    FrictionConfig { mu_static, mu_kinetic, ..config(FrictionKind::Coulomb) }
+fn coulomb(mu_static: f64, mu_kinetic: f64) -> Friction {
+    model(FrictionConfig::Coulomb(Coulomb { mu_static, mu_kinetic, ..Coulomb::default() }))
 }
 
 #[test]
@@ -188,14 +202,8 @@ fn coulomb_stops_a_sliding_cylinder_and_keeps_it_stuck() {
     assert!(max_power <= 0.0);
 }
 
-fn stribeck(zeta: f64) -> FrictionConfig {
-    FrictionConfig {
-        mu_static: 0.1,
-        mu_kinetic: 0.05,
-        stribeck_speed: 0.01,
-        zeta,
-        ..config(FrictionKind::Stribeck)
-    }
+fn stribeck(zeta: f64) -> Friction {
+    model(FrictionConfig::Stribeck(Stribeck { mu_static: 0.1, mu_kinetic: 0.05, speed: 0.01, zeta }))
 }
 
 #[test]
@@ -231,7 +239,7 @@ fn interface_friction_rolls_without_slipping() {
     // by F at the centre. The slip s = v + omega d relaxes to F / (gamma (1 + m d^2 / I)) and
     // the disk then rolls with a = F / (m + I / d^2): its slip ratio s / v falls towards 0.
     let (f, d, gamma, inertia) = (0.1, 5.4, 10.0, 4.5);
-    let cfg = FrictionConfig { gamma, ..config(FrictionKind::Interface) };
+    let cfg = model(FrictionConfig::Interface(Interface { gamma }));
     let mut rig = Rig::new(cfg, 10.0, f);
     rig.bed_depth = Some(d);
     let max_power = rig.run(500);
@@ -254,7 +262,7 @@ fn interface_friction_rolls_without_slipping() {
 
 #[test]
 fn rolling_resistance_spins_at_torque_over_coefficient() {
-    let cfg = FrictionConfig { rolling: 1.0, ..config(FrictionKind::Viscous) };
+    let cfg = Friction { model: FrictionConfig::Viscous(Viscous::default()), rolling: 1.0 };
     let mut rig = Rig::new(cfg, 10.0, 0.0);
     rig.torque = 0.2;
     let max_power = rig.run(20_000);
@@ -291,7 +299,7 @@ fn interface_reactions_conserve_momentum_and_angular_momentum() {
         dt: DT,
     };
     let mut reactions = Vec::new();
-    let out = friction::build(&config(FrictionKind::Interface)).apply(&input, &mut reactions);
+    let out = FrictionParams::build(&Interface::default()).apply(&input, &mut reactions);
     let on_beads: Vector = reactions.iter().map(|r| r.1).sum();
     // Newton's third law term by term: only rounding of O(1) sums is left.
     assert!((out.force + on_beads).length() < 1e-12, "net force {:?}", out.force + on_beads);

@@ -15,8 +15,6 @@
 //! Floating-point results are bit-identical for any thread count (`tests/determinism.rs`); on
 //! another platform (another libm) the digest may need its own bless.
 
-#[path = "analysis_common.rs"]
-mod analysis_common;
 mod common;
 
 use common::markers::{blessing, BLESS};
@@ -186,7 +184,7 @@ fn short_runs_match_the_golden_digest() {
         for &(name, file, sets) in RUNS {
             let fresh = &fresh;
             scope.spawn(move || {
-                analysis_common::run_into(&analysis_common::scenario(file), &fresh.join(name), sets);
+                common::run_into(&common::scenario_path(file), &fresh.join(name), sets);
             });
         }
     });

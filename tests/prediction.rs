@@ -2,16 +2,15 @@
 //! same run reaches when it goes on: `pair.toml` stopped at t = 100 (settled, gap 9.7)
 //! predicts when its pair touches; the full run says when it does.
 
-#[path = "analysis_common.rs"]
 mod common;
 
 use cheerios::compute::Outcome;
-use cheerios::{Scenario, Simulation};
+use cheerios::Scenario;
 
 #[test]
 fn predicted_contact_of_a_stopped_pair_matches_the_full_run() {
     let dir = tempfile::tempdir().unwrap();
-    common::run_into(&common::scenario("pair.toml"), dir.path(), &["run.duration=100"]);
+    common::run_into(&common::scenario_path("pair.toml"), dir.path(), &["run.duration=100"]);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["outcome"], "running");
@@ -22,9 +21,9 @@ fn predicted_contact_of_a_stopped_pair_matches_the_full_run() {
         law["decay_length"].as_f64().unwrap() > 0.0 && law["amplitude_per_weight"].as_f64().unwrap() > 0.0
     );
 
-    let s = Scenario::load(&common::scenario("pair.toml"), &[]).unwrap();
-    let mut sim = Simulation::new(&s).unwrap();
-    let report = sim.run(&mut [], &mut |_| {}).unwrap();
+    let s = Scenario::load(&common::scenario_path("pair.toml"), &[]).unwrap();
+    let mut sim = s.simulation().unwrap();
+    let report = sim.run(&s.run_plan(), &mut [], &mut |_| {}).unwrap();
     assert_eq!(report.outcome, Outcome::Complete);
     let actual = report.outcome_time.unwrap();
     // The prediction integrates the Fig. 2D law, whose slope on this very pair agrees with

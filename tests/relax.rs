@@ -2,7 +2,6 @@
 //! same surface profile and cylinder height), FIRE in far fewer force evaluations, and the
 //! relaxed state must write a run folder that the analysis reads like any other.
 
-#[path = "analysis_common.rs"]
 mod common;
 
 use cheerios::analysis::{analyze, ReferenceSource};
@@ -26,7 +25,7 @@ fn small_single() -> Scenario {
 }
 
 fn max_rel_diff(a: &Simulation, b: &Simulation) -> f64 {
-    let (pa, pb) = (surface_profile(&a.gel), surface_profile(&b.gel));
+    let (pa, pb) = (surface_profile(a.gel()), surface_profile(b.gel()));
     let scale = pa.iter().map(|p| p.xi.abs()).fold(0.0, f64::max);
     pa.iter().zip(&pb).map(|(p, q)| (p.xi - q.xi).abs()).fold(0.0, f64::max) / scale
 }
@@ -40,24 +39,24 @@ fn max_rel_diff(a: &Simulation, b: &Simulation) -> f64 {
 /// slow modes are stiff and the two take about as many steps, so the test uses the default.
 #[test]
 fn fire_reaches_the_damped_dynamics_equilibrium_in_fewer_steps() {
-    let s = Scenario::load(&common::scenario("single.toml"), &[]).unwrap();
-    let mut fire = Simulation::new(&s).unwrap();
+    let s = Scenario::load(&common::scenario_path("single.toml"), &[]).unwrap();
+    let mut fire = s.simulation().unwrap();
     let report = relax(&mut fire, RelaxOptions { force_tolerance: 1e-8, max_steps: 200_000 }).unwrap();
     assert!(report.converged, "{report:?}");
 
-    let mut dynamics = Simulation::new(&s).unwrap();
+    let mut dynamics = s.simulation().unwrap();
     let mut reached = None;
-    while dynamics.time < s.run.duration {
+    while dynamics.time() < s.run.duration {
         for _ in 0..100 {
             dynamics.step().unwrap();
         }
         if reached.is_none() && max_rel_diff(&fire, &dynamics) < 1e-5 {
-            reached = Some(dynamics.step);
+            reached = Some(dynamics.step_count());
         }
     }
     let diff = max_rel_diff(&fire, &dynamics);
     assert!(diff < 1e-5, "profiles differ by {diff:e} of the dent");
-    let (yf, yd) = (fire.rigid.state(0).pos.y, dynamics.rigid.state(0).pos.y);
+    let (yf, yd) = (fire.cylinder_state(0).pos.y, dynamics.cylinder_state(0).pos.y);
     assert!((yf - yd).abs() < 1e-6, "cylinder heights {yf} vs {yd}");
     let reached = reached.expect("the dynamics came within 1e-5");
     eprintln!("FIRE {} steps, dynamics {reached} steps to 1e-5; final difference {diff:e}", report.steps);
@@ -69,10 +68,10 @@ fn fire_reaches_the_damped_dynamics_equilibrium_in_fewer_steps() {
 fn relaxed_run_folder_reads_back() {
     let dir = tempfile::tempdir().unwrap();
     let s = small_single();
-    let mut sim = Simulation::new(&s).unwrap();
+    let mut sim = s.simulation().unwrap();
     let report = relax(&mut sim, RelaxOptions::default()).unwrap();
     let folder = RunFolder::create(&dir.path().join("relaxed"), false).unwrap();
-    write_relaxed(&sim, &folder, &report).unwrap();
+    write_relaxed(&s, &sim, &folder, &report).unwrap();
     for f in ["scenario.toml", "cylinders.csv", "surface.csv", "summary.json"] {
         assert!(folder.dir.join(f).is_file(), "{f} missing");
     }
@@ -85,7 +84,7 @@ fn relaxed_run_folder_reads_back() {
     let out = dir.path().join("cli");
     let (code, _, err) = common::cheerios(&[
         "relax",
-        common::scenario("single.toml").to_str().unwrap(),
+        common::scenario_path("single.toml").to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
         "--set",

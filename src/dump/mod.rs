@@ -48,6 +48,11 @@ pub trait WriterParams: PluginParams {
     fn frame_interval(&self, _output_interval: f64) -> Option<f64> {
         None
     }
+    /// The settings with every default that depends on the output interval written out (a
+    /// resolved scenario records them).
+    fn resolved(&self, _output_interval: f64) -> Self {
+        self.clone()
+    }
     /// Range checks; `dt` is the time step.
     fn check(&self, _dt: f64, _out: &mut Vec<(&'static str, String)>) {}
     /// The writer, on a new file.
@@ -121,6 +126,18 @@ macro_rules! writers {
                 out
             }
 
+            /// Every writer's keys with their values, typed.
+            fn typed_values(&self) -> Vec<(&'static str, toml::Value)> {
+                let values = self.filled().entries().to_vec();
+                let mut out = Vec::new();
+                $(
+                    if let Ok(p) = read_params::<$params>(&values) {
+                        out.extend(crate::plugin::values_of(&p.resolved(self.interval())));
+                    }
+                )*
+                out
+            }
+
             /// The files the writers of these settings write (the ones that are on).
             pub fn files(&self) -> Vec<&'static str> {
                 let values = self.filled().entries().to_vec();
@@ -152,6 +169,18 @@ impl KeyTable<OutputKeys> {
     /// Simulated time between rows.
     pub fn interval(&self) -> f64 {
         self.number(INTERVAL).unwrap_or(f64::NAN)
+    }
+
+    /// The table with every key, each value re-written from the typed settings (so `5` reads
+    /// back as `5.0`) and every default that depends on the interval written out, as a resolved
+    /// scenario holds it. Call on a table whose settings read.
+    pub fn normalised(&self) -> OutputTable {
+        let mut t = self.filled();
+        t.set(INTERVAL, toml::Value::Float(self.interval())).expect("a registered key");
+        for (k, v) in self.typed_values() {
+            t.set(k, v).expect("a registered key");
+        }
+        t
     }
 }
 

@@ -39,6 +39,10 @@ impl WriterParams for Frames {
         Some(self.frame_interval.unwrap_or(output_interval))
     }
 
+    fn resolved(&self, output_interval: f64) -> Self {
+        Self { frame_interval: Some(self.frame_interval.unwrap_or(output_interval)), ..self.clone() }
+    }
+
     fn check(&self, dt: f64, out: &mut Vec<(&'static str, String)>) {
         if let Some(v) = self.frame_interval {
             if !(v.is_finite() && v >= dt) {

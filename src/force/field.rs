@@ -150,10 +150,10 @@ impl ForceField {
             let e = term.accumulate(bodies, &mut out.terms);
             self.energies.set(term.name(), e);
         }
-        for i in 0..n {
+        for (i, body) in bodies.iter().enumerate() {
             out.total[i] = match mode {
                 Mode::Dynamics => out.gel[i] + out.terms[i],
-                Mode::Minimisation => out.gel[i] + out.terms[i] - Vector::new(0.0, bodies[i].weight),
+                Mode::Minimisation => out.gel[i] + out.terms[i] - Vector::new(0.0, body.weight),
             };
         }
         if mode == Mode::Minimisation {

@@ -140,6 +140,11 @@ impl Gel {
         self.pos.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.x), hi.max(p.x)))
     }
 
+    /// The surface profile xi(x) of the top row (`compute::surface_profile`).
+    pub fn surface_profile(&self) -> Vec<crate::compute::SurfacePoint> {
+        crate::compute::surface_profile(self)
+    }
+
     /// Kinetic energy with the stored (half-step) velocities.
     pub fn kinetic_energy(&self) -> f64 {
         0.5 * self.mass * self.vel.iter().map(|v| v.length_squared()).sum::<f64>()

@@ -75,8 +75,11 @@ impl Coefficients {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::force::bond::{rest_length, BondTerm};
+    use crate::force::GelForce;
     use crate::gel::lattice;
     use crate::gel::{LatticeKind, Walls};
+    use crate::util::SplitMix64;
 
     /// One free bead under a constant force reaches the terminal speed F/(m b) exactly, and its
     /// approach follows the exact discrete recursion of the formula above.
@@ -92,5 +95,47 @@ mod tests {
         // The recursion converges geometrically with ratio (1-0.05)/(1+0.05): after 2000 steps the
         // residual is 0.905^2000 ~ 1e-87, so only rounding is left.
         assert!((gel.vel[0].x - 3.0 / (2.0 * 10.0)).abs() < 1e-12);
+    }
+
+    /// Without damping, leap-frog conserves a shadow energy: the energy error oscillates but does
+    /// not grow. A free 8x4 network (nothing pinned) with random initial velocities, 100,000 steps.
+    #[test]
+    fn undamped_leapfrog_energy_error_stays_bounded() {
+        let k = 2000.0;
+        let r0 = rest_length(k, 1.0, 1.0).unwrap();
+        let l = lattice::build(LatticeKind::Triangular, r0, 8.0, 4.0, Walls::Free);
+        let mut bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, None, l.pos.len());
+        let mut gel = Gel::from_lattice(l, 1.0, 0.0);
+        gel.mobility.iter_mut().for_each(|m| *m = Vector::ONE);
+        let mut rng = SplitMix64::new(11);
+        gel.vel.iter_mut().for_each(|v| *v = Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 0.2);
+        let dt = 0.005;
+        let mut errors = Vec::new();
+        let mut e0 = None;
+        for step in 0..100_000 {
+            // At step n: U and F at x(n); v(n) = mean of v(n-1/2) and v(n+1/2).
+            gel.force.iter_mut().for_each(|f| *f = Vector::ZERO);
+            let u = bonds.accumulate(&gel.pos, &mut gel.force);
+            let before = gel.vel.clone();
+            leapfrog_step(&mut gel, dt);
+            if step % 100 == 0 {
+                let ke: f64 =
+                    gel.vel.iter().zip(&before).map(|(a, b)| (0.5 * (*a + *b)).length_squared()).sum::<f64>()
+                        * 0.5;
+                let e = u + ke;
+                errors.push(e - *e0.get_or_insert(e));
+            }
+        }
+        // Initial kinetic energy: velocities uniform in [-0.1, 0.1]^2, mean square 0.01/3 each.
+        let ke0 = 0.5 * gel.len() as f64 * 2.0 * 0.01 / 3.0;
+        let max_err = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
+        let n = errors.len() / 10;
+        let early: f64 = errors[..n].iter().sum::<f64>() / n as f64;
+        let late: f64 = errors[errors.len() - n..].iter().sum::<f64>() / n as f64;
+        // Leap-frog's energy error is bounded, O((omega dt)^2 / 8) of the energy in the fastest modes
+        // (omega dt ~ 0.55 here): a few percent. 10 % of the initial kinetic energy is the bound; a
+        // first-order integrator, or any stray damping, drifts by far more over 1e5 steps.
+        assert!(max_err < 0.1 * ke0, "energy error {max_err} vs kinetic energy {ke0}");
+        assert!((late - early).abs() < 0.02 * ke0, "energy drifts: early mean {early}, late mean {late}");
     }
 }

@@ -293,6 +293,11 @@ impl Simulation {
         self.rigid.state(i)
     }
 
+    /// Every cylinder's state in Rapier now.
+    pub fn current_states(&self) -> Vec<CylinderState> {
+        self.rigid.states()
+    }
+
     /// The gel's force on each cylinder this step.
     pub fn gel_forces_on_cylinders(&self) -> &[Vector] {
         &self.forces.gel

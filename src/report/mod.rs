@@ -22,7 +22,7 @@ use std::time::Instant;
 use crate::analysis::{analyze, Analysis, ReferenceSource};
 use crate::output::RunFolder;
 use crate::plot::figures::draw_for_run;
-use crate::{Scenario, Simulation};
+use crate::Scenario;
 use studies::Reproduction;
 
 pub struct ReproduceOptions {
@@ -66,11 +66,11 @@ pub fn run_study(
 ) -> Result<Study, String> {
     let path = opts.scenarios.join(file);
     let scenario = Scenario::load(&path, sets).map_err(|e| e.to_string())?;
-    let mut sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
+    let mut sim = scenario.simulation().map_err(|e| e.to_string())?;
     let dir = opts.out.join("runs").join(name);
     let folder = RunFolder::create(&dir, true)?;
     let started = Instant::now();
-    let run = folder.execute(&mut sim, &mut |_| {}).map_err(|e| {
+    let run = folder.execute(&scenario, &mut sim, &mut |_| {}).map_err(|e| {
         format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
     })?;
     let analysis = analyze(&dir, ReferenceSource::Simulate).map_err(|e| e.to_string())?;
@@ -93,8 +93,8 @@ pub fn run_study(
         name: name.into(),
         dir,
         scenario: scenario.resolved(),
-        spacing: sim.gel.lattice.spacing,
-        relaxation_steps: sim.relaxation.steps,
+        spacing: sim.gel().lattice().spacing,
+        relaxation_steps: sim.relaxation().steps,
         steps: run.steps,
         analysis,
         run_wall_seconds: run.wall_seconds,

@@ -117,7 +117,7 @@ fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, St
     let options = RelaxOptions::default();
     let report = relax(&mut sim, options).map_err(|e| e.to_string())?;
     let folder = RunFolder::create(&opts.out.join("runs").join("single-relaxed"), true)?;
-    write_relaxed(&s, &sim, &folder, &report).map_err(|e| e.to_string())?;
+    write_relaxed(&single.scenario, &sim, &folder, &report).map_err(|e| e.to_string())?;
     let relaxed = analyze(&folder.dir, ReferenceSource::Simulate).map_err(|e| e.to_string())?;
     let dynamics = RunData::read(&single.dir).map_err(|e| e.to_string())?;
     let fire_xi = surface_profile(sim.gel());
@@ -145,7 +145,7 @@ fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, St
         dynamics_steps: single.steps,
         dynamics_wall: single.run_wall_seconds,
         dynamics_steps_to_match: steps_to_match,
-        dynamics_output_steps: (single.scenario.output.interval / dt).round() as u64,
+        dynamics_output_steps: (single.scenario.output.interval() / dt).round() as u64,
         match_tolerance: MATCH_TOLERANCE,
         max_rel_diff: rel_diff(&dynamics.final_surface),
         lc_fire: q.fit.decay_length,

@@ -363,6 +363,7 @@ impl Scenario {
         let mut s = self.clone();
         s.cheerios_version = crate::VERSION.to_string();
         s.friction = self.friction.normalised();
+        s.output = self.output.normalised();
         s.cylinders.list = self
             .cylinder_specs()
             .into_iter()
@@ -380,11 +381,6 @@ impl Scenario {
         s.cylinders.count = None;
         s.cylinders.jitter = 0.0;
         s.run.cluster_gap = Some(self.cluster_gap());
-        let frames =
-            self.output.get("frame_interval").cloned().or_else(|| self.output.get("interval").cloned());
-        if let Some(v) = frames {
-            s.output.set("frame_interval", toml::Value::Float(number(&v))).expect("a registered key");
-        }
         s
     }
 
@@ -404,9 +400,4 @@ pub fn default_run_dir(name: &str) -> PathBuf {
         .map(|k| base.join(format!("{name}-{k}")))
         .find(|p| !p.exists())
         .expect("an unused folder name exists")
-}
-
-/// A TOML number as f64 (integers included).
-fn number(v: &toml::Value) -> f64 {
-    v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).unwrap_or(f64::NAN)
 }

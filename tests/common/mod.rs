@@ -1,10 +1,18 @@
-//! Helpers shared by the integration tests.
+//! The one test-support module of the integration tests: scenarios (from text, bundled, by
+//! path), an observer that records every output interval, a run through the library, and the
+//! one way a test starts the `cheerios` binary.
 #![allow(dead_code)]
 
 pub mod markers;
 
-use cheerios::{Observation, Observer, RunError, Scenario, Simulation};
-use std::path::Path;
+use cheerios::{Observation, Observer, RunError, RunReport, Scenario, Simulation};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The path of a bundled scenario (`scenarios/NAME`; `""` for the folder).
+pub fn scenario_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(name)
+}
 
 /// A scenario from TOML text, as `cheerios run` would read it.
 pub fn scenario(text: &str) -> Scenario {
@@ -13,9 +21,8 @@ pub fn scenario(text: &str) -> Scenario {
 
 /// A bundled scenario with overrides.
 pub fn bundled(name: &str, overrides: &[&str]) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(name);
     let set: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    Scenario::load(&path, &set).expect("a bundled scenario loads")
+    Scenario::load(&scenario_path(name), &set).expect("a bundled scenario loads")
 }
 
 /// Records each output interval: time, cylinder x and y, gaps, cluster count.
@@ -41,9 +48,60 @@ impl Observer for Recorder {
     }
 }
 
-pub fn run(s: &Scenario) -> (Simulation, Recorder, cheerios::RunReport) {
-    let mut sim = Simulation::new(s).expect("the scenario builds");
+/// Builds and runs a scenario through the library, recording every output interval.
+pub fn run(s: &Scenario) -> (Simulation, Recorder, RunReport) {
+    let mut sim = s.simulation().expect("the scenario builds");
     let mut rec = Recorder::default();
-    let report = sim.run(&mut [&mut rec], &mut |_| {}).expect("the run finishes");
+    let report = sim.run(&s.run_plan(), &mut [&mut rec], &mut |_| {}).expect("the run finishes");
     (sim, rec, report)
+}
+
+/// Builds and runs a scenario with no observer.
+pub fn run_quietly(s: &Scenario) -> (Simulation, RunReport) {
+    let mut sim = s.simulation().expect("the scenario builds");
+    let report = sim.run(&s.run_plan(), &mut [], &mut |_| {}).expect("the run finishes");
+    (sim, report)
+}
+
+/// The one way a test starts the program: `cheerios ARGS`, in `cwd` (else the test's own).
+pub fn spawn(cwd: Option<&Path>, args: &[&str]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_cheerios"));
+    cmd.args(args);
+    if let Some(dir) = cwd {
+        cmd.current_dir(dir);
+    }
+    cmd.output().expect("the binary runs")
+}
+
+/// `cheerios ARGS`: (exit code, stdout, stderr).
+pub fn cheerios(args: &[&str]) -> (i32, String, String) {
+    let out = spawn(None, args);
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// `cheerios run FILE --out DIR -q --force --set ...`; panics with stderr when it fails.
+pub fn run_into(file: &Path, out: &Path, sets: &[&str]) {
+    let mut args =
+        vec!["run".to_string(), file.display().to_string(), "--out".into(), out.display().to_string()];
+    args.push("-q".into());
+    args.push("--force".into());
+    for s in sets {
+        args.push("--set".into());
+        args.push(s.to_string());
+    }
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (code, _, err) = cheerios(&refs);
+    assert_eq!(code, 0, "cheerios run {} failed: {err}", file.display());
+}
+
+/// Width and height of a PNG from its IHDR chunk.
+pub fn png_size(path: &Path) -> (u32, u32) {
+    let b = std::fs::read(path).expect("the PNG exists");
+    assert!(b.len() > 24 && &b[1..4] == b"PNG", "{} is not a PNG", path.display());
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    (be(16), be(20))
 }
