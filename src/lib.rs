@@ -25,6 +25,7 @@ pub mod force;
 pub mod gel;
 pub mod geometry;
 pub mod integrate;
+pub mod lone;
 pub mod output;
 pub mod pipeline;
 pub mod plot;

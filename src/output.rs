@@ -4,8 +4,6 @@
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
-use crate::analysis::reference::simulate_lone;
-use crate::compute::prediction::LoneLaw;
 use crate::compute::Outcome;
 use crate::dump::{WriterContext, ALL_FILES};
 use crate::error::RunError;
@@ -72,7 +70,7 @@ impl RunFolder {
         if let Ok(report) = &mut result {
             if report.outcome == Outcome::Running && sim.cylinder_count() > 1 {
                 // The run has not decided: say when its open pairs would touch.
-                let law = lone_law(scenario);
+                let law = crate::lone::law(scenario);
                 report.predicted_contacts = sim.predict_contacts(law.as_ref().map_err(String::as_str));
                 report.lone_law = law.ok();
             }
@@ -142,15 +140,4 @@ impl Summary {
                 .collect(),
         }
     }
-}
-
-/// The two-body law of a scenario's lone cylinder: its first cylinder settled alone at the
-/// middle of the same gel (`analysis::reference`), and the exponential fit of its dent.
-pub fn lone_law(scenario: &Scenario) -> Result<LoneLaw, String> {
-    let lone = simulate_lone(scenario)?;
-    let weight = scenario.cylinder_specs().first().map_or(f64::NAN, |c| c.weight);
-    let fit = lone.profile.fit;
-    // A weightless cylinder makes no dent: no attraction at all.
-    let amplitude_per_weight = if weight > 0.0 { fit.amplitude / weight } else { 0.0 };
-    Ok(LoneLaw { amplitude_per_weight, decay_length: fit.decay_length })
 }

@@ -7,7 +7,7 @@
 mod common;
 
 use cheerios::analysis::fit::fit_exponential;
-use cheerios::analysis::{analyze, ReferenceSource};
+use cheerios::lone::analyze_run;
 use cheerios::output::RunFolder;
 use cheerios::relax::output::write_relaxed;
 use cheerios::relax::{relax, RelaxOptions};
@@ -85,7 +85,7 @@ fn single_cylinder_profile_dynamics_against_fire_and_its_uncertainty() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("dynamics");
     common::run_into(&common::scenario_path("single.toml"), &run, &[]);
-    let a = analyze(&run, ReferenceSource::Simulate).expect("the run analyses");
+    let a = analyze_run(&run, None).expect("the run analyses");
     let p = &a.reference.profile;
 
     let s = Scenario::load(&common::scenario_path("single.toml"), &[]).unwrap();
@@ -94,7 +94,7 @@ fn single_cylinder_profile_dynamics_against_fire_and_its_uncertainty() {
     assert!(report.converged, "{report:?}");
     let folder = RunFolder::create(&dir.path().join("fire"), false).unwrap();
     write_relaxed(&s, &sim, &folder, &report).unwrap();
-    let q = analyze(&folder.dir, ReferenceSource::Simulate).unwrap().reference.profile;
+    let q = analyze_run(&folder.dir, None).unwrap().reference.profile;
     let (lc, se) = (p.fit.decay_length, p.fit.decay_length_se);
     assert!(se > 0.0 && p.fit.amplitude_se > 0.0, "{:?}", p.fit);
     assert!(
@@ -149,7 +149,7 @@ fn single_cylinder_profile_dynamics_against_fire_and_its_uncertainty() {
 fn two_cylinder_coalescence_law_is_linear_and_matches_the_prediction() {
     let dir = tempfile::tempdir().unwrap();
     common::run_into(&common::scenario_path("pair.toml"), dir.path(), &[]);
-    let a = analyze(dir.path(), ReferenceSource::Simulate).expect("the run analyses");
+    let a = analyze_run(dir.path(), None).expect("the run analyses");
     let law = a.coalescence.as_ref().expect("two cylinders have a coalescence law");
     assert!(1.0 - law.fit.r_squared < 1e-3, "R^2 = {}", law.fit.r_squared);
     let tolerance = 0.025 + 3.0 * law.slope_ratio_se;
@@ -174,7 +174,7 @@ fn two_cylinder_coalescence_law_is_linear_and_matches_the_prediction() {
 fn bad_run_folders_are_refused_with_the_file_named() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("nope");
-    let e = analyze(&missing, ReferenceSource::Simulate).expect_err("a missing folder is refused");
+    let e = analyze_run(&missing, None).expect_err("a missing folder is refused");
     assert!(e.to_string().contains("nope"), "{e}");
 
     let run = dir.path().join("run");
@@ -182,14 +182,14 @@ fn bad_run_folders_are_refused_with_the_file_named() {
     let surface = run.join("surface.csv");
     let good = std::fs::read_to_string(&surface).unwrap();
     std::fs::remove_file(&surface).unwrap();
-    let e = analyze(&run, ReferenceSource::Simulate).expect_err("no surface.csv is refused");
+    let e = analyze_run(&run, None).expect_err("no surface.csv is refused");
     assert!(e.to_string().contains("surface.csv"), "{e}");
     let (code, _, err) = common::cheerios(&["analyze", run.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("surface.csv"), "{err}");
 
     std::fs::write(&surface, good.replace("39.7", "3x.7")).unwrap();
-    let e = analyze(&run, ReferenceSource::Simulate).expect_err("a corrupt CSV is refused");
+    let e = analyze_run(&run, None).expect_err("a corrupt CSV is refused");
     assert!(e.to_string().contains("surface.csv") && e.to_string().contains("row"), "{e}");
     std::fs::write(run.join("cylinders.csv"), "t,id\n1,0\n").unwrap();
     let (code, _, err) = common::cheerios(&["analyze", run.to_str().unwrap()]);

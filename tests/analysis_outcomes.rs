@@ -3,8 +3,8 @@
 
 mod common;
 
-use cheerios::analysis::{analyze, ReferenceSource};
 use cheerios::compute::Outcome;
+use cheerios::lone::analyze_run;
 
 /// five.toml (the paper's Fig. 3 gel): two pairs form before the first triplet, and the
 /// run ends in one cluster (outcome complete).
@@ -12,7 +12,7 @@ use cheerios::compute::Outcome;
 fn five_cylinders_pair_then_form_triplets_then_one_cluster() {
     let dir = tempfile::tempdir().unwrap();
     common::run_into(&common::scenario_path("five.toml"), dir.path(), &[]);
-    let a = analyze(dir.path(), ReferenceSource::Simulate).unwrap();
+    let a = analyze_run(dir.path(), None).unwrap();
     let h = a.clusters.as_ref().unwrap();
     assert!(h.pairs_before_triplets, "{:?}", h.events);
     let first_triplet = h.events.iter().find(|e| e.size >= 3).map(|e| e.t).expect("a triplet forms");

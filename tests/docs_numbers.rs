@@ -16,8 +16,9 @@
 
 mod common;
 
-use cheerios::analysis::{analyze, Analysis, ReferenceSource};
+use cheerios::analysis::Analysis;
 use cheerios::compute::surface_profile;
+use cheerios::lone::analyze_run;
 use cheerios::output::RunFolder;
 use cheerios::relax::output::write_relaxed;
 use cheerios::relax::{relax, RelaxOptions};
@@ -43,7 +44,7 @@ fn run_and_analyze(s: &Scenario, dir: &Path) -> (Simulation, Analysis) {
     let mut sim = s.simulation().expect("the scenario builds");
     let folder = RunFolder::create(dir, true).unwrap();
     folder.execute(s, &mut sim, &mut |_| {}).expect("the run finishes");
-    let a = analyze(dir, ReferenceSource::Simulate).expect("the run folder analyses");
+    let a = analyze_run(dir, None).expect("the run folder analyses");
     (sim, a)
 }
 
@@ -115,7 +116,7 @@ fn single(dir: &Path, v: &mut Values) {
     put(v, "fire.rel_diff", diff / scale);
     let folder = RunFolder::create(&dir.join("single-relaxed"), true).unwrap();
     write_relaxed(&s, &fire, &folder, &report).unwrap();
-    let relaxed = analyze(&folder.dir, ReferenceSource::Simulate).unwrap();
+    let relaxed = analyze_run(&folder.dir, None).unwrap();
     put(v, "fire.lc", relaxed.reference.profile.fit.decay_length);
 
     // The step counts of tests/relax.rs: FIRE to forces below 1e-8; the dynamics, checked every

@@ -3,7 +3,7 @@
 
 mod common;
 
-use cheerios::analysis::{analyze, ReferenceSource};
+use cheerios::lone::analyze_run;
 use cheerios::plot::figures::draw_for_run;
 use cheerios::plot::movie::{render_gif, MovieOptions};
 use cheerios::plot::FIGURE_SIZE;
@@ -19,7 +19,7 @@ fn figures_of_a_pair_run_have_their_sizes() {
         &run,
         &["cylinders.gap=3", "output.frames=true", "output.frame_interval=50"],
     );
-    let a = analyze(&run, ReferenceSource::Simulate).unwrap();
+    let a = analyze_run(&run, None).unwrap();
     let files = draw_for_run(&a, &run).unwrap();
     for stem in ["fig2b_profile", "fig2c_depth", "fig2d_coalescence", "fig3_spacetime"] {
         let png = run.join(format!("{stem}.png"));

@@ -4,8 +4,8 @@
 
 mod common;
 
-use cheerios::analysis::{analyze, ReferenceSource};
 use cheerios::compute::surface_profile;
+use cheerios::lone::analyze_run;
 use cheerios::output::RunFolder;
 use cheerios::relax::output::write_relaxed;
 use cheerios::relax::{relax, RelaxOptions};
@@ -78,7 +78,7 @@ fn relaxed_run_folder_reads_back() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(folder.dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["relax"]["converged"], true);
-    let a = analyze(&folder.dir, ReferenceSource::Simulate).unwrap();
+    let a = analyze_run(&folder.dir, None).unwrap();
     assert!(a.reference.profile.fit.r_squared > 0.99);
     // The CLI writes the same kind of folder.
     let out = dir.path().join("cli");
@@ -94,7 +94,7 @@ fn relaxed_run_folder_reads_back() {
         "-q",
     ]);
     assert_eq!(code, 0, "{err}");
-    let b = analyze(&out, ReferenceSource::Simulate).unwrap();
+    let b = analyze_run(&out, None).unwrap();
     let (la, lb) = (a.reference.profile.fit.decay_length, b.reference.profile.fit.decay_length);
     assert!((la - lb).abs() < 1e-4 * la, "Lc {la} vs {lb}");
 }

@@ -13,7 +13,10 @@
 use serde::Serialize;
 
 use super::fit::{fit_line, LineFit};
+use rapier2d_f64::math::Vector;
+
 use super::run_data::CylinderFrame;
+use crate::compute::pair_gap;
 
 /// The fit stops once the gap is below this (length units, about a lattice spacing): closer,
 /// the two dents merge under the cylinders and the far-field exponential no longer holds.
@@ -48,10 +51,11 @@ pub fn settled_index(frames: &[CylinderFrame]) -> Option<usize> {
     frames.iter().position(|f| f.t > 0.0 && f.rows.iter().all(|r| r.vy.abs() < r.vx.abs()))
 }
 
-/// The edge-to-edge gap of two cylinders at one output time.
-pub fn pair_gap(f: &CylinderFrame, radius: [f64; 2]) -> f64 {
+/// The edge-to-edge gap of the two cylinders of one output time (`compute::pair_gap`, across
+/// the seam when that is nearer on a periodic gel).
+pub fn frame_gap(f: &CylinderFrame, radius: [f64; 2], period: Option<f64>) -> f64 {
     let (a, b) = (&f.rows[0], &f.rows[1]);
-    ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt() - radius[0] - radius[1]
+    pair_gap(Vector::new(a.x, a.y), radius[0], Vector::new(b.x, b.y), radius[1], period)
 }
 
 pub struct LawInput<'a> {
@@ -64,6 +68,8 @@ pub struct LawInput<'a> {
     /// (Lc, A) of the lone profile's alternative fit windows.
     pub window_variants: &'a [(f64, f64)],
     pub cluster_gap: f64,
+    /// The gel's period, with periodic walls.
+    pub period: Option<f64>,
 }
 
 pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
@@ -72,7 +78,7 @@ pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
         return Err("the coalescence law needs exactly two cylinders".into());
     }
     let settled = settled_index(input.frames).ok_or("the cylinders never settled into a horizontal drift")?;
-    let gaps: Vec<f64> = input.frames.iter().map(|f| pair_gap(f, input.radius)).collect();
+    let gaps: Vec<f64> = input.frames.iter().map(|f| frame_gap(f, input.radius, input.period)).collect();
     let l_inf = gaps[settled];
     let end = (settled..gaps.len()).take_while(|&k| gaps[k] > END_GAP).last().unwrap_or(settled);
     let series: Vec<(f64, f64, f64)> =

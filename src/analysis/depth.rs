@@ -11,7 +11,7 @@
 
 use serde::Serialize;
 
-use super::coalescence::{pair_gap, settled_index};
+use super::coalescence::{frame_gap, settled_index};
 use super::reference::LONE_SETTLE_TIME;
 use super::run_data::CylinderFrame;
 
@@ -34,6 +34,8 @@ pub struct DepthInput<'a> {
     pub lone_centre_y: f64,
     pub decay_length: f64,
     pub amplitude: f64,
+    /// The gel's period, with periodic walls.
+    pub period: Option<f64>,
 }
 
 pub fn depth_vs_gap(input: &DepthInput) -> Result<DepthVsGap, String> {
@@ -52,7 +54,7 @@ pub fn depth_vs_gap(input: &DepthInput) -> Result<DepthVsGap, String> {
     let series = frames
         .iter()
         .map(|f| {
-            let l = pair_gap(f, input.radius);
+            let l = frame_gap(f, input.radius, input.period);
             (l, l / lc, (at_contact - delta(f)) / h0, scale * (1.0 - (-l.max(0.0) / lc).exp()))
         })
         .collect();

@@ -8,13 +8,14 @@
 //! - `fit`: least squares (exponential by Levenberg-Marquardt, line), R^2, local decay length;
 //! - `profile`: contact zone, window, fit, settling depth;
 //! - `reference`: the lone-cylinder reference of a many-cylinder run;
-//! - `coalescence`, `depth`, `clusters`: the two- and many-cylinder observables.
+//! - `coalescence`, `depth`, `history`: the two- and many-cylinder observables (the cluster
+//!   history is read from the run's own cluster labels).
 
-pub mod clusters;
 pub mod coalescence;
 pub mod depth;
 pub mod fit;
 pub mod frames;
+pub mod history;
 pub mod profile;
 pub mod reference;
 pub mod run_data;
@@ -24,11 +25,11 @@ use std::path::{Path, PathBuf};
 
 use crate::compute::SurfacePoint;
 use crate::scenario::Walls;
-use clusters::{cluster_history, ClusterHistory};
 use coalescence::{coalescence_law, CoalescenceLaw, LawInput};
 use depth::{depth_vs_gap, DepthInput, DepthVsGap};
+use history::{cluster_history, ClusterHistory};
 use profile::{analyse_profile, settling_depth, Disk};
-use reference::{simulate_lone, LoneReference};
+use reference::LoneReference;
 use run_data::RunData;
 
 /// A run folder that cannot be analysed; names the file at fault.
@@ -76,18 +77,9 @@ pub struct Analysis {
     pub notes: Vec<String>,
 }
 
-/// Where a many-cylinder run's lone-cylinder reference comes from.
-pub enum ReferenceSource<'a> {
-    /// Settle the lone cylinder in-process (about a second on the default gel).
-    Simulate,
-    /// A single-cylinder run folder on the same gel.
-    RunFolder(&'a Path),
-}
-
 /// The cylinders of the last output time as analysis disks.
 pub fn disks(data: &RunData) -> Vec<Disk> {
     let specs = data.scenario.cylinder_specs();
-    let c = &data.scenario.cylinders;
     data.last_cylinders()
         .rows
         .iter()
@@ -96,8 +88,8 @@ pub fn disks(data: &RunData) -> Vec<Disk> {
             x: r.x,
             y: r.y,
             radius: s.radius,
-            sigma: c.sigma_factor * s.radius,
-            cutoff: c.cutoff_factor * c.sigma_factor * s.radius,
+            sigma: s.sigma,
+            cutoff: s.cutoff,
             weight: s.weight,
         })
         .collect()
@@ -107,7 +99,8 @@ fn surface_points(data: &RunData) -> Vec<SurfacePoint> {
     data.final_surface.iter().map(|r| SurfacePoint { x: r.x, y: r.y, xi: r.xi }).collect()
 }
 
-fn own_profile(data: &RunData, source: &str) -> Result<LoneReference, AnalysisError> {
+/// The profile of a single-cylinder run folder, as a lone reference (`source` names it).
+pub fn own_profile(data: &RunData, source: &str) -> Result<LoneReference, AnalysisError> {
     let d = disks(data);
     if d.len() != 1 {
         return Err(AnalysisError::new(
@@ -121,22 +114,22 @@ fn own_profile(data: &RunData, source: &str) -> Result<LoneReference, AnalysisEr
     Ok(LoneReference { source: source.into(), profile, centre_y: d[0].y })
 }
 
-/// Reads and analyses a run folder.
-pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, AnalysisError> {
+/// Reads and analyses a run folder. A single-cylinder run is its own lone reference; a
+/// many-cylinder run needs `lone`, the profile of its cylinder alone on the same gel
+/// (`crate::lone::reference_for` makes one), and is refused without it.
+pub fn analyze(dir: &Path, lone: Option<&LoneReference>) -> Result<Analysis, AnalysisError> {
     let data = RunData::read(dir)?;
     let s = &data.scenario;
     let disks = disks(&data);
     let n = disks.len();
-    let lone = if n == 1 {
-        own_profile(&data, "this run")?
-    } else {
-        match reference {
-            ReferenceSource::RunFolder(other) => {
-                own_profile(&RunData::read(other)?, &other.display().to_string())?
-            }
-            ReferenceSource::Simulate => {
-                simulate_lone(s).map_err(|m| AnalysisError::new(&dir.join("scenario.toml"), &m))?
-            }
+    let lone = match (n, lone) {
+        (1, _) => own_profile(&data, "this run")?,
+        (_, Some(lone)) => lone.clone(),
+        (_, None) => {
+            return Err(AnalysisError::new(
+                dir,
+                &format!("{n} cylinders: the analysis needs the lone-cylinder reference of this gel"),
+            ))
         }
     };
     let top_y =
@@ -175,6 +168,7 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
             amplitude: fit.amplitude,
             window_variants: &variants,
             cluster_gap: s.cluster_gap(),
+            period: data.period(),
         });
         let depth = depth_vs_gap(&DepthInput {
             frames: &data.cylinders,
@@ -183,6 +177,7 @@ pub fn analyze(dir: &Path, reference: ReferenceSource) -> Result<Analysis, Analy
             lone_centre_y: lone.centre_y,
             decay_length: fit.decay_length,
             amplitude: fit.amplitude,
+            period: data.period(),
         });
         if let Some(model) = s.friction.model().filter(|&m| m != "viscous") {
             notes.push(format!(

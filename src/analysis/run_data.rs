@@ -90,6 +90,11 @@ impl RunData {
         Ok(RunData { dir: dir.to_path_buf(), scenario, cylinders, final_surface, summary })
     }
 
+    /// The gel's period with periodic walls (the lattice as built, from summary.json).
+    pub fn period(&self) -> Option<f64> {
+        self.summary.as_ref().and_then(|v| v["lattice"]["period"].as_f64())
+    }
+
     /// The last output time at which cylinder data exist.
     pub fn last_cylinders(&self) -> &CylinderFrame {
         self.cylinders.last().expect("read() refuses a run without rows")

@@ -5,15 +5,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use super::{BAD_INPUT, FAILED};
-use cheerios::analysis::{analyze, Analysis, ReferenceSource};
+use cheerios::analysis::Analysis;
+use cheerios::lone::analyze_run;
 use cheerios::plot::figures;
 
 pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> ExitCode {
-    let source = match &reference {
-        Some(p) => ReferenceSource::RunFolder(p),
-        None => ReferenceSource::Simulate,
-    };
-    let a = match analyze(dir, source) {
+    let a = match analyze_run(dir, reference.as_deref()) {
         Ok(a) => a,
         Err(e) => {
             eprintln!("error: {e}");

@@ -15,7 +15,7 @@ pub fn reproduce_command(out: PathBuf, quick: bool, force: bool, scenarios: Path
         eprintln!("error: {} exists; pass --force to regenerate it", out.display());
         return ExitCode::from(BAD_INPUT);
     }
-    for f in ["single.toml", "pair.toml", "five.toml", "complete.toml", "arrested.toml"] {
+    for f in cheerios::report::SCENARIOS {
         if !scenarios.join(f).is_file() {
             eprintln!(
                 "error: {}: missing (run from the repository root or pass --scenarios)",

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use super::figure::{
     axis_label, bounds, caption, err, legend, padded, series_colour, tick_label, DrawResult, Figure,
 };
-use crate::analysis::clusters::ClusterHistory;
+use crate::analysis::history::ClusterHistory;
 
 pub struct SpacetimeFigure<'a> {
     pub history: &'a ClusterHistory,

@@ -19,17 +19,26 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::analysis::{analyze, Analysis, ReferenceSource};
+use crate::analysis::Analysis;
 use crate::output::RunFolder;
 use crate::plot::figures::draw_for_run;
 use crate::Scenario;
 use studies::Reproduction;
 
+/// The bundled scenarios `reproduce` runs: Fig. 2B, Figs. 2C-2D and Movie 4, Fig. 3, Movie 6
+/// and Movie 5 (the sensitivity study varies the first two).
+pub const SINGLE: &str = "single.toml";
+pub const PAIR: &str = "pair.toml";
+pub const FIVE: &str = "five.toml";
+pub const COMPLETE: &str = "complete.toml";
+pub const ARRESTED: &str = "arrested.toml";
+pub const SCENARIOS: [&str; 5] = [SINGLE, PAIR, FIVE, COMPLETE, ARRESTED];
+
 pub struct ReproduceOptions {
     pub out: PathBuf,
     /// Reduced version: sensitivity pairs at gap 4 instead of 10.
     pub quick: bool,
-    /// The scenarios folder (single.toml, pair.toml, five.toml, complete.toml, arrested.toml).
+    /// The scenarios folder (it must hold `SCENARIOS`).
     pub scenarios: PathBuf,
 }
 
@@ -73,7 +82,7 @@ pub fn run_study(
     let run = folder.execute(&scenario, &mut sim, &mut |_| {}).map_err(|e| {
         format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
     })?;
-    let analysis = analyze(&dir, ReferenceSource::Simulate).map_err(|e| e.to_string())?;
+    let analysis = crate::lone::analyze_run(&dir, None).map_err(|e| e.to_string())?;
     let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
     let analysis_path = dir.join("analysis.json");
     std::fs::write(&analysis_path, json + "\n").map_err(|e| format!("{}: {e}", analysis_path.display()))?;

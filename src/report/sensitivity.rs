@@ -6,7 +6,8 @@
 use serde::Serialize;
 
 use super::compare::LC_FIG2B;
-use super::{run_study, ReproduceOptions, Study};
+use super::{run_study, ReproduceOptions, Study, PAIR, SINGLE};
+use crate::analysis::coalescence::frame_gap;
 use crate::analysis::disks;
 use crate::analysis::run_data::RunData;
 use crate::scenario::{LatticeKind, Walls};
@@ -73,12 +74,11 @@ pub struct SensitivityRow {
 /// Edge-to-edge gap of a two-cylinder run at its last output time.
 fn final_gap(dir: &std::path::Path) -> Result<f64, String> {
     let data = RunData::read(dir).map_err(|e| e.to_string())?;
-    let d = disks(&data);
-    Ok(((d[1].x - d[0].x).powi(2) + (d[1].y - d[0].y).powi(2)).sqrt() - d[0].radius - d[1].radius)
+    Ok(frame_gap(data.last_cylinders(), [0, 1].map(|i| disks(&data)[i].radius), data.period()))
 }
 
 /// The pair gap of the coalescence-time column: pair.toml's 10, or 4 with --quick.
-pub fn pair_gap(quick: bool) -> f64 {
+pub fn study_gap(quick: bool) -> f64 {
     if quick {
         4.0
     } else {
@@ -110,16 +110,16 @@ pub fn sensitivity(
     opts: &ReproduceOptions,
     log: &mut dyn FnMut(&str),
 ) -> Result<Vec<SensitivityRow>, String> {
-    let gap = pair_gap(opts.quick);
+    let gap = study_gap(opts.quick);
     let mut rows = Vec::new();
     for (k, v) in VARIANTS.iter().enumerate() {
         log(&format!("  sensitivity {}/{}: {} {}", k + 1, VARIANTS.len(), v.parameter, v.value));
         let sets: Vec<String> = v.sets.iter().map(|s| s.to_string()).collect();
-        let single = run_study(opts, &format!("sens-{k:02}-single"), "single.toml", &sets, false)?;
+        let single = run_study(opts, &format!("sens-{k:02}-single"), SINGLE, &sets, false)?;
         let mut pair_sets = sets.clone();
         pair_sets.push(format!("cylinders.gap={gap}"));
         pair_sets.push(format!("run.duration={PAIR_DURATION}"));
-        let pair = run_study(opts, &format!("sens-{k:02}-pair"), "pair.toml", &pair_sets, false)?;
+        let pair = run_study(opts, &format!("sens-{k:02}-pair"), PAIR, &pair_sets, false)?;
         let p = &single.analysis.reference.profile;
         let g = &single.scenario.gel;
         rows.push(SensitivityRow {

@@ -7,9 +7,8 @@ use serde::Serialize;
 use std::time::Instant;
 
 use super::sensitivity::{sensitivity, SensitivityRow};
-use super::{run_study, ReproduceOptions, Study};
+use super::{run_study, ReproduceOptions, Study, ARRESTED, COMPLETE, FIVE, PAIR, SINGLE};
 use crate::analysis::run_data::{RunData, SurfaceRow};
-use crate::analysis::{analyze, ReferenceSource};
 use crate::compute::surface_profile;
 use crate::output::RunFolder;
 use crate::plot::movie::{render_gif, MovieOptions};
@@ -67,17 +66,17 @@ pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<R
     let started = Instant::now();
     std::fs::create_dir_all(opts.out.join("movies")).map_err(|e| format!("{}: {e}", opts.out.display()))?;
     log("Fig. 2B: single.toml");
-    let single = run_study(opts, "single", "single.toml", &[], true)?;
+    let single = run_study(opts, "single", SINGLE, &[], true)?;
     log("FIRE relaxation of single.toml");
     let relax = relax_check(opts, &single)?;
     log("Figs. 2C, 2D, Movie 4: pair.toml");
-    let pair = run_study(opts, "pair", "pair.toml", &frames_every(20.0), true)?;
+    let pair = run_study(opts, "pair", PAIR, &frames_every(20.0), true)?;
     log("Fig. 3, Movie 6: five.toml");
-    let five = run_study(opts, "five", "five.toml", &frames_every(10.0), true)?;
+    let five = run_study(opts, "five", FIVE, &frames_every(10.0), true)?;
     log("Movie 6: complete.toml");
-    let complete = run_study(opts, "complete", "complete.toml", &frames_every(10.0), true)?;
+    let complete = run_study(opts, "complete", COMPLETE, &frames_every(10.0), true)?;
     log("Movie 5: arrested.toml");
-    let arrested = run_study(opts, "arrested", "arrested.toml", &frames_every(1.0), true)?;
+    let arrested = run_study(opts, "arrested", ARRESTED, &frames_every(1.0), true)?;
     let mut movies = Vec::new();
     for (study, caption) in [
         (&pair, "Movie 4: two cylinders coalescing (pair.toml)"),
@@ -118,7 +117,7 @@ fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, St
     let report = relax(&mut sim, options).map_err(|e| e.to_string())?;
     let folder = RunFolder::create(&opts.out.join("runs").join("single-relaxed"), true)?;
     write_relaxed(&single.scenario, &sim, &folder, &report).map_err(|e| e.to_string())?;
-    let relaxed = analyze(&folder.dir, ReferenceSource::Simulate).map_err(|e| e.to_string())?;
+    let relaxed = crate::lone::analyze_run(&folder.dir, None).map_err(|e| e.to_string())?;
     let dynamics = RunData::read(&single.dir).map_err(|e| e.to_string())?;
     let fire_xi = surface_profile(sim.gel());
     let scale = fire_xi.iter().map(|p| p.xi.abs()).fold(0.0, f64::max);
