@@ -6,16 +6,51 @@ use thiserror::Error;
 /// A scenario or command line the program refuses before running anything.
 #[derive(Debug, Error)]
 pub enum InputError {
+    /// The scenario file cannot be read.
     #[error("{}: cannot read: {message}", path.display())]
-    Io { path: PathBuf, message: String },
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The system's reason.
+        message: String,
+    },
+    /// The file is not valid TOML.
     #[error("{}: not valid TOML: {message}", path.display())]
-    Parse { path: PathBuf, message: String },
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// A field has the wrong type, or is unknown.
     #[error("{}: field `{field}`: {message}", path.display())]
-    Schema { path: PathBuf, field: String, message: String },
+    Schema {
+        /// The file.
+        path: PathBuf,
+        /// The field's dotted name.
+        field: String,
+        /// What was expected.
+        message: String,
+    },
+    /// A `--set KEY=VALUE` override cannot be applied.
     #[error("{}: --set {item}: {message}", path.display())]
-    Override { path: PathBuf, item: String, message: String },
+    Override {
+        /// The scenario file the override applies to.
+        path: PathBuf,
+        /// The override as given.
+        item: String,
+        /// Why it cannot be applied.
+        message: String,
+    },
+    /// Fields with invalid values (ranges, geometry, the time-step bound): every problem found.
     #[error("{}: {}", path.display(), format_problems(problems))]
-    Invalid { path: PathBuf, problems: Vec<Problem> },
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Each invalid field.
+        problems: Vec<Problem>,
+    },
+    /// A bad command line (a sweep grid with too many points).
     #[error("{0}")]
     Usage(String),
 }
@@ -23,7 +58,9 @@ pub enum InputError {
 /// One invalid field: its dotted name, what it holds and what was expected.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
+    /// Dotted field name, e.g. `gel.stiffness` or `cylinders.list[2].x`.
     pub field: String,
+    /// What is wrong and what was expected.
     pub message: String,
 }
 
@@ -39,16 +76,47 @@ fn format_problems(problems: &[Problem]) -> String {
 /// A run that started and could not go on.
 #[derive(Debug, Error)]
 pub enum RunError {
+    /// A value went non-finite or a bead ran away: the integration is unstable.
     #[error("unstable at step {step} (t = {time}): {particle} after the `{term}` stage{detail}")]
-    Unstable { step: u64, time: f64, particle: String, term: String, detail: String },
+    Unstable {
+        /// The step at which it was found.
+        step: u64,
+        /// Simulated time of that step.
+        time: f64,
+        /// The bead or cylinder at fault, with its position when known.
+        particle: String,
+        /// The stage or force term after which it was found.
+        term: String,
+        /// More about it, and what to try (starts with its own separator).
+        detail: String,
+    },
+    /// A cylinder's centre left the gel (past a side wall of a non-periodic gel, or below the
+    /// dish).
     #[error(
         "cylinder {cylinder} left the gel at step {step} (t = {time}): centre at ({x:.3}, {y:.3}), the gel \
          spans {lo:.3} <= x <= {hi:.3}; nothing holds a cylinder past a side wall (use a wider gel, \
          periodic walls, or static friction)"
     )]
-    LeftGel { step: u64, time: f64, cylinder: usize, x: f64, y: f64, lo: f64, hi: f64 },
+    LeftGel {
+        /// The step at which it was found.
+        step: u64,
+        /// Simulated time of that step.
+        time: f64,
+        /// The cylinder's id.
+        cylinder: usize,
+        /// Its centre's x.
+        x: f64,
+        /// Its centre's y.
+        y: f64,
+        /// Smallest x of a bead.
+        lo: f64,
+        /// Largest x of a bead.
+        hi: f64,
+    },
+    /// A file of the run folder cannot be written.
     #[error("cannot write output: {0}")]
     Output(#[from] std::io::Error),
+    /// A CSV file of the run folder cannot be written.
     #[error("{0}")]
     Csv(#[from] csv::Error),
 }

@@ -5,7 +5,7 @@
 //! - `scenario`: the TOML schema, every default, overrides and validation;
 //! - `gel`: the particle system (flat arrays) and its lattice;
 //! - `force`: force terms (bond, cohesion, gel-cylinder coupling, soft cylinder contact);
-//! - `integrate`: the gel's damped leap-frog and its stability bound;
+//! - `integrate`: the gel's damped leap-frog and its stability bound (crate-internal);
 //! - `dynamics`: the cylinders in Rapier and the friction models;
 //! - `pipeline`: `Simulation`, its step as named stages, and the run loop with observers;
 //! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3);
@@ -16,6 +16,8 @@
 //! - `output`: the run folder itself;
 //! - `sweep`: parameter sweeps over a grid (parallel, resumable) and their phase diagram.
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod compute;
 pub mod dump;
@@ -23,8 +25,8 @@ pub mod dynamics;
 pub mod error;
 pub mod force;
 pub mod gel;
-pub mod geometry;
-pub mod integrate;
+pub(crate) mod geometry;
+pub(crate) mod integrate;
 pub mod lone;
 pub mod output;
 pub mod pipeline;

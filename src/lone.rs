@@ -29,14 +29,14 @@ pub fn lone_scenario(s: &Scenario) -> Result<Scenario, String> {
 }
 
 /// The analysis disk of cylinder i of a simulation, where it is now.
-pub fn disk_of(sim: &Simulation, i: usize) -> Disk {
+pub(crate) fn disk_of(sim: &Simulation, i: usize) -> Disk {
     let c = &sim.cylinders()[i];
     let s = sim.cylinder_state(i);
     Disk { x: s.pos.x, y: s.pos.y, radius: c.radius, sigma: c.sigma, cutoff: c.cutoff, weight: c.weight }
 }
 
 /// Profile analysis of cylinder 0 of a simulation of `s` in its current state.
-pub fn profile_of(sim: &Simulation, s: &Scenario) -> Result<ProfileAnalysis, String> {
+pub(crate) fn profile_of(sim: &Simulation, s: &Scenario) -> Result<ProfileAnalysis, String> {
     analyse_profile(&sim.gel().surface_profile(), &disk_of(sim, 0), s.gel.width, s.periodic())
 }
 

@@ -11,7 +11,9 @@ use crate::gel::LatticeInfo;
 use crate::pipeline::{Observer, Relaxation, RunReport, Simulation};
 use crate::scenario::Scenario;
 
+/// A run folder being written.
 pub struct RunFolder {
+    /// Its path.
     pub dir: PathBuf,
 }
 
@@ -36,6 +38,7 @@ impl RunFolder {
         Ok(RunFolder { dir: dir.to_path_buf() })
     }
 
+    /// Writes `scenario.toml`: the resolved scenario, with a header naming the version.
     pub fn write_scenario(&self, scenario: &Scenario) -> std::io::Result<()> {
         let header = format!(
             "# Resolved scenario written by cheerios {}: every default filled in, cylinders listed\n\
@@ -46,7 +49,7 @@ impl RunFolder {
         std::fs::write(self.dir.join("scenario.toml"), header + &scenario.resolved().to_toml())
     }
 
-    /// The writers a scenario asks for, for a simulation on `gel`.
+    /// The writers a scenario asks for, each on a new file in this folder, for `sim`.
     pub fn dumps(&self, scenario: &Scenario, sim: &Simulation) -> Result<Vec<Box<dyn Observer>>, RunError> {
         let tallest = sim.cylinders().iter().map(|c| c.radius).fold(0.0, f64::max);
         let cell = [sim.gel().period().unwrap_or(scenario.gel.width), scenario.gel.depth + 4.0 * tallest];
@@ -79,6 +82,7 @@ impl RunFolder {
         result
     }
 
+    /// Writes `summary.json` (atomically: to a temporary file, then renamed).
     pub fn write_summary(&self, summary: &Summary) -> std::io::Result<()> {
         let text = serde_json::to_string_pretty(summary).expect("a summary serialises");
         // Write then rename, so a reader never sees half a file.
@@ -91,30 +95,46 @@ impl RunFolder {
 /// `summary.json`.
 #[derive(Debug, Serialize)]
 pub struct Summary {
+    /// Version of the program that ran.
     pub cheerios_version: &'static str,
+    /// Scenario name.
     pub scenario: String,
     /// `finished` or `failed`.
     pub status: &'static str,
+    /// The error of a failed run.
     pub error: Option<String>,
+    /// The run report of a finished run (its fields written at the top level).
     #[serde(flatten)]
     pub report: Option<RunReport>,
+    /// The lattice as built.
     pub lattice: LatticeInfo,
+    /// The gel-only relaxation before loading.
     pub gel_relaxation: Relaxation,
+    /// The time step.
     pub dt: f64,
+    /// The stability bound dt was checked against.
     pub dt_stability_bound: f64,
+    /// Each cylinder's resolved properties.
     pub cylinders: Vec<CylinderSummary>,
 }
 
+/// One cylinder in `summary.json`.
 #[derive(Debug, Serialize)]
 pub struct CylinderSummary {
+    /// Cylinder id (the `id` of cylinders.csv).
     pub id: usize,
+    /// Radius R.
     pub radius: f64,
+    /// Gel-cylinder length scale sigma.
     pub sigma: f64,
+    /// Weight.
     pub weight: f64,
+    /// Inertial mass.
     pub mass: f64,
 }
 
 impl Summary {
+    /// The summary of `sim`, run from `scenario`, with the run's result.
     pub fn new(scenario: &Scenario, sim: &Simulation, result: &Result<RunReport, RunError>) -> Summary {
         Summary {
             cheerios_version: crate::VERSION,

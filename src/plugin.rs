@@ -24,13 +24,13 @@ pub trait PluginParams: Serialize + DeserializeOwned + Default + Clone + Partial
 
 /// A plug-in's keys with the values of `params`, as TOML values (an unset optional key is
 /// left out).
-pub fn values_of<P: PluginParams>(params: &P) -> Vec<(&'static str, toml::Value)> {
+pub(crate) fn values_of<P: PluginParams>(params: &P) -> Vec<(&'static str, toml::Value)> {
     let table = toml::Table::try_from(params.clone()).expect("plug-in parameters serialise to a table");
     P::KEYS.iter().filter_map(|&k| table.get(k).map(|v| (k, v.clone()))).collect()
 }
 
 /// The keys of several plug-ins, each once, in order.
-pub fn union(lists: impl IntoIterator<Item = &'static [&'static str]>) -> Vec<&'static str> {
+pub(crate) fn union(lists: impl IntoIterator<Item = &'static [&'static str]>) -> Vec<&'static str> {
     let mut keys = Vec::new();
     for list in lists {
         for &k in list {
@@ -44,7 +44,7 @@ pub fn union(lists: impl IntoIterator<Item = &'static [&'static str]>) -> Vec<&'
 
 /// A plug-in's parameters read from a table's values (only its own keys; missing keys take
 /// their defaults), or the first bad key and what is wrong with it.
-pub fn read_params<P: PluginParams>(values: &[(String, toml::Value)]) -> Result<P, (String, String)> {
+pub(crate) fn read_params<P: PluginParams>(values: &[(String, toml::Value)]) -> Result<P, (String, String)> {
     let own: toml::Table = values.iter().filter(|(k, _)| P::KEYS.contains(&k.as_str())).cloned().collect();
     serde_path_to_error::deserialize::<_, P>(toml::Value::Table(own))
         .map_err(|e| (e.path().to_string(), e.inner().to_string()))

@@ -22,15 +22,20 @@ use crate::compute::pair_gap;
 /// the two dents merge under the cylinders and the far-field exponential no longer holds.
 pub const END_GAP: f64 = 1.0;
 
+/// The coalescence law of a two-cylinder run, measured and predicted.
 #[derive(Debug, Clone, Serialize)]
 pub struct CoalescenceLaw {
-    /// Decay length and amplitude used (from the lone-cylinder profile).
+    /// Decay length Lc used (from the lone-cylinder profile).
     pub decay_length: f64,
+    /// Amplitude A used (from the lone-cylinder profile).
     pub amplitude: f64,
-    /// Gap at the start of the window (the paper's l_inf) and the window in t.
+    /// Gap at the start of the window (the paper's l_inf).
     pub l_inf: f64,
+    /// The fit window in t: [first, last output time].
     pub window: [f64; 2],
+    /// The line fitted to Y(t) over the window.
     pub fit: LineFit,
+    /// The slope overdamped viscous motion predicts, 2 W A exp(-2R/Lc) / (zeta Lc^2).
     pub predicted_slope: f64,
     /// measured / predicted.
     pub slope_ratio: f64,
@@ -47,31 +52,41 @@ pub struct CoalescenceLaw {
 
 /// The first output time at which every cylinder has settled: its vertical speed is below its
 /// horizontal one (the fall onto the gel is over and the drift towards the neighbour dominates).
-pub fn settled_index(frames: &[CylinderFrame]) -> Option<usize> {
+pub(crate) fn settled_index(frames: &[CylinderFrame]) -> Option<usize> {
     frames.iter().position(|f| f.t > 0.0 && f.rows.iter().all(|r| r.vy.abs() < r.vx.abs()))
 }
 
 /// The edge-to-edge gap of the two cylinders of one output time (`compute::pair_gap`, across
 /// the seam when that is nearer on a periodic gel).
-pub fn frame_gap(f: &CylinderFrame, radius: [f64; 2], period: Option<f64>) -> f64 {
+pub(crate) fn frame_gap(f: &CylinderFrame, radius: [f64; 2], period: Option<f64>) -> f64 {
     let (a, b) = (&f.rows[0], &f.rows[1]);
     pair_gap(Vector::new(a.x, a.y), radius[0], Vector::new(b.x, b.y), radius[1], period)
 }
 
+/// What the coalescence law is computed from.
 pub struct LawInput<'a> {
+    /// The run's output times, each with both cylinders.
     pub frames: &'a [CylinderFrame],
+    /// The two radii.
     pub radius: [f64; 2],
+    /// The weight W (the mean of the two).
     pub weight: f64,
+    /// Viscous drag zeta (`friction.zeta`).
     pub zeta: f64,
+    /// Lc of the lone-cylinder profile.
     pub decay_length: f64,
+    /// A of the lone-cylinder profile.
     pub amplitude: f64,
     /// (Lc, A) of the lone profile's alternative fit windows.
     pub window_variants: &'a [(f64, f64)],
+    /// The gap below which the two are in contact (`run.cluster_gap`).
     pub cluster_gap: f64,
     /// The gel's period, with periodic walls.
     pub period: Option<f64>,
 }
 
+/// The law of a two-cylinder run: Y(t) from the settled drift to a gap of `END_GAP`, its line
+/// fit, and the predicted slope.
 pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
     let lc = input.decay_length;
     if input.frames.iter().any(|f| f.rows.len() != 2) {

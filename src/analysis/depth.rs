@@ -15,10 +15,14 @@ use super::coalescence::{frame_gap, settled_index};
 use super::reference::LONE_SETTLE_TIME;
 use super::run_data::CylinderFrame;
 
+/// Fig. 2C of a two-cylinder run.
 #[derive(Debug, Clone, Serialize)]
 pub struct DepthVsGap {
+    /// The lone cylinder's settling depth h(0).
     pub lone_depth: f64,
+    /// The lone cylinder's centre height.
     pub lone_centre_y: f64,
+    /// Lc of the lone-cylinder profile.
     pub decay_length: f64,
     /// Extra depth at the last output time (contact, if they coalesced).
     pub delta_at_contact: f64,
@@ -27,17 +31,25 @@ pub struct DepthVsGap {
     pub series: Vec<(f64, f64, f64, f64)>,
 }
 
+/// What Fig. 2C is computed from.
 pub struct DepthInput<'a> {
+    /// The run's output times, each with both cylinders.
     pub frames: &'a [CylinderFrame],
+    /// The two radii.
     pub radius: [f64; 2],
+    /// The lone cylinder's settling depth h(0).
     pub lone_depth: f64,
+    /// The lone cylinder's centre height.
     pub lone_centre_y: f64,
+    /// Lc of the lone-cylinder profile.
     pub decay_length: f64,
+    /// A of the lone-cylinder profile.
     pub amplitude: f64,
     /// The gel's period, with periodic walls.
     pub period: Option<f64>,
 }
 
+/// Fig. 2C of a two-cylinder run, from the lone reference's settling time on.
 pub fn depth_vs_gap(input: &DepthInput) -> Result<DepthVsGap, String> {
     // Compare at the settling age of the lone reference: earlier the dents are still deepening.
     let settled = settled_index(input.frames).ok_or("the cylinders never settled")?;

@@ -12,17 +12,24 @@ use serde::Serialize;
 /// `xi = -A exp(-d / Lc)` fitted to points (d, xi).
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct ExpFit {
+    /// Amplitude A (the fitted dent's depth extrapolated to d = 0).
     pub amplitude: f64,
+    /// Decay length Lc.
     pub decay_length: f64,
-    /// Standard errors of A and Lc from `s^2 (J^T J)^-1` at the fitted parameters (module doc).
+    /// Standard error of A from `s^2 (J^T J)^-1` at the fitted parameters (module doc).
     pub amplitude_se: f64,
+    /// Standard error of Lc, likewise.
     pub decay_length_se: f64,
+    /// R^2 of the fit, in linear space.
     pub r_squared: f64,
+    /// Number of points fitted.
     pub points: usize,
+    /// Levenberg-Marquardt iterations taken.
     pub iterations: usize,
 }
 
 impl ExpFit {
+    /// The fitted xi at distance d.
     pub fn eval(&self, d: f64) -> f64 {
         -self.amplitude * (-d / self.decay_length).exp()
     }
@@ -31,12 +38,17 @@ impl ExpFit {
 /// `y = slope t + intercept`.
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct LineFit {
+    /// Slope.
     pub slope: f64,
+    /// Intercept.
     pub intercept: f64,
-    /// Standard errors from `s^2 (A^T A)^-1` (module doc); NaN with two points.
+    /// Standard error of the slope from `s^2 (A^T A)^-1` (module doc); NaN with two points.
     pub slope_se: f64,
+    /// Standard error of the intercept, likewise.
     pub intercept_se: f64,
+    /// R^2 of the fit.
     pub r_squared: f64,
+    /// Number of points fitted.
     pub points: usize,
 }
 

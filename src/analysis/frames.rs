@@ -10,12 +10,17 @@ use super::AnalysisError;
 /// One frame: beads (x, y, dy) and cylinders (x, y, radius, sigma).
 #[derive(Debug, Clone, Default)]
 pub struct Frame {
+    /// Simulated time.
     pub time: f64,
+    /// Radius drawn for a bead (half a lattice spacing).
     pub bead_radius: f64,
+    /// Each bead: (x, y, dy), dy its vertical displacement from the unloaded gel.
     pub beads: Vec<(f64, f64, f64)>,
+    /// Each cylinder: (x, y, radius, sigma).
     pub cylinders: Vec<(f64, f64, f64, f64)>,
 }
 
+/// A `frames.xyz` file open for reading, frame by frame.
 pub struct FrameReader {
     path: PathBuf,
     lines: Lines<BufReader<File>>,
@@ -23,6 +28,7 @@ pub struct FrameReader {
 }
 
 impl FrameReader {
+    /// Opens `path`; the error says how to have frames written when it is missing.
     pub fn open(path: &Path) -> Result<Self, AnalysisError> {
         let file = File::open(path).map_err(|e| {
             AnalysisError::new(path, &format!("cannot read ({e}); run with output.frames = true to write it"))

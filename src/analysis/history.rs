@@ -10,25 +10,31 @@ use std::collections::BTreeSet;
 
 use super::run_data::CylinderFrame;
 
+/// A cluster that formed.
 #[derive(Debug, Clone, Serialize)]
 pub struct ClusterEvent {
+    /// The output time at which it is first seen.
     pub t: f64,
     /// Members (cylinder ids) of the cluster that formed.
     pub members: Vec<usize>,
+    /// Number of members.
     pub size: usize,
 }
 
+/// The cluster history of a many-cylinder run.
 #[derive(Debug, Clone, Serialize)]
 pub struct ClusterHistory {
+    /// Every cluster that formed, in time order (clusters present at the first output time included).
     pub events: Vec<ClusterEvent>,
     /// (size, first time a cluster of at least that size existed), for sizes 2..=n.
     pub first_time_of_size: Vec<(usize, Option<f64>)>,
+    /// Number of clusters at the last output time.
     pub final_clusters: usize,
     /// The sizes of the final clusters, largest first.
     pub final_sizes: Vec<usize>,
     /// Pairs formed before any triplet (vacuously true when no triplet formed).
     pub pairs_before_triplets: bool,
-    /// Fig. 3: (t, [s_i]) with i in order of x.
+    /// Fig. 3: `(t, [s_i])` with i in order of x.
     pub spacetime: Vec<(f64, Vec<f64>)>,
 }
 
@@ -41,6 +47,7 @@ fn partition(f: &CylinderFrame) -> BTreeSet<Vec<usize>> {
         .collect()
 }
 
+/// The history of a run from its output times (their `cluster` columns) and the cylinders' radii.
 pub fn cluster_history(frames: &[CylinderFrame], radius: &[f64]) -> ClusterHistory {
     let n = radius.len();
     let mut events = Vec::new();

@@ -36,11 +36,14 @@ use run_data::RunData;
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("{}: {message}", path.display())]
 pub struct AnalysisError {
+    /// The file (or folder) at fault.
     pub path: PathBuf,
+    /// What is wrong with it.
     pub message: String,
 }
 
 impl AnalysisError {
+    /// An error about `path`.
     pub fn new(path: &Path, message: &str) -> Self {
         Self { path: path.to_path_buf(), message: message.to_string() }
     }
@@ -49,8 +52,11 @@ impl AnalysisError {
 /// Each cylinder at the last output time.
 #[derive(Debug, Clone, Serialize)]
 pub struct CylinderDepth {
+    /// Cylinder id.
     pub id: usize,
+    /// Centre x.
     pub x: f64,
+    /// Centre y.
     pub y: f64,
     /// -xi under the cylinder's centre.
     pub settling_depth: f64,
@@ -58,27 +64,37 @@ pub struct CylinderDepth {
     pub centre_height: f64,
 }
 
+/// Everything `analyze` measures on a run folder (analysis.json).
 #[derive(Debug, Clone, Serialize)]
 pub struct Analysis {
+    /// The run's name.
     pub run: String,
+    /// Number of cylinders.
     pub cylinders: usize,
+    /// The last output time.
     pub final_time: f64,
+    /// The outcome from summary.json (`complete`, `arrested`, `running`), if it is there.
     pub outcome: Option<String>,
+    /// When the outcome was reached (summary.json).
     pub outcome_time: Option<f64>,
     /// Arrested runs: the largest fraction of static friction a cylinder uses (summary.json).
     pub static_friction_use: Option<f64>,
     /// The lone-cylinder profile: the run's own for one cylinder, else a reference.
     pub reference: LoneReference,
+    /// Each cylinder's settling depth at the last output time.
     pub settling: Vec<CylinderDepth>,
+    /// Two cylinders: the coalescence law (Fig. 2D).
     pub coalescence: Option<CoalescenceLaw>,
+    /// Two cylinders: settling depth against gap (Fig. 2C).
     pub depth_vs_gap: Option<DepthVsGap>,
+    /// Two or more cylinders: the cluster history (Fig. 3).
     pub clusters: Option<ClusterHistory>,
     /// Parts that could not be computed, and why (the rest of the analysis stands).
     pub notes: Vec<String>,
 }
 
 /// The cylinders of the last output time as analysis disks.
-pub fn disks(data: &RunData) -> Vec<Disk> {
+pub(crate) fn disks(data: &RunData) -> Vec<Disk> {
     let specs = data.scenario.cylinder_specs();
     data.last_cylinders()
         .rows

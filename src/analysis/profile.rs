@@ -12,11 +12,17 @@ use crate::force::coupling::wall_energy;
 /// A cylinder as the analysis needs it.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Disk {
+    /// Centre x.
     pub x: f64,
+    /// Centre y.
     pub y: f64,
+    /// Radius R.
     pub radius: f64,
+    /// Gel-cylinder length scale sigma.
     pub sigma: f64,
+    /// Cutoff of the gel-cylinder wall.
     pub cutoff: f64,
+    /// Weight.
     pub weight: f64,
 }
 
@@ -42,6 +48,7 @@ pub struct WindowVariant {
     pub end_fraction: f64,
     /// [first d used, last d allowed].
     pub window: [f64; 2],
+    /// The fit over this window.
     pub fit: ExpFit,
 }
 
@@ -64,22 +71,29 @@ impl WindowSensitivity {
     }
 }
 
+/// The top-row beads the cylinder pushes on (more than `CONTACT_FRACTION` of the largest push).
 #[derive(Debug, Clone, Serialize)]
 pub struct ContactZone {
+    /// Number of contact beads.
     pub beads: usize,
     /// Largest |x - x_c| of a contact bead.
     pub half_width: f64,
+    /// The largest wall force on a top-row bead.
     pub max_bead_force: f64,
 }
 
+/// The surface profile around one cylinder, analysed.
 #[derive(Debug, Clone, Serialize)]
 pub struct ProfileAnalysis {
+    /// The cylinder's centre x.
     pub cylinder_x: f64,
+    /// The beads it pushes on, left out of the fit.
     pub contact_zone: ContactZone,
     /// Fit window in d = |x - x_c|: from the first bead outside the contact zone (the farther
     /// of the two sides, so the window is the same on both) to half the distance to the nearest
     /// wall.
     pub window: [f64; 2],
+    /// The fit of `xi = -A exp(-d / Lc)` over `window`.
     pub fit: ExpFit,
     /// The fit over shifted windows.
     pub window_sensitivity: WindowSensitivity,

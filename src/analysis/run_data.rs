@@ -11,40 +11,61 @@ use crate::scenario::Scenario;
 /// One row of `cylinders.csv`.
 #[derive(Debug, Clone, Copy, Deserialize)]
 pub struct CylinderRow {
+    /// Output time.
     pub t: f64,
+    /// Cylinder id.
     pub id: usize,
+    /// Centre x.
     pub x: f64,
+    /// Centre y.
     pub y: f64,
+    /// Rotation angle.
     pub angle: f64,
+    /// Velocity of the centre, x.
     pub vx: f64,
+    /// Velocity of the centre, y.
     pub vy: f64,
+    /// Angular velocity.
     pub omega: f64,
+    /// The gel's total force on the cylinder, x.
     pub fx_gel: f64,
+    /// The gel's total force on the cylinder, y.
     pub fy_gel: f64,
+    /// Friction force, x.
     pub fx_friction: f64,
+    /// Friction force, y.
     pub fy_friction: f64,
+    /// Cluster label (0, 1, ... from the left).
     pub cluster: usize,
 }
 
 /// One row of `surface.csv`.
 #[derive(Debug, Clone, Copy, Deserialize)]
 pub struct SurfaceRow {
+    /// Output time.
     pub t: f64,
+    /// Bead x.
     pub x: f64,
+    /// Bead y.
     pub y: f64,
+    /// Height minus the height in the unloaded gel.
     pub xi: f64,
 }
 
 /// The cylinders at one output time, in id order.
 #[derive(Debug, Clone)]
 pub struct CylinderFrame {
+    /// Output time.
     pub t: f64,
+    /// One row per cylinder, in id order.
     pub rows: Vec<CylinderRow>,
 }
 
 /// A run folder, read.
 pub struct RunData {
+    /// The folder.
     pub dir: PathBuf,
+    /// Its `scenario.toml`, loaded and validated.
     pub scenario: Scenario,
     /// Output times in order, each with every cylinder.
     pub cylinders: Vec<CylinderFrame>,
@@ -55,6 +76,7 @@ pub struct RunData {
 }
 
 impl RunData {
+    /// Reads the run folder `dir`; an incomplete last output interval (a killed run) is dropped.
     pub fn read(dir: &Path) -> Result<RunData, AnalysisError> {
         if !dir.is_dir() {
             return Err(AnalysisError::new(dir, "is not a run folder (no such directory)"));

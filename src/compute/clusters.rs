@@ -5,6 +5,8 @@ use rapier2d_f64::math::Vector;
 
 use crate::geometry::separation;
 
+/// Edge-to-edge gap of two cylinders (centres `a`, `b`, radii `ra`, `rb`): centre distance, by
+/// minimum image with a period, minus both radii.
 pub fn pair_gap(a: Vector, ra: f64, b: Vector, rb: f64, period: Option<f64>) -> f64 {
     separation(a, b, period).length() - ra - rb
 }

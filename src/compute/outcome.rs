@@ -10,11 +10,15 @@
 
 use serde::Serialize;
 
+/// The outcome of a run (see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
+    /// Neither complete nor arrested (yet).
     Running,
+    /// One cluster.
     Complete,
+    /// Several clusters, each cylinder held by static friction, everything at rest.
     Arrested,
 }
 
@@ -31,19 +35,22 @@ impl std::fmt::Display for Outcome {
 /// What the outcome is decided from, at one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OutcomeInput {
+    /// Number of clusters.
     pub clusters: usize,
     /// Every cylinder is held by static friction this step.
     pub all_held: bool,
     /// Some cylinder's static friction carries a non-zero tangential load (without one,
     /// nothing is being held back: no attraction to arrest).
     pub friction_loaded: bool,
-    /// Largest bead speed (the last leap-frog step) and largest cylinder speed.
+    /// Largest bead speed (the last leap-frog step).
     pub gel_speed: f64,
+    /// Largest cylinder speed.
     pub cylinder_speed: f64,
     /// False while the cylinders' x is still held by the scenario (`release_time`).
     pub released: bool,
 }
 
+/// The outcome over a run: decided step by step, with the time it was first reached.
 #[derive(Debug, Clone)]
 pub struct OutcomeTracker {
     /// The gel and the cylinders are at rest when nothing moves faster than this.
@@ -54,6 +61,7 @@ pub struct OutcomeTracker {
 }
 
 impl OutcomeTracker {
+    /// A tracker starting at `Running`; beads and cylinders slower than `rest_speed` are at rest.
     pub fn new(rest_speed: f64) -> Self {
         Self { rest_speed, decided_at: None, current: Outcome::Running }
     }

@@ -22,6 +22,7 @@ use serde::Serialize;
 pub struct LoneLaw {
     /// Dent amplitude A of the fit `xi = -A exp(-d/Lc)`, divided by the lone cylinder's weight.
     pub amplitude_per_weight: f64,
+    /// Decay length Lc of that fit.
     pub decay_length: f64,
 }
 
@@ -37,6 +38,7 @@ impl LoneLaw {
 pub struct ContactPrediction {
     /// Cylinder ids, left then right (across the seam for the last pair of a periodic gel).
     pub pair: [usize; 2],
+    /// Edge-to-edge gap now.
     pub gap: f64,
     /// The law's pull at this gap (None without a lone profile).
     pub pull: Option<f64>,
@@ -49,9 +51,13 @@ pub struct ContactPrediction {
 
 /// A neighbouring pair as the prediction needs it.
 pub struct OpenPair {
+    /// Cylinder ids, left then right.
     pub pair: [usize; 2],
+    /// Edge-to-edge gap now.
     pub gap: f64,
+    /// The two cylinders' weights.
     pub weights: [f64; 2],
+    /// The sum of their radii.
     pub radii: f64,
 }
 

@@ -5,13 +5,18 @@ use serde::Serialize;
 
 use crate::gel::Gel;
 
+/// One top-row bead of the surface profile.
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct SurfacePoint {
+    /// Bead x.
     pub x: f64,
+    /// Bead y.
     pub y: f64,
+    /// xi: the bead's height minus its height in the unloaded, relaxed gel (negative in a dent).
     pub xi: f64,
 }
 
+/// The surface profile xi(x) of the gel now: every top-row bead, in order of x.
 pub fn surface_profile(gel: &Gel) -> Vec<SurfacePoint> {
     gel.surface
         .iter()

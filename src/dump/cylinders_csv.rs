@@ -38,6 +38,7 @@ pub struct CylindersCsv {
 }
 
 impl CylindersCsv {
+    /// The columns, in order (README, "Output reference").
     pub const HEADER: [&'static str; 14] = [
         "t",
         "id",

@@ -152,7 +152,7 @@ macro_rules! writers {
         }
 
         /// Every file a writer may write, whatever the settings.
-        pub const ALL_FILES: &[&str] = &[$(<$params>::FILE),*];
+        pub(crate) const ALL_FILES: &[&str] = &[$(<$params>::FILE),*];
     };
 }
 

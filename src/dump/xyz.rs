@@ -56,6 +56,7 @@ impl WriterParams for Frames {
     }
 }
 
+/// The writer of `frames.xyz`.
 pub struct ExtendedXyz {
     out: BufWriter<File>,
     /// The box written in each frame's `Lattice`: the gel's width (or period) and its depth

@@ -14,11 +14,15 @@ use crate::pipeline::params::{ContactModel, ContactParams, CylinderParams};
 #[derive(Debug, Clone)]
 pub struct Cylinder {
     pub(crate) handle: RigidBodyHandle,
+    /// Radius R.
     pub radius: f64,
+    /// Inertial mass.
     pub mass: f64,
+    /// Weight (force).
     pub weight: f64,
-    /// Gel-cylinder length scale and cutoff of the (sigma/r)^12 wall.
+    /// Gel-cylinder length scale sigma of the (sigma/r)^12 wall.
     pub sigma: f64,
+    /// Cutoff of that wall.
     pub cutoff: f64,
 }
 
@@ -49,6 +53,7 @@ pub struct CylinderState {
     pub omega: f64,
 }
 
+/// The cylinders in Rapier: one dynamic body each, stepped by Rapier's pipeline.
 pub struct RigidWorld {
     params: IntegrationParameters,
     islands: IslandManager,
@@ -77,13 +82,17 @@ pub struct RigidWorld {
 
 /// How the world is built.
 pub struct RigidSetup<'a> {
+    /// The cylinders, in id order.
     pub cylinders: &'a [CylinderParams],
+    /// Cylinder-cylinder contact.
     pub contact: &'a ContactParams,
     /// y of the surface the cylinders' heights are measured from.
     pub surface_y: f64,
+    /// Rapier's time step.
     pub dt: f64,
     /// Hold every cylinder's x and rotation until `release`.
     pub hold_x: bool,
+    /// Period of the gel in x, with periodic walls.
     pub period: Option<f64>,
 }
 
@@ -188,10 +197,12 @@ impl RigidWorld {
         self.cylinders.len()
     }
 
+    /// Whether there is no cylinder.
     pub fn is_empty(&self) -> bool {
         self.cylinders.is_empty()
     }
 
+    /// The state of cylinder i in Rapier now.
     pub fn state(&self, i: usize) -> CylinderState {
         let rb = &self.bodies[self.cylinders[i].handle];
         CylinderState {
@@ -202,6 +213,7 @@ impl RigidWorld {
         }
     }
 
+    /// Every cylinder's state in Rapier now, in id order.
     pub fn states(&self) -> Vec<CylinderState> {
         (0..self.len()).map(|i| self.state(i)).collect()
     }

@@ -8,14 +8,17 @@ use crate::gel::Gel;
 use crate::geometry::separation;
 use crate::integrate::power_iteration_rate;
 
+/// The bonds of the network, eq. 5 (a `GelForce`), cut into blocks for the parallel kernel.
 pub struct BondTerm {
     /// Bonded pairs (a < b), sorted by a.
     pub pairs: Vec<[u32; 2]>,
     /// Spring rest length l of each bond.
     pub rest: Vec<f64>,
+    /// Spring constant K.
     pub stiffness: f64,
     /// L of the -(L/r)^6 term.
     pub lj_length: f64,
+    /// Period in x, with periodic walls.
     pub period: Option<f64>,
     /// Beads per block (B), and the bonds whose first bead lies in block k:
     /// `block_start[k]..block_start[k + 1]`.
@@ -31,11 +34,11 @@ pub struct BondTerm {
 /// `PARALLEL_MIN_BONDS` bonds stay on the calling thread (handing work to a pool costs more
 /// than it saves there).
 const MIN_BLOCK: usize = 4096;
-pub const PARALLEL_MIN_BONDS: usize = 100_000;
+pub(crate) const PARALLEL_MIN_BONDS: usize = 100_000;
 
 /// Energy and dU/dr of one bond at length r.
 #[inline(always)]
-pub fn bond_energy(k: f64, rest: f64, l6: f64, r: f64) -> (f64, f64) {
+pub(crate) fn bond_energy(k: f64, rest: f64, l6: f64, r: f64) -> (f64, f64) {
     let inv_r2 = 1.0 / (r * r);
     let s6 = l6 * inv_r2 * inv_r2 * inv_r2;
     let stretch = r - rest;
@@ -88,6 +91,7 @@ impl BondTerm {
         Self { pairs, rest, stiffness, lj_length, period, block, block_start }
     }
 
+    /// Number of blocks.
     pub fn block_count(&self) -> usize {
         self.block_start.len() - 1
     }
@@ -99,7 +103,7 @@ impl BondTerm {
 
     /// Stiffness d2U/dr2, tension (dU/dr)/r and direction of each bond at the given positions:
     /// the parts of the Hessian used for the time-step bound.
-    pub fn linear_stiffness(&self, pos: &[Vector]) -> Vec<(f64, f64, Vector)> {
+    pub(crate) fn linear_stiffness(&self, pos: &[Vector]) -> Vec<(f64, f64, Vector)> {
         let l6 = self.lj_length.powi(6);
         self.pairs
             .iter()

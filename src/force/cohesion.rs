@@ -9,6 +9,7 @@ use super::GelForce;
 use crate::gel::Gel;
 use crate::geometry::{separation, CellGrid};
 
+/// The non-bonded -(L/r)^6 cohesion, shifted to 0 at its cutoff (a `GelForce`).
 pub struct CohesionTerm {
     lj_length: f64,
     cutoff: f64,
@@ -22,6 +23,8 @@ pub struct CohesionTerm {
 }
 
 impl CohesionTerm {
+    /// Cohesion with length L = `lj_length` cut at `cutoff` (length units) between every two beads
+    /// not bonded in `bonds`.
     pub fn new(lj_length: f64, cutoff: f64, bonds: &[[u32; 2]], period: Option<f64>) -> Self {
         Self {
             lj_length,

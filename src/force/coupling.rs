@@ -13,11 +13,15 @@ const SKIN: f64 = 1.0;
 /// A bead within a cylinder's cutoff this step, with the force it exerts on the cylinder.
 #[derive(Debug, Clone, Copy)]
 pub struct Contact {
+    /// Cylinder id.
     pub cylinder: u32,
+    /// Bead id.
     pub bead: u32,
+    /// The bead's force on the cylinder (minus the cylinder's on the bead).
     pub force_on_cylinder: Vector,
 }
 
+/// The gel-cylinder coupling term, with its bead grid and this step's contacts.
 #[derive(Default)]
 pub struct Coupling {
     grid: CellGrid,
@@ -100,7 +104,7 @@ impl Coupling {
     /// At the distance r where the wall pushes with W, U'' = 13 W / r (U = (sigma/r)^12); by
     /// Gershgorin a bead's row of M^-1 H is at most 2 U'' / m_bead, and a cylinder's, whose
     /// beads together carry W, at most 2 * 13 W / (r m_cylinder).
-    pub fn max_mode_rate(bodies: &[Body], bead_mass: f64) -> f64 {
+    pub(crate) fn max_mode_rate(bodies: &[Body], bead_mass: f64) -> f64 {
         bodies
             .iter()
             .filter(|b| b.weight > 0.0)

@@ -80,7 +80,9 @@ pub struct CylinderForces {
 /// A term whose energy came out non-finite: its name and the energy.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NonFinite {
+    /// The term's name.
     pub term: &'static str,
+    /// Its energy.
     pub energy: f64,
 }
 

@@ -6,7 +6,7 @@ use rapier2d_f64::math::Vector;
 use super::GelForce;
 use crate::gel::Gel;
 
-/// Uniform body force on every bead.
+/// A uniform force on every bead: the vector is the force on one bead (-m g in y).
 pub struct GelGravity(pub Vector);
 
 impl GelForce for GelGravity {

@@ -40,12 +40,17 @@ pub trait GelForce: Send {
 /// A cylinder as the force terms see it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Body {
+    /// Centre.
     pub pos: Vector,
+    /// Radius R.
     pub radius: f64,
+    /// Inertial mass.
     pub mass: f64,
+    /// Weight (force).
     pub weight: f64,
-    /// Length scale and cutoff of the gel-cylinder wall.
+    /// Length scale sigma of the gel-cylinder wall.
     pub sigma: f64,
+    /// Cutoff of that wall.
     pub cutoff: f64,
 }
 

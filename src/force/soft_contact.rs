@@ -9,7 +9,9 @@ use crate::geometry::separation;
 
 /// The soft pair between every two cylinders.
 pub struct SoftContact {
+    /// Cutoff in units of the summed radii Ri + Rj.
     pub cutoff_factor: f64,
+    /// Period in x, with periodic walls.
     pub period: Option<f64>,
 }
 

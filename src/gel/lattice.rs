@@ -9,11 +9,15 @@ use super::{LatticeKind, Walls};
 /// What the builder made, echoed into `summary.json` so a run's geometry is on record.
 #[derive(Debug, Clone, Serialize)]
 pub struct LatticeInfo {
+    /// Triangular or square.
     pub kind: LatticeKind,
     /// Lattice spacing a the beads were placed at.
     pub spacing: f64,
+    /// Number of rows.
     pub rows: usize,
+    /// Number of beads.
     pub beads: usize,
+    /// Number of bonds.
     pub bonds: usize,
     /// y of the top (free-surface) row.
     pub top_y: f64,
@@ -23,16 +27,23 @@ pub struct LatticeInfo {
 
 /// A built lattice: positions, per-component mobility (1 free, 0 fixed), bonds and the surface.
 pub struct Lattice {
+    /// Bead positions, row by row from the bottom, each row in order of x.
     pub pos: Vec<Vector>,
+    /// Per-component mobility of each bead: 1 free, 0 held by a wall or the dish.
     pub mobility: Vec<Vector>,
-    /// Bonded pairs (i < j) and their spring rest lengths, in units of the spacing.
+    /// Bonded pairs (i < j).
     pub bonds: Vec<[u32; 2]>,
+    /// Each bond's spring rest length, in units of the spacing (1, or sqrt 2 for a square
+    /// lattice's diagonals).
     pub bond_scale: Vec<f64>,
     /// Top-row bead indices in order of increasing x.
     pub surface: Vec<usize>,
+    /// What was built (for summary.json).
     pub info: LatticeInfo,
 }
 
+/// Builds a lattice of `kind` at spacing `a` filling `[0, width] x [0, depth]`, centred in x,
+/// with the bottom row pinned and the side walls held per `walls`.
 pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) -> Lattice {
     let eps = 1e-9 * a;
     let periodic = walls == Walls::Periodic;

@@ -5,8 +5,9 @@
 
 use rapier2d_f64::math::Vector;
 
+/// A uniform cell grid over points, optionally periodic in x.
 #[derive(Debug, Clone, Default)]
-pub struct CellGrid {
+pub(crate) struct CellGrid {
     origin: Vector,
     cell: Vector,
     nx: usize,
@@ -20,7 +21,7 @@ pub struct CellGrid {
 
 impl CellGrid {
     /// Bins `points` into cells at least `min_cell` wide spanning their bounding box.
-    pub fn build(&mut self, points: &[Vector], min_cell: f64, period: Option<f64>) {
+    pub(crate) fn build(&mut self, points: &[Vector], min_cell: f64, period: Option<f64>) {
         let (mut lo, mut hi) = (Vector::splat(f64::INFINITY), Vector::splat(f64::NEG_INFINITY));
         for p in points {
             lo = lo.min(*p);
@@ -98,7 +99,7 @@ impl CellGrid {
 
     /// Calls `visit(i)` for every point that may lie within `radius` of `centre`
     /// (a superset: the caller tests the distance).
-    pub fn for_each_near(&self, centre: Vector, radius: f64, mut visit: impl FnMut(usize)) {
+    pub(crate) fn for_each_near(&self, centre: Vector, radius: f64, mut visit: impl FnMut(usize)) {
         if self.items.is_empty() {
             return;
         }

@@ -2,13 +2,13 @@
 
 mod grid;
 
-pub use grid::CellGrid;
+pub(crate) use grid::CellGrid;
 
 use rapier2d_f64::math::Vector;
 
 /// Minimum-image separation `b - a` for an optional period in x.
 #[inline(always)]
-pub fn separation(a: Vector, b: Vector, period: Option<f64>) -> Vector {
+pub(crate) fn separation(a: Vector, b: Vector, period: Option<f64>) -> Vector {
     let mut d = b - a;
     if let Some(p) = period {
         // Most pairs are already nearest images; `round` is a library call on baseline x86-64,

@@ -14,7 +14,7 @@ use crate::gel::Gel;
 
 /// Moves the beads one step; returns the largest displacement of the step and its bead (the
 /// first one, in index order, so the answer does not depend on threads).
-pub fn leapfrog_step(gel: &mut Gel, dt: f64) -> (f64, usize) {
+pub(crate) fn leapfrog_step(gel: &mut Gel, dt: f64) -> (f64, usize) {
     use rayon::prelude::*;
     let half = 0.5 * gel.damping * dt;
     let step = Coefficients { dt, keep: (1.0 - half) / (1.0 + half), kick: dt / (gel.mass * (1.0 + half)) };

@@ -3,5 +3,5 @@
 mod leapfrog;
 mod stability;
 
-pub use leapfrog::leapfrog_step;
-pub use stability::{power_iteration_rate, time_step_bound};
+pub(crate) use leapfrog::leapfrog_step;
+pub(crate) use stability::{power_iteration_rate, time_step_bound};

@@ -13,13 +13,13 @@ use crate::gel::Gel;
 use crate::util::SplitMix64;
 
 /// The leap-frog's largest stable time step for a summed omega_max^2 of `rate`.
-pub fn time_step_bound(rate: f64) -> f64 {
+pub(crate) fn time_step_bound(rate: f64) -> f64 {
     2.0 / rate.sqrt()
 }
 
 /// Estimated omega_max^2 of the bond network. Power iteration converges from below; the
 /// caller adds a margin.
-pub fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
+pub(crate) fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
     let blocks = bonds.linear_stiffness(&gel.pos);
     let n = gel.len();
     let mut rng = SplitMix64::new(0x5eed);

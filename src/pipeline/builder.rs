@@ -21,6 +21,7 @@ pub struct Relaxation {
     pub steps: u64,
     /// Largest force on a mobile bead at the end.
     pub residual_force: f64,
+    /// Whether the residual fell below `relax_tolerance` before `relax_max_steps`.
     pub converged: bool,
 }
 
@@ -32,19 +33,40 @@ pub enum BuildError {
         "K = {stiffness} is too soft for L = {bond_length}: the -(L/r)^6 term then has no stable rest \
          length and bonds collapse (K L^2 must exceed about 120)"
     )]
-    NoRestLength { stiffness: f64, bond_length: f64 },
+    NoRestLength {
+        /// K.
+        stiffness: f64,
+        /// L.
+        bond_length: f64,
+    },
     /// dt is above the stability bound of the stiffest terms.
     #[error(
         "dt = {dt} is above the leap-frog stability bound {bound:.5} of this gel and its cylinders \
          (2 / omega_max, omega_max^2 = {rate:.1}, the sum of every force term's bound; K = {stiffness}, \
          bead mass {bead_mass}): use dt <= {:.4}", 0.9 * bound
     )]
-    TimeStep { dt: f64, bound: f64, rate: f64, stiffness: f64, bead_mass: f64 },
+    TimeStep {
+        /// The time step asked for.
+        dt: f64,
+        /// The bound, 2 / omega_max.
+        bound: f64,
+        /// omega_max^2, the sum of every force term's bound.
+        rate: f64,
+        /// K.
+        stiffness: f64,
+        /// Mass of a bead.
+        bead_mass: f64,
+    },
     /// The stability bound is not a finite positive number.
     #[error(
         "the stability bound of this gel is {bound} (omega_max^2 = {rate}): the parameters are not physical"
     )]
-    NoBound { bound: f64, rate: f64 },
+    NoBound {
+        /// The bound, 2 / omega_max.
+        bound: f64,
+        /// omega_max^2.
+        rate: f64,
+    },
 }
 
 /// A simulation under construction.

@@ -8,8 +8,11 @@ use crate::gel::{LatticeKind, Walls};
 /// Everything a `Simulation` is built from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationParams {
+    /// The bead network.
     pub gel: GelParams,
+    /// The cylinders, in id order.
     pub cylinders: Vec<CylinderParams>,
+    /// Cylinder-cylinder contact.
     pub contact: ContactParams,
     /// Time step of the gel and of Rapier alike.
     pub dt: f64,
@@ -24,18 +27,23 @@ pub struct SimulationParams {
 /// The bead network (docs/model.md, "Gel").
 #[derive(Debug, Clone, PartialEq)]
 pub struct GelParams {
+    /// Lattice of the beads.
     pub lattice: LatticeKind,
+    /// Side walls (the bottom row is always pinned).
     pub walls: Walls,
     /// Spring constant K of every bond.
     pub stiffness: f64,
     /// L of the bond energy: spring rest length and the r^-6 scale.
     pub bond_length: f64,
+    /// Domain width W: beads fill 0 <= x <= W.
     pub width: f64,
+    /// Domain depth H: beads fill 0 <= y <= H; the top row is the free surface.
     pub depth: f64,
     /// Build at spacing L (pre-stressed) instead of the stress-free r0.
     pub prestressed: bool,
     /// Viscous damping b of every bead.
     pub damping: f64,
+    /// Mass of a bead.
     pub bead_mass: f64,
     /// Cutoff of the non-bonded -(L/r)^6 cohesion (length units), if it is on.
     pub cohesion_cutoff: Option<f64>,
@@ -54,18 +62,24 @@ pub struct CylinderParams {
     pub x: f64,
     /// Centre height above the relaxed surface at the start.
     pub height: f64,
+    /// Radius R.
     pub radius: f64,
+    /// Weight (force, applied as gravity in Rapier).
     pub weight: f64,
+    /// Inertial mass.
     pub mass: f64,
-    /// Gel-cylinder length scale and cutoff of the (sigma/r)^12 wall (length units).
+    /// Gel-cylinder length scale sigma of the (sigma/r)^12 wall (length units).
     pub sigma: f64,
+    /// Cutoff of that wall (length units; the energy is shifted to 0 there).
     pub cutoff: f64,
+    /// Friction between this cylinder and the gel.
     pub friction: Friction,
 }
 
 /// Cylinder-cylinder contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactParams {
+    /// Rapier's contacts or the soft pair.
     pub model: ContactModel,
     /// Coulomb coefficient of Rapier's contacts.
     pub friction: f64,
@@ -90,6 +104,7 @@ pub enum ContactModel {
 pub struct RunPlan {
     /// Simulated time to run, at most.
     pub duration: f64,
+    /// When to stop before `duration`.
     pub stop_when: StopWhen,
     /// Simulated time between output observations (rows of the CSV files).
     pub output_interval: f64,
@@ -101,6 +116,7 @@ pub struct RunPlan {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StopWhen {
+    /// Run for the whole duration.
     Never,
     /// Stop when all cylinders form one cluster.
     Coalesced,

@@ -13,24 +13,31 @@ use crate::error::RunError;
 
 /// The state at one output time, with forces evaluated at the same positions.
 pub struct Observation<'a> {
+    /// Simulated time.
     pub time: f64,
+    /// Steps taken since the simulation was built.
     pub step: u64,
+    /// Each cylinder's state, in id order.
     pub states: &'a [CylinderState],
     /// The gel's force on each cylinder.
     pub gel_force: &'a [Vector],
     /// Cluster label of each cylinder (0, 1, ... from the left).
     pub clusters: &'a [usize],
+    /// Number of clusters.
     pub cluster_count: usize,
     /// Edge-to-edge gaps between neighbours in x.
     pub gaps: &'a [f64],
+    /// The outcome so far (running, complete or arrested).
     pub outcome: Outcome,
-    /// Whether this is an output-interval time and/or a frame time.
+    /// Whether this is an output-interval time (rows of the CSV files).
     pub is_output: bool,
+    /// Whether this is a frame time (`frames.xyz`).
     pub is_frame: bool,
 }
 
 /// A hook called at every output interval (and frame); the run's writers are observers too.
 pub trait Observer {
+    /// Called at each output interval and frame time, with the state at that time.
     fn observe(&mut self, sim: &Simulation, obs: &Observation) -> Result<(), RunError>;
     /// Called once after the last observation.
     fn finish(&mut self, _sim: &Simulation, _report: &RunReport) -> Result<(), RunError> {
@@ -38,30 +45,46 @@ pub trait Observer {
     }
 }
 
+/// Why a run stopped (`stopped_because` in summary.json).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StopReason {
+    /// It ran for its whole duration.
     Duration,
+    /// All cylinders formed one cluster (`stop_when = "coalesced"` or `"decided"`).
     Coalesced,
+    /// The outcome was decided as an arrest (`stop_when = "decided"`).
     Arrested,
 }
 
 /// What a finished run reports (summary.json holds it).
 #[derive(Debug, Clone, Serialize)]
 pub struct RunReport {
+    /// The outcome at the end: complete, arrested or running.
     pub outcome: Outcome,
+    /// Why the run stopped.
     pub stopped_because: StopReason,
     /// Time the outcome was reached (complete: when one cluster formed; arrested: when every
     /// cylinder was first held with the gel at rest), if it was.
     pub outcome_time: Option<f64>,
+    /// Steps taken by this run.
     pub steps: u64,
+    /// Simulated time at the end.
     pub simulated_time: f64,
+    /// Wall-clock time of the run loop, in seconds.
     pub wall_seconds: f64,
+    /// Steps per wall-clock second.
     pub steps_per_second: f64,
+    /// Bead-steps per wall-clock second (steps per second times the number of beads).
     pub bead_steps_per_second: f64,
+    /// Cluster label of each cylinder at the end (0, 1, ... from the left).
     pub clusters: Vec<usize>,
+    /// Number of clusters at the end.
     pub cluster_count: usize,
+    /// Edge-to-edge gaps between neighbours in x at the end (with periodic walls the last is
+    /// across the seam).
     pub final_gaps: Vec<f64>,
+    /// Each cylinder's centre x at the end, in id order.
     pub final_x: Vec<f64>,
     /// Arrested runs: the largest fraction of static friction any cylinder uses to stay put
     /// (how close the arrest is to breaking; 1 would be the point of slipping).

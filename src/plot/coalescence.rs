@@ -7,8 +7,11 @@ use plotters::prelude::*;
 use super::figure::{axis_label, bounds, caption, err, legend, padded, tick_label, DrawResult, Figure};
 use crate::analysis::coalescence::CoalescenceLaw;
 
+/// Fig. 2D of one run.
 pub struct CoalescenceFigure<'a> {
+    /// The measured law.
     pub law: &'a CoalescenceLaw,
+    /// The figure's caption.
     pub title: String,
 }
 

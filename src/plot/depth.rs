@@ -8,8 +8,11 @@ use plotters::prelude::*;
 use super::figure::{axis_label, bounds, caption, err, legend, padded, tick_label, DrawResult, Figure};
 use crate::analysis::depth::DepthVsGap;
 
+/// Fig. 2C of one run.
 pub struct DepthFigure<'a> {
+    /// The measured series.
     pub depth: &'a DepthVsGap,
+    /// The figure's caption.
     pub title: String,
 }
 

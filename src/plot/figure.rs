@@ -7,9 +7,12 @@ use std::path::{Path, PathBuf};
 
 use super::{init_fonts, FONT};
 
+/// What drawing a figure returns: the error as text.
 pub type DrawResult = Result<(), String>;
 
+/// A figure that draws itself on any plotters backend (`save` writes PNG and SVG).
 pub trait Figure {
+    /// Draws the figure on `root`.
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
 }
 
@@ -33,39 +36,44 @@ pub fn save<F: Figure>(fig: &F, stem: &Path, size: (u32, u32)) -> Result<Vec<Pat
     Ok(vec![png, svg])
 }
 
-pub fn err<E: std::fmt::Display>(e: E) -> String {
+/// A plotters error as text.
+pub(crate) fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
-/// Text styles, sized to stay readable when a 1200-pixel figure is shown half size.
-pub fn caption() -> TextStyle<'static> {
+/// Text style of captions. The text styles are sized to stay readable when a 1200-pixel
+/// figure is shown half size.
+pub(crate) fn caption() -> TextStyle<'static> {
     (FONT, 34).into_font().into()
 }
-pub fn axis_label() -> TextStyle<'static> {
+/// Text style of axis labels.
+pub(crate) fn axis_label() -> TextStyle<'static> {
     (FONT, 28).into_font().into()
 }
-pub fn tick_label() -> TextStyle<'static> {
+/// Text style of tick labels.
+pub(crate) fn tick_label() -> TextStyle<'static> {
     (FONT, 22).into_font().into()
 }
-pub fn legend_font() -> TextStyle<'static> {
+/// Text style of legends.
+pub(crate) fn legend_font() -> TextStyle<'static> {
     (FONT, 22).into_font().into()
 }
 
 /// A range padded by 5 % on each side (and widened when empty).
-pub fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
+pub(crate) fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
     let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
     (lo - 0.05 * span)..(hi + 0.05 * span)
 }
 
 /// min and max of an iterator of finite values.
-pub fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
+pub(crate) fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)))
 }
 
 /// Colours of several series, distinguishable in print.
-pub fn series_colour(i: usize) -> RGBColor {
+pub(crate) fn series_colour(i: usize) -> RGBColor {
     const C: [RGBColor; 8] = [
         RGBColor(31, 119, 180),
         RGBColor(214, 39, 40),
@@ -80,7 +88,7 @@ pub fn series_colour(i: usize) -> RGBColor {
 }
 
 /// Draws the legend box of a chart in the given corner.
-pub fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     position: SeriesLabelPosition,
 ) -> DrawResult {

@@ -9,10 +9,13 @@ use super::init_fonts;
 use super::snapshot::Snapshot;
 use crate::analysis::frames::FrameReader;
 
+/// How a movie is rendered.
 pub struct MovieOptions {
+    /// Width in pixels (the height follows from the view, at equal scales).
     pub width: u32,
     /// At most this many frames (evenly spaced; the last frame is always kept).
     pub max_frames: usize,
+    /// Delay between frames, in milliseconds.
     pub frame_delay_ms: u32,
 }
 

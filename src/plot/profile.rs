@@ -7,8 +7,11 @@ use plotters::prelude::*;
 use super::figure::{axis_label, bounds, caption, err, legend, padded, tick_label, DrawResult, Figure};
 use crate::analysis::profile::ProfileAnalysis;
 
+/// Fig. 2B of one profile.
 pub struct ProfileFigure<'a> {
+    /// The analysed profile.
     pub profile: &'a ProfileAnalysis,
+    /// The figure's caption.
     pub title: String,
 }
 

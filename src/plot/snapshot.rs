@@ -9,13 +9,17 @@ use super::figure::{axis_label, caption, err, tick_label, DrawResult, Figure};
 use super::FONT;
 use crate::analysis::frames::Frame;
 
+/// A snapshot of one frame.
 pub struct Snapshot<'a> {
+    /// The frame drawn.
     pub frame: &'a Frame,
+    /// The figure's caption.
     pub title: String,
     /// |dy| that maps to full colour (fixed over a movie so colours compare between frames).
     pub dy_scale: f64,
-    /// Shown region of the plane.
+    /// Shown range of x.
     pub x_range: (f64, f64),
+    /// Shown range of y.
     pub y_range: (f64, f64),
 }
 
@@ -53,7 +57,7 @@ impl<'a> Snapshot<'a> {
 }
 
 /// Diverging colour: blue for v = -1, white for 0, red for +1.
-pub fn diverging(v: f64) -> RGBColor {
+pub(crate) fn diverging(v: f64) -> RGBColor {
     let v = v.clamp(-1.0, 1.0);
     let mix = |a: f64, b: f64, t: f64| (a + (b - a) * t).round() as u8;
     if v < 0.0 {

@@ -9,8 +9,11 @@ use super::figure::{
 };
 use crate::analysis::history::ClusterHistory;
 
+/// Fig. 3 of one run.
 pub struct SpacetimeFigure<'a> {
+    /// The run's cluster history (its `spacetime` series).
     pub history: &'a ClusterHistory,
+    /// The figure's caption.
     pub title: String,
 }
 

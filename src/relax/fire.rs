@@ -11,16 +11,23 @@
 /// which needed half the steps of 0.25 on our gels.
 #[derive(Debug, Clone, Copy)]
 pub struct FireParams {
+    /// Initial MD time step.
     pub dt_start: f64,
+    /// Largest MD time step (below the stability bound of the stiffest mode).
     pub dt_max: f64,
     /// Steps with F.v > 0 before dt may grow.
     pub n_min: u32,
+    /// Factor dt grows by after `n_min` steps with F.v > 0.
     pub f_inc: f64,
+    /// Factor dt shrinks by when F.v <= 0.
     pub f_dec: f64,
+    /// Initial (and reset) weight of the force direction in the velocity mix.
     pub alpha_start: f64,
+    /// Factor alpha shrinks by while dt grows.
     pub f_alpha: f64,
-    /// No dt decrease during the first steps (FIRE 2.0), and never below dt_min.
+    /// No dt decrease during the first this many steps (FIRE 2.0).
     pub n_delay: u64,
+    /// dt never shrinks below this.
     pub dt_min: f64,
 }
 
@@ -44,15 +51,19 @@ impl FireParams {
 /// The minimiser's state between steps.
 #[derive(Debug, Clone)]
 pub struct Fire {
+    /// The parameters.
     pub params: FireParams,
+    /// The current MD time step.
     pub dt: f64,
     alpha: f64,
     positive_steps: u32,
     steps: u64,
+    /// Velocity of each degree of freedom.
     pub vel: Vec<f64>,
 }
 
 impl Fire {
+    /// A minimiser at rest for `dofs` degrees of freedom.
     pub fn new(params: FireParams, dofs: usize) -> Self {
         Self {
             params,

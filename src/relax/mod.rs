@@ -26,10 +26,12 @@ use crate::force::Mode;
 use crate::Simulation;
 use fire::{Fire, FireParams};
 
+/// When the minimisation stops.
 #[derive(Debug, Clone, Copy)]
 pub struct RelaxOptions {
     /// Converged when every free force component is below this.
     pub force_tolerance: f64,
+    /// ...or after this many FIRE steps.
     pub max_steps: u64,
 }
 
@@ -39,15 +41,20 @@ impl Default for RelaxOptions {
     }
 }
 
+/// What a minimisation did (written under `relax` in summary.json).
 #[derive(Debug, Clone, Serialize)]
 pub struct RelaxReport {
+    /// Whether the residual fell below `force_tolerance`.
     pub converged: bool,
+    /// FIRE steps taken.
     pub steps: u64,
     /// Largest free force component at the end.
     pub residual_force: f64,
+    /// The tolerance it ran to.
     pub force_tolerance: f64,
     /// Total energy of the minimum (gel + coupling + contact + weights' potential).
     pub energy: f64,
+    /// Wall-clock time, in seconds.
     pub wall_seconds: f64,
 }
 

@@ -11,33 +11,43 @@ use crate::analysis::profile::ProfileAnalysis;
 /// The parameters a figure of the paper states (R, K, rho).
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct PaperGel {
+    /// Cylinder radius R.
     pub radius: f64,
+    /// Bond stiffness K.
     pub stiffness: f64,
+    /// Cylinder density rho.
     pub density: f64,
 }
 
 /// Lc of the Fig. 2B simulation.
 pub const LC_FIG2B: f64 = 7.23;
+/// The parameters of Fig. 2.
 pub const FIG2_GEL: PaperGel = PaperGel { radius: 3.0, stiffness: 2000.0, density: 0.35 };
 /// Lc the paper states for the five-cylinder simulation of Fig. 3.
 pub const LC_FIG3: f64 = 10.03;
+/// The parameters of Fig. 3.
 pub const FIG3_GEL: PaperGel = PaperGel { radius: 3.0, stiffness: 500.0, density: 0.25 };
 /// The tau of the Fig. 2C fit (not defined in the paper).
 pub const TAU_FIG2C: f64 = 14.59;
-/// The experiment's Lc (mm) and its gel's shear modulus (Pa).
+/// The experiment's Lc, in mm.
 pub const LC_EXPERIMENT_MM: f64 = 2.25;
+/// The shear modulus of the experiment's gel, in Pa.
 pub const MU_EXPERIMENT_PA: f64 = 18.0;
 
 /// A model value against a reference value.
 #[derive(Debug, Clone, Serialize)]
 pub struct Comparison {
+    /// What is compared.
     pub quantity: String,
+    /// The model's value.
     pub model: f64,
+    /// The reference value (the paper's, or another run's).
     pub reference: f64,
     /// 100 (model / reference - 1).
     pub difference_percent: f64,
-    /// The tolerance, in % of the reference, and what it is.
+    /// The tolerance, in % of the reference.
     pub tolerance_percent: f64,
+    /// What the tolerance is.
     pub tolerance_from: String,
     /// The candidates the tolerance is the larger of (e.g. 3 standard errors, a window spread).
     pub tolerance_parts: Vec<f64>,
@@ -87,8 +97,11 @@ impl Comparison {
 /// An absolute tolerance, the larger of `parts`, and a sentence saying what it is.
 #[derive(Debug, Clone)]
 pub struct Tolerance {
+    /// The tolerance (absolute, in the reference's units).
     pub value: f64,
+    /// What it is.
     pub from: String,
+    /// The candidates it is the larger of.
     pub parts: Vec<f64>,
 }
 
@@ -135,6 +148,7 @@ pub struct Comparisons {
     pub slope_ratio: Option<Comparison>,
 }
 
+/// Every comparison REPORT.md makes, from the reproduction.
 pub fn comparisons(r: &Reproduction) -> Comparisons {
     let single = &r.single.analysis.reference.profile;
     let five = &r.five.analysis.reference.profile;

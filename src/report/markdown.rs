@@ -68,6 +68,7 @@ fn same_geometry(a: &Scenario, b: &Scenario) -> bool {
         && a.cylinders.radius == b.cylinders.radius
 }
 
+/// The text of REPORT.md.
 pub fn report(r: &Reproduction) -> String {
     let mut o = String::new();
     let cmp = comparisons(r);

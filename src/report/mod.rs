@@ -25,16 +25,22 @@ use crate::plot::figures::draw_for_run;
 use crate::Scenario;
 use studies::Reproduction;
 
-/// The bundled scenarios `reproduce` runs: Fig. 2B, Figs. 2C-2D and Movie 4, Fig. 3, Movie 6
-/// and Movie 5 (the sensitivity study varies the first two).
+/// Fig. 2B (the sensitivity study varies it and `PAIR`).
 pub const SINGLE: &str = "single.toml";
+/// Figs. 2C-2D and Movie 4.
 pub const PAIR: &str = "pair.toml";
+/// Fig. 3.
 pub const FIVE: &str = "five.toml";
+/// Movie 6.
 pub const COMPLETE: &str = "complete.toml";
+/// Movie 5.
 pub const ARRESTED: &str = "arrested.toml";
+/// The bundled scenarios `reproduce` runs.
 pub const SCENARIOS: [&str; 5] = [SINGLE, PAIR, FIVE, COMPLETE, ARRESTED];
 
+/// Where and how `reproduce` runs.
 pub struct ReproduceOptions {
+    /// The report folder.
     pub out: PathBuf,
     /// Reduced version: sensitivity pairs at gap 4 instead of 10.
     pub quick: bool,
@@ -45,7 +51,9 @@ pub struct ReproduceOptions {
 /// One run and its analysis.
 #[derive(Debug, Clone, Serialize)]
 pub struct Study {
+    /// The study's name (its folder under `runs/`).
     pub name: String,
+    /// Its run folder.
     pub dir: PathBuf,
     /// The scenario as run (file plus overrides, every default filled in).
     pub scenario: Scenario,
@@ -55,9 +63,11 @@ pub struct Study {
     pub relaxation_steps: u64,
     /// Steps of the run itself.
     pub steps: u64,
+    /// The run folder's analysis.
     pub analysis: Analysis,
-    /// Wall time of the run loop (RunReport), and of the whole study (run, files, analysis).
+    /// Wall time of the run loop (RunReport), in seconds.
     pub run_wall_seconds: f64,
+    /// Wall time of the whole study (run, files, analysis, figures), in seconds.
     pub wall_seconds: f64,
     /// Figures copied into the report's figures/ folder (paths relative to the report).
     pub figures: Vec<String>,

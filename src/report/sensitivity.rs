@@ -14,8 +14,11 @@ use crate::scenario::{LatticeKind, Walls};
 
 /// One variant: a label and the `--set` overrides that make it.
 pub struct Variant {
+    /// The parameter varied (the table's first column).
     pub parameter: &'static str,
+    /// Its value in this variant.
     pub value: &'static str,
+    /// The `--set` overrides that make it.
     pub sets: &'static [&'static str],
 }
 
@@ -43,20 +46,30 @@ pub const VARIANTS: &[Variant] = &[
 /// than pair.toml allows.
 pub const PAIR_DURATION: f64 = 10_000.0;
 
+/// One row of the sensitivity table: a variant's single- and two-cylinder runs measured.
 #[derive(Debug, Clone, Serialize)]
 pub struct SensitivityRow {
+    /// The parameter varied.
     pub parameter: String,
+    /// Its value (for the defaults row, the defaults described).
     pub value: String,
-    /// Gel depth H, width W and stiffness K of the variant (from its scenario).
+    /// Gel depth H of the variant (from its scenario).
     pub depth: f64,
+    /// Gel width W.
     pub width: f64,
+    /// Stiffness K.
     pub stiffness: f64,
+    /// Lc of the single-cylinder profile.
     pub lc: f64,
+    /// Its standard error.
     pub lc_se: f64,
     /// Lc over the alternative fit windows (docs/analysis.md).
     pub lc_window_range: [f64; 2],
+    /// A of the single-cylinder profile.
     pub amplitude: f64,
+    /// R^2 of that fit.
     pub r_squared: f64,
+    /// Settling depth of the single cylinder.
     pub settling_depth: f64,
     /// Gel-only relaxation steps before loading (> 0: the lattice as built is pre-stressed).
     pub relaxation_steps: u64,
@@ -64,10 +77,13 @@ pub struct SensitivityRow {
     pub single_duration: f64,
     /// Time for two cylinders at the study's gap to touch (None if they did not).
     pub coalescence_time: Option<f64>,
+    /// The pair's initial edge-to-edge gap (`study_gap`).
     pub gap: f64,
-    /// Gap and time at the end of the pair run (the pair may also drift apart).
+    /// Gap at the end of the pair run (the pair may also drift apart).
     pub final_gap: f64,
+    /// Last output time of the pair run.
     pub final_time: f64,
+    /// The pair run's duration (`PAIR_DURATION`).
     pub pair_duration: f64,
 }
 
@@ -106,6 +122,7 @@ fn describe(s: &Study) -> String {
     )
 }
 
+/// Runs every variant (a single-cylinder run and a pair at `study_gap`) and measures it.
 pub fn sensitivity(
     opts: &ReproduceOptions,
     log: &mut dyn FnMut(&str),
@@ -149,8 +166,11 @@ pub fn sensitivity(
 /// One variant's change of Lc from the defaults.
 #[derive(Debug, Clone, Serialize)]
 pub struct LcChange {
+    /// The parameter varied.
     pub parameter: String,
+    /// Its value.
     pub value: String,
+    /// The variant's Lc.
     pub lc: f64,
     /// 100 (Lc / Lc_defaults - 1).
     pub percent: f64,
@@ -161,7 +181,9 @@ pub struct LcChange {
 /// What the stiffness row says: how K moves the dent's depth and its range.
 #[derive(Debug, Clone, Serialize)]
 pub struct StiffnessEffect {
+    /// K of the defaults.
     pub stiffness_defaults: f64,
+    /// K of the stiffness row.
     pub stiffness: f64,
     /// settling depth / the defaults' settling depth.
     pub depth_ratio: f64,
@@ -186,10 +208,13 @@ pub struct SensitivityFindings {
     /// The depth H at which this model's Lc would be the paper's Fig. 2B value: linear in the
     /// (H, Lc) rows, between the two that bracket it, else from the nearest two.
     pub depth_for_paper_lc: Option<f64>,
+    /// No two rows bracket the paper's Lc: `depth_for_paper_lc` is extrapolated.
     pub depth_for_paper_lc_extrapolated: bool,
+    /// What the row that changes K says, if there is one.
     pub stiffness: Option<StiffnessEffect>,
 }
 
+/// Reads the findings off the rows (the first row is the defaults).
 pub fn findings(rows: &[SensitivityRow]) -> SensitivityFindings {
     let Some(base) = rows.first() else {
         return SensitivityFindings {

@@ -22,39 +22,60 @@ pub const MATCH_TOLERANCE: f64 = 1e-5;
 /// FIRE against the damped dynamics of single.toml.
 #[derive(Debug, Clone, Serialize)]
 pub struct RelaxCheck {
+    /// FIRE steps taken.
     pub fire_steps: u64,
+    /// FIRE's wall time, in seconds.
     pub fire_wall: f64,
+    /// Whether FIRE converged.
     pub fire_converged: bool,
     /// FIRE stops when every free force component is below this.
     pub fire_force_tolerance: f64,
+    /// Steps of the single.toml run.
     pub dynamics_steps: u64,
+    /// Wall time of its run loop, in seconds.
     pub dynamics_wall: f64,
     /// The first output step of the single.toml run at which its profile is within
     /// `MATCH_TOLERANCE` of FIRE's (None if it never is); outputs come every
     /// `dynamics_output_steps` steps, so this is counted to that resolution.
     pub dynamics_steps_to_match: Option<u64>,
+    /// Steps between its output times.
     pub dynamics_output_steps: u64,
+    /// The `MATCH_TOLERANCE` used.
     pub match_tolerance: f64,
     /// max |xi_FIRE - xi_dynamics| / max |xi| over the top row at the end of the run.
     pub max_rel_diff: f64,
+    /// Lc of FIRE's profile.
     pub lc_fire: f64,
+    /// Its standard error.
     pub lc_fire_se: f64,
+    /// Lc of the dynamics' profile at the end of the run.
     pub lc_dynamics: f64,
+    /// Its standard error.
     pub lc_dynamics_se: f64,
 }
 
+/// Every study of `reproduce` (reproduction.json holds it).
 #[derive(Debug, Clone, Serialize)]
 pub struct Reproduction {
+    /// Whether this is the reduced `--quick` version.
     pub quick: bool,
+    /// Fig. 2B: single.toml.
     pub single: Study,
+    /// Figs. 2C, 2D and Movie 4: pair.toml.
     pub pair: Study,
+    /// Fig. 3: five.toml.
     pub five: Study,
+    /// Movie 6: complete.toml.
     pub complete: Study,
+    /// Movie 5: arrested.toml.
     pub arrested: Study,
+    /// FIRE against the dynamics of single.toml.
     pub relax: RelaxCheck,
+    /// The sensitivity table, the defaults first.
     pub sensitivity: Vec<SensitivityRow>,
     /// (caption, path relative to the report) of each movie.
     pub movies: Vec<(String, String)>,
+    /// Wall time of the whole reproduction, in seconds.
     pub wall_seconds: f64,
 }
 
@@ -62,6 +83,7 @@ fn frames_every(interval: f64) -> Vec<String> {
     vec!["output.frames=true".into(), format!("output.frame_interval={interval}")]
 }
 
+/// Runs every study into `opts.out` (runs, figures, movies), logging each step with `log`.
 pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<Reproduction, String> {
     let started = Instant::now();
     std::fs::create_dir_all(opts.out.join("movies")).map_err(|e| format!("{}: {e}", opts.out.display()))?;

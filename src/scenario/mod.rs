@@ -32,10 +32,13 @@ pub struct Scenario {
     /// The file the scenario came from (for messages; not part of the schema).
     #[serde(skip)]
     pub origin: PathBuf,
+    /// `[gel]`: the bead network.
     pub gel: GelConfig,
+    /// `[cylinders]`: the cylinders and where they are placed.
     pub cylinders: CylindersConfig,
     /// Friction between a cylinder and the gel (docs/friction.md): `model` and its keys.
     pub friction: FrictionTable,
+    /// `[run]`: time step, duration, stop condition.
     pub run: RunConfig,
     /// The run folder's writers (`interval`, and each writer's keys: docs/architecture.md).
     pub output: OutputTable,
@@ -69,6 +72,7 @@ pub struct GelConfig {
     pub width: f64,
     /// Domain depth H: beads fill 0 <= y <= H; the top row is the free surface.
     pub depth: f64,
+    /// Lattice of the beads: triangular (6 neighbours) or square (4 and the diagonals).
     pub lattice: LatticeKind,
     /// Side walls: pinned | roller | free | periodic. The bottom row is always pinned.
     pub walls: Walls,
@@ -76,6 +80,7 @@ pub struct GelConfig {
     pub prestressed: bool,
     /// Viscous damping b of every bead (eq. 4).
     pub damping: f64,
+    /// Mass of a bead.
     pub bead_mass: f64,
     /// Non-bonded cohesion -(L/r)^6 (the surface-tension term T of eq. 1).
     pub cohesion: bool,
@@ -118,9 +123,11 @@ pub struct CylindersConfig {
     pub count: Option<usize>,
     /// Edge-to-edge gap between neighbours in that row.
     pub gap: f64,
+    /// Radius R (the contact radius in Rapier; the weight scale of eq. 6).
     pub radius: f64,
     /// rho of eq. 6: the weight is rho g R^2 unless `weight` is set.
     pub density: f64,
+    /// g of eq. 6.
     pub g: f64,
     /// Weight given directly (overrides density * g * radius^2).
     pub weight: Option<f64>,
@@ -130,6 +137,7 @@ pub struct CylindersConfig {
     pub sigma_factor: f64,
     /// Gel-cylinder cutoff, in units of sigma.
     pub cutoff_factor: f64,
+    /// Cylinder-cylinder contact: Rapier's contacts or the paper's soft (2R/r)^12 pair.
     pub contact: ContactModel,
     /// Coulomb friction coefficient of cylinder-cylinder contacts (Rapier).
     pub contact_friction: f64,
@@ -169,15 +177,21 @@ impl Default for CylindersConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct CylinderEntry {
+    /// Centre x.
     pub x: f64,
+    /// Initial height of the centre above the relaxed surface.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub height: Option<f64>,
+    /// Radius R.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
+    /// rho of eq. 6.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub density: Option<f64>,
+    /// Weight, given directly (overrides rho g R^2).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub weight: Option<f64>,
+    /// Inertial mass.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,
     /// Friction of this cylinder, over the `[friction]` table.
@@ -185,12 +199,15 @@ pub struct CylinderEntry {
     pub friction: Option<FrictionTable>,
 }
 
+/// `[run]`: time stepping, how long to run and when to stop.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunConfig {
+    /// Time step of the gel and of Rapier alike.
     pub dt: f64,
     /// Simulated time to run (at most; see stop_when).
     pub duration: f64,
+    /// When to stop before `duration`: never, once coalesced, or once the outcome is decided.
     pub stop_when: StopWhen,
     /// Two cylinders whose gap is below this are in one cluster; default 0.05 (rapier), 2.5 (soft).
     pub cluster_gap: Option<f64>,
@@ -220,14 +237,20 @@ impl Default for RunConfig {
 /// A cylinder with every property resolved.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CylinderSpec {
+    /// Centre x at the start (jitter included).
     pub x: f64,
+    /// Initial height of the centre above the relaxed surface.
     pub height: f64,
+    /// Radius R.
     pub radius: f64,
+    /// Weight: rho g R^2, or as given.
     pub weight: f64,
+    /// Inertial mass.
     pub mass: f64,
-    /// The gel-cylinder length scale, `sigma_factor` R, and the wall's cutoff, `cutoff_factor`
-    /// sigma: the one place these are computed.
+    /// The gel-cylinder length scale, `sigma_factor` R (this and `cutoff` are computed here
+    /// only).
     pub sigma: f64,
+    /// The gel-cylinder wall's cutoff, `cutoff_factor` sigma.
     pub cutoff: f64,
     /// Its whole friction table (`[friction]`, with its own table over it).
     pub friction: FrictionTable,
@@ -384,6 +407,7 @@ impl Scenario {
         s
     }
 
+    /// The scenario as TOML text.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario serialises")
     }

@@ -5,7 +5,9 @@
 /// One swept scenario key and its values (TOML literals, e.g. `4`, `0.005`, `coulomb`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
+    /// The dotted scenario key, e.g. `cylinders.gap`.
     pub key: String,
+    /// Its values, as TOML text.
     pub values: Vec<String>,
 }
 
@@ -14,6 +16,7 @@ pub struct Axis {
 pub const MAX_POINTS: usize = 10_000;
 
 impl Axis {
+    /// Parses `KEY=START:STOP:STEP` (inclusive) or `KEY=V1,V2,...`.
     pub fn parse(spec: &str) -> Result<Axis, String> {
         let (key, raw) = spec
             .split_once('=')

@@ -19,35 +19,51 @@ use crate::{Scenario, Simulation};
 /// One grid point: its values (one per axis), its folder and its scenario.
 #[derive(Debug, Clone)]
 pub struct Point {
+    /// Index in grid order.
     pub index: usize,
+    /// One value per axis.
     pub values: Vec<String>,
+    /// Its run folder.
     pub dir: PathBuf,
+    /// Its scenario, with the point's values applied.
     pub scenario: Scenario,
 }
 
 /// One row of sweep.csv, read back from the point's summary.json.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
+    /// Index of the point in grid order.
     pub index: usize,
+    /// The point's values, one per axis.
     pub values: Vec<String>,
     /// `finished` or `failed`.
     pub status: String,
     /// `complete`, `arrested` or `running` (empty when failed).
     pub outcome: String,
+    /// Why the run stopped (summary.json; empty when failed).
     pub stopped_because: String,
+    /// Number of clusters at the end.
     pub cluster_count: Option<u64>,
+    /// When the outcome was reached.
     pub outcome_time: Option<f64>,
+    /// Simulated time at the end.
     pub simulated_time: Option<f64>,
+    /// Gaps between neighbours at the end.
     pub final_gaps: Vec<f64>,
+    /// The error of a failed run.
     pub error: Option<String>,
+    /// The point's folder name (inside the sweep folder).
     pub folder: String,
 }
 
 /// What happened to the points of one invocation.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Tally {
+    /// Points run and finished.
     pub ran: usize,
+    /// Points already done, not run again.
     pub skipped: usize,
+    /// Points run that failed.
     pub failed: usize,
 }
 
@@ -182,7 +198,7 @@ fn folder_of(p: &Point) -> String {
 }
 
 /// The row of a point from its summary.json, if there is one.
-pub fn read_row(p: &Point) -> Option<Row> {
+pub(crate) fn read_row(p: &Point) -> Option<Row> {
     let text = std::fs::read_to_string(p.dir.join("summary.json")).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     let s = |k: &str| v.get(k).and_then(|x| x.as_str()).unwrap_or_default().to_string();

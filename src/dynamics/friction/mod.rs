@@ -43,8 +43,11 @@ use crate::geometry::separation;
 
 /// What a friction model may look at.
 pub struct FrictionInput<'a> {
+    /// The cylinder's state at the start of this step.
     pub state: &'a CylinderState,
+    /// The cylinder's mass.
     pub mass: f64,
+    /// The cylinder's radius R.
     pub radius: f64,
     /// Sum of the gel's (normal) forces on the cylinder this step.
     pub gel_force: Vector,
@@ -54,10 +57,13 @@ pub struct FrictionInput<'a> {
     pub driving_force: Vector,
     /// Beads within the cylinder's cutoff, with their forces on it.
     pub contacts: &'a [Contact],
+    /// Every bead's position (indexed by `Contact::bead`).
     pub bead_pos: &'a [Vector],
+    /// Every bead's velocity (the leap-frog's v(n - 1/2)).
     pub bead_vel: &'a [Vector],
     /// Period of the gel in x, if its walls are periodic (for bead-to-centre vectors).
     pub period: Option<f64>,
+    /// The time step.
     pub dt: f64,
 }
 
@@ -76,7 +82,9 @@ impl FrictionInput<'_> {
 /// Force and torque on the cylinder.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct FrictionOutput {
+    /// Friction force on the cylinder.
     pub force: Vector,
+    /// Friction torque on the cylinder (counter-clockwise positive).
     pub torque: f64,
     /// Static friction holds: the cylinder's tangential (x) velocity is set to zero before the
     /// step. The impulse that does it removes kinetic energy and is within mu_s N dt; `force`
@@ -103,7 +111,9 @@ impl FrictionOutput {
     }
 }
 
+/// A friction law between one cylinder and the gel (one instance per cylinder; it may hold state).
 pub trait FrictionModel: Send {
+    /// The model's TOML name (`viscous`, `coulomb`, ...).
     fn name(&self) -> &'static str;
     /// Friction on one cylinder; reactions on beads (if any) go to `bead_reactions`.
     fn apply(&mut self, input: &FrictionInput, bead_reactions: &mut Vec<(u32, Vector)>) -> FrictionOutput;
@@ -133,10 +143,13 @@ pub trait FrictionParams: PluginParams + 'static {
 /// What the checks of a model may need: the cylinder it acts on and the time step.
 #[derive(Debug, Clone, Copy)]
 pub struct FrictionContext {
+    /// The cylinder's mass.
     pub mass: f64,
+    /// The cylinder's radius R.
     pub radius: f64,
     /// The gel-cylinder length scale sigma (where the touching beads sit).
     pub sigma: f64,
+    /// The time step.
     pub dt: f64,
 }
 
@@ -150,7 +163,9 @@ impl FrictionContext {
 /// A bad value of one key of a friction table: the key and what was expected.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KeyProblem {
+    /// The key (`zeta`, `mu_static`, ...).
     pub key: String,
+    /// What is wrong and what was expected.
     pub message: String,
 }
 
@@ -234,6 +249,7 @@ friction_models! {
 /// A cylinder's friction: a model, with rolling resistance on top when `rolling > 0`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Friction {
+    /// The model and its parameters.
     pub model: FrictionConfig,
     /// Rolling-resistance coefficient (torque -rolling omega), 0 for none.
     pub rolling: f64,
@@ -260,7 +276,7 @@ impl Friction {
 /// Load-weighted mean distance from a cylinder's centre to the beads it touches: the radius
 /// it rolls on (close to sigma = 2R at the default load, not R: the (sigma/r)^12 wall holds
 /// the beads there; 5.96 for R = 3 in docs/friction.md).
-pub fn contact_radius(input: &FrictionInput) -> Option<f64> {
+pub(crate) fn contact_radius(input: &FrictionInput) -> Option<f64> {
     let (mut load, mut moment) = (0.0, 0.0);
     for c in input.contacts {
         let f = c.force_on_cylinder.length();

@@ -5,8 +5,12 @@ use rapier2d_f64::math::Vector;
 
 use super::{FrictionInput, FrictionModel, FrictionOutput};
 
+/// Rolling resistance on top of another model: its output, with the torque -coefficient omega
+/// added.
 pub struct Rolling {
+    /// The model it wraps.
     pub inner: Box<dyn FrictionModel>,
+    /// c of the torque -c omega (`friction.rolling`).
     pub coefficient: f64,
 }
 
