@@ -1,20 +1,28 @@
 //! cheerios: the elastic Cheerios effect, simulated. Heavy rigid cylinders (Rapier bodies) sink
 //! into a bead-network gel (ours), and the dents they make pull their neighbours in.
 //!
-//! Layout, after Rapier and LAMMPS:
-//! - `scenario`: the TOML schema, every default, overrides and validation;
-//! - `gel`: the particle system (flat arrays) and its lattice;
-//! - `force`: force terms (bond, cohesion, gel-cylinder coupling, soft cylinder contact);
+//! Layout, after Rapier and LAMMPS (the layers and a step's data flow: docs/architecture.md):
+//! - `scenario`: the input: the TOML schema, every default, overrides, validation, and the one
+//!   conversion into the engine's parameters;
+//! - `gel`: the particle system (the beads' arrays behind accessors) and its lattice;
+//! - `force`: force terms (bond, cohesion, gravity, gel-cylinder coupling, soft cylinder
+//!   contact) and `ForceField`, all of them built and evaluated in one place;
 //! - `integrate`: the gel's damped leap-frog and its stability bound (crate-internal);
-//! - `dynamics`: the cylinders in Rapier and the friction models;
-//! - `pipeline`: `Simulation`, its step as named stages, and the run loop with observers;
+//! - `dynamics`: the cylinders in Rapier and the friction models (one file each);
+//! - `pipeline`: the engine's parameters, `SimulationBuilder`, `Simulation` with its step as
+//!   named stages, and the run loop with observers;
+//! - `compute`: observables (surface profile, gaps, clusters, outcome, predicted contacts);
+//! - `dump`: the writers of the run folder (CSV, extended XYZ; one file each);
+//! - `output`: the run folder itself (`scenario.toml`, `summary.json`);
 //! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3);
-//! - `compute`: observables (surface profile, gaps, clusters, outcome);
+//! - `lone`: the lone-cylinder reference a many-cylinder analysis needs, made by running;
+//! - `relax`: static equilibria by FIRE energy minimisation on the same force field;
+//! - `plot`: figures and movies;
 //! - `report`: `cheerios reproduce`, every simulated result of the paper and REPORT.md;
-//! - `relax`: static equilibria by FIRE energy minimisation;
-//! - `dump`: writers of the run folder (CSV, extended XYZ, JSON);
-//! - `output`: the run folder itself;
-//! - `sweep`: parameter sweeps over a grid (parallel, resumable) and their phase diagram.
+//! - `sweep`: parameter sweeps over a grid (parallel, resumable) and their phase diagram;
+//! - `plugin`: flat TOML tables whose keys plug-ins declare (friction models, writers);
+//! - `geometry`: spatial queries (crate-internal); `error`: the error types; `util`: small
+//!   helpers (the seeded generator).
 
 #![warn(missing_docs)]
 

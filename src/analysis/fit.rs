@@ -74,7 +74,7 @@ fn residual_variance(y: &[f64], model: impl Fn(usize) -> f64) -> f64 {
     }
 }
 
-/// Ordinary least squares of a straight line (QR of the design matrix); None with < 2 points.
+/// Ordinary least squares of a straight line (SVD of the design matrix); None with < 2 points.
 pub fn fit_line(t: &[f64], y: &[f64]) -> Option<LineFit> {
     let n = t.len();
     if n < 2 || y.len() != n {

@@ -92,13 +92,3 @@ impl FrameReader {
         Ok(Some(frame))
     }
 }
-
-/// Counts the frames of a file (a pass that parses only the headers' counts).
-pub fn count_frames(path: &Path) -> Result<usize, AnalysisError> {
-    let mut r = FrameReader::open(path)?;
-    let mut k = 0;
-    while r.next_frame(false)?.is_some() {
-        k += 1;
-    }
-    Ok(k)
-}

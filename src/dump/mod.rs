@@ -6,10 +6,6 @@
 //! (a struct whose fields are its keys of `[output]`, with their defaults: `WriterParams`), its
 //! constructor and the `Observer` that writes; the line in `writers!` below names it.
 
-mod cylinders_csv;
-mod surface_csv;
-mod xyz;
-
 pub use cylinders_csv::CylindersCsv;
 pub use surface_csv::SurfaceCsv;
 pub use xyz::ExtendedXyz;
@@ -62,9 +58,15 @@ pub trait WriterParams: PluginParams {
 /// The key of `[output]` every writer shares: the interval of rows.
 const INTERVAL: &str = "interval";
 
-/// The registry: one line per writer (its settings struct, defined in its file).
+/// The registry: one line per writer (its file and its settings struct). It declares the
+/// writer's module and makes the `[output]` keys and the dispatch over the writers.
 macro_rules! writers {
-    ($($params:ty),* $(,)?) => {
+    ($($module:ident::$params:ident),* $(,)?) => {
+        $(
+            mod $module;
+            pub use $module::$params;
+        )*
+
         /// The keys of `[output]`: `interval`, then every writer's keys in registry order.
         pub struct OutputKeys;
 

@@ -17,22 +17,13 @@
 //! is handed, the power F.v + torque omega (plus the beads' share for `interface`) is <= 0.
 
 mod check;
-mod coulomb;
-mod interface;
-mod power;
 mod rolling;
 mod stick_slip;
-mod stribeck;
 mod table;
-mod viscous;
 
-pub use coulomb::Coulomb;
-pub use interface::Interface;
-pub use power::Power;
 pub use rolling::Rolling;
-pub use stribeck::{stribeck_force, Stribeck};
+pub use stribeck::stribeck_force;
 pub use table::{FrictionKeys, FrictionTable};
-pub use viscous::Viscous;
 
 use crate::plugin::{values_of, PluginParams};
 use rapier2d_f64::math::Vector;
@@ -169,17 +160,22 @@ pub struct KeyProblem {
     pub message: String,
 }
 
-/// The registry: one line per model (its variant, its parameter struct, its TOML name). It
-/// makes `FrictionConfig`, whose variants are the models' parameter structs, and the
-/// functions that dispatch over them.
+/// The registry: one line per model (its file, its parameter struct, its TOML name). It
+/// declares the model's module, makes `FrictionConfig`, whose variants are the models'
+/// parameter structs, and the functions that dispatch over them.
 macro_rules! friction_models {
-    ($($variant:ident($params:ty) = $name:literal),* $(,)?) => {
+    ($($module:ident::$variant:ident = $name:literal),* $(,)?) => {
+        $(
+            mod $module;
+            pub use $module::$variant;
+        )*
+
         /// A friction model with its parameters: one variant per model file.
         #[derive(Debug, Clone, PartialEq)]
         pub enum FrictionConfig {
             $(
                 #[doc = concat!("`model = \"", $name, "\"`")]
-                $variant($params),
+                $variant($variant),
             )*
         }
 
@@ -212,7 +208,7 @@ macro_rules! friction_models {
             /// share appears once per model).
             fn defaults() -> Vec<(&'static str, toml::Value)> {
                 let mut out = Vec::new();
-                $(out.extend(values_of(&<$params>::default()));)*
+                $(out.extend(values_of(&<$variant>::default()));)*
                 out
             }
 
@@ -226,7 +222,7 @@ macro_rules! friction_models {
             ) -> Option<FrictionConfig> {
                 let mut selected = None;
                 $(
-                    if let Some(p) = table::read::<$params>(values, ctx, name == $name, out) {
+                    if let Some(p) = table::read::<$variant>(values, ctx, name == $name, out) {
                         if name == $name {
                             selected = Some(Self::$variant(p));
                         }
@@ -239,11 +235,11 @@ macro_rules! friction_models {
 }
 
 friction_models! {
-    Viscous(Viscous) = "viscous",
-    Coulomb(Coulomb) = "coulomb",
-    Stribeck(Stribeck) = "stribeck",
-    Power(Power) = "power",
-    Interface(Interface) = "interface",
+    viscous::Viscous = "viscous",
+    coulomb::Coulomb = "coulomb",
+    stribeck::Stribeck = "stribeck",
+    power::Power = "power",
+    interface::Interface = "interface",
 }
 
 /// A cylinder's friction: a model, with rolling resistance on top when `rolling > 0`.
