@@ -4,16 +4,16 @@
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
-use crate::analysis::reference::simulate_lone;
-use crate::compute::prediction::LoneLaw;
 use crate::compute::Outcome;
-use crate::dump::{CylindersCsv, ExtendedXyz, SurfaceCsv};
+use crate::dump::{WriterContext, ALL_FILES};
 use crate::error::RunError;
 use crate::gel::LatticeInfo;
 use crate::pipeline::{Observer, Relaxation, RunReport, Simulation};
 use crate::scenario::Scenario;
 
+/// A run folder being written.
 pub struct RunFolder {
+    /// Its path.
     pub dir: PathBuf,
 }
 
@@ -27,7 +27,7 @@ impl RunFolder {
                     dir.display()
                 ));
             }
-            for name in ["scenario.toml", "cylinders.csv", "surface.csv", "frames.xyz", "summary.json"] {
+            for name in ["scenario.toml", "summary.json"].iter().chain(ALL_FILES) {
                 let p = dir.join(name);
                 if p.exists() {
                     std::fs::remove_file(&p).map_err(|e| format!("cannot replace {}: {e}", p.display()))?;
@@ -38,6 +38,7 @@ impl RunFolder {
         Ok(RunFolder { dir: dir.to_path_buf() })
     }
 
+    /// Writes `scenario.toml`: the resolved scenario, with a header naming the version.
     pub fn write_scenario(&self, scenario: &Scenario) -> std::io::Result<()> {
         let header = format!(
             "# Resolved scenario written by cheerios {}: every default filled in, cylinders listed\n\
@@ -48,16 +49,11 @@ impl RunFolder {
         std::fs::write(self.dir.join("scenario.toml"), header + &scenario.resolved().to_toml())
     }
 
-    /// The writers a scenario asks for.
-    pub fn dumps(&self, scenario: &Scenario) -> Result<Vec<Box<dyn Observer>>, RunError> {
-        let mut dumps: Vec<Box<dyn Observer>> = vec![
-            Box::new(CylindersCsv::create(&self.dir.join("cylinders.csv"))?),
-            Box::new(SurfaceCsv::create(&self.dir.join("surface.csv"))?),
-        ];
-        if scenario.output.frames {
-            dumps.push(Box::new(ExtendedXyz::create(&self.dir.join("frames.xyz"))?));
-        }
-        Ok(dumps)
+    /// The writers a scenario asks for, each on a new file in this folder, for `sim`.
+    pub fn dumps(&self, scenario: &Scenario, sim: &Simulation) -> Result<Vec<Box<dyn Observer>>, RunError> {
+        let tallest = sim.cylinders().iter().map(|c| c.radius).fold(0.0, f64::max);
+        let cell = [sim.gel().period().unwrap_or(scenario.gel.width), scenario.gel.depth + 4.0 * tallest];
+        scenario.output.writers(&WriterContext { dir: &self.dir, cell })
     }
 
     /// Runs `sim` into this folder: the resolved scenario, the dumps, the run, and
@@ -65,27 +61,28 @@ impl RunFolder {
     /// both run through here.
     pub fn execute(
         &self,
+        scenario: &Scenario,
         sim: &mut Simulation,
         progress: &mut dyn FnMut(&Simulation),
     ) -> Result<RunReport, RunError> {
-        let scenario = sim.scenario.clone();
-        self.write_scenario(&scenario)?;
-        let mut dumps = self.dumps(&scenario)?;
+        self.write_scenario(scenario)?;
+        let mut dumps = self.dumps(scenario, sim)?;
         let mut observers: Vec<&mut dyn Observer> =
             dumps.iter_mut().map(|d| d.as_mut() as &mut dyn Observer).collect();
-        let mut result = sim.run(&mut observers, progress);
+        let mut result = sim.run(&scenario.run_plan(), &mut observers, progress);
         if let Ok(report) = &mut result {
-            if report.outcome == Outcome::Running && sim.rigid.len() > 1 {
+            if report.outcome == Outcome::Running && sim.cylinder_count() > 1 {
                 // The run has not decided: say when its open pairs would touch.
-                let law = lone_law(&scenario);
+                let law = crate::lone::law(scenario);
                 report.predicted_contacts = sim.predict_contacts(law.as_ref().map_err(String::as_str));
                 report.lone_law = law.ok();
             }
         }
-        self.write_summary(&Summary::new(sim, &result))?;
+        self.write_summary(&Summary::new(scenario, sim, &result))?;
         result
     }
 
+    /// Writes `summary.json` (atomically: to a temporary file, then renamed).
     pub fn write_summary(&self, summary: &Summary) -> std::io::Result<()> {
         let text = serde_json::to_string_pretty(summary).expect("a summary serialises");
         // Write then rename, so a reader never sees half a file.
@@ -98,44 +95,59 @@ impl RunFolder {
 /// `summary.json`.
 #[derive(Debug, Serialize)]
 pub struct Summary {
+    /// Version of the program that ran.
     pub cheerios_version: &'static str,
+    /// Scenario name.
     pub scenario: String,
     /// `finished` or `failed`.
     pub status: &'static str,
+    /// The error of a failed run.
     pub error: Option<String>,
+    /// The run report of a finished run (its fields written at the top level).
     #[serde(flatten)]
     pub report: Option<RunReport>,
+    /// The lattice as built.
     pub lattice: LatticeInfo,
+    /// The gel-only relaxation before loading.
     pub gel_relaxation: Relaxation,
+    /// The time step.
     pub dt: f64,
+    /// The stability bound dt was checked against.
     pub dt_stability_bound: f64,
+    /// Each cylinder's resolved properties.
     pub cylinders: Vec<CylinderSummary>,
 }
 
+/// One cylinder in `summary.json`.
 #[derive(Debug, Serialize)]
 pub struct CylinderSummary {
+    /// Cylinder id (the `id` of cylinders.csv).
     pub id: usize,
+    /// Radius R.
     pub radius: f64,
+    /// Gel-cylinder length scale sigma.
     pub sigma: f64,
+    /// Weight.
     pub weight: f64,
+    /// Inertial mass.
     pub mass: f64,
 }
 
 impl Summary {
-    pub fn new(sim: &Simulation, result: &Result<RunReport, RunError>) -> Summary {
+    /// The summary of `sim`, run from `scenario`, with the run's result.
+    pub fn new(scenario: &Scenario, sim: &Simulation, result: &Result<RunReport, RunError>) -> Summary {
         Summary {
             cheerios_version: crate::VERSION,
-            scenario: sim.scenario.name.clone(),
+            scenario: scenario.name.clone(),
             status: if result.is_ok() { "finished" } else { "failed" },
             error: result.as_ref().err().map(|e| e.to_string()),
             report: result.as_ref().ok().cloned(),
-            lattice: sim.gel.lattice.clone(),
-            gel_relaxation: sim.relaxation,
-            dt: sim.dt,
-            dt_stability_bound: sim.dt_bound,
+            lattice: sim.gel().lattice().clone(),
+            gel_relaxation: sim.relaxation(),
+            dt: sim.dt(),
+            dt_stability_bound: sim.dt_bound(),
             cylinders: sim
-                .rigid
-                .cylinders
+                .cylinders()
                 .iter()
                 .enumerate()
                 .map(|(id, c)| CylinderSummary {
@@ -148,15 +160,4 @@ impl Summary {
                 .collect(),
         }
     }
-}
-
-/// The two-body law of a scenario's lone cylinder: its first cylinder settled alone at the
-/// middle of the same gel (`analysis::reference`), and the exponential fit of its dent.
-pub fn lone_law(scenario: &Scenario) -> Result<LoneLaw, String> {
-    let lone = simulate_lone(scenario)?;
-    let weight = scenario.cylinder_specs().first().map_or(f64::NAN, |c| c.weight);
-    let fit = lone.profile.fit;
-    // A weightless cylinder makes no dent: no attraction at all.
-    let amplitude_per_weight = if weight > 0.0 { fit.amplitude / weight } else { 0.0 };
-    Ok(LoneLaw { amplitude_per_weight, decay_length: fit.decay_length })
 }

@@ -1,10 +1,9 @@
 //! Every figure is produced, non-empty and of the expected pixel size: Fig. 2B from a single
 //! run, Figs. 2C, 2D and 3 from a short pair run, a snapshot and a GIF from frames.xyz.
 
-#[path = "analysis_common.rs"]
 mod common;
 
-use cheerios::analysis::{analyze, ReferenceSource};
+use cheerios::lone::analyze_run;
 use cheerios::plot::figures::draw_for_run;
 use cheerios::plot::movie::{render_gif, MovieOptions};
 use cheerios::plot::FIGURE_SIZE;
@@ -16,11 +15,11 @@ fn figures_of_a_pair_run_have_their_sizes() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("pair");
     common::run_into(
-        &common::scenario("pair.toml"),
+        &common::scenario_path("pair.toml"),
         &run,
         &["cylinders.gap=3", "output.frames=true", "output.frame_interval=50"],
     );
-    let a = analyze(&run, ReferenceSource::Simulate).unwrap();
+    let a = analyze_run(&run, None).unwrap();
     let files = draw_for_run(&a, &run).unwrap();
     for stem in ["fig2b_profile", "fig2c_depth", "fig2d_coalescence", "fig3_spacetime"] {
         let png = run.join(format!("{stem}.png"));
@@ -48,7 +47,7 @@ fn figures_of_a_pair_run_have_their_sizes() {
 #[test]
 fn render_without_frames_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    common::run_into(&common::scenario("single.toml"), dir.path(), &["run.duration=1"]);
+    common::run_into(&common::scenario_path("single.toml"), dir.path(), &["run.duration=1"]);
     let (code, _, err) = common::cheerios(&["render", dir.path().to_str().unwrap(), "--gif", "x.gif"]);
     assert_eq!(code, 2);
     assert!(err.contains("frames.xyz"), "{err}");

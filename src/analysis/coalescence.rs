@@ -13,21 +13,29 @@
 use serde::Serialize;
 
 use super::fit::{fit_line, LineFit};
+use rapier2d_f64::math::Vector;
+
 use super::run_data::CylinderFrame;
+use crate::compute::pair_gap;
 
 /// The fit stops once the gap is below this (length units, about a lattice spacing): closer,
 /// the two dents merge under the cylinders and the far-field exponential no longer holds.
 pub const END_GAP: f64 = 1.0;
 
+/// The coalescence law of a two-cylinder run, measured and predicted.
 #[derive(Debug, Clone, Serialize)]
 pub struct CoalescenceLaw {
-    /// Decay length and amplitude used (from the lone-cylinder profile).
+    /// Decay length Lc used (from the lone-cylinder profile).
     pub decay_length: f64,
+    /// Amplitude A used (from the lone-cylinder profile).
     pub amplitude: f64,
-    /// Gap at the start of the window (the paper's l_inf) and the window in t.
+    /// Gap at the start of the window (the paper's l_inf).
     pub l_inf: f64,
+    /// The fit window in t: [first, last output time].
     pub window: [f64; 2],
+    /// The line fitted to Y(t) over the window.
     pub fit: LineFit,
+    /// The slope overdamped viscous motion predicts, 2 W A exp(-2R/Lc) / (zeta Lc^2).
     pub predicted_slope: f64,
     /// measured / predicted.
     pub slope_ratio: f64,
@@ -44,35 +52,48 @@ pub struct CoalescenceLaw {
 
 /// The first output time at which every cylinder has settled: its vertical speed is below its
 /// horizontal one (the fall onto the gel is over and the drift towards the neighbour dominates).
-pub fn settled_index(frames: &[CylinderFrame]) -> Option<usize> {
+pub(crate) fn settled_index(frames: &[CylinderFrame]) -> Option<usize> {
     frames.iter().position(|f| f.t > 0.0 && f.rows.iter().all(|r| r.vy.abs() < r.vx.abs()))
 }
 
-/// The edge-to-edge gap of two cylinders at one output time.
-pub fn pair_gap(f: &CylinderFrame, radius: [f64; 2]) -> f64 {
+/// The edge-to-edge gap of the two cylinders of one output time (`compute::pair_gap`, across
+/// the seam when that is nearer on a periodic gel).
+pub(crate) fn frame_gap(f: &CylinderFrame, radius: [f64; 2], period: Option<f64>) -> f64 {
     let (a, b) = (&f.rows[0], &f.rows[1]);
-    ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt() - radius[0] - radius[1]
+    pair_gap(Vector::new(a.x, a.y), radius[0], Vector::new(b.x, b.y), radius[1], period)
 }
 
+/// What the coalescence law is computed from.
 pub struct LawInput<'a> {
+    /// The run's output times, each with both cylinders.
     pub frames: &'a [CylinderFrame],
+    /// The two radii.
     pub radius: [f64; 2],
+    /// The weight W (the mean of the two).
     pub weight: f64,
+    /// Viscous drag zeta (`friction.zeta`).
     pub zeta: f64,
+    /// Lc of the lone-cylinder profile.
     pub decay_length: f64,
+    /// A of the lone-cylinder profile.
     pub amplitude: f64,
     /// (Lc, A) of the lone profile's alternative fit windows.
     pub window_variants: &'a [(f64, f64)],
+    /// The gap below which the two are in contact (`run.cluster_gap`).
     pub cluster_gap: f64,
+    /// The gel's period, with periodic walls.
+    pub period: Option<f64>,
 }
 
+/// The law of a two-cylinder run: Y(t) from the settled drift to a gap of `END_GAP`, its line
+/// fit, and the predicted slope.
 pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
     let lc = input.decay_length;
     if input.frames.iter().any(|f| f.rows.len() != 2) {
         return Err("the coalescence law needs exactly two cylinders".into());
     }
     let settled = settled_index(input.frames).ok_or("the cylinders never settled into a horizontal drift")?;
-    let gaps: Vec<f64> = input.frames.iter().map(|f| pair_gap(f, input.radius)).collect();
+    let gaps: Vec<f64> = input.frames.iter().map(|f| frame_gap(f, input.radius, input.period)).collect();
     let l_inf = gaps[settled];
     let end = (settled..gaps.len()).take_while(|&k| gaps[k] > END_GAP).last().unwrap_or(settled);
     let series: Vec<(f64, f64, f64)> =

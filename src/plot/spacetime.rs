@@ -7,10 +7,13 @@ use plotters::prelude::*;
 use super::figure::{
     axis_label, bounds, caption, err, legend, padded, series_colour, tick_label, DrawResult, Figure,
 };
-use crate::analysis::clusters::ClusterHistory;
+use crate::analysis::history::ClusterHistory;
 
+/// Fig. 3 of one run.
 pub struct SpacetimeFigure<'a> {
+    /// The run's cluster history (its `spacetime` series).
     pub history: &'a ClusterHistory,
+    /// The figure's caption.
     pub title: String,
 }
 

@@ -19,24 +19,41 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::analysis::{analyze, Analysis, ReferenceSource};
+use crate::analysis::Analysis;
 use crate::output::RunFolder;
 use crate::plot::figures::draw_for_run;
-use crate::{Scenario, Simulation};
+use crate::Scenario;
 use studies::Reproduction;
 
+/// Fig. 2B (the sensitivity study varies it and `PAIR`).
+pub const SINGLE: &str = "single.toml";
+/// Figs. 2C-2D and Movie 4.
+pub const PAIR: &str = "pair.toml";
+/// Fig. 3.
+pub const FIVE: &str = "five.toml";
+/// Movie 6.
+pub const COMPLETE: &str = "complete.toml";
+/// Movie 5.
+pub const ARRESTED: &str = "arrested.toml";
+/// The bundled scenarios `reproduce` runs.
+pub const SCENARIOS: [&str; 5] = [SINGLE, PAIR, FIVE, COMPLETE, ARRESTED];
+
+/// Where and how `reproduce` runs.
 pub struct ReproduceOptions {
+    /// The report folder.
     pub out: PathBuf,
     /// Reduced version: sensitivity pairs at gap 4 instead of 10.
     pub quick: bool,
-    /// The scenarios folder (single.toml, pair.toml, five.toml, complete.toml, arrested.toml).
+    /// The scenarios folder (it must hold `SCENARIOS`).
     pub scenarios: PathBuf,
 }
 
 /// One run and its analysis.
 #[derive(Debug, Clone, Serialize)]
 pub struct Study {
+    /// The study's name (its folder under `runs/`).
     pub name: String,
+    /// Its run folder.
     pub dir: PathBuf,
     /// The scenario as run (file plus overrides, every default filled in).
     pub scenario: Scenario,
@@ -46,9 +63,11 @@ pub struct Study {
     pub relaxation_steps: u64,
     /// Steps of the run itself.
     pub steps: u64,
+    /// The run folder's analysis.
     pub analysis: Analysis,
-    /// Wall time of the run loop (RunReport), and of the whole study (run, files, analysis).
+    /// Wall time of the run loop (RunReport), in seconds.
     pub run_wall_seconds: f64,
+    /// Wall time of the whole study (run, files, analysis, figures), in seconds.
     pub wall_seconds: f64,
     /// Figures copied into the report's figures/ folder (paths relative to the report).
     pub figures: Vec<String>,
@@ -66,14 +85,14 @@ pub fn run_study(
 ) -> Result<Study, String> {
     let path = opts.scenarios.join(file);
     let scenario = Scenario::load(&path, sets).map_err(|e| e.to_string())?;
-    let mut sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
+    let mut sim = scenario.simulation().map_err(|e| e.to_string())?;
     let dir = opts.out.join("runs").join(name);
     let folder = RunFolder::create(&dir, true)?;
     let started = Instant::now();
-    let run = folder.execute(&mut sim, &mut |_| {}).map_err(|e| {
+    let run = folder.execute(&scenario, &mut sim, &mut |_| {}).map_err(|e| {
         format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
     })?;
-    let analysis = analyze(&dir, ReferenceSource::Simulate).map_err(|e| e.to_string())?;
+    let analysis = crate::lone::analyze_run(&dir, None).map_err(|e| e.to_string())?;
     let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
     let analysis_path = dir.join("analysis.json");
     std::fs::write(&analysis_path, json + "\n").map_err(|e| format!("{}: {e}", analysis_path.display()))?;
@@ -93,8 +112,8 @@ pub fn run_study(
         name: name.into(),
         dir,
         scenario: scenario.resolved(),
-        spacing: sim.gel.lattice.spacing,
-        relaxation_steps: sim.relaxation.steps,
+        spacing: sim.gel().lattice().spacing,
+        relaxation_steps: sim.relaxation().steps,
         steps: run.steps,
         analysis,
         run_wall_seconds: run.wall_seconds,

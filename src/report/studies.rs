@@ -7,15 +7,13 @@ use serde::Serialize;
 use std::time::Instant;
 
 use super::sensitivity::{sensitivity, SensitivityRow};
-use super::{run_study, ReproduceOptions, Study};
+use super::{run_study, ReproduceOptions, Study, ARRESTED, COMPLETE, FIVE, PAIR, SINGLE};
 use crate::analysis::run_data::{RunData, SurfaceRow};
-use crate::analysis::{analyze, ReferenceSource};
 use crate::compute::surface_profile;
 use crate::output::RunFolder;
 use crate::plot::movie::{render_gif, MovieOptions};
 use crate::relax::output::write_relaxed;
 use crate::relax::{relax, RelaxOptions};
-use crate::Simulation;
 
 /// The dynamics counts as having reached FIRE's minimum once its profile is within this
 /// fraction of the dent depth of FIRE's (max |xi_FIRE - xi_dynamics| / max |xi_FIRE|).
@@ -24,39 +22,60 @@ pub const MATCH_TOLERANCE: f64 = 1e-5;
 /// FIRE against the damped dynamics of single.toml.
 #[derive(Debug, Clone, Serialize)]
 pub struct RelaxCheck {
+    /// FIRE steps taken.
     pub fire_steps: u64,
+    /// FIRE's wall time, in seconds.
     pub fire_wall: f64,
+    /// Whether FIRE converged.
     pub fire_converged: bool,
     /// FIRE stops when every free force component is below this.
     pub fire_force_tolerance: f64,
+    /// Steps of the single.toml run.
     pub dynamics_steps: u64,
+    /// Wall time of its run loop, in seconds.
     pub dynamics_wall: f64,
     /// The first output step of the single.toml run at which its profile is within
     /// `MATCH_TOLERANCE` of FIRE's (None if it never is); outputs come every
     /// `dynamics_output_steps` steps, so this is counted to that resolution.
     pub dynamics_steps_to_match: Option<u64>,
+    /// Steps between its output times.
     pub dynamics_output_steps: u64,
+    /// The `MATCH_TOLERANCE` used.
     pub match_tolerance: f64,
     /// max |xi_FIRE - xi_dynamics| / max |xi| over the top row at the end of the run.
     pub max_rel_diff: f64,
+    /// Lc of FIRE's profile.
     pub lc_fire: f64,
+    /// Its standard error.
     pub lc_fire_se: f64,
+    /// Lc of the dynamics' profile at the end of the run.
     pub lc_dynamics: f64,
+    /// Its standard error.
     pub lc_dynamics_se: f64,
 }
 
+/// Every study of `reproduce` (reproduction.json holds it).
 #[derive(Debug, Clone, Serialize)]
 pub struct Reproduction {
+    /// Whether this is the reduced `--quick` version.
     pub quick: bool,
+    /// Fig. 2B: single.toml.
     pub single: Study,
+    /// Figs. 2C, 2D and Movie 4: pair.toml.
     pub pair: Study,
+    /// Fig. 3: five.toml.
     pub five: Study,
+    /// Movie 6: complete.toml.
     pub complete: Study,
+    /// Movie 5: arrested.toml.
     pub arrested: Study,
+    /// FIRE against the dynamics of single.toml.
     pub relax: RelaxCheck,
+    /// The sensitivity table, the defaults first.
     pub sensitivity: Vec<SensitivityRow>,
     /// (caption, path relative to the report) of each movie.
     pub movies: Vec<(String, String)>,
+    /// Wall time of the whole reproduction, in seconds.
     pub wall_seconds: f64,
 }
 
@@ -64,21 +83,22 @@ fn frames_every(interval: f64) -> Vec<String> {
     vec!["output.frames=true".into(), format!("output.frame_interval={interval}")]
 }
 
+/// Runs every study into `opts.out` (runs, figures, movies), logging each step with `log`.
 pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<Reproduction, String> {
     let started = Instant::now();
     std::fs::create_dir_all(opts.out.join("movies")).map_err(|e| format!("{}: {e}", opts.out.display()))?;
     log("Fig. 2B: single.toml");
-    let single = run_study(opts, "single", "single.toml", &[], true)?;
+    let single = run_study(opts, "single", SINGLE, &[], true)?;
     log("FIRE relaxation of single.toml");
     let relax = relax_check(opts, &single)?;
     log("Figs. 2C, 2D, Movie 4: pair.toml");
-    let pair = run_study(opts, "pair", "pair.toml", &frames_every(20.0), true)?;
+    let pair = run_study(opts, "pair", PAIR, &frames_every(20.0), true)?;
     log("Fig. 3, Movie 6: five.toml");
-    let five = run_study(opts, "five", "five.toml", &frames_every(10.0), true)?;
+    let five = run_study(opts, "five", FIVE, &frames_every(10.0), true)?;
     log("Movie 6: complete.toml");
-    let complete = run_study(opts, "complete", "complete.toml", &frames_every(10.0), true)?;
+    let complete = run_study(opts, "complete", COMPLETE, &frames_every(10.0), true)?;
     log("Movie 5: arrested.toml");
-    let arrested = run_study(opts, "arrested", "arrested.toml", &frames_every(1.0), true)?;
+    let arrested = run_study(opts, "arrested", ARRESTED, &frames_every(1.0), true)?;
     let mut movies = Vec::new();
     for (study, caption) in [
         (&pair, "Movie 4: two cylinders coalescing (pair.toml)"),
@@ -114,14 +134,14 @@ pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<R
 }
 
 fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, String> {
-    let mut sim = Simulation::new(&single.scenario).map_err(|e| e.to_string())?;
+    let mut sim = single.scenario.simulation().map_err(|e| e.to_string())?;
     let options = RelaxOptions::default();
     let report = relax(&mut sim, options).map_err(|e| e.to_string())?;
     let folder = RunFolder::create(&opts.out.join("runs").join("single-relaxed"), true)?;
-    write_relaxed(&sim, &folder, &report).map_err(|e| e.to_string())?;
-    let relaxed = analyze(&folder.dir, ReferenceSource::Simulate).map_err(|e| e.to_string())?;
+    write_relaxed(&single.scenario, &sim, &folder, &report).map_err(|e| e.to_string())?;
+    let relaxed = crate::lone::analyze_run(&folder.dir, None).map_err(|e| e.to_string())?;
     let dynamics = RunData::read(&single.dir).map_err(|e| e.to_string())?;
-    let fire_xi = surface_profile(&sim.gel);
+    let fire_xi = surface_profile(sim.gel());
     let scale = fire_xi.iter().map(|p| p.xi.abs()).fold(0.0, f64::max);
     let rel_diff = |rows: &[SurfaceRow]| {
         fire_xi.iter().zip(rows).map(|(p, q)| (p.xi - q.xi).abs()).fold(0.0, f64::max) / scale
@@ -146,7 +166,7 @@ fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, St
         dynamics_steps: single.steps,
         dynamics_wall: single.run_wall_seconds,
         dynamics_steps_to_match: steps_to_match,
-        dynamics_output_steps: (single.scenario.output.interval / dt).round() as u64,
+        dynamics_output_steps: (single.scenario.output.interval() / dt).round() as u64,
         match_tolerance: MATCH_TOLERANCE,
         max_rel_diff: rel_diff(&dynamics.final_surface),
         lc_fire: q.fit.decay_length,

@@ -5,6 +5,7 @@
 //! (all defaults filled in, cylinders listed one by one) into its output folder.
 
 mod overrides;
+mod params;
 mod validate;
 
 pub use overrides::apply_override;
@@ -12,7 +13,11 @@ pub use overrides::apply_override;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+use crate::dump::OutputTable;
+use crate::dynamics::friction::FrictionTable;
 use crate::error::InputError;
+pub use crate::gel::{LatticeKind, Walls};
+pub use crate::pipeline::params::{ContactModel, StopWhen};
 
 /// A whole scenario: the gel, the cylinders on it, friction, the run and its output.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,11 +32,16 @@ pub struct Scenario {
     /// The file the scenario came from (for messages; not part of the schema).
     #[serde(skip)]
     pub origin: PathBuf,
+    /// `[gel]`: the bead network.
     pub gel: GelConfig,
+    /// `[cylinders]`: the cylinders and where they are placed.
     pub cylinders: CylindersConfig,
-    pub friction: FrictionConfig,
+    /// Friction between a cylinder and the gel (docs/friction.md): `model` and its keys.
+    pub friction: FrictionTable,
+    /// `[run]`: time step, duration, stop condition.
     pub run: RunConfig,
-    pub output: OutputConfig,
+    /// The run folder's writers (`interval`, and each writer's keys: docs/architecture.md).
+    pub output: OutputTable,
 }
 
 impl Default for Scenario {
@@ -43,27 +53,11 @@ impl Default for Scenario {
             origin: PathBuf::new(),
             gel: GelConfig::default(),
             cylinders: CylindersConfig::default(),
-            friction: FrictionConfig::default(),
+            friction: FrictionTable::full_default(),
             run: RunConfig::default(),
-            output: OutputConfig::default(),
+            output: OutputTable::full_default(),
         }
     }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LatticeKind {
-    Triangular,
-    Square,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Walls {
-    Pinned,
-    Roller,
-    Free,
-    Periodic,
 }
 
 /// The bead-network gel (docs/model.md, "The gel").
@@ -78,6 +72,7 @@ pub struct GelConfig {
     pub width: f64,
     /// Domain depth H: beads fill 0 <= y <= H; the top row is the free surface.
     pub depth: f64,
+    /// Lattice of the beads: triangular (6 neighbours) or square (4 and the diagonals).
     pub lattice: LatticeKind,
     /// Side walls: pinned | roller | free | periodic. The bottom row is always pinned.
     pub walls: Walls,
@@ -85,6 +80,7 @@ pub struct GelConfig {
     pub prestressed: bool,
     /// Viscous damping b of every bead (eq. 4).
     pub damping: f64,
+    /// Mass of a bead.
     pub bead_mass: f64,
     /// Non-bonded cohesion -(L/r)^6 (the surface-tension term T of eq. 1).
     pub cohesion: bool,
@@ -119,15 +115,6 @@ impl Default for GelConfig {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ContactModel {
-    /// Rapier's contact pipeline (no overlap, restitution 0, Coulomb friction).
-    Rapier,
-    /// The paper's pair energy (2R/r)^12 between cylinder centres.
-    Soft,
-}
-
 /// Properties shared by all cylinders; each entry of `list` may override them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -136,9 +123,11 @@ pub struct CylindersConfig {
     pub count: Option<usize>,
     /// Edge-to-edge gap between neighbours in that row.
     pub gap: f64,
+    /// Radius R (the contact radius in Rapier; the weight scale of eq. 6).
     pub radius: f64,
     /// rho of eq. 6: the weight is rho g R^2 unless `weight` is set.
     pub density: f64,
+    /// g of eq. 6.
     pub g: f64,
     /// Weight given directly (overrides density * g * radius^2).
     pub weight: Option<f64>,
@@ -148,6 +137,7 @@ pub struct CylindersConfig {
     pub sigma_factor: f64,
     /// Gel-cylinder cutoff, in units of sigma.
     pub cutoff_factor: f64,
+    /// Cylinder-cylinder contact: Rapier's contacts or the paper's soft (2R/r)^12 pair.
     pub contact: ContactModel,
     /// Coulomb friction coefficient of cylinder-cylinder contacts (Rapier).
     pub contact_friction: f64,
@@ -187,153 +177,37 @@ impl Default for CylindersConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct CylinderEntry {
+    /// Centre x.
     pub x: f64,
+    /// Initial height of the centre above the relaxed surface.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub height: Option<f64>,
+    /// Radius R.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
+    /// rho of eq. 6.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub density: Option<f64>,
+    /// Weight, given directly (overrides rho g R^2).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub weight: Option<f64>,
+    /// Inertial mass.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,
     /// Friction of this cylinder, over the `[friction]` table.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub friction: Option<FrictionOverride>,
+    pub friction: Option<FrictionTable>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FrictionKind {
-    /// The paper's linear drag -zeta v on the whole body.
-    Viscous,
-    /// Static/kinetic Coulomb friction against the gel's normal load, with a true stick state.
-    Coulomb,
-    /// Coulomb friction whose kinetic part falls from static to kinetic with speed, plus -zeta v.
-    Stribeck,
-    /// -c |v|^n v/|v| in the tangential direction.
-    Power,
-    /// No drag on the body: a tangential drag per touching bead on the relative sliding speed.
-    Interface,
-}
-
-/// Friction between a cylinder and the gel (docs/friction.md). The tangent of the gel surface
-/// is x and its normal y; `zeta` also damps the normal (sinking) motion for `coulomb`, `stribeck`
-/// and `power`, whose laws act along the tangent.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct FrictionConfig {
-    pub model: FrictionKind,
-    /// Drag coefficient zeta of the viscous model (paper: b = 10 with mass 1); the normal
-    /// damping of coulomb/stribeck/power and the viscous part of stribeck.
-    pub zeta: f64,
-    /// Static friction coefficient (coulomb, stribeck): sticking while the tangential force
-    /// needed to hold the cylinder is at most mu_static N.
-    pub mu_static: f64,
-    /// Kinetic friction coefficient (coulomb, stribeck), <= mu_static.
-    pub mu_kinetic: f64,
-    /// Stribeck speed v_s: the kinetic force is [mu_k + (mu_s - mu_k) exp(-(v/v_s)^2)] N.
-    pub stribeck_speed: f64,
-    /// Coefficient c of the power model.
-    pub power_coefficient: f64,
-    /// Exponent n of the power model (n = 1 is viscous).
-    pub exponent: f64,
-    /// Interface drag: a cylinder sliding at v over a still gel feels about -gamma v, shared
-    /// over the touching beads by their share of the contact load.
-    pub gamma: f64,
-    /// Rolling resistance: torque -rolling * omega, added to any model.
-    pub rolling: f64,
-}
-
-impl Default for FrictionConfig {
-    fn default() -> Self {
-        Self {
-            model: FrictionKind::Viscous,
-            zeta: 10.0,
-            mu_static: 0.001,
-            mu_kinetic: 0.0008,
-            stribeck_speed: 1e-3,
-            power_coefficient: 10.0,
-            exponent: 1.0,
-            gamma: 10.0,
-            rolling: 0.0,
-        }
-    }
-}
-
-/// A per-cylinder `friction` table: every field it leaves out comes from `[friction]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct FrictionOverride {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub model: Option<FrictionKind>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub zeta: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mu_static: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mu_kinetic: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub stribeck_speed: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub power_coefficient: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub exponent: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub gamma: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub rolling: Option<f64>,
-}
-
-impl FrictionOverride {
-    /// `base` with this table's fields put in.
-    pub fn over(&self, base: &FrictionConfig) -> FrictionConfig {
-        FrictionConfig {
-            model: self.model.unwrap_or(base.model),
-            zeta: self.zeta.unwrap_or(base.zeta),
-            mu_static: self.mu_static.unwrap_or(base.mu_static),
-            mu_kinetic: self.mu_kinetic.unwrap_or(base.mu_kinetic),
-            stribeck_speed: self.stribeck_speed.unwrap_or(base.stribeck_speed),
-            power_coefficient: self.power_coefficient.unwrap_or(base.power_coefficient),
-            exponent: self.exponent.unwrap_or(base.exponent),
-            gamma: self.gamma.unwrap_or(base.gamma),
-            rolling: self.rolling.unwrap_or(base.rolling),
-        }
-    }
-
-    /// The full table (every field set), as a resolved scenario writes it.
-    pub fn full(c: &FrictionConfig) -> FrictionOverride {
-        FrictionOverride {
-            model: Some(c.model),
-            zeta: Some(c.zeta),
-            mu_static: Some(c.mu_static),
-            mu_kinetic: Some(c.mu_kinetic),
-            stribeck_speed: Some(c.stribeck_speed),
-            power_coefficient: Some(c.power_coefficient),
-            exponent: Some(c.exponent),
-            gamma: Some(c.gamma),
-            rolling: Some(c.rolling),
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum StopWhen {
-    Never,
-    /// Stop when all cylinders form one cluster.
-    Coalesced,
-    /// Stop when the outcome is decided: one cluster, or an arrest (docs/model.md, "Outcome").
-    Decided,
-}
-
+/// `[run]`: time stepping, how long to run and when to stop.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunConfig {
+    /// Time step of the gel and of Rapier alike.
     pub dt: f64,
     /// Simulated time to run (at most; see stop_when).
     pub duration: f64,
+    /// When to stop before `duration`: never, once coalesced, or once the outcome is decided.
     pub stop_when: StopWhen,
     /// Two cylinders whose gap is below this are in one cluster; default 0.05 (rapier), 2.5 (soft).
     pub cluster_gap: Option<f64>,
@@ -360,32 +234,26 @@ impl Default for RunConfig {
     }
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct OutputConfig {
-    /// Simulated time between rows of cylinders.csv and surface.csv.
-    pub interval: f64,
-    /// Write every particle at each frame to frames.xyz (extended XYZ).
-    pub frames: bool,
-    /// Simulated time between frames; default equals `interval`.
-    pub frame_interval: Option<f64>,
-}
-
-impl Default for OutputConfig {
-    fn default() -> Self {
-        Self { interval: 1.0, frames: false, frame_interval: None }
-    }
-}
-
 /// A cylinder with every property resolved.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CylinderSpec {
+    /// Centre x at the start (jitter included).
     pub x: f64,
+    /// Initial height of the centre above the relaxed surface.
     pub height: f64,
+    /// Radius R.
     pub radius: f64,
+    /// Weight: rho g R^2, or as given.
     pub weight: f64,
+    /// Inertial mass.
     pub mass: f64,
-    pub friction: FrictionConfig,
+    /// The gel-cylinder length scale, `sigma_factor` R (this and `cutoff` are computed here
+    /// only).
+    pub sigma: f64,
+    /// The gel-cylinder wall's cutoff, `cutoff_factor` sigma.
+    pub cutoff: f64,
+    /// Its whole friction table (`[friction]`, with its own table over it).
+    pub friction: FrictionTable,
 }
 
 impl Scenario {
@@ -431,6 +299,9 @@ impl Scenario {
         let mut scenario: Scenario = serde_path_to_error::deserialize(table)
             .map_err(|e| schema_error(e, " (after the --set overrides)"))?;
         scenario.origin = file.clone();
+        // Tables of plug-in keys hold what the file gave; the rest takes its defaults.
+        scenario.friction = scenario.friction.filled();
+        scenario.output = scenario.output.filled();
         scenario.validate(&file)?;
         Ok(scenario)
     }
@@ -453,8 +324,9 @@ impl Scenario {
         })
     }
 
-    pub fn frame_interval(&self) -> f64 {
-        self.output.frame_interval.unwrap_or(self.output.interval)
+    /// The frame interval of the writer that writes frames, if one is on.
+    pub fn frame_interval(&self) -> Option<f64> {
+        self.output.frame_interval()
     }
 
     /// Every cylinder with its own properties resolved, in order of x.
@@ -474,6 +346,8 @@ impl Scenario {
                     radius: c.radius,
                     weight: weight_of(c.radius, c.density, c.weight),
                     mass: c.mass,
+                    sigma: c.sigma_factor * c.radius,
+                    cutoff: c.cutoff_factor * c.sigma_factor * c.radius,
                     friction: self.friction.clone(),
                 })
                 .collect()
@@ -488,6 +362,8 @@ impl Scenario {
                         radius,
                         weight: weight_of(radius, e.density.unwrap_or(c.density), e.weight.or(c.weight)),
                         mass: e.mass.unwrap_or(c.mass),
+                        sigma: c.sigma_factor * radius,
+                        cutoff: c.cutoff_factor * c.sigma_factor * radius,
                         friction: e
                             .friction
                             .as_ref()
@@ -509,6 +385,8 @@ impl Scenario {
     pub fn resolved(&self) -> Scenario {
         let mut s = self.clone();
         s.cheerios_version = crate::VERSION.to_string();
+        s.friction = self.friction.normalised();
+        s.output = self.output.normalised();
         s.cylinders.list = self
             .cylinder_specs()
             .into_iter()
@@ -520,16 +398,16 @@ impl Scenario {
                 weight: Some(c.weight),
                 mass: Some(c.mass),
                 // Written out in full where it differs from [friction], absent where it does not.
-                friction: (c.friction != self.friction).then(|| FrictionOverride::full(&c.friction)),
+                friction: (c.friction != self.friction).then(|| c.friction.normalised()),
             })
             .collect();
         s.cylinders.count = None;
         s.cylinders.jitter = 0.0;
         s.run.cluster_gap = Some(self.cluster_gap());
-        s.output.frame_interval = Some(self.frame_interval());
         s
     }
 
+    /// The scenario as TOML text.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario serialises")
     }

@@ -4,39 +4,41 @@
 //! touches, and returns a force and torque on the cylinder; it may also push back on beads
 //! (equal and opposite reactions), so a model acting at the interface conserves momentum.
 //! Each cylinder owns its model (per-cylinder overrides; stick state lives in the model).
-//! Adding a model is one new file implementing `FrictionModel` and one arm in `build`.
+//!
+//! Adding a model is one new file and one registry line: the file defines the model's
+//! parameter struct (its TOML keys, defaults, documentation and checks: `FrictionParams`) and
+//! implements `FrictionModel` on it; the line in `friction_models!` below names it. The
+//! `[friction]` table (`FrictionTable`) then accepts its keys, `model = "<name>"` selects it,
+//! and the resolved scenario writes its defaults.
 //!
 //! Geometry: the gel's free surface is flat to within a few per cent of a lattice spacing, so
 //! its tangent is x and its normal y; the normal load N is the y component of the gel's force
 //! on the cylinder (never negative). Every model only removes energy: with the velocities it
 //! is handed, the power F.v + torque omega (plus the beads' share for `interface`) is <= 0.
 
-mod coulomb;
-mod interface;
-mod power;
+mod check;
 mod rolling;
 mod stick_slip;
-mod stribeck;
-mod viscous;
+mod table;
 
-pub use coulomb::Coulomb;
-pub use interface::Interface;
-pub use power::Power;
 pub use rolling::Rolling;
-pub use stribeck::{stribeck_force, Stribeck};
-pub use viscous::Viscous;
+pub use stribeck::stribeck_force;
+pub use table::{FrictionKeys, FrictionTable};
 
+use crate::plugin::{values_of, PluginParams};
 use rapier2d_f64::math::Vector;
 
 use super::CylinderState;
 use crate::force::coupling::Contact;
 use crate::geometry::separation;
-use crate::scenario::{FrictionConfig, FrictionKind};
 
 /// What a friction model may look at.
 pub struct FrictionInput<'a> {
+    /// The cylinder's state at the start of this step.
     pub state: &'a CylinderState,
+    /// The cylinder's mass.
     pub mass: f64,
+    /// The cylinder's radius R.
     pub radius: f64,
     /// Sum of the gel's (normal) forces on the cylinder this step.
     pub gel_force: Vector,
@@ -46,10 +48,13 @@ pub struct FrictionInput<'a> {
     pub driving_force: Vector,
     /// Beads within the cylinder's cutoff, with their forces on it.
     pub contacts: &'a [Contact],
+    /// Every bead's position (indexed by `Contact::bead`).
     pub bead_pos: &'a [Vector],
+    /// Every bead's velocity (the leap-frog's v(n - 1/2)).
     pub bead_vel: &'a [Vector],
     /// Period of the gel in x, if its walls are periodic (for bead-to-centre vectors).
     pub period: Option<f64>,
+    /// The time step.
     pub dt: f64,
 }
 
@@ -68,7 +73,9 @@ impl FrictionInput<'_> {
 /// Force and torque on the cylinder.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct FrictionOutput {
+    /// Friction force on the cylinder.
     pub force: Vector,
+    /// Friction torque on the cylinder (counter-clockwise positive).
     pub torque: f64,
     /// Static friction holds: the cylinder's tangential (x) velocity is set to zero before the
     /// step. The impulse that does it removes kinetic energy and is within mu_s N dt; `force`
@@ -95,7 +102,9 @@ impl FrictionOutput {
     }
 }
 
+/// A friction law between one cylinder and the gel (one instance per cylinder; it may hold state).
 pub trait FrictionModel: Send {
+    /// The model's TOML name (`viscous`, `coulomb`, ...).
     fn name(&self) -> &'static str;
     /// Friction on one cylinder; reactions on beads (if any) go to `bead_reactions`.
     fn apply(&mut self, input: &FrictionInput, bead_reactions: &mut Vec<(u32, Vector)>) -> FrictionOutput;
@@ -113,37 +122,157 @@ pub trait FrictionModel: Send {
     }
 }
 
-/// The model a `[friction]` table (or a cylinder's own) selects, with rolling resistance on
-/// top when `rolling > 0`.
-pub fn build(config: &FrictionConfig) -> Box<dyn FrictionModel> {
-    let c = config;
-    let model: Box<dyn FrictionModel> = match c.model {
-        FrictionKind::Viscous => Box::new(Viscous { zeta: c.zeta }),
-        FrictionKind::Coulomb => {
-            Box::new(Coulomb { mu_static: c.mu_static, mu_kinetic: c.mu_kinetic, zeta: c.zeta })
+/// The parameters of one model, defined in the model's own file with their defaults, their
+/// documentation and their checks: a `[friction]` table with `model = "<name>"` reads them.
+pub trait FrictionParams: PluginParams + 'static {
+    /// Range checks of every key, and stability checks when the model is the one `selected`.
+    fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>);
+    /// The model these parameters make.
+    fn build(&self) -> Box<dyn FrictionModel>;
+}
+
+/// What the checks of a model may need: the cylinder it acts on and the time step.
+#[derive(Debug, Clone, Copy)]
+pub struct FrictionContext {
+    /// The cylinder's mass.
+    pub mass: f64,
+    /// The cylinder's radius R.
+    pub radius: f64,
+    /// The gel-cylinder length scale sigma (where the touching beads sit).
+    pub sigma: f64,
+    /// The time step.
+    pub dt: f64,
+}
+
+impl FrictionContext {
+    /// Moment of inertia of the disk, m R^2 / 2.
+    pub fn inertia(&self) -> f64 {
+        0.5 * self.mass * self.radius * self.radius
+    }
+}
+
+/// A bad value of one key of a friction table: the key and what was expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeyProblem {
+    /// The key (`zeta`, `mu_static`, ...).
+    pub key: String,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+/// The registry: one line per model (its file, its parameter struct, its TOML name). It
+/// declares the model's module, makes `FrictionConfig`, whose variants are the models'
+/// parameter structs, and the functions that dispatch over them.
+macro_rules! friction_models {
+    ($($module:ident::$variant:ident = $name:literal),* $(,)?) => {
+        $(
+            mod $module;
+            pub use $module::$variant;
+        )*
+
+        /// A friction model with its parameters: one variant per model file.
+        #[derive(Debug, Clone, PartialEq)]
+        pub enum FrictionConfig {
+            $(
+                #[doc = concat!("`model = \"", $name, "\"`")]
+                $variant($variant),
+            )*
         }
-        FrictionKind::Stribeck => Box::new(Stribeck {
-            mu_static: c.mu_static,
-            mu_kinetic: c.mu_kinetic,
-            speed: c.stribeck_speed,
-            zeta: c.zeta,
-        }),
-        FrictionKind::Power => {
-            Box::new(Power { coefficient: c.power_coefficient, exponent: c.exponent, zeta: c.zeta })
+
+        impl FrictionConfig {
+            /// Every model's TOML name, in registry order.
+            pub const NAMES: &'static [&'static str] = &[$($name),*];
+
+            /// The model's TOML name.
+            pub fn name(&self) -> &'static str {
+                match self {
+                    $(Self::$variant(_) => $name,)*
+                }
+            }
+
+            /// The model these parameters make.
+            pub fn build(&self) -> Box<dyn FrictionModel> {
+                match self {
+                    $(Self::$variant(p) => p.build(),)*
+                }
+            }
+
+            /// This model's keys with their values, typed.
+            fn values(&self) -> Vec<(&'static str, toml::Value)> {
+                match self {
+                    $(Self::$variant(p) => values_of(p),)*
+                }
+            }
+
+            /// Every model's keys with their defaults, in registry order (a key several models
+            /// share appears once per model).
+            fn defaults() -> Vec<(&'static str, toml::Value)> {
+                let mut out = Vec::new();
+                $(out.extend(values_of(&<$variant>::default()));)*
+                out
+            }
+
+            /// Reads every model from `values` (each its own keys), checks them, and returns
+            /// the one called `name`.
+            fn read(
+                name: &str,
+                values: &[(String, toml::Value)],
+                ctx: &FrictionContext,
+                out: &mut Vec<KeyProblem>,
+            ) -> Option<FrictionConfig> {
+                let mut selected = None;
+                $(
+                    if let Some(p) = table::read::<$variant>(values, ctx, name == $name, out) {
+                        if name == $name {
+                            selected = Some(Self::$variant(p));
+                        }
+                    }
+                )*
+                selected
+            }
         }
-        FrictionKind::Interface => Box::new(Interface { gamma: c.gamma }),
     };
-    if c.rolling > 0.0 {
-        Box::new(Rolling { inner: model, coefficient: c.rolling })
-    } else {
-        model
+}
+
+friction_models! {
+    viscous::Viscous = "viscous",
+    coulomb::Coulomb = "coulomb",
+    stribeck::Stribeck = "stribeck",
+    power::Power = "power",
+    interface::Interface = "interface",
+}
+
+/// A cylinder's friction: a model, with rolling resistance on top when `rolling > 0`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Friction {
+    /// The model and its parameters.
+    pub model: FrictionConfig,
+    /// Rolling-resistance coefficient (torque -rolling omega), 0 for none.
+    pub rolling: f64,
+}
+
+impl Default for Friction {
+    fn default() -> Self {
+        Self { model: FrictionConfig::Viscous(Viscous::default()), rolling: 0.0 }
+    }
+}
+
+impl Friction {
+    /// The model, wrapped in rolling resistance when there is some.
+    pub fn build(&self) -> Box<dyn FrictionModel> {
+        let model = self.model.build();
+        if self.rolling > 0.0 {
+            Box::new(Rolling { inner: model, coefficient: self.rolling })
+        } else {
+            model
+        }
     }
 }
 
 /// Load-weighted mean distance from a cylinder's centre to the beads it touches: the radius
 /// it rolls on (close to sigma = 2R at the default load, not R: the (sigma/r)^12 wall holds
 /// the beads there; 5.96 for R = 3 in docs/friction.md).
-pub fn contact_radius(input: &FrictionInput) -> Option<f64> {
+pub(crate) fn contact_radius(input: &FrictionInput) -> Option<f64> {
     let (mut load, mut moment) = (0.0, 0.0);
     for c in input.contacts {
         let f = c.force_on_cylinder.length();
