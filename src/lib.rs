@@ -6,6 +6,7 @@
 //! - `gel`: the particle system (flat arrays) and its lattice;
 //! - `force`: force terms (bond, cohesion, gel-cylinder coupling, soft cylinder contact);
 //! - `integrate`: the gel's damped leap-frog and its stability bound;
+//! - `kernel`: the structured lattice kernel (bonds and leap-frog fused, SIMD, bands of rows);
 //! - `dynamics`: the cylinders in Rapier and the friction models;
 //! - `pipeline`: `Simulation`, its step as named stages, and the run loop with observers;
 //! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3);
@@ -25,6 +26,7 @@ pub mod force;
 pub mod gel;
 pub mod geometry;
 pub mod integrate;
+pub mod kernel;
 pub mod output;
 pub mod pipeline;
 pub mod plot;

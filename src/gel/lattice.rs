@@ -20,6 +20,17 @@ pub struct LatticeInfo {
     pub period: Option<f64>,
 }
 
+/// One row of beads as the builder laid it out: beads `first .. first + len` (ids are row-major,
+/// bottom row first), at y = its row's height and x = x0 + k a for k in 0..len, where `shifted`
+/// says whether x0 carries the odd rows' half-spacing shift. Structured kernels read their
+/// stencil from this instead of rediscovering it from positions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LatticeRow {
+    pub first: usize,
+    pub len: usize,
+    pub shifted: bool,
+}
+
 /// A built lattice: positions, per-component mobility (1 free, 0 fixed), bonds and the surface.
 pub struct Lattice {
     pub pos: Vec<Vector>,
@@ -29,6 +40,8 @@ pub struct Lattice {
     pub bond_scale: Vec<f64>,
     /// Top-row bead indices in order of increasing x.
     pub surface: Vec<usize>,
+    /// The rows, bottom first.
+    pub rows: Vec<LatticeRow>,
     pub info: LatticeInfo,
 }
 
@@ -50,8 +63,10 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
     let offset = if periodic { 0.0 } else { 0.5 * (width - (even_count - 1) as f64 * a) };
     let mut pos = Vec::new();
     let mut row_of: Vec<Vec<u32>> = Vec::with_capacity(rows);
+    let mut layout = Vec::with_capacity(rows);
     for j in 0..rows {
         let shift = if j % 2 == 1 { odd_shift } else { 0.0 };
+        let first = pos.len();
         let count =
             if periodic { columns_periodic } else { ((width - 2.0 * shift + eps) / a).floor() as usize + 1 };
         let y = j as f64 * row_pitch;
@@ -63,6 +78,7 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
                 })
                 .collect(),
         );
+        layout.push(LatticeRow { first, len: pos.len() - first, shifted: shift != 0.0 });
     }
 
     let mut mobility = vec![Vector::ONE; pos.len()];
@@ -94,7 +110,7 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
         top_y: (rows - 1) as f64 * row_pitch,
         period,
     };
-    Lattice { pos, mobility, bonds, bond_scale, surface, info }
+    Lattice { pos, mobility, bonds, bond_scale, surface, rows: layout, info }
 }
 
 /// Nearest-neighbour bonds (and the square lattice's diagonals), found between adjacent rows

@@ -4,6 +4,7 @@
 //! (`crate::integrate`) moves them, and the coupling layer exchanges forces with the cylinders.
 
 pub mod lattice;
+pub mod store;
 
 use rapier2d_f64::math::Vector;
 

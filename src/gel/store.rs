@@ -1,0 +1,359 @@
+//! The beads as structure-of-arrays, laid out for the structured lattice kernel
+//! (`crate::kernel`): one contiguous array per component (positions, velocities, the external
+//! force accumulator, mobility factors, reference positions), each row of the lattice starting
+//! on a 64-byte boundary (one vector of 8 f64) and padded to a whole number of vectors.
+//!
+//! Why this layout: the kernel sweeps a row eight beads at a time with aligned loads, reads a
+//! bead's right neighbour and its neighbours in the row above with unaligned loads at fixed
+//! offsets, and folds the wall mask into the update as a multiplication by the mobility
+//! factors (0 pinned, (0, 1) roller, 1 free) instead of branching on it.
+//!
+//! Slots and ids: bead ids stay the row-major order of `gel::lattice::build` (outputs and tests
+//! index beads by them). Row j's beads occupy slots `slot .. slot + len` in id order; every row
+//! is followed by at least two spare slots, so each row has a slot just before it and one just
+//! after it that belong to no bead. On a periodic gel those two hold copies ("ghosts") of the
+//! row's last and first bead, so that the neighbour across the seam is read like any other; on
+//! other gels they (and the rest of the padding) hold the lattice continued by whole spacings,
+//! finite values that the kernel masks out. Padding never moves (mobility 0, no force).
+//!
+//! Memory: 10 f64 arrays, 80 bytes per slot; with the padding about 83 bytes per bead on the
+//! paper's 100-wide gel and 81 on a 1600-wide one (`bytes_per_bead`).
+
+use rapier2d_f64::math::Vector;
+
+use super::lattice::{Lattice, LatticeRow};
+
+/// f64 lanes of the widest vector the kernel uses (AVX-512): rows are aligned to this.
+pub const LANES: usize = 8;
+/// Spare slots before the first row (the first row's left ghost lives in the last of them).
+const FRONT: usize = LANES;
+/// Spare slots after the last row: vector loads near a row's end may read past it.
+const TAIL: usize = 2 * LANES;
+
+#[repr(C, align(64))]
+#[derive(Clone, Copy)]
+struct Line([f64; LANES]);
+
+/// A zero-initialised f64 array whose first element is 64-byte aligned.
+#[derive(Clone)]
+pub(crate) struct Aligned {
+    lines: Vec<Line>,
+    len: usize,
+}
+
+impl Aligned {
+    pub(crate) fn zeros(len: usize) -> Self {
+        Self { lines: vec![Line([0.0; LANES]); len.div_ceil(LANES)], len }
+    }
+
+    pub(crate) fn as_slice(&self) -> &[f64] {
+        // SAFETY: `Line` is repr(C) over [f64; 8], so the lines are a contiguous run of f64.
+        unsafe { std::slice::from_raw_parts(self.lines.as_ptr() as *const f64, self.len) }
+    }
+
+    pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
+        // SAFETY: as above, and `&mut self` makes the borrow unique.
+        unsafe { std::slice::from_raw_parts_mut(self.lines.as_mut_ptr() as *mut f64, self.len) }
+    }
+
+    pub(crate) fn as_mut_ptr(&mut self) -> *mut f64 {
+        self.lines.as_mut_ptr() as *mut f64
+    }
+
+    pub(crate) fn bytes(&self) -> usize {
+        self.lines.len() * std::mem::size_of::<Line>()
+    }
+}
+
+/// Where one row of beads lives: ids `first_id .. first_id + len` in slots `slot .. slot + len`
+/// (`slot` a multiple of `LANES`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RowSlots {
+    pub first_id: usize,
+    pub len: usize,
+    pub slot: usize,
+}
+
+impl RowSlots {
+    /// Slots reserved for the row: its beads, its right ghost, the next row's left ghost, and
+    /// rounding up to whole vectors.
+    pub fn stride(&self) -> usize {
+        (self.len + 2).next_multiple_of(LANES)
+    }
+}
+
+/// The slot layout of a lattice's rows (the kernel and the store derive it from here alone).
+pub fn row_slots(rows: &[LatticeRow]) -> Vec<RowSlots> {
+    let mut slot = FRONT;
+    rows.iter()
+        .map(|r| {
+            let s = RowSlots { first_id: r.first, len: r.len, slot };
+            slot += s.stride();
+            s
+        })
+        .collect()
+}
+
+/// The beads of a lattice gel in structure-of-arrays form (see the module docs).
+#[derive(Clone)]
+pub struct BeadStore {
+    pub(crate) x: Aligned,
+    pub(crate) y: Aligned,
+    pub(crate) vx: Aligned,
+    pub(crate) vy: Aligned,
+    /// External forces of this step (coupling, cohesion, friction reactions), added by their
+    /// terms before the kernel runs; the kernel consumes them and leaves zeros.
+    pub(crate) fx: Aligned,
+    pub(crate) fy: Aligned,
+    /// Mobility factors: a bead's velocity is multiplied by them at every update.
+    pub(crate) mx: Aligned,
+    pub(crate) my: Aligned,
+    /// The unloaded, relaxed gel (reference of the surface profile).
+    pub(crate) rx: Aligned,
+    pub(crate) ry: Aligned,
+    rows: Vec<RowSlots>,
+    beads: usize,
+    period: Option<f64>,
+}
+
+impl BeadStore {
+    /// The lattice's beads at rest, its positions as the reference, its wall mask as mobility.
+    pub fn from_lattice(l: &Lattice) -> Self {
+        let rows = row_slots(&l.rows);
+        let slots = rows.last().map_or(FRONT, |r| r.slot + r.stride()) + TAIL;
+        let zeros = Aligned::zeros(slots);
+        let mut s = BeadStore {
+            x: zeros.clone(),
+            y: zeros.clone(),
+            vx: zeros.clone(),
+            vy: zeros.clone(),
+            fx: zeros.clone(),
+            fy: zeros.clone(),
+            mx: zeros.clone(),
+            my: zeros.clone(),
+            rx: zeros.clone(),
+            ry: zeros,
+            rows,
+            beads: l.pos.len(),
+            period: l.info.period,
+        };
+        // Padding first: each row continued by whole spacings on both sides (finite, about a
+        // spacing from the row's end beads), then the beads themselves.
+        let a = l.info.spacing;
+        let (x, y) = (s.x.as_mut_slice(), s.y.as_mut_slice());
+        for r in &s.rows {
+            let (first, last) = (l.pos[r.first_id], l.pos[r.first_id + r.len - 1]);
+            for k in r.len..r.stride() {
+                x[r.slot + k] = last.x + (k - r.len + 1) as f64 * a;
+                y[r.slot + k] = last.y;
+            }
+            // The slot before the row: the previous row's last padding slot, or the front pad.
+            x[r.slot - 1] = first.x - a;
+            y[r.slot - 1] = first.y;
+        }
+        let slots: Vec<usize> = s.bead_slots().collect();
+        for (&slot, (p, m)) in slots.iter().zip(l.pos.iter().zip(&l.mobility)) {
+            s.x.as_mut_slice()[slot] = p.x;
+            s.y.as_mut_slice()[slot] = p.y;
+            s.mx.as_mut_slice()[slot] = m.x;
+            s.my.as_mut_slice()[slot] = m.y;
+        }
+        s.set_reference_to_positions();
+        s.sync_ghosts();
+        s
+    }
+
+    pub fn len(&self) -> usize {
+        self.beads
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.beads == 0
+    }
+
+    pub fn period(&self) -> Option<f64> {
+        self.period
+    }
+
+    /// The rows' slot layout, bottom row first.
+    pub fn rows(&self) -> &[RowSlots] {
+        &self.rows
+    }
+
+    /// The slot of bead `id` (a binary search over the rows).
+    pub fn slot(&self, id: usize) -> usize {
+        let r = self.row_of(id);
+        r.slot + (id - r.first_id)
+    }
+
+    fn row_of(&self, id: usize) -> &RowSlots {
+        assert!(id < self.beads, "bead {id} of {}", self.beads);
+        &self.rows[self.rows.partition_point(|r| r.first_id + r.len <= id)]
+    }
+
+    /// The id of the bead in `slot`, if a bead lives there.
+    pub fn id_of_slot(&self, slot: usize) -> Option<usize> {
+        let j = self.rows.partition_point(|r| r.slot + r.len <= slot);
+        let r = self.rows.get(j)?;
+        (r.slot..r.slot + r.len).contains(&slot).then(|| r.first_id + (slot - r.slot))
+    }
+
+    pub fn position(&self, id: usize) -> Vector {
+        let s = self.slot(id);
+        Vector::new(self.x.as_slice()[s], self.y.as_slice()[s])
+    }
+
+    pub fn velocity(&self, id: usize) -> Vector {
+        let s = self.slot(id);
+        Vector::new(self.vx.as_slice()[s], self.vy.as_slice()[s])
+    }
+
+    pub fn mobility(&self, id: usize) -> Vector {
+        let s = self.slot(id);
+        Vector::new(self.mx.as_slice()[s], self.my.as_slice()[s])
+    }
+
+    pub fn reference(&self, id: usize) -> Vector {
+        let s = self.slot(id);
+        Vector::new(self.rx.as_slice()[s], self.ry.as_slice()[s])
+    }
+
+    /// The external force accumulated so far this step.
+    pub fn external_force(&self, id: usize) -> Vector {
+        let s = self.slot(id);
+        Vector::new(self.fx.as_slice()[s], self.fy.as_slice()[s])
+    }
+
+    /// Moves one bead (and its ghost copy, on a periodic gel).
+    pub fn set_position(&mut self, id: usize, p: Vector) {
+        let s = self.slot(id);
+        self.x.as_mut_slice()[s] = p.x;
+        self.y.as_mut_slice()[s] = p.y;
+        let r = *self.row_of(id);
+        self.sync_row_ghosts(&r);
+    }
+
+    pub fn set_velocity(&mut self, id: usize, v: Vector) {
+        let s = self.slot(id);
+        self.vx.as_mut_slice()[s] = v.x;
+        self.vy.as_mut_slice()[s] = v.y;
+    }
+
+    /// Adds a force on bead `id` for this step (what `GelForce::accumulate` does on `Gel`).
+    #[inline]
+    pub fn add_force(&mut self, id: usize, f: Vector) {
+        let s = self.slot(id);
+        self.fx.as_mut_slice()[s] += f.x;
+        self.fy.as_mut_slice()[s] += f.y;
+    }
+
+    pub fn clear_forces(&mut self) {
+        self.fx.as_mut_slice().fill(0.0);
+        self.fy.as_mut_slice().fill(0.0);
+    }
+
+    pub fn zero_velocities(&mut self) {
+        self.vx.as_mut_slice().fill(0.0);
+        self.vy.as_mut_slice().fill(0.0);
+    }
+
+    /// The current positions become the reference (after a relaxation).
+    pub fn set_reference_to_positions(&mut self) {
+        self.rx.as_mut_slice().copy_from_slice(self.x.as_slice());
+        self.ry.as_mut_slice().copy_from_slice(self.y.as_slice());
+    }
+
+    /// Slots of the beads, in id order.
+    fn bead_slots(&self) -> impl Iterator<Item = usize> + '_ {
+        self.rows.iter().flat_map(|r| r.slot..r.slot + r.len)
+    }
+
+    fn pairs<'a>(&'a self, a: &'a Aligned, b: &'a Aligned) -> impl Iterator<Item = Vector> + 'a {
+        let (a, b) = (a.as_slice(), b.as_slice());
+        self.bead_slots().map(move |s| Vector::new(a[s], b[s]))
+    }
+
+    /// Positions in id order.
+    pub fn positions(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.pairs(&self.x, &self.y)
+    }
+
+    /// Velocities in id order (after a step: v(n + 1/2)).
+    pub fn velocities(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.pairs(&self.vx, &self.vy)
+    }
+
+    pub fn mobilities(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.pairs(&self.mx, &self.my)
+    }
+
+    pub fn references(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.pairs(&self.rx, &self.ry)
+    }
+
+    /// Positions as `[x0, y0, x1, y1, ...]` in id order into `out` (length at least 2 N).
+    pub fn copy_positions_to(&self, out: &mut [f64]) {
+        for (o, p) in out.chunks_exact_mut(2).zip(self.positions()) {
+            o[0] = p.x;
+            o[1] = p.y;
+        }
+    }
+
+    /// Velocities as `[vx0, vy0, ...]` in id order into `out`.
+    pub fn copy_velocities_to(&self, out: &mut [f64]) {
+        for (o, v) in out.chunks_exact_mut(2).zip(self.velocities()) {
+            o[0] = v.x;
+            o[1] = v.y;
+        }
+    }
+
+    /// Sets every position from `[x0, y0, x1, y1, ...]` in id order (e.g. a minimiser's state).
+    pub fn set_positions_from(&mut self, flat: &[f64]) {
+        assert!(flat.len() >= 2 * self.beads);
+        let slots: Vec<usize> = self.bead_slots().collect();
+        let (x, y) = (self.x.as_mut_slice(), self.y.as_mut_slice());
+        for (s, p) in slots.into_iter().zip(flat.chunks_exact(2)) {
+            x[s] = p[0];
+            y[s] = p[1];
+        }
+        self.sync_ghosts();
+    }
+
+    /// Sets every velocity from `[vx0, vy0, ...]` in id order.
+    pub fn set_velocities_from(&mut self, flat: &[f64]) {
+        assert!(flat.len() >= 2 * self.beads);
+        let slots: Vec<usize> = self.bead_slots().collect();
+        let (x, y) = (self.vx.as_mut_slice(), self.vy.as_mut_slice());
+        for (s, v) in slots.into_iter().zip(flat.chunks_exact(2)) {
+            x[s] = v[0];
+            y[s] = v[1];
+        }
+    }
+
+    /// Refreshes the ghost copies of every row (periodic gels; a no-op otherwise).
+    pub(crate) fn sync_ghosts(&mut self) {
+        for r in self.rows.clone() {
+            self.sync_row_ghosts(&r);
+        }
+    }
+
+    fn sync_row_ghosts(&mut self, r: &RowSlots) {
+        if self.period.is_some() {
+            for a in [&mut self.x, &mut self.y] {
+                let a = a.as_mut_slice();
+                a[r.slot - 1] = a[r.slot + r.len - 1];
+                a[r.slot + r.len] = a[r.slot];
+            }
+        }
+    }
+
+    /// Bytes held per bead, padding included.
+    pub fn bytes_per_bead(&self) -> f64 {
+        let arrays = [
+            &self.x, &self.y, &self.vx, &self.vy, &self.fx, &self.fy, &self.mx, &self.my, &self.rx, &self.ry,
+        ];
+        let bytes: usize = arrays.iter().map(|a| a.bytes()).sum::<usize>()
+            + self.rows.len() * std::mem::size_of::<RowSlots>();
+        bytes as f64 / self.beads.max(1) as f64
+    }
+}

@@ -1,0 +1,293 @@
+//! Threads for the sweep: the rows cut into one band per thread, and persistent workers that
+//! run a step's two phases (every band's rows, then each band's deferred bottom row) with a
+//! barrier between them.
+//!
+//! Two ways to run them (`Threading`), measured against each other by
+//! `cargo bench --bench lattice_kernel` (group "threads"):
+//! - `SpinBarrier` (the default): our own workers, woken through an atomic counter, meeting at
+//!   a counting barrier. A waiting thread spins for `SPIN`, then yields its core until `YIELD`,
+//!   then parks on a condition variable, so an oversubscribed machine (two simulations on two
+//!   cores) loses little to spinning;
+//! - `Rayon`: a rayon pool of the same size, one `scope` per phase (rayon has no barrier).
+//!
+//! The caller's thread always runs band 0.
+
+use std::cell::UnsafeCell;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering::SeqCst};
+use std::sync::{Arc, Condvar, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use super::plan::RowPlan;
+
+/// How long a waiting thread spins before it starts yielding its core, and until when it
+/// yields before it parks. A step of the paper's gel takes ~10-30 us, and the engine's other
+/// stages run between two steps, so a worker stays responsive across a step without
+/// sleeping, and gets out of the way within a millisecond when there is nothing to do.
+const SPIN: Duration = Duration::from_micros(50);
+const YIELD: Duration = Duration::from_micros(1000);
+
+/// How the bands of a multi-threaded sweep are run (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Threading {
+    #[default]
+    SpinBarrier,
+    Rayon,
+}
+
+/// Consecutive row ranges, one per band, as equal as whole rows allow (lattice rows hold
+/// nearly equal bead counts); never more bands than rows.
+pub(crate) fn partition(rows: &[RowPlan], threads: usize) -> Vec<(usize, usize)> {
+    let (n, bands) = (rows.len(), threads.clamp(1, rows.len().max(1)));
+    (0..bands).map(|t| (n * t / bands, n * (t + 1) / bands)).collect()
+}
+
+/// A pool that runs two-phase jobs on `threads` threads (the caller and `threads - 1` workers).
+pub(crate) enum Pool {
+    Spin(SpinPool),
+    Rayon(rayon::ThreadPool),
+}
+
+impl Pool {
+    pub(crate) fn new(threads: usize, how: Threading) -> Pool {
+        match how {
+            Threading::SpinBarrier => Pool::Spin(SpinPool::new(threads)),
+            Threading::Rayon => Pool::Rayon(
+                rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a rayon pool"),
+            ),
+        }
+    }
+
+    /// Runs `first(t)` for every thread t, then, once all have returned, `second(t)`.
+    pub(crate) fn run(
+        &mut self,
+        threads: usize,
+        first: &(dyn Fn(usize) + Sync),
+        second: &(dyn Fn(usize) + Sync),
+    ) {
+        match self {
+            Pool::Spin(p) => p.run(&|t: usize, sync: &Barrier| {
+                first(t);
+                sync.wait();
+                second(t);
+            }),
+            Pool::Rayon(p) => p.install(|| {
+                rayon::scope(|s| {
+                    for t in 1..threads {
+                        s.spawn(move |_| first(t));
+                    }
+                    first(0);
+                });
+                rayon::scope(|s| {
+                    for t in 1..threads {
+                        s.spawn(move |_| second(t));
+                    }
+                    second(0);
+                });
+            }),
+        }
+    }
+}
+
+type Task<'a> = dyn Fn(usize, &Barrier) + Sync + 'a;
+
+struct Shared {
+    threads: usize,
+    /// Jobs started so far; a worker runs job e when it sees the count reach e.
+    epoch: AtomicU64,
+    /// The current job, valid while a job runs (the caller waits for every worker to finish).
+    task: UnsafeCell<*const Task<'static>>,
+    /// Arrivals at barriers so far (all threads), and workers finished so far.
+    arrived: AtomicU64,
+    finished: AtomicU64,
+    quit: AtomicBool,
+    sleepers: AtomicUsize,
+    lock: Mutex<()>,
+    wake: Condvar,
+}
+
+// SAFETY: `task` is written by the caller only between jobs (no worker reads it then) and read
+// by workers only while a job runs; the epoch counter orders the two (SeqCst).
+unsafe impl Sync for Shared {}
+unsafe impl Send for Shared {}
+
+impl Shared {
+    /// Waits for `ready`: spins, then yields, then parks.
+    fn wait_until(&self, ready: impl Fn() -> bool) {
+        let start = Instant::now();
+        let mut spins = 0u32;
+        while !ready() {
+            spins = spins.wrapping_add(1);
+            if spins % 64 != 0 {
+                std::hint::spin_loop();
+                continue;
+            }
+            let waited = start.elapsed();
+            if waited < SPIN {
+                std::hint::spin_loop();
+            } else if waited < YIELD {
+                std::thread::yield_now();
+            } else {
+                let mut guard = self.lock.lock().unwrap_or_else(|e| e.into_inner());
+                self.sleepers.fetch_add(1, SeqCst);
+                while !ready() {
+                    guard = self.wake.wait(guard).unwrap_or_else(|e| e.into_inner());
+                }
+                self.sleepers.fetch_sub(1, SeqCst);
+                return;
+            }
+        }
+    }
+
+    /// Wakes parked threads after a change they may be waiting for (made with SeqCst, so that
+    /// either they see it before parking or we see them parked).
+    fn notify(&self) {
+        if self.sleepers.load(SeqCst) > 0 {
+            let _guard = self.lock.lock().unwrap_or_else(|e| e.into_inner());
+            self.wake.notify_all();
+        }
+    }
+}
+
+/// A thread's handle on the barrier of the current job.
+pub(crate) struct Barrier<'a> {
+    shared: &'a Shared,
+    /// Barriers this thread has passed since the pool started.
+    passed: std::cell::Cell<u64>,
+}
+
+impl Barrier<'_> {
+    /// Returns once every thread of the pool has called it as many times.
+    pub(crate) fn wait(&self) {
+        let target = (self.passed.get() + 1) * self.shared.threads as u64;
+        self.passed.set(self.passed.get() + 1);
+        self.shared.arrived.fetch_add(1, SeqCst);
+        self.shared.notify();
+        self.shared.wait_until(|| self.shared.arrived.load(SeqCst) >= target);
+    }
+}
+
+pub(crate) struct SpinPool {
+    shared: Arc<Shared>,
+    workers: Vec<JoinHandle<()>>,
+    passed: u64,
+}
+
+impl SpinPool {
+    pub(crate) fn new(threads: usize) -> SpinPool {
+        let shared = Arc::new(Shared {
+            threads,
+            epoch: AtomicU64::new(0),
+            task: UnsafeCell::new(std::ptr::null::<fn(usize, &Barrier)>() as *const Task<'static>),
+            arrived: AtomicU64::new(0),
+            finished: AtomicU64::new(0),
+            quit: AtomicBool::new(false),
+            sleepers: AtomicUsize::new(0),
+            lock: Mutex::new(()),
+            wake: Condvar::new(),
+        });
+        let workers = (1..threads)
+            .map(|t| {
+                let shared = Arc::clone(&shared);
+                std::thread::Builder::new()
+                    .name(format!("cheerios-band-{t}"))
+                    .spawn(move || worker(&shared, t))
+                    .expect("spawning a band worker")
+            })
+            .collect();
+        SpinPool { shared, workers, passed: 0 }
+    }
+
+    /// Runs `task(t, barrier)` on every thread t (t = 0 here) and returns when all are done.
+    /// A panic inside a task aborts the process: the other threads hold pointers into the
+    /// caller's data and cannot be unwound safely.
+    pub(crate) fn run(&mut self, task: &Task<'_>) {
+        let s = &*self.shared;
+        let epoch = s.epoch.load(SeqCst) + 1;
+        // SAFETY: no job runs now (the last `run` waited for every worker), and the pointer is
+        // only used until this function returns, while `task` is borrowed.
+        unsafe { *s.task.get() = std::mem::transmute::<*const Task<'_>, *const Task<'static>>(task) };
+        s.epoch.store(epoch, SeqCst);
+        s.notify();
+        let sync = Barrier { shared: s, passed: std::cell::Cell::new(self.passed) };
+        abort_on_panic(|| task(0, &sync));
+        self.passed = sync.passed.get();
+        let workers = (s.threads - 1) as u64;
+        s.wait_until(|| s.finished.load(SeqCst) >= epoch * workers);
+    }
+}
+
+fn worker(s: &Shared, t: usize) {
+    let sync = Barrier { shared: s, passed: std::cell::Cell::new(0) };
+    let mut seen = 0;
+    loop {
+        s.wait_until(|| s.epoch.load(SeqCst) > seen || s.quit.load(SeqCst));
+        if s.quit.load(SeqCst) {
+            return;
+        }
+        seen += 1;
+        // SAFETY: set before the epoch was published, valid until we report finished.
+        let task = unsafe { &**s.task.get() };
+        abort_on_panic(|| task(t, &sync));
+        s.finished.fetch_add(1, SeqCst);
+        s.notify();
+    }
+}
+
+fn abort_on_panic(f: impl FnOnce()) {
+    if std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).is_err() {
+        eprintln!("cheerios: a band of the lattice kernel panicked; aborting");
+        std::process::abort();
+    }
+}
+
+impl Drop for SpinPool {
+    fn drop(&mut self) {
+        self.shared.quit.store(true, SeqCst);
+        self.shared.notify();
+        for w in self.workers.drain(..) {
+            let _ = w.join();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows(lens: &[usize]) -> Vec<RowPlan> {
+        lens.iter().map(|&len| RowPlan { first_id: 0, len, slot: 8, blocks: 1, right: 0, up: None }).collect()
+    }
+
+    #[test]
+    fn bands_cover_the_rows_in_order_and_balance_beads() {
+        for (lens, threads) in
+            [(vec![10; 47], 2), (vec![10; 47], 3), (vec![5; 3], 3), (vec![5; 2], 4), (vec![7], 2)]
+        {
+            let r = rows(&lens);
+            let b = partition(&r, threads);
+            assert_eq!(b.len(), threads.min(lens.len()));
+            assert_eq!(b[0].0, 0);
+            assert_eq!(b.last().unwrap().1, lens.len());
+            assert!(b.windows(2).all(|w| w[0].1 == w[1].0 && w[0].0 < w[0].1), "{b:?}");
+            let sizes: Vec<usize> = b.iter().map(|(lo, hi)| hi - lo).collect();
+            assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1, "{b:?}");
+        }
+    }
+
+    #[test]
+    fn spin_pool_runs_every_thread_and_orders_the_phases() {
+        let mut pool = SpinPool::new(3);
+        for _ in 0..200 {
+            let counter = AtomicUsize::new(0);
+            let seen = [AtomicUsize::new(0), AtomicUsize::new(0), AtomicUsize::new(0)];
+            pool.run(&|t, sync| {
+                counter.fetch_add(1, SeqCst);
+                sync.wait();
+                // After the barrier every thread has done the first phase.
+                seen[t].store(counter.load(SeqCst), SeqCst);
+            });
+            assert!(seen.iter().all(|s| s.load(SeqCst) == 3));
+        }
+    }
+}

@@ -1,0 +1,495 @@
+//! The structured lattice kernel: bond forces of a triangular or square lattice gel and the
+//! damped leap-frog, fused into one sweep over the rows of a `gel::store::BeadStore`, on SIMD
+//! lanes chosen at run time and on bands of rows per thread, with outputs that are
+//! byte-identical whatever the path and the thread count.
+//!
+//! - `plan`: the implicit topology (half stencil per row), checked against `lattice::build`;
+//! - `lanes`: eight f64 lanes, the unit the sweep is written in; `scalar`, `avx2`, `avx512`
+//!   implement it;
+//! - `sweep`: the fused sweep (bonds of a row, then the row's gather and update);
+//! - `bands`: rows cut into bands, persistent workers, the barrier between phases;
+//! - `reference`: the generic bond-list kernel in the canonical order (the tests' reference).
+//!
+//! # Physics
+//! Per bond U(r) = K/2 (r - l)^2 - (L/r)^6, l = L (straight) or sqrt 2 L (square diagonals),
+//! with `force::bond`'s expression (one correctly rounded sqrt, one division). The step is
+//! `integrate::leapfrog`'s: v = (keep v + kick F) * mobility, x += dt v.
+//!
+//! # Summation order (the determinism contract)
+//! Each bond's force f is computed once, on its owner (the lower bead, or the left one in a
+//! row; across a periodic seam the row's last bead owns the bond to its first); the other end
+//! receives -f (subtracting f, which IEEE defines as adding -f). Bead i's force is
+//!
+//! ```text
+//! F = ((((0 + b_1) + b_2) + ... + b_m) + external_i) + body
+//! ```
+//!
+//! where b_1..b_m are its bonds in canonical order: neighbours in the row below by increasing
+//! x, then the left and the right neighbour, then the row above by increasing x (x measured by
+//! minimum image on a periodic gel); triangular: down-left, down-right, left, right, up-left,
+//! up-right; square: the three below, left, right, the three above. Missing bonds (walls)
+//! are skipped, which is the same as adding +0 since the sum starts at +0 and so is never -0.
+//! `external_i` is what other terms added to the store this step, `body` the uniform body
+//! force. Energy: per row, eight lane sums (lane = column mod 8) of the owned bonds' energies,
+//! each bead's in the order right, then the up types by x, columns in increasing order; the row
+//! is lane 0 + lane 1 + ... + lane 7 in that order, and the total adds rows bottom up.
+//!
+//! Compared with `BondTerm` today: on a non-periodic gel of up to two of its blocks (8,192
+//! beads, so the paper's 4.7k gel) each bead receives its bonds in exactly this order (sorted
+//! by first bead); on bigger gels its even-then-odd block phases put a block's first row's
+//! bonds from below after the others, and on periodic gels bonds across the seam come in id
+//! order (e.g. bead 0 of a row gets its right neighbour before its left one's seam bond).
+//! Energies are summed differently (per block in bond order).
+//!
+//! # Step contract
+//! Before `LatticeKernel::step`, other terms (coupling, cohesion, friction reactions) add
+//! their step-n forces, computed from x(n), into the store (`BeadStore::add_force`). The step
+//! computes the bonds at x(n), adds those forces and the body force as above, updates v and x,
+//! and leaves the accumulator zeroed. It returns the step's largest displacement dt |v| and its
+//! bead (a NaN ranks above everything, ties go to the lower id). `evaluate` computes the same
+//! forces (the same bits) and the energy without moving anything.
+//!
+//! # SIMD
+//! `SimdPath` picks the instruction set: by default the best the CPU has
+//! (`is_x86_feature_detected!`), overridden by `CHEERIOS_SIMD=scalar|avx2|avx512` or
+//! `KernelOptions::simd`. Every path uses only exactly rounded operations in the same order.
+
+#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+mod avx2;
+#[cfg(all(any(target_arch = "x86", target_arch = "x86_64"), cheerios_avx512))]
+// The crate supports Rust 1.85; `build.rs` enables this module from 1.89 on, where its
+// intrinsics are stable.
+#[allow(clippy::incompatible_msrv)]
+mod avx512;
+mod bands;
+mod lanes;
+mod plan;
+pub mod reference;
+mod scalar;
+mod sweep;
+
+use rapier2d_f64::math::Vector;
+
+pub use bands::Threading;
+
+use crate::gel::lattice::Lattice;
+use crate::gel::store::{row_slots, Aligned, BeadStore, RowSlots};
+use plan::{Plan, MAX_UP};
+use sweep::{Arrays, Best, Job, Mode, Phase, RowBonds, Scalars};
+
+/// The environment variable that forces a SIMD path (`scalar`, `avx2`, `avx512`, `auto`).
+pub const SIMD_ENV: &str = "CHEERIOS_SIMD";
+
+#[derive(Debug, thiserror::Error)]
+pub enum KernelError {
+    #[error("the structured kernel does not cover this lattice: {0}")]
+    Unsupported(String),
+    #[error("the {0} path is not available on this CPU")]
+    Unavailable(SimdPath),
+    #[error("{SIMD_ENV}={0:?}: expected scalar, avx2, avx512 or auto")]
+    BadSimdName(String),
+}
+
+/// An instruction set for the sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SimdPath {
+    Scalar,
+    Avx2,
+    Avx512,
+}
+
+impl SimdPath {
+    pub const ALL: [SimdPath; 3] = [SimdPath::Scalar, SimdPath::Avx2, SimdPath::Avx512];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SimdPath::Scalar => "scalar",
+            SimdPath::Avx2 => "avx2",
+            SimdPath::Avx512 => "avx512",
+        }
+    }
+
+    /// Whether this CPU can run the path.
+    pub fn is_available(self) -> bool {
+        match self {
+            SimdPath::Scalar => true,
+            #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+            SimdPath::Avx2 => is_x86_feature_detected!("avx2"),
+            #[cfg(all(any(target_arch = "x86", target_arch = "x86_64"), cheerios_avx512))]
+            SimdPath::Avx512 => is_x86_feature_detected!("avx512f"),
+            #[allow(unreachable_patterns)]
+            _ => false,
+        }
+    }
+
+    /// The widest available path.
+    pub fn best() -> SimdPath {
+        *SimdPath::ALL.iter().rev().find(|p| p.is_available()).unwrap_or(&SimdPath::Scalar)
+    }
+
+    /// `CHEERIOS_SIMD`, if set: a path, or None for `auto` or unset.
+    pub fn from_env() -> Result<Option<SimdPath>, KernelError> {
+        match std::env::var(SIMD_ENV) {
+            Ok(v) if v.trim().eq_ignore_ascii_case("auto") || v.trim().is_empty() => Ok(None),
+            Ok(v) => v.parse().map(Some),
+            Err(_) => Ok(None),
+        }
+    }
+
+    /// The requested path, else the environment's, else the best; an unavailable request is
+    /// an error (a forced path that silently ran another would defeat the check it is for).
+    pub fn resolve(requested: Option<SimdPath>) -> Result<SimdPath, KernelError> {
+        let path = match requested {
+            Some(p) => p,
+            None => SimdPath::from_env()?.unwrap_or_else(SimdPath::best),
+        };
+        if path.is_available() {
+            Ok(path)
+        } else {
+            Err(KernelError::Unavailable(path))
+        }
+    }
+}
+
+impl std::fmt::Display for SimdPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for SimdPath {
+    type Err = KernelError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        SimdPath::ALL
+            .into_iter()
+            .find(|p| p.name().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| KernelError::BadSimdName(s.into()))
+    }
+}
+
+/// The bond parameters (the scenario's K, L): rest lengths are `bond_length` times the
+/// lattice's bond scale (1, or sqrt 2 for square diagonals), as the engine builds `BondTerm`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BondParams {
+    pub stiffness: f64,
+    pub bond_length: f64,
+    /// L of the -(L/r)^6 term.
+    pub lj_length: f64,
+}
+
+/// The damped leap-frog's coefficients (`integrate::leapfrog`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Leapfrog {
+    pub dt: f64,
+    pub keep: f64,
+    pub kick: f64,
+}
+
+impl Leapfrog {
+    pub fn new(mass: f64, damping: f64, dt: f64) -> Leapfrog {
+        let half = 0.5 * damping * dt;
+        Leapfrog { dt, keep: (1.0 - half) / (1.0 + half), kick: dt / (mass * (1.0 + half)) }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct KernelOptions {
+    /// Threads, the caller's included (1: no pool at all).
+    pub threads: usize,
+    /// None: `CHEERIOS_SIMD`, else the best the CPU has.
+    pub simd: Option<SimdPath>,
+    pub threading: Threading,
+}
+
+impl KernelOptions {
+    pub fn threads(threads: usize) -> Self {
+        KernelOptions { threads, ..Default::default() }
+    }
+}
+
+/// What a step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// dt |v(n + 1/2)| of the fastest bead (NaN if any velocity is NaN).
+    pub max_displacement: f64,
+    /// Its id: the first NaN, else the first of the largest.
+    pub bead: usize,
+    /// Bond energy at x(n), when asked for.
+    pub energy: Option<f64>,
+}
+
+pub struct LatticeKernel {
+    plan: Plan,
+    slots: Vec<RowSlots>,
+    scalars: Scalars,
+    simd: SimdPath,
+    threads: usize,
+    threading: Threading,
+    bands: Vec<(usize, usize)>,
+    /// Per band: three buffer sets (`sweep::RowBonds`) in one allocation, and pointers to them.
+    buffers: Vec<Aligned>,
+    sets: Vec<[RowBonds; 3]>,
+    row_energy: Vec<f64>,
+    best: Vec<Best>,
+    pool: Option<bands::Pool>,
+}
+
+// SAFETY: `sets` points into `buffers`' heap allocations, owned by the kernel and never shared
+// outside a call; the pool's workers only touch them during a call.
+unsafe impl Send for LatticeKernel {}
+
+impl LatticeKernel {
+    /// A kernel for this lattice, if its stencil reproduces the lattice's bonds exactly.
+    pub fn new(lattice: &Lattice, bonds: BondParams, options: KernelOptions) -> Result<Self, KernelError> {
+        let plan = Plan::new(lattice)?;
+        let mut rest = [0.0; 1 + MAX_UP];
+        rest[0] = 1.0 * bonds.bond_length;
+        for u in 0..plan.up_types {
+            rest[1 + u] = plan.up_scale[u] * bonds.bond_length;
+        }
+        let scalars = Scalars {
+            stiffness: bonds.stiffness,
+            l6: bonds.lj_length.powi(6),
+            rest,
+            period: lattice.info.period.unwrap_or(0.0),
+            dt: 0.0,
+            keep: 0.0,
+            kick: 0.0,
+            body: Vector::ZERO,
+        };
+        let mut kernel = LatticeKernel {
+            slots: row_slots(&lattice.rows),
+            row_energy: vec![0.0; plan.rows.len()],
+            plan,
+            scalars,
+            simd: SimdPath::resolve(options.simd)?,
+            threads: 0,
+            threading: options.threading,
+            bands: Vec::new(),
+            buffers: Vec::new(),
+            sets: Vec::new(),
+            best: Vec::new(),
+            pool: None,
+        };
+        kernel.set_threads(options.threads.max(1));
+        Ok(kernel)
+    }
+
+    pub fn simd(&self) -> SimdPath {
+        self.simd
+    }
+
+    pub fn set_simd(&mut self, path: SimdPath) -> Result<(), KernelError> {
+        self.simd = SimdPath::resolve(Some(path))?;
+        Ok(())
+    }
+
+    /// Threads in use (at most one per row).
+    pub fn threads(&self) -> usize {
+        self.bands.len()
+    }
+
+    /// Re-cuts the bands and (re)starts the workers.
+    pub fn set_threads(&mut self, threads: usize) {
+        self.pool = None;
+        self.bands = bands::partition(&self.plan.rows, threads.max(1));
+        self.threads = self.bands.len();
+        let cap = RowBonds::capacity(self.plan.max_stride);
+        let per_set = RowBonds::arrays(self.plan.up_types) * cap;
+        self.buffers = (0..self.threads).map(|_| Aligned::zeros(3 * per_set)).collect();
+        self.sets = self
+            .buffers
+            .iter_mut()
+            .map(|b| {
+                let base = b.as_mut_ptr();
+                // SAFETY: each set lies inside the band's allocation of 3 sets.
+                std::array::from_fn(|k| RowBonds { base: unsafe { base.add(k * per_set) }, cap })
+            })
+            .collect();
+        self.best = vec![Best::NONE; self.threads];
+        if self.threads > 1 {
+            self.pool = Some(bands::Pool::new(self.threads, self.threading));
+        }
+    }
+
+    /// The bonds of the stencil: ids (a < b) and rest length in bond lengths, in sweep order.
+    pub fn bonds(&self) -> Vec<([u32; 2], f64)> {
+        self.plan.bonds()
+    }
+
+    /// Bytes of scratch the kernel holds (bond buffers, per-row tables), independent of the
+    /// gel's depth except for the per-row tables.
+    pub fn scratch_bytes(&self) -> usize {
+        self.buffers.iter().map(|b| b.bytes()).sum::<usize>()
+            + self.plan.rows.len()
+                * (std::mem::size_of::<plan::RowPlan>() + 8 + std::mem::size_of::<RowSlots>())
+    }
+
+    /// One step (see the module docs, "Step contract").
+    pub fn step(
+        &mut self,
+        store: &mut BeadStore,
+        leapfrog: &Leapfrog,
+        body: Vector,
+        energy: bool,
+    ) -> StepReport {
+        let scalars =
+            Scalars { dt: leapfrog.dt, keep: leapfrog.keep, kick: leapfrog.kick, body, ..self.scalars };
+        self.run(store, scalars, if energy { Mode::StepWithEnergy } else { Mode::Step });
+        // Ghosts take the new positions only now: during the sweep no thread may write a slot
+        // another thread can read.
+        store.sync_ghosts();
+        let mut best = Best::NONE;
+        for b in &self.best {
+            best.merge(*b);
+        }
+        StepReport {
+            max_displacement: best.speed2.sqrt() * leapfrog.dt,
+            bead: best.id,
+            energy: energy.then(|| self.total_energy()),
+        }
+    }
+
+    /// Forces at the current positions (bonds, then the store's external forces, then `body`:
+    /// the bits a step would use) into `forces`, in id order; returns the bond energy. The
+    /// external accumulator is consumed (zeroed); positions and velocities are untouched.
+    pub fn evaluate(&mut self, store: &mut BeadStore, body: Vector, forces: &mut [Vector]) -> f64 {
+        assert_eq!(forces.len(), store.len(), "one force per bead");
+        let scalars = Scalars { body, ..self.scalars };
+        self.run(store, scalars, Mode::Evaluate(forces.as_mut_ptr()));
+        self.total_energy()
+    }
+
+    fn total_energy(&self) -> f64 {
+        let mut e = 0.0;
+        for r in &self.row_energy {
+            e += r;
+        }
+        e
+    }
+
+    fn run(&mut self, store: &mut BeadStore, scalars: Scalars, mode: Mode) {
+        assert!(store.rows() == self.slots.as_slice(), "the store was built for another lattice");
+        let arrays = Arrays {
+            x: store.x.as_mut_ptr(),
+            y: store.y.as_mut_ptr(),
+            vx: store.vx.as_mut_ptr(),
+            vy: store.vy.as_mut_ptr(),
+            fx: store.fx.as_mut_ptr(),
+            fy: store.fy.as_mut_ptr(),
+            mx: store.mx.as_mut_ptr(),
+            my: store.my.as_mut_ptr(),
+        };
+        let job = Job {
+            plan: &self.plan,
+            arrays,
+            scalars,
+            bands: &self.bands,
+            sets: &self.sets,
+            row_energy: self.row_energy.as_mut_ptr(),
+            best: self.best.as_mut_ptr(),
+            mode,
+        };
+        let path = self.simd;
+        // SAFETY: the store matches the plan (checked above), the buffers were sized for it,
+        // and the pool runs Deferred phases only after every Main phase (`bands::Pool::run`).
+        let phase = |band: usize, phase: Phase| unsafe { dispatch(path, &job, band, phase) };
+        match &mut self.pool {
+            None => phase(0, Phase::Whole),
+            Some(pool) => pool.run(
+                self.bands.len(),
+                &|t| phase(t, if t == 0 { Phase::Whole } else { Phase::Main }),
+                &|t| {
+                    if t > 0 {
+                        phase(t, Phase::Deferred)
+                    }
+                },
+            ),
+        }
+    }
+}
+
+/// # Safety
+/// As `sweep::run`; `path` must be available (`SimdPath::resolve` checked it).
+unsafe fn dispatch(path: SimdPath, job: &Job, band: usize, phase: Phase) {
+    match path {
+        #[cfg(all(any(target_arch = "x86", target_arch = "x86_64"), cheerios_avx512))]
+        SimdPath::Avx512 => avx512::run(job, band, phase),
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        SimdPath::Avx2 => avx2::run(job, band, phase),
+        _ => scalar::run(job, band, phase),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lanes::{Lanes, LANES};
+    use super::*;
+    use crate::geometry::separation;
+
+    /// The seam's minimum image on every path, at the values where rounding conventions part:
+    /// exact halves of the period (round half away from zero, as `f64::round`), just past the
+    /// wrap threshold, huge values, infinities, NaN and signed zeros.
+    #[test]
+    fn min_image_is_separations_on_every_path() {
+        let p = 10.0;
+        let half_up = f64::from_bits(5.0f64.to_bits() + 1);
+        let values = [
+            25.0,
+            -25.0,
+            15.0,
+            -15.0,
+            35.0,
+            -45.0,
+            5.0,
+            -5.0,
+            half_up,
+            -half_up,
+            1e300,
+            -1e17,
+            0.0,
+            -0.0,
+            7.3,
+            -9.999,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            4.999,
+            95.0,
+            -105.0,
+            12.5,
+            -2.5e15,
+        ];
+        let want = |x: f64| separation(Vector::ZERO, Vector::new(x, 0.0), Some(p)).x;
+        for chunk in values.chunks(LANES) {
+            let mut x = [0.0; LANES];
+            x[..chunk.len()].copy_from_slice(chunk);
+            let expected = x.map(want);
+            let scalar = unsafe { scalar::Scalar::loadu(x.as_ptr()) }.min_image(p, 0.5 * p).to_array();
+            let mut paths = vec![("scalar", scalar)];
+            #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+            {
+                if SimdPath::Avx2.is_available() {
+                    paths.push(("avx2", unsafe { avx2::min_image_of(&x, p) }));
+                }
+                #[cfg(cheerios_avx512)]
+                if SimdPath::Avx512.is_available() {
+                    paths.push(("avx512", unsafe { avx512::min_image_of(&x, p) }));
+                }
+            }
+            for (name, got) in paths {
+                for l in 0..LANES {
+                    assert_eq!(
+                        got[l].to_bits(),
+                        expected[l].to_bits(),
+                        "{name}: x = {}: {} vs {}",
+                        x[l],
+                        got[l],
+                        expected[l]
+                    );
+                }
+            }
+        }
+    }
+}

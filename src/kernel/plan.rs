@@ -1,0 +1,181 @@
+//! The implicit topology of a lattice: per row, which columns have a bond to the right and
+//! which have each of the bonds to the row above (the half stencil), worked out from the row
+//! layout `lattice::build` records, and checked against the bond list it builds.
+//!
+//! Stencils (c = column offset of the neighbour in the row above, "up types" in x order):
+//! - triangular, row above shifted right by a/2: up-left c = -1, up-right c = 0;
+//! - triangular, row above shifted left: up-left c = 0, up-right c = +1;
+//! - square: up-left diagonal c = -1, up c = 0, up-right diagonal c = +1.
+//!
+//! Walls: without a period a bond exists where both ends are in their rows (column ranges
+//! below); pinned, roller and free walls differ only in mobility, which the store holds. With a
+//! period every column has every bond, the neighbour across the seam being read from the row's
+//! ghost slots (`gel::store`).
+
+use std::f64::consts::SQRT_2;
+
+use super::KernelError;
+use crate::gel::lattice::Lattice;
+use crate::gel::store::{row_slots, LANES};
+use crate::scenario::LatticeKind;
+
+/// Bonds from a row to the row above (at most three: the square lattice).
+pub(crate) const MAX_UP: usize = 3;
+
+#[derive(Debug, Clone)]
+pub(crate) struct UpPlan {
+    /// First slot of the row above.
+    pub slot: usize,
+    /// Column offset of each up type (the first `Plan::up_types`).
+    pub offset: [isize; MAX_UP],
+    /// Columns `lo..hi` that have a bond of each up type.
+    pub range: [(usize, usize); MAX_UP],
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct RowPlan {
+    pub first_id: usize,
+    pub len: usize,
+    pub slot: usize,
+    /// Blocks of `LANES` columns covering the row.
+    pub blocks: usize,
+    /// Columns `0..right` have a bond to the right (across the seam for the last one, if periodic).
+    pub right: usize,
+    pub up: Option<UpPlan>,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct Plan {
+    pub rows: Vec<RowPlan>,
+    /// 2 (triangular) or 3 (square).
+    pub up_types: usize,
+    /// Rest length of each up type in bond lengths (1 or sqrt 2), as `lattice::build` records.
+    pub up_scale: [f64; MAX_UP],
+    pub periodic: bool,
+    /// The largest row stride in slots.
+    pub max_stride: usize,
+}
+
+impl Plan {
+    pub(crate) fn new(l: &Lattice) -> Result<Plan, KernelError> {
+        let unsupported = |why: String| Err(KernelError::Unsupported(why));
+        let slots = row_slots(&l.rows);
+        let periodic = l.info.period.is_some();
+        let (up_types, up_scale) = match l.info.kind {
+            LatticeKind::Triangular => (2, [1.0, 1.0, 0.0]),
+            LatticeKind::Square => (3, [SQRT_2, 1.0, SQRT_2]),
+        };
+        if periodic {
+            if let Some(r) = l.rows.iter().find(|r| r.len < 3) {
+                return unsupported(format!(
+                    "a periodic row of {} beads (a bead would be bonded to its own image)",
+                    r.len
+                ));
+            }
+        }
+        let mut rows = Vec::with_capacity(l.rows.len());
+        for (j, (r, s)) in l.rows.iter().zip(&slots).enumerate() {
+            let up = match (l.rows.get(j + 1), slots.get(j + 1)) {
+                (Some(above), Some(above_slots)) => {
+                    let offset = match (l.info.kind, r.shifted, above.shifted) {
+                        (LatticeKind::Triangular, false, true) => [-1, 0, 0],
+                        (LatticeKind::Triangular, true, false) => [0, 1, 0],
+                        (LatticeKind::Square, false, false) => [-1, 0, 1],
+                        _ => {
+                            return unsupported(format!(
+                                "rows {j} and {} are not stacked as a lattice",
+                                j + 1
+                            ))
+                        }
+                    };
+                    if periodic && above.len != r.len {
+                        return unsupported(format!("periodic rows {j} and {} differ in length", j + 1));
+                    }
+                    let mut range = [(0, 0); MAX_UP];
+                    for (u, &c) in offset.iter().take(up_types).enumerate() {
+                        range[u] = if periodic {
+                            (0, r.len)
+                        } else {
+                            let lo = (-c).max(0) as usize;
+                            let hi = (above.len as isize - c).clamp(0, r.len as isize) as usize;
+                            (lo, hi.max(lo))
+                        };
+                    }
+                    Some(UpPlan { slot: above_slots.slot, offset, range })
+                }
+                _ => None,
+            };
+            rows.push(RowPlan {
+                first_id: r.first,
+                len: r.len,
+                slot: s.slot,
+                blocks: r.len.div_ceil(LANES),
+                right: if periodic { r.len } else { r.len.saturating_sub(1) },
+                up,
+            });
+        }
+        // The sweep masks only a row's first and last block: every block between must hold
+        // every bond in every lane.
+        for (j, row) in rows.iter().enumerate().filter(|(_, r)| r.blocks > 2) {
+            let inner = (LANES, (row.blocks - 1) * LANES);
+            let mut ranges = row.up.iter().flat_map(|u| u.range.iter().take(up_types).copied());
+            if row.right < inner.1 || ranges.any(|(lo, hi)| lo > inner.0 || hi < inner.1) {
+                return unsupported(format!("row {j} lacks bonds in its interior"));
+            }
+        }
+        let max_stride = slots.iter().map(|s| s.stride()).max().unwrap_or(LANES);
+        let plan = Plan { rows, up_types, up_scale, periodic, max_stride };
+        plan.check_bonds(l)?;
+        Ok(plan)
+    }
+
+    /// The bonds the stencil implies, as (ids a < b, rest length in bond lengths), in sweep
+    /// order: row by row, column by column, right bond then up types in x order.
+    pub(crate) fn bonds(&self) -> Vec<([u32; 2], f64)> {
+        let mut out = Vec::new();
+        for (j, row) in self.rows.iter().enumerate() {
+            let above = self.rows.get(j + 1);
+            for c in 0..row.len {
+                let id = (row.first_id + c) as u32;
+                let pair = |other: usize| [id.min(other as u32), id.max(other as u32)];
+                if c < row.right {
+                    out.push((pair(row.first_id + (c + 1) % row.len), 1.0));
+                }
+                if let (Some(up), Some(above)) = (&row.up, above) {
+                    for u in 0..self.up_types {
+                        let (lo, hi) = up.range[u];
+                        if (lo..hi).contains(&c) {
+                            let k = (c as isize + up.offset[u]).rem_euclid(above.len as isize) as usize;
+                            out.push((pair(above.first_id + k), self.up_scale[u]));
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The stencil must give exactly the builder's bonds and rest lengths, or the kernel would
+    /// silently simulate another network.
+    fn check_bonds(&self, l: &Lattice) -> Result<(), KernelError> {
+        let mut ours = self.bonds();
+        let mut theirs: Vec<([u32; 2], f64)> =
+            l.bonds.iter().zip(&l.bond_scale).map(|(&[a, b], &s)| ([a.min(b), a.max(b)], s)).collect();
+        ours.sort_by_key(|b| b.0);
+        theirs.sort_by_key(|b| b.0);
+        if ours.len() != theirs.len() {
+            return Err(KernelError::Unsupported(format!(
+                "the stencil gives {} bonds, the lattice has {}",
+                ours.len(),
+                theirs.len()
+            )));
+        }
+        if let Some((o, t)) = ours.iter().zip(&theirs).find(|(o, t)| o.0 != t.0 || o.1 != t.1) {
+            return Err(KernelError::Unsupported(format!(
+                "the stencil's bond {:?} (rest {}) is not the lattice's {:?} (rest {})",
+                o.0, o.1, t.0, t.1
+            )));
+        }
+        Ok(())
+    }
+}
