@@ -384,46 +384,53 @@ fn kernel_forces_are_minus_the_energy_gradient() {
 }
 
 /// The fastest bead is reported with the first id on ties, and a NaN always wins (the first
-/// NaN in id order).
+/// NaN in id order); on periodic rows too, where a row's first block is updated last.
 #[test]
 fn the_step_reports_the_fastest_bead_and_nan() {
     let lf = Leapfrog::new(MASS, 0.0, DT);
-    let (kind, walls, width, depth) = (LatticeKind::Triangular, Walls::Free, 30.0, 8.0);
-    let l = build(kind, walls, width, depth);
-    let n = l.pos.len();
-    let mut k = LatticeKernel::new(&l, PARAMS, KernelOptions::threads(2)).unwrap();
-    let fresh = BeadStore::from_lattice(&l);
-    // A stress-free lattice at rest: every bond force is ~1e-13, so velocities set here are
-    // what the step keeps (keep = 1 without damping), up to that.
-    let mut run = |set: &[(usize, Vector)], force: &[(usize, Vector)]| {
-        let mut s = fresh.clone();
-        for &(i, v) in set {
-            s.set_velocity(i, v);
+    for walls in [Walls::Free, Walls::Periodic] {
+        let (kind, width, depth) = (LatticeKind::Triangular, 30.0, 8.0);
+        let l = build(kind, walls, width, depth);
+        let n = l.pos.len();
+        let row = l.rows[3]; // a mobile row; columns 2 and 10 share a lane, in blocks 0 and 1
+        let (c2, c10) = (row.first + 2, row.first + 10);
+        let mut k = LatticeKernel::new(&l, PARAMS, KernelOptions::threads(2)).unwrap();
+        let fresh = BeadStore::from_lattice(&l);
+        // A stress-free lattice at rest: every bond force is ~1e-13, so velocities set here
+        // are what the step keeps (keep = 1 without damping), up to that.
+        let mut run = |set: &[(usize, Vector)], force: &[(usize, Vector)]| {
+            let mut s = fresh.clone();
+            for &(i, v) in set {
+                s.set_velocity(i, v);
+            }
+            for &(i, f) in force {
+                s.add_force(i, f);
+            }
+            k.step(&mut s, &lf, Vector::ZERO, false)
+        };
+        let r = run(&[(200, Vector::new(3.0, 4.0)), (17, Vector::new(0.0, 1.0))], &[]);
+        assert_eq!(r.bead, 200, "{walls:?}");
+        assert!((r.max_displacement - 5.0 * DT).abs() < 1e-9);
+        // Equal speeds (exactly: the ~1e-15 kick of the bond forces is below half an ulp of
+        // 1024): the lower id wins, wherever the beads are in the lanes and bands.
+        let v = Vector::new(0.0, 1024.0);
+        for pair in [(45usize, 280usize), (n - 2, n - 1), (40, 41), (c2, c10)] {
+            let r = run(&[(pair.1, v), (pair.0, v)], &[]);
+            assert_eq!(r.bead, pair.0, "{walls:?}: tie between {pair:?}");
         }
-        for &(i, f) in force {
-            s.add_force(i, f);
-        }
-        k.step(&mut s, &lf, Vector::ZERO, false)
-    };
-    let r = run(&[(200, Vector::new(3.0, 4.0)), (17, Vector::new(0.0, 1.0))], &[]);
-    assert_eq!(r.bead, 200);
-    assert!((r.max_displacement - 5.0 * DT).abs() < 1e-9);
-    // Equal speeds (exactly): the lower id wins, wherever the beads are in the lanes and bands.
-    let v = Vector::new(0.0, 1024.0); // exact: the ~1e-15 kick of the bond forces is below half an ulp
-    for pair in [(45usize, 300usize), (n - 2, n - 1), (40, 41)] {
-        let r = run(&[(pair.1, v), (pair.0, v)], &[]);
-        assert_eq!(r.bead, pair.0, "tie between {pair:?}");
+        let nan = Vector::new(f64::NAN, 0.0);
+        let r = run(&[(250, Vector::new(100.0, 0.0))], &[(n - 3, nan), (123, nan)]);
+        assert!(r.max_displacement.is_nan());
+        assert_eq!(r.bead, 123, "{walls:?}");
+        let r = run(&[], &[(c10, nan), (c2, nan)]);
+        assert_eq!(r.bead, c2, "{walls:?}: NaNs in one lane");
+        let r = run(&[], &[(0, Vector::new(0.0, f64::NAN))]);
+        assert!(r.max_displacement.is_nan());
+        assert_eq!(r.bead, 0);
+        // At rest: ~0.
+        let r = run(&[], &[]);
+        assert!(r.max_displacement < 1e-9);
     }
-    let nan = Vector::new(f64::NAN, 0.0);
-    let r = run(&[(250, Vector::new(100.0, 0.0))], &[(n - 3, nan), (123, nan)]);
-    assert!(r.max_displacement.is_nan());
-    assert_eq!(r.bead, 123);
-    let r = run(&[], &[(0, Vector::new(0.0, f64::NAN))]);
-    assert!(r.max_displacement.is_nan());
-    assert_eq!(r.bead, 0);
-    // At rest: bead 0 (the first of equal speeds) with ~0.
-    let r = run(&[], &[]);
-    assert!(r.max_displacement < 1e-9);
 }
 
 /// `reference::bond_force` (the expression the kernel vectorises) is `BondTerm`'s, bit for bit.

@@ -160,6 +160,15 @@ impl Lanes for Avx2 {
     }
 
     #[inline(always)]
+    fn at_least(self, best: Self) -> Mask2 {
+        let m = best.beats(self);
+        unsafe {
+            let all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+            Mask2(_mm256_xor_pd(m.0, all), _mm256_xor_pd(m.1, all))
+        }
+    }
+
+    #[inline(always)]
     fn to_array(self) -> [f64; LANES] {
         let mut out = [0.0; LANES];
         unsafe {

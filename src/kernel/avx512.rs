@@ -123,6 +123,11 @@ impl Lanes for Avx512 {
     }
 
     #[inline(always)]
+    fn at_least(self, best: Self) -> __mmask8 {
+        !best.beats(self)
+    }
+
+    #[inline(always)]
     fn to_array(self) -> [f64; LANES] {
         let mut out = [0.0; LANES];
         unsafe { _mm512_storeu_pd(out.as_mut_ptr(), self.0) };

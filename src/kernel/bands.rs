@@ -24,8 +24,8 @@ use super::plan::RowPlan;
 /// yields before it parks. A step of the paper's gel takes ~10-30 us, and the engine's other
 /// stages run between two steps, so a worker stays responsive across a step without
 /// sleeping, and gets out of the way within a millisecond when there is nothing to do.
-const SPIN: Duration = Duration::from_micros(50);
-const YIELD: Duration = Duration::from_micros(1000);
+const SPIN: Duration = Duration::from_micros(2);
+const YIELD: Duration = Duration::from_micros(300);
 
 /// How the bands of a multi-threaded sweep are run (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

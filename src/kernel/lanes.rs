@@ -48,6 +48,8 @@ pub(crate) trait Lanes: Copy {
     /// Lanes where `self` ranks above `best` in the displacement order: larger, or NaN where
     /// `best` is not.
     fn beats(self, best: Self) -> Self::Mask;
+    /// Lanes where `best` does not beat `self` (ties included).
+    fn at_least(self, best: Self) -> Self::Mask;
     fn to_array(self) -> [f64; LANES];
 }
 

@@ -126,6 +126,11 @@ impl Lanes for Scalar {
     }
 
     #[inline(always)]
+    fn at_least(self, best: Self) -> u8 {
+        !best.beats(self)
+    }
+
+    #[inline(always)]
     fn to_array(self) -> [f64; LANES] {
         self.0
     }

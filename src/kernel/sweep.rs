@@ -237,15 +237,15 @@ unsafe fn run_band<V: Lanes, const U: usize, const PER: bool, const EN: bool, co
             debug_assert!(phase == Phase::Main || lo == 0);
             for j in lo..hi {
                 let cur = sets[set_index(lo, j)];
-                let e = bonds_row::<V, U, PER, EN>(&rows[j], &job.arrays, cur, &c);
+                let e = if j == lo && phase == Phase::Main {
+                    bonds_row::<V, U, PER, EN>(&rows[j], &job.arrays, cur, &c)
+                } else {
+                    let below = (j > lo).then(|| (&rows[j - 1], sets[set_index(lo, j - 1)]));
+                    fused_row::<V, U, PER, EN, STEP>(&rows[j], below, cur, job, &c, &mut best)
+                };
                 if EN {
                     *job.row_energy.add(j) = e;
                 }
-                if j == lo && phase == Phase::Main {
-                    continue;
-                }
-                let below = (j > lo).then(|| (&rows[j - 1], sets[set_index(lo, j - 1)]));
-                finalize_row::<V, U, STEP>(&rows[j], below, cur, job, &c, &mut best);
             }
             *job.best.add(band) = best;
         }
@@ -295,7 +295,56 @@ unsafe fn bonds_row<V: Lanes, const U: usize, const PER: bool, const EN: bool>(
     if last > 0 {
         bonds_block::<V, U, PER, EN, true>(row, last, a, out, c, &mut acc);
     }
-    // Columns -1 and len, which the gathers read at the row's ends.
+    close_row::<V, U, PER, EN>(row, out, acc)
+}
+
+/// A row's bonds with each block's gather and update right behind its bonds, so that the
+/// update's loads and stores overlap the next block's divisions (the divider is the
+/// bottleneck). On a periodic row block 0 goes last: its left neighbour's bond crosses the
+/// seam and is computed in the last block.
+#[inline(always)]
+unsafe fn fused_row<V: Lanes, const U: usize, const PER: bool, const EN: bool, const STEP: bool>(
+    row: &RowPlan,
+    below: Option<(&RowPlan, RowBonds)>,
+    cur: RowBonds,
+    job: &Job,
+    c: &Consts<V>,
+    best: &mut Best,
+) -> f64 {
+    let a = &job.arrays;
+    let mut acc = V::splat(0.0);
+    let mut lanes = (V::splat(-1.0), V::splat(0.0)); // per lane: largest speed^2, its column
+    let last = row.blocks - 1;
+    bonds_block::<V, U, PER, EN, true>(row, 0, a, cur, c, &mut acc);
+    if !PER {
+        finalize_block::<V, U, STEP, true, false>(row, 0, below, cur, job, c, &mut lanes);
+    }
+    for b in 1..last {
+        bonds_block::<V, U, PER, EN, false>(row, b, a, cur, c, &mut acc);
+        finalize_block::<V, U, STEP, false, false>(row, b, below, cur, job, c, &mut lanes);
+    }
+    if last > 0 {
+        bonds_block::<V, U, PER, EN, true>(row, last, a, cur, c, &mut acc);
+        finalize_block::<V, U, STEP, true, false>(row, last, below, cur, job, c, &mut lanes);
+    }
+    let energy = close_row::<V, U, PER, EN>(row, cur, acc);
+    if PER {
+        finalize_block::<V, U, STEP, true, true>(row, 0, below, cur, job, c, &mut lanes);
+    }
+    if STEP {
+        reduce_lanes(row, lanes, best);
+    }
+    energy
+}
+
+/// After a row's bonds: columns -1 and len of its buffers (read by the gathers at the row's
+/// ends), and the row's energy if `EN` (lane sums in column order, then lanes 0 to 7).
+#[inline(always)]
+unsafe fn close_row<V: Lanes, const U: usize, const PER: bool, const EN: bool>(
+    row: &RowPlan,
+    out: RowBonds,
+    acc: V,
+) -> f64 {
     let n = row.len;
     let arrays = if row.up.is_some() { RowBonds::arrays(U) } else { 2 };
     for k in 0..arrays {
@@ -317,6 +366,17 @@ unsafe fn bonds_row<V: Lanes, const U: usize, const PER: bool, const EN: bool>(
         e
     } else {
         0.0
+    }
+}
+
+/// The row's fastest bead from the per-lane ones (ties to the lower column).
+#[inline(always)]
+fn reduce_lanes<V: Lanes>(row: &RowPlan, lanes: (V, V), best: &mut Best) {
+    let (speed2, col) = (lanes.0.to_array(), lanes.1.to_array());
+    for l in 0..LANES {
+        if speed2[l] != -1.0 {
+            best.merge(Best { speed2: speed2[l], id: row.first_id + col[l] as usize });
+        }
     }
 }
 
@@ -384,7 +444,8 @@ unsafe fn put<V: Lanes, const EN: bool, const EDGE: bool>(
     }
 }
 
-/// Gathers each bead's force in the canonical order and updates (or reports) the row.
+/// Gathers each bead's force in the canonical order and updates (or reports) the row (a
+/// band's deferred bottom row, whose bonds were computed earlier).
 #[inline(always)]
 unsafe fn finalize_row<V: Lanes, const U: usize, const STEP: bool>(
     row: &RowPlan,
@@ -394,27 +455,24 @@ unsafe fn finalize_row<V: Lanes, const U: usize, const STEP: bool>(
     c: &Consts<V>,
     best: &mut Best,
 ) {
-    let mut lanes = (V::splat(-1.0), V::splat(0.0)); // per lane: largest speed^2, its column
+    let mut lanes = (V::splat(-1.0), V::splat(0.0));
     let last = row.blocks - 1;
-    finalize_block::<V, U, STEP, true>(row, 0, below, cur, job, c, &mut lanes);
+    finalize_block::<V, U, STEP, true, false>(row, 0, below, cur, job, c, &mut lanes);
     for b in 1..last {
-        finalize_block::<V, U, STEP, false>(row, b, below, cur, job, c, &mut lanes);
+        finalize_block::<V, U, STEP, false, false>(row, b, below, cur, job, c, &mut lanes);
     }
     if last > 0 {
-        finalize_block::<V, U, STEP, true>(row, last, below, cur, job, c, &mut lanes);
+        finalize_block::<V, U, STEP, true, false>(row, last, below, cur, job, c, &mut lanes);
     }
     if STEP {
-        let (speed2, col) = (lanes.0.to_array(), lanes.1.to_array());
-        for l in 0..LANES {
-            if speed2[l] != -1.0 {
-                best.merge(Best { speed2: speed2[l], id: row.first_id + col[l] as usize });
-            }
-        }
+        reduce_lanes(row, lanes, best);
     }
 }
 
+/// One block's gather and update. `LATE`: the block comes after blocks of higher columns
+/// (block 0 of a periodic row), so it wins ties in the per-lane fastest bead.
 #[inline(always)]
-unsafe fn finalize_block<V: Lanes, const U: usize, const STEP: bool, const EDGE: bool>(
+unsafe fn finalize_block<V: Lanes, const U: usize, const STEP: bool, const EDGE: bool, const LATE: bool>(
     row: &RowPlan,
     b: usize,
     below: Option<(&RowPlan, RowBonds)>,
@@ -467,7 +525,7 @@ unsafe fn finalize_block<V: Lanes, const U: usize, const STEP: bool, const EDGE:
         if EDGE {
             speed2 = V::select(own, speed2, c.minus_one);
         }
-        let take = speed2.beats(lanes.0);
+        let take = if LATE { speed2.at_least(lanes.0) } else { speed2.beats(lanes.0) };
         lanes.0 = V::select(take, speed2, lanes.0);
         lanes.1 = V::select(take, V::splat(col as f64).add(V::iota()), lanes.1);
     } else if let Mode::Evaluate(out) = job.mode {
