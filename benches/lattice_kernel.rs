@@ -19,7 +19,7 @@
 //!
 //! Run: `cargo bench --bench lattice_kernel` (LATTICE_BENCH=table skips criterion,
 //! LATTICE_BENCH=criterion skips the rest, LATTICE_BENCH=threads runs only the thread
-//! measurements).
+//! measurements, LATTICE_BENCH=probe only measures how many cores are free).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -168,18 +168,50 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 type Variant<'a> = (String, Box<dyn FnMut(usize) -> Duration + 'a>);
 
-/// Rounds of every variant in turn; each measures `steps` steps. Returns ns per bead-step.
-fn interleave(variants: &mut [Variant], beads: usize, steps: usize, rounds: usize) -> Vec<f64> {
+/// Medians of interleaved rounds, and how many rounds had two free cores.
+struct Rounds {
+    ns: Vec<f64>,
+    kept: usize,
+    tried: usize,
+}
+
+/// Rounds of every variant in turn, each variant measuring `steps` steps; returns ns per
+/// bead-step. The machine is shared: a round counts only if two cores were free just before
+/// and just after it (`cores_available` >= 1.8); after `4 rounds` tries with fewer than 3 such
+/// rounds, every round counts (and the caller says so).
+fn interleave(variants: &mut [Variant], beads: usize, steps: usize, rounds: usize) -> Rounds {
     for (_, run) in variants.iter_mut() {
         run(steps); // warm up
     }
-    let mut times = vec![Vec::new(); variants.len()];
-    for _ in 0..rounds {
-        for (t, (_, run)) in times.iter_mut().zip(variants.iter_mut()) {
-            t.push(run(steps).as_secs_f64() * 1e9 / (steps * beads) as f64);
+    let (mut kept, mut all) = (vec![Vec::new(); variants.len()], vec![Vec::new(); variants.len()]);
+    let mut tried = 0;
+    while kept[0].len() < rounds && tried < 4 * rounds {
+        tried += 1;
+        let free_before = cores_available() >= 1.8;
+        let times: Vec<f64> = variants
+            .iter_mut()
+            .map(|(_, run)| run(steps).as_secs_f64() * 1e9 / (steps * beads) as f64)
+            .collect();
+        let free = free_before && cores_available() >= 1.8;
+        for (i, t) in times.into_iter().enumerate() {
+            all[i].push(t);
+            if free {
+                kept[i].push(t);
+            }
         }
     }
-    times.into_iter().map(median).collect()
+    let n = kept[0].len();
+    let use_kept = n >= 3;
+    let ns = if use_kept { kept } else { all }.into_iter().map(median).collect();
+    Rounds { ns, kept: if use_kept { n } else { 0 }, tried }
+}
+
+fn describe(r: &Rounds) -> String {
+    if r.kept > 0 {
+        format!("{} of {} rounds with two free cores", r.kept, r.tried)
+    } else {
+        format!("CONTENDED: fewer than 3 of {} rounds had two free cores; all rounds used", r.tried)
+    }
 }
 
 fn timed(steps: usize, mut f: impl FnMut()) -> Duration {
@@ -188,6 +220,28 @@ fn timed(steps: usize, mut f: impl FnMut()) -> Duration {
         f();
     }
     t.elapsed()
+}
+
+/// How much of a second core this process can get right now: the time of a fixed CPU-bound
+/// job on one thread over the time of two such jobs at once (2.0: two free cores; 1.0: one).
+fn cores_available() -> f64 {
+    fn work() -> f64 {
+        let mut x = 1.0f64;
+        for i in 0..3_000_000 {
+            x = black_box(x * 1.000_000_1 + (i & 1) as f64 * 1e-9);
+        }
+        x
+    }
+    let t = Instant::now();
+    black_box(work());
+    let one = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    std::thread::scope(|s| {
+        let h = s.spawn(work);
+        black_box(work());
+        black_box(h.join().unwrap());
+    });
+    2.0 * one / t.elapsed().as_secs_f64()
 }
 
 fn loadavg() -> String {
@@ -201,7 +255,7 @@ fn loadavg() -> String {
 
 fn table() {
     println!("\n== Interleaved table (median ns per bead-step; ratio = baseline time / this time)");
-    println!("load average before: {}", loadavg());
+    println!("load average before: {}; cores available to us: {:.2}", loadavg(), cores_available());
     let pool = one_thread_pool();
     for (w, h) in SIZES {
         let mut base = Baseline::new(w, h);
@@ -243,25 +297,28 @@ fn table() {
                 ));
             }
         }
-        let ns = interleave(&mut variants, beads, steps, 7);
+        let rounds = interleave(&mut variants, beads, steps, 7);
+        let ns = &rounds.ns;
         let store = Fused::new(w, h, 1, SimdPath::Scalar, Threading::SpinBarrier);
         println!(
-            "\n{beads} beads ({bonds} bonds, W = {w}, H = {h}); store {:.1} bytes/bead, kernel scratch {} kB; {steps} steps x 7 rounds",
+            "\n{beads} beads ({bonds} bonds, W = {w}, H = {h}); store {:.1} bytes/bead, kernel scratch {} kB; {steps} steps per variant per round, {}",
             store.store.bytes_per_bead(),
-            store.kernel.scratch_bytes() / 1024
+            store.kernel.scratch_bytes() / 1024,
+            describe(&rounds)
         );
         println!("{:<32} {:>12} {:>14} {:>10}", "variant", "ns/bead-step", "Mbead-steps/s", "speed-up");
-        for ((name, _), t) in variants.iter().zip(&ns) {
+        for ((name, _), t) in variants.iter().zip(ns) {
             println!("{name:<32} {t:>12.2} {:>14.1} {:>9.2}x", 1e3 / t, ns[0] / t);
         }
     }
-    println!("load average after: {}", loadavg());
+    println!("load average after: {}; cores available to us: {:.2}", loadavg(), cores_available());
 }
 
 /// The per-step cost of each way of running two bands, where the sweep's work is ~0 (a gel
 /// of 3 rows of 9 beads) and on the paper's gel.
 fn barrier_cost() {
     println!("\n== Rayon scopes vs the spin barrier (median us per step, interleaved)");
+    println!("cores available to us: {:.2}", cores_available());
     let best = SimdPath::best();
     for (w, h) in [(8.0, 1.8), (100.0, 40.0)] {
         let beads = lattice(w, h).pos.len();
@@ -280,9 +337,9 @@ fn barrier_cost() {
             ));
         }
         let steps = if beads < 100 { 20_000 } else { 4_000 };
-        let ns = interleave(&mut variants, beads, steps, 9);
-        println!("{beads} beads ({best}):");
-        for ((name, _), t) in variants.iter().zip(&ns) {
+        let rounds = interleave(&mut variants, beads, steps, 9);
+        println!("{beads} beads ({best}), {}:", describe(&rounds));
+        for ((name, _), t) in variants.iter().zip(&rounds.ns) {
             println!("  {name:<26} {:>8.2} us/step", t * beads as f64 / 1e3);
         }
     }
@@ -318,7 +375,7 @@ fn oversubscribed() {
 fn divider_share() {
     println!("\n== sqrt + division alone (ns per bond, interleaved medians)");
     let r2: Vec<f64> = (0..3072).map(|i| 0.98 + 1e-5 * i as f64).collect();
-    let (mut out, mut oa, mut ob) = (vec![0.0; r2.len()], vec![0.0; r2.len()], vec![0.0; r2.len()]);
+    let mut out = vec![0.0; r2.len()];
     let reps = 2000;
     let mut variants: Vec<Variant> = vec![(
         "scalar path (SSE2 pairs)".into(),
@@ -356,7 +413,9 @@ fn divider_share() {
                 );
             }
         }
-        let (r2a, r2b) = (r2.clone(), r2.clone());
+        let (r2a, mut oa) = (r2.clone(), vec![0.0; r2.len()]);
+        #[cfg(cheerios_avx512)]
+        let (r2b, mut ob) = (r2.clone(), vec![0.0; r2.len()]);
         if SimdPath::Avx2.is_available() {
             variants.push((
                 "avx2".into(),
@@ -370,8 +429,8 @@ fn divider_share() {
             ));
         }
     }
-    let ns = interleave(&mut variants, 3072, reps, 7);
-    for ((name, _), t) in variants.iter().zip(&ns) {
+    let rounds = interleave(&mut variants, 3072, reps, 7);
+    for ((name, _), t) in variants.iter().zip(&rounds.ns) {
         println!("  {name:<26} {t:>6.3} ns per bond, {:>6.2} ns per bead (2.94 bonds)", t * 2.94);
     }
 }
@@ -383,21 +442,29 @@ fn main() {
         paths(),
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
-    if which != "table" {
-        let mut c = Criterion::default().configure_from_args();
-        gel_step(&mut c);
-        threads(&mut c);
-        c.final_summary();
-    }
-    if which == "threads" {
-        barrier_cost();
-        oversubscribed();
-        return;
-    }
-    if which != "criterion" {
-        table();
-        barrier_cost();
-        oversubscribed();
-        divider_share();
+    match which.as_str() {
+        "probe" => {
+            for _ in 0..5 {
+                println!("cores available to us: {:.2}", cores_available());
+            }
+        }
+        "threads" => {
+            barrier_cost();
+            oversubscribed();
+        }
+        _ => {
+            if which != "table" {
+                let mut c = Criterion::default().configure_from_args();
+                gel_step(&mut c);
+                threads(&mut c);
+                c.final_summary();
+            }
+            if which != "criterion" {
+                table();
+                barrier_cost();
+                oversubscribed();
+                divider_share();
+            }
+        }
     }
 }

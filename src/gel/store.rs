@@ -332,8 +332,11 @@ impl BeadStore {
 
     /// Refreshes the ghost copies of every row (periodic gels; a no-op otherwise).
     pub(crate) fn sync_ghosts(&mut self) {
-        for r in self.rows.clone() {
-            self.sync_row_ghosts(&r);
+        if self.period.is_some() {
+            for j in 0..self.rows.len() {
+                let r = self.rows[j];
+                self.sync_row_ghosts(&r);
+            }
         }
     }
 
@@ -355,5 +358,70 @@ impl BeadStore {
         let bytes: usize = arrays.iter().map(|a| a.bytes()).sum::<usize>()
             + self.rows.len() * std::mem::size_of::<RowSlots>();
         bytes as f64 / self.beads.max(1) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gel::lattice::build;
+    use crate::scenario::{LatticeKind, Walls};
+
+    #[test]
+    fn ids_and_slots_round_trip_and_rows_are_aligned() {
+        for (kind, walls) in
+            [(LatticeKind::Triangular, Walls::Pinned), (LatticeKind::Square, Walls::Periodic)]
+        {
+            let l = build(kind, 1.0, 13.0, 5.0, walls);
+            let s = BeadStore::from_lattice(&l);
+            assert_eq!(s.len(), l.pos.len());
+            for r in s.rows() {
+                assert_eq!(r.slot % LANES, 0);
+                assert_eq!(
+                    (s.x.as_slice().as_ptr() as usize + 8 * r.slot) % 64,
+                    0,
+                    "row start not 64-byte aligned"
+                );
+                assert!(r.stride() >= r.len + 2);
+            }
+            let mut seen = std::collections::HashSet::new();
+            for id in 0..s.len() {
+                let slot = s.slot(id);
+                assert!(seen.insert(slot));
+                assert_eq!(s.id_of_slot(slot), Some(id));
+                assert_eq!(s.position(id), l.pos[id]);
+                assert_eq!(s.mobility(id), l.mobility[id]);
+            }
+            assert_eq!(s.id_of_slot(s.rows()[0].slot + s.rows()[0].len), None, "padding holds no bead");
+            assert!(s.positions().eq(l.pos.iter().copied()));
+            assert!(s.references().eq(l.pos.iter().copied()));
+        }
+    }
+
+    #[test]
+    fn flat_copies_round_trip_and_ghosts_follow_the_seam_beads() {
+        let l = build(LatticeKind::Triangular, 1.0, 9.0, 3.0, Walls::Periodic);
+        let mut s = BeadStore::from_lattice(&l);
+        let flat: Vec<f64> = (0..2 * s.len()).map(|k| k as f64 * 0.25).collect();
+        s.set_positions_from(&flat);
+        s.set_velocities_from(&flat);
+        let (mut p, mut v) = (vec![0.0; flat.len()], vec![0.0; flat.len()]);
+        s.copy_positions_to(&mut p);
+        s.copy_velocities_to(&mut v);
+        assert_eq!((p.as_slice(), v.as_slice()), (flat.as_slice(), flat.as_slice()));
+        let x = s.x.as_slice();
+        for r in s.rows() {
+            assert_eq!(x[r.slot - 1], x[r.slot + r.len - 1], "left ghost is the row's last bead");
+            assert_eq!(x[r.slot + r.len], x[r.slot], "right ghost is the row's first bead");
+        }
+        let last = s.rows()[1].first_id + s.rows()[1].len - 1;
+        s.set_position(last, Vector::new(-7.0, 1.0));
+        assert_eq!(s.x.as_slice()[s.rows()[1].slot - 1], -7.0);
+        s.add_force(3, Vector::new(1.0, 2.0));
+        s.add_force(3, Vector::new(1.0, 2.0));
+        assert_eq!(s.external_force(3), Vector::new(2.0, 4.0));
+        s.clear_forces();
+        assert_eq!(s.external_force(3), Vector::ZERO);
+        assert!(s.bytes_per_bead() >= 80.0);
     }
 }

@@ -91,6 +91,11 @@ impl Plan {
                     if periodic && above.len != r.len {
                         return unsupported(format!("periodic rows {j} and {} differ in length", j + 1));
                     }
+                    // The gather of row j + 1 reads this row's up-type buffers at columns
+                    // k - c for its columns k; only -1 ..= len are kept valid (`sweep`).
+                    if offset.iter().take(up_types).any(|&c| above.len as isize - 1 - c > r.len as isize) {
+                        return unsupported(format!("row {} is too long for the row below it", j + 1));
+                    }
                     let mut range = [(0, 0); MAX_UP];
                     for (u, &c) in offset.iter().take(up_types).enumerate() {
                         range[u] = if periodic {

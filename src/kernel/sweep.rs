@@ -1,13 +1,16 @@
 //! The fused sweep, written once over `Lanes` and compiled for each instruction set.
 //!
-//! A band of rows is swept bottom to top. For row j, `bonds_row` computes every bond the row
-//! owns (the half stencil: to the right, and the up types to row j + 1) eight columns at a time
-//! and stores each bond's force on its owner (the lower, or left, bead) in the row's bond
-//! buffers, indexed by the owner's column. Row j's force is then complete (its bonds to row
-//! j - 1 sit in that row's buffers), and `finalize_row` gathers it in the canonical order (see
-//! the `kernel` docs), adds the external and body forces, and either applies the leap-frog
-//! update (a step) or writes the force out (an evaluation). Row j's positions are not needed
-//! any more: row j + 1 bonds only upward and to the right.
+//! A band of rows is swept bottom to top, each row eight columns (one block) at a time. For
+//! block b of row j, `bonds_block` computes the bonds its beads own (the half stencil: to the
+//! right, and the up types to row j + 1) and stores each bond's force on its owner (the lower,
+//! or left, bead) in the row's bond buffers, indexed by the owner's column. The block's force
+//! is then complete: its bonds to row j - 1 sit in that row's buffers, its left neighbours'
+//! right bonds in block b - 1's. `finalize_block` gathers it in the canonical order (see the
+//! `kernel` docs), adds the external and body forces, and either applies the leap-frog update
+//! (a step) or writes the force out (an evaluation), right behind the bonds so that its memory
+//! traffic overlaps the next block's divisions. Updating row j early is safe: row j's
+//! remaining blocks read only columns to their right, and row j + 1 bonds only upward and to
+//! the right. On a periodic row block 0 is finalized last, after the seam bond.
 //!
 //! Bands (`bands.rs`): a band's bottom row is bonded to by the band below, so its update waits
 //! for a barrier (`Phase::Deferred`); its bonds are computed first (`Phase::Main`) and kept in
@@ -15,10 +18,11 @@
 //! buffer set (the halo). Every bead's force is the same expression on every path and band
 //! split, hence the same bits.
 //!
-//! Memory discipline between threads: loads in a row's first and last block are masked to the
-//! lanes that hold bonds, and stores to the store's arrays are masked to the row's beads, so no
-//! thread touches a slot another thread may be writing (ghost slots are refreshed after the
-//! sweep, by the caller).
+//! Memory discipline between threads: bond loads in a row's first and last block are masked
+//! to the lanes that hold each bond, the gather's loads stay inside the row's own slots (its
+//! beads and spare slots), and stores to the store are masked to the row's beads; spare and
+//! ghost slots are written by nobody during a sweep (the caller refreshes ghosts after it). So
+//! no thread reads a slot another thread may be writing.
 
 use rapier2d_f64::math::Vector;
 
