@@ -19,7 +19,8 @@
 //!
 //! Run: `cargo bench --bench lattice_kernel` (LATTICE_BENCH=table skips criterion,
 //! LATTICE_BENCH=criterion skips the rest, LATTICE_BENCH=threads runs only the thread
-//! measurements, LATTICE_BENCH=probe only measures how many cores are free).
+//! measurements, LATTICE_BENCH=probe only measures how many cores are free;
+//! LATTICE_WIDTHS=400,1600 restricts the table to those gels).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -253,11 +254,22 @@ fn loadavg() -> String {
         .join(" ")
 }
 
+/// The gel sizes of the table: all, or those whose width is listed in LATTICE_WIDTHS
+/// (e.g. "400,1600").
+fn sizes() -> Vec<(f64, f64)> {
+    match std::env::var("LATTICE_WIDTHS") {
+        Ok(list) => {
+            SIZES.into_iter().filter(|(w, _)| list.split(',').any(|x| x.trim().parse() == Ok(*w))).collect()
+        }
+        Err(_) => SIZES.to_vec(),
+    }
+}
+
 fn table() {
     println!("\n== Interleaved table (median ns per bead-step; ratio = baseline time / this time)");
     println!("load average before: {}; cores available to us: {:.2}", loadavg(), cores_available());
     let pool = one_thread_pool();
-    for (w, h) in SIZES {
+    for (w, h) in sizes() {
         let mut base = Baseline::new(w, h);
         let beads = base.gel.len();
         let bonds = base.bonds.pairs.len();

@@ -247,6 +247,18 @@ impl BeadStore {
         self.fy.as_mut_slice()[s] += f.y;
     }
 
+    /// Adds an id-ordered force array (what a `GelForce` term fills) to the accumulator.
+    pub fn add_forces(&mut self, forces: &[Vector]) {
+        assert_eq!(forces.len(), self.beads, "one force per bead");
+        let (fx, fy) = (self.fx.as_mut_slice(), self.fy.as_mut_slice());
+        for r in &self.rows {
+            for (k, f) in forces[r.first_id..r.first_id + r.len].iter().enumerate() {
+                fx[r.slot + k] += f.x;
+                fy[r.slot + k] += f.y;
+            }
+        }
+    }
+
     pub fn clear_forces(&mut self) {
         self.fx.as_mut_slice().fill(0.0);
         self.fy.as_mut_slice().fill(0.0);
@@ -418,8 +430,12 @@ mod tests {
         s.set_position(last, Vector::new(-7.0, 1.0));
         assert_eq!(s.x.as_slice()[s.rows()[1].slot - 1], -7.0);
         s.add_force(3, Vector::new(1.0, 2.0));
-        s.add_force(3, Vector::new(1.0, 2.0));
+        let mut all = vec![Vector::ZERO; s.len()];
+        all[3] = Vector::new(1.0, 2.0);
+        all[s.len() - 1] = Vector::new(0.5, 0.0);
+        s.add_forces(&all);
         assert_eq!(s.external_force(3), Vector::new(2.0, 4.0));
+        assert_eq!(s.external_force(s.len() - 1), Vector::new(0.5, 0.0));
         s.clear_forces();
         assert_eq!(s.external_force(3), Vector::ZERO);
         assert!(s.bytes_per_bead() >= 80.0);

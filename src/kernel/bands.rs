@@ -3,12 +3,29 @@
 //! barrier between them.
 //!
 //! Two ways to run them (`Threading`), measured against each other by
-//! `cargo bench --bench lattice_kernel` (group "threads"):
+//! `LATTICE_BENCH=threads cargo bench --bench lattice_kernel`:
 //! - `SpinBarrier` (the default): our own workers, woken through an atomic counter, meeting at
-//!   a counting barrier. A waiting thread spins for `SPIN`, then yields its core until `YIELD`,
-//!   then parks on a condition variable, so an oversubscribed machine (two simulations on two
-//!   cores) loses little to spinning;
-//! - `Rayon`: a rayon pool of the same size, one `scope` per phase (rayon has no barrier).
+//!   a counting barrier. A waiting thread spins for `SPIN`, then mostly spins with a yield of
+//!   its core every 64 rounds until `YIELD`, then parks on a condition variable, so an
+//!   oversubscribed machine loses little to spinning;
+//! - `Rayon`: a rayon pool of the same size, one `scope` per phase (rayon has no barrier). Kept
+//!   so that the comparison can be rerun on other machines.
+//!
+//! Measured on the 2-core development VM (Xeon with AVX-512, shared with other jobs; only rounds
+//! with two free cores counted), time per step with the AVX-512 path:
+//!
+//! | gel                          | 1 thread | 2, spin barrier | 2, rayon scopes |
+//! |------------------------------|----------|-----------------|-----------------|
+//! | 26 beads (the sync cost)     | 0.40 us  | 1.5-1.6 us      | 15-17 us        |
+//! | 4,724 beads (the paper's)    | 27.4-27.9 us | 18.5 us (1.5x) | 39-41 us (0.7x) |
+//!
+//! Rayon's two scopes cost ~15 us a step (waking parked workers), more than half the paper
+//! gel's whole step, so it loses to one thread there; the spin barrier's three hand-offs cost
+//! ~1.2 us. When the second core is busy with other work both lose to one thread, and two
+//! 2-thread kernels side by side (a sweep's two workers) take ~1.4x as long as two 1-thread
+//! ones with either scheme: a sweep should pass one thread per simulation. A 50 us spin before
+//! yielding (tried first) made that case 4.5x slower: a spinning thread holds the core its
+//! descheduled partner needs.
 //!
 //! The caller's thread always runs band 0.
 
@@ -21,9 +38,9 @@ use std::time::{Duration, Instant};
 use super::plan::RowPlan;
 
 /// How long a waiting thread spins before it starts yielding its core, and until when it
-/// yields before it parks. A step of the paper's gel takes ~10-30 us, and the engine's other
-/// stages run between two steps, so a worker stays responsive across a step without
-/// sleeping, and gets out of the way within a millisecond when there is nothing to do.
+/// yields before it parks. A step of the paper's gel takes ~15-30 us and the engine's other
+/// stages run between two steps, so a worker stays awake from step to step, and parks once
+/// nothing has come for 0.3 ms.
 const SPIN: Duration = Duration::from_micros(2);
 const YIELD: Duration = Duration::from_micros(300);
 
