@@ -17,10 +17,9 @@
 //! oversubscribed sweep case), and the time of the sqrt + division alone per bond on each
 //! path, for the share of the step it takes.
 //!
-//! Run: `cargo bench --bench lattice_kernel` (LATTICE_BENCH=table skips criterion,
-//! LATTICE_BENCH=criterion skips the rest, LATTICE_BENCH=threads runs only the thread
-//! measurements, LATTICE_BENCH=probe only measures how many cores are free;
-//! LATTICE_WIDTHS=400,1600 restricts the table to those gels).
+//! Run: `cargo bench --bench lattice_kernel`, everything; LATTICE_BENCH=criterion,
+//! =rest (all but criterion), =table, =threads, =divider, or =probe (how many cores are free)
+//! for one part; LATTICE_WIDTHS=400,1600 restricts the table to those gels.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -460,12 +459,14 @@ fn main() {
                 println!("cores available to us: {:.2}", cores_available());
             }
         }
+        "table" => table(),
         "threads" => {
             barrier_cost();
             oversubscribed();
         }
+        "divider" => divider_share(),
         _ => {
-            if which != "table" {
+            if which != "rest" {
                 let mut c = Criterion::default().configure_from_args();
                 gel_step(&mut c);
                 threads(&mut c);

@@ -475,6 +475,28 @@ fn the_canonical_order_is_bond_terms_on_the_papers_gel() {
     assert_eq!(bits(f.into_iter()), bits(g.into_iter()));
 }
 
+/// Where the orders differ (periodic seams), `BondTerm` and the reference agree to rounding:
+/// the same physics summed in another order.
+#[test]
+fn bond_term_and_the_reference_agree_to_rounding_on_periodic_gels() {
+    for kind in KINDS {
+        let c = case(kind, Walls::Periodic, 12.0, 5.0, 11);
+        let l = build(kind, Walls::Periodic, 12.0, 5.0);
+        let mut term =
+            BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), K, 1.0, l.info.period, l.pos.len());
+        let mut f = vec![Vector::ZERO; l.pos.len()];
+        term.accumulate(&c.gel.pos, &mut f);
+        let mut g = vec![Vector::ZERO; l.pos.len()];
+        let zeros = vec![Vector::ZERO; l.pos.len()];
+        reference(kind, Walls::Periodic, 12.0, 5.0).forces(&c.gel.pos, &zeros, Vector::ZERO, &mut g);
+        let scale = f.iter().map(|v| v.length()).fold(0.0, f64::max);
+        let worst = f.iter().zip(&g).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
+        assert!(worst < 1e-13 * scale, "{kind:?}: differ by {worst} (forces ~{scale})");
+        let differing = f.iter().zip(&g).filter(|(a, b)| a != b).count();
+        println!("{kind:?} periodic: {differing} of {} beads differ in the last bits", f.len());
+    }
+}
+
 #[test]
 fn simd_paths_parse_and_the_scalar_path_is_always_there() {
     assert_eq!("AVX512".parse::<SimdPath>().unwrap(), SimdPath::Avx512);

@@ -35,10 +35,12 @@
 //! is lane 0 + lane 1 + ... + lane 7 in that order, and the total adds rows bottom up.
 //!
 //! Compared with `BondTerm` today: on a non-periodic gel of up to two of its blocks (8,192
-//! beads, so the paper's 4.7k gel) each bead receives its bonds in exactly this order (sorted
-//! by first bead); on bigger gels its even-then-odd block phases put a block's first row's
-//! bonds from below after the others, and on periodic gels bonds across the seam come in id
-//! order (e.g. bead 0 of a row gets its right neighbour before its left one's seam bond).
+//! beads, so the paper's 4.7k gel) each bead receives its bonds in exactly this order (bonds
+//! sorted by first bead; a test checks the bits); on bigger gels its even-then-odd block
+//! phases make the beads at the start of every even block from the third on receive their
+//! bonds from the block below last; on periodic gels the seam bonds come in id order rather
+//! than x order (a row's last bead gets its seam bond to the row's first bead before its left
+//! neighbour's; an unshifted row's first bead gets its two lower neighbours in id order).
 //! Energies are summed differently (per block in bond order).
 //!
 //! # Step contract
