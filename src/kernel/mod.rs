@@ -6,7 +6,7 @@
 //! - `plan`: the implicit topology (half stencil per row), checked against `lattice::build`;
 //! - `lanes`: eight f64 lanes, the unit the sweep is written in; `scalar`, `avx2`, `avx512`
 //!   implement it;
-//! - `sweep`: the fused sweep (bonds of a row, then the row's gather and update);
+//! - `sweep`: the fused sweep (each block's bonds, then its gather and leap-frog update);
 //! - `bands`: rows cut into bands, persistent workers, the barrier between phases;
 //! - `reference`: the generic bond-list kernel in the canonical order (the tests' reference).
 //!
@@ -55,6 +55,10 @@
 //! `SimdPath` picks the instruction set: by default the best the CPU has
 //! (`is_x86_feature_detected!`), overridden by `CHEERIOS_SIMD=scalar|avx2|avx512` or
 //! `KernelOptions::simd`. Every path uses only exactly rounded operations in the same order.
+//! `std::arch` rather than a SIMD crate: the sweep needs about twenty operations per width,
+//! `std::simd` is not stable, and the wrappers here keep FMA and approximations out by
+//! construction. The AVX-512 intrinsics are stable from Rust 1.89 (`build.rs`); on older
+//! compilers and on other architectures only the scalar path exists.
 
 #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
 mod avx2;
