@@ -7,7 +7,9 @@
 //! - `gel`: the particle system (the beads' arrays behind accessors) and its lattice;
 //! - `force`: force terms (bond, cohesion, gravity, gel-cylinder coupling, soft cylinder
 //!   contact) and `ForceField`, all of them built and evaluated in one place;
-//! - `integrate`: the gel's damped leap-frog and its stability bound (crate-internal);
+//! - `integrate`: the damped leap-frog on plain arrays (the generic path: the kernel's
+//!   reference and the benchmark's baseline) and the stability bound;
+//! - `kernel`: the structured lattice kernel (bonds and leap-frog fused, SIMD, bands of rows);
 //! - `dynamics`: the cylinders in Rapier and the friction models (one file each);
 //! - `pipeline`: the engine's parameters, `SimulationBuilder`, `Simulation` with its step as
 //!   named stages, and the run loop with observers;
@@ -34,7 +36,8 @@ pub mod error;
 pub mod force;
 pub mod gel;
 pub(crate) mod geometry;
-pub(crate) mod integrate;
+pub mod integrate;
+pub mod kernel;
 pub mod lone;
 pub mod output;
 pub mod pipeline;

@@ -49,8 +49,9 @@ fn complete_and_arrested_outcomes() {
     assert!(sizes.len() > 1 && sizes.first() != sizes.last(), "cluster sizes {sizes:?}");
     // The state cannot change: every cylinder is held by static friction, with margin, and
     // 2000 more steps move no cylinder. A held cylinder's x is frozen up to the rounding of
-    // the contact force it is handed (Rapier's contacts inside a cluster), ~1e-16 of forces of
-    // ~0.05 over dt^2 steps; a real creep at the rest speed 1e-9 would move 2e-8 in 20 time units.
+    // the contact force it is handed (Rapier's contacts inside a cluster): measured 2.5e-12 over
+    // the 2000 steps; a real creep at the rest speed 1e-9 would move 2e-8 in 20 time units, so
+    // 1e-10 separates the two by two orders each way.
     let use_ = report.static_friction_use.expect("an arrest reports its use of static friction");
     assert!(use_ > 0.0 && use_ < 1.0, "static friction use {use_}");
     let x: Vec<f64> = sim.current_states().iter().map(|s| s.pos.x).collect();
@@ -59,7 +60,7 @@ fn complete_and_arrested_outcomes() {
         assert!(sim.held().iter().all(|&h| h), "a cylinder slipped at t = {}", sim.time());
     }
     for (i, s) in sim.current_states().iter().enumerate() {
-        assert!((s.pos.x - x[i]).abs() < 1e-12, "cylinder {i} moved by {:e}", s.pos.x - x[i]);
+        assert!((s.pos.x - x[i]).abs() < 1e-10, "cylinder {i} moved by {:e}", s.pos.x - x[i]);
     }
 }
 

@@ -129,7 +129,10 @@ fn coupling_forces_are_minus_the_energy_gradient_and_cancel() {
             let mut c = Coupling::default();
             let mut fb = vec![Vector::ZERO; beads.len()];
             let mut fs = vec![Vector::ZERO; sites.len()];
-            let e = c.accumulate(beads, &mut fb, sites, &mut fs, period);
+            let e = c.accumulate(&beads.to_vec(), sites, &mut fs, period);
+            for k in &c.contacts {
+                fb[k.bead as usize] -= k.force_on_cylinder;
+            }
             (e, fb, fs)
         };
         let (e, fb, fs) = energy_and_forces(&beads, &sites);

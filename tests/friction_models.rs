@@ -92,8 +92,7 @@ impl Rig {
             gel_force,
             driving_force: self.world.driving_force(0, gel_force),
             contacts: &contacts,
-            bead_pos: &bead_pos,
-            bead_vel: &[Vector::ZERO],
+            beads: &(&bead_pos[..], &[Vector::ZERO][..]),
             period: None,
             dt: DT,
         };
@@ -293,8 +292,7 @@ fn interface_reactions_conserve_momentum_and_angular_momentum() {
         gel_force: Vector::new(0.0, 30.0),
         driving_force: Vector::ZERO,
         contacts: &contacts,
-        bead_pos: &beads,
-        bead_vel: &bead_vel,
+        beads: &(&beads[..], &bead_vel[..]),
         period: None,
         dt: DT,
     };

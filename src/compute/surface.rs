@@ -20,6 +20,9 @@ pub struct SurfacePoint {
 pub fn surface_profile(gel: &Gel) -> Vec<SurfacePoint> {
     gel.surface
         .iter()
-        .map(|&i| SurfacePoint { x: gel.pos[i].x, y: gel.pos[i].y, xi: gel.pos[i].y - gel.reference[i].y })
+        .map(|&i| {
+            let (p, r) = (gel.position(i), gel.reference_position(i));
+            SurfacePoint { x: p.x, y: p.y, xi: p.y - r.y }
+        })
         .collect()
 }

@@ -101,10 +101,10 @@ impl GelForce for CohesionTerm {
     /// Gershgorin's bound on the term's Hessian at the gel's positions: per bead, each pair
     /// within the cutoff adds at most |U''| + |U'/r| (42 and 6 L^6 / r^8) to its row twice.
     fn max_mode_rate(&self, gel: &Gel) -> f64 {
-        let pos = &gel.pos;
+        let pos: Vec<Vector> = gel.positions().collect();
         let l6 = self.lj_length.powi(6);
         let mut grid = CellGrid::default();
-        grid.build(pos, self.cutoff, self.period);
+        grid.build(&pos, self.cutoff, self.period);
         let mut worst: f64 = 0.0;
         for (i, &p) in pos.iter().enumerate() {
             let mut row = 0.0;

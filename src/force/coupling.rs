@@ -1,10 +1,12 @@
 //! The gel-cylinder coupling (paper eqs. 5-6): U(r) = (sigma/r)^12 - (sigma/rc)^12 for r < rc,
 //! r the bead-to-centre distance. The force on each bead is exactly minus its force on the
-//! cylinder. Beads are found through a cell grid rebuilt every step (O(N), never O(N M)).
+//! cylinder. Beads are found through a cell grid with a Verlet skin (built in O(N), rebuilt
+//! only when the skin may be used up; never O(N M)).
 
 use rapier2d_f64::math::Vector;
 
 use super::Body;
+use crate::gel::BeadView;
 use crate::geometry::{separation, CellGrid};
 
 /// Verlet skin of the bead grid (length units).
@@ -22,12 +24,16 @@ pub struct Contact {
 }
 
 /// The gel-cylinder coupling term, with its bead grid and this step's contacts.
+/// The coupling's state between steps: the bead grid and this step's contacts.
 #[derive(Default)]
 pub struct Coupling {
     grid: CellGrid,
-    /// Bead positions when the grid was built, and the cell size it was built with.
-    built_at: Vec<Vector>,
+    /// Whether the grid is built, the cell size it was built with, and how far any bead can
+    /// have moved since (the sum of each step's largest displacement).
+    built: bool,
     built_reach: f64,
+    built_beads: usize,
+    moved: f64,
     /// This step's contacts, grouped by cylinder in cylinder order.
     pub contacts: Vec<Contact>,
 }
@@ -44,25 +50,42 @@ pub fn wall_energy(sigma: f64, cutoff: f64, r: f64) -> (f64, f64) {
 
 impl Coupling {
     /// Beads barely move in this model (a few % of a spacing), so the grid is built with a skin
-    /// and rebuilt only once some bead has moved by half of it: queries reach `reach + SKIN`.
-    fn update_grid(&mut self, beads: &[Vector], reach: f64, period: Option<f64>) {
-        let limit = (0.5 * SKIN) * (0.5 * SKIN);
-        let stale = self.built_at.len() != beads.len()
+    /// and rebuilt only once some bead may have moved by half of it (queries reach `reach +
+    /// SKIN`). Each step's largest displacement bounds every bead's, so their running sum is a
+    /// bound on any bead's motion since the build, and no step needs a pass over the beads.
+    fn update_grid(&mut self, beads: &dyn BeadView, reach: f64, period: Option<f64>) {
+        let stale = !self.built
+            || self.built_beads != beads.bead_count()
             || reach > self.built_reach
-            || beads.iter().zip(&self.built_at).any(|(p, q)| (*p - *q).length_squared() > limit);
+            // A NaN displacement (a blown-up gel) also forces a rebuild.
+            || self.moved.partial_cmp(&(0.5 * SKIN)) != Some(std::cmp::Ordering::Less);
         if stale {
-            self.grid.build(beads, reach + SKIN, period);
-            self.built_at.clear();
-            self.built_at.extend_from_slice(beads);
+            // Cells of half the query radius: a query then scans 3 to 5 cells a side, about a
+            // third of the beads that cells of the whole radius (2 to 3 a side) would give.
+            self.grid.build(&beads.collect_positions(), 0.5 * (reach + SKIN), period);
+            self.built = true;
             self.built_reach = reach;
+            self.built_beads = beads.bead_count();
+            self.moved = 0.0;
         }
     }
 
-    /// Adds the coupling forces to beads and cylinders; returns the coupling energy.
+    /// A step moved no bead by more than `displacement`.
+    pub fn note_displacement(&mut self, displacement: f64) {
+        self.moved += displacement;
+    }
+
+    /// The beads were moved by hand (set-up, the minimiser): rebuild the grid before next use.
+    pub fn invalidate(&mut self) {
+        self.built = false;
+    }
+
+    /// The coupling forces at the beads' positions: each bead's force is minus its contact's
+    /// `force_on_cylinder` (in `contacts`, for the caller to apply), each cylinder's is added
+    /// into `site_force`; returns the coupling energy.
     pub fn accumulate(
         &mut self,
-        beads: &[Vector],
-        bead_force: &mut [Vector],
+        beads: &dyn BeadView,
         sites: &[Body],
         site_force: &mut [Vector],
         period: Option<f64>,
@@ -79,14 +102,13 @@ impl Coupling {
             let rc2 = site.cutoff * site.cutoff;
             let contacts = &mut self.contacts;
             self.grid.for_each_near(site.pos, site.cutoff + SKIN, |j| {
-                let d = separation(site.pos, beads[j], period); // centre -> bead
+                let d = separation(site.pos, beads.bead_position(j), period); // centre -> bead
                 let r2 = d.length_squared();
                 if r2 < rc2 {
                     let r = r2.sqrt();
                     let (e, push) = wall_energy(site.sigma, site.cutoff, r);
                     energy += e;
                     let f = d * (push / r); // on the bead, away from the centre
-                    bead_force[j] += f;
                     contacts.push(Contact { cylinder: ci as u32, bead: j as u32, force_on_cylinder: -f });
                 }
             });

@@ -1,11 +1,18 @@
 //! Every force term of a simulation, built from its parameters in one place (`ForceField::new`)
-//! and evaluated in one call (`ForceField::compute`) by the step and by the minimiser alike:
-//! gel terms among the beads, the gel-cylinder coupling between beads and cylinders, and the
-//! cylinder-side terms. The two uses differ only where they must (`Mode`, after LAMMPS's
-//! `min_post_force`): in the dynamics Rapier applies each cylinder's weight through its
-//! gravity, so the field leaves it out; the minimiser has no Rapier step, so the field adds
-//! the weight as a dead load with its energy W y. Friction is not a force term: it acts on
-//! velocities, and the step applies it after the field (docs/architecture.md).
+//! and evaluated by the step and by the minimiser alike: the bonds (the structured lattice
+//! kernel, `crate::kernel`), other gel terms among the beads (cohesion), gravity on the beads,
+//! the gel-cylinder coupling between beads and cylinders, and the cylinder-side terms.
+//!
+//! The two uses differ only where they must (`Mode`, after LAMMPS's `min_post_force`):
+//! - in the dynamics, `compute` adds every term but the bonds into the beads' force
+//!   accumulator, and `advance_gel` sweeps the bonds and the leap-frog in one pass (the
+//!   bonds' forces of step n are computed from x(n) in that sweep, before anything moves).
+//!   Rapier applies each cylinder's weight through its gravity, so the field leaves it out;
+//! - in minimisation, `compute` also evaluates the bonds into `bead_forces` (every bead's
+//!   total force) and adds each weight as a dead load with its energy W y.
+//!
+//! Friction is not a force term: it acts on velocities, and the step applies it after the
+//! field (docs/architecture.md).
 
 use rapier2d_f64::math::Vector;
 use serde::Serialize;
@@ -13,10 +20,11 @@ use serde::Serialize;
 use super::bond::BondTerm;
 use super::cohesion::CohesionTerm;
 use super::coupling::{Contact, Coupling};
-use super::gravity::GelGravity;
 use super::soft_contact::SoftContact;
 use super::{Body, CylinderForce, GelForce};
+use crate::gel::lattice::Lattice;
 use crate::gel::Gel;
+use crate::kernel::{BondParams, KernelError, KernelOptions, LatticeKernel, Leapfrog, StepReport};
 use crate::pipeline::params::{ContactModel, ContactParams, GelParams};
 
 /// What the field is evaluated for.
@@ -80,7 +88,7 @@ pub struct CylinderForces {
 /// A term whose energy came out non-finite: its name and the energy.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NonFinite {
-    /// The term's name.
+    /// The term.
     pub term: &'static str,
     /// Its energy.
     pub energy: f64,
@@ -88,26 +96,41 @@ pub struct NonFinite {
 
 /// The force terms of one simulation.
 pub struct ForceField {
+    /// The bonds, swept with the leap-frog.
+    kernel: LatticeKernel,
+    leapfrog: Leapfrog,
+    /// Uniform force on every bead (gel gravity; zero without it).
+    body: Vector,
+    /// Gel terms other than the bonds (cohesion): generic, on the positions gathered into
+    /// `scratch_pos`, their forces summed in `scratch_force` and added to the accumulator.
     gel_terms: Vec<Box<dyn GelForce>>,
+    scratch_pos: Vec<Vector>,
+    scratch_force: Vec<Vector>,
     coupling: Coupling,
     cylinder_terms: Vec<Box<dyn CylinderForce>>,
+    /// Every bead's total force, after a `compute` in `Mode::Minimisation`.
+    bead_forces: Vec<Vector>,
     energies: Energies,
 }
 
 impl ForceField {
-    /// Every term the parameters ask for: the bonds of the lattice, cohesion and gel gravity
-    /// if they are on, the coupling, and soft contact with `contact = "soft"`.
-    pub fn new(gel: &GelParams, bonds: BondTerm, contact: &ContactParams, beads: &Gel) -> ForceField {
+    /// Every term the parameters ask for: the lattice's bonds (the structured kernel on
+    /// `threads` threads), cohesion and gel gravity if they are on, the coupling, and soft
+    /// contact with `contact = "soft"`.
+    pub fn new(
+        gel: &GelParams,
+        lattice: &Lattice,
+        contact: &ContactParams,
+        beads: &Gel,
+        dt: f64,
+        threads: usize,
+    ) -> Result<ForceField, KernelError> {
+        let bonds =
+            BondParams { stiffness: gel.stiffness, bond_length: gel.bond_length, lj_length: gel.bond_length };
+        let kernel = LatticeKernel::new(lattice, bonds, KernelOptions::threads(threads))?;
         let mut gel_terms: Vec<Box<dyn GelForce>> = Vec::new();
-        let cohesion = gel
-            .cohesion_cutoff
-            .map(|rc| CohesionTerm::new(gel.bond_length, rc, &bonds.pairs, beads.period()));
-        gel_terms.push(Box::new(bonds));
-        if let Some(term) = cohesion {
-            gel_terms.push(Box::new(term));
-        }
-        if gel.gravity != 0.0 {
-            gel_terms.push(Box::new(GelGravity(Vector::new(0.0, -gel.bead_mass * gel.gravity))));
+        if let Some(rc) = gel.cohesion_cutoff {
+            gel_terms.push(Box::new(CohesionTerm::new(gel.bond_length, rc, &lattice.bonds, beads.period())));
         }
         let mut cylinder_terms: Vec<Box<dyn CylinderForce>> = Vec::new();
         if contact.model == ContactModel::Soft {
@@ -116,12 +139,25 @@ impl ForceField {
                 period: beads.period(),
             }));
         }
-        ForceField { gel_terms, coupling: Coupling::default(), cylinder_terms, energies: Energies::default() }
+        Ok(ForceField {
+            kernel,
+            leapfrog: Leapfrog::new(gel.bead_mass, gel.damping, dt),
+            body: Vector::new(0.0, -gel.bead_mass * gel.gravity),
+            gel_terms,
+            scratch_pos: Vec::new(),
+            scratch_force: Vec::new(),
+            coupling: Coupling::default(),
+            cylinder_terms,
+            bead_forces: Vec::new(),
+            energies: Energies::default(),
+        })
     }
 
-    /// Every force at the current positions: the gel terms and the coupling into the beads'
-    /// force (which starts from zero), the coupling and the cylinder-side terms into `out`.
-    /// The first term whose energy is not finite is returned as an error.
+    /// Every force at the current positions but the bonds' (in `Mode::Dynamics`; they come in
+    /// `advance_gel`): the other gel terms and the coupling into the beads' accumulator, the
+    /// coupling and the cylinder-side terms into `out`. In `Mode::Minimisation` the bonds are
+    /// evaluated too and every bead's total force is left in `bead_forces`. The first term
+    /// whose energy is not finite is returned as an error.
     pub fn compute(
         &mut self,
         gel: &mut Gel,
@@ -129,21 +165,30 @@ impl ForceField {
         out: &mut CylinderForces,
         mode: Mode,
     ) -> Result<(), NonFinite> {
-        gel.force.iter_mut().for_each(|f| *f = Vector::ZERO);
         let mut broken = None;
-        for term in &mut self.gel_terms {
-            let e = term.accumulate(&gel.pos, &mut gel.force);
-            if !e.is_finite() && broken.is_none() {
-                broken = Some(NonFinite { term: term.name(), energy: e });
+        if !self.gel_terms.is_empty() {
+            self.scratch_pos.clear();
+            self.scratch_pos.extend(gel.positions());
+            self.scratch_force.clear();
+            self.scratch_force.resize(self.scratch_pos.len(), Vector::ZERO);
+            for term in &mut self.gel_terms {
+                let e = term.accumulate(&self.scratch_pos, &mut self.scratch_force);
+                if !e.is_finite() && broken.is_none() {
+                    broken = Some(NonFinite { term: term.name(), energy: e });
+                }
+                self.energies.set(term.name(), e);
             }
-            self.energies.set(term.name(), e);
+            gel.store.add_forces(&self.scratch_force);
         }
         let n = bodies.len();
         for v in [&mut out.gel, &mut out.terms, &mut out.total] {
             v.clear();
             v.resize(n, Vector::ZERO);
         }
-        let coupling = self.coupling.accumulate(&gel.pos, &mut gel.force, bodies, &mut out.gel, gel.period);
+        let coupling = self.coupling.accumulate(&gel.store, bodies, &mut out.gel, gel.period);
+        for c in &self.coupling.contacts {
+            gel.store.add_force(c.bead as usize, -c.force_on_cylinder);
+        }
         self.energies.set("coupling", coupling);
         if broken.is_none() && !coupling.is_finite() {
             broken = Some(NonFinite { term: "gel-cylinder coupling", energy: coupling });
@@ -159,12 +204,49 @@ impl ForceField {
             };
         }
         if mode == Mode::Minimisation {
+            self.bead_forces.resize(gel.len(), Vector::ZERO);
+            let bonds = self.kernel.evaluate(&mut gel.store, self.body, &mut self.bead_forces);
+            self.energies.set("bond", bonds);
+            if self.body != Vector::ZERO {
+                self.energies.set("gel gravity", -gel.positions().map(|p| self.body.dot(p)).sum::<f64>());
+            }
             self.energies.set("weight", bodies.iter().map(|b| b.weight * b.pos.y).sum());
+            if broken.is_none() && !bonds.is_finite() {
+                broken = Some(NonFinite { term: "bond", energy: bonds });
+            }
         }
         broken.map_or(Ok(()), Err)
     }
 
-    /// The energies of the last `compute`.
+    /// The bonds and the leap-frog, in one sweep: the bonds' forces at x(n), plus the forces
+    /// `compute` (and friction) added, plus gravity, move the beads to x(n+1). `energy` asks
+    /// for the bond energy at x(n) (it goes into `energies`).
+    pub fn advance_gel(&mut self, gel: &mut Gel, energy: bool) -> StepReport {
+        let report = self.kernel.step(&mut gel.store, &self.leapfrog, self.body, energy);
+        self.coupling.note_displacement(report.max_displacement);
+        if let Some(e) = report.energy {
+            self.energies.set("bond", e);
+        }
+        report
+    }
+
+    /// Every bead's total force at the last `compute` in `Mode::Minimisation`, in id order.
+    pub fn bead_forces(&self) -> &[Vector] {
+        &self.bead_forces
+    }
+
+    /// The beads were moved by hand (the minimiser, set-up): spatial queries start afresh.
+    pub fn beads_moved(&mut self) {
+        self.coupling.invalidate();
+    }
+
+    /// Runs the kernel on `threads` threads from now on (results do not depend on it).
+    pub fn set_threads(&mut self, threads: usize) {
+        self.kernel.set_threads(threads);
+    }
+
+    /// The energies of the last evaluation of each term (the bonds' at the last step that
+    /// asked for it, or the last minimisation).
     pub fn energies(&self) -> &Energies {
         &self.energies
     }
@@ -176,10 +258,12 @@ impl ForceField {
     }
 
     /// The sum of every term's bound on omega_max^2 (`integrate::stability`), with the
-    /// cylinders loaded on the gel.
-    pub fn max_mode_rate(&self, gel: &Gel, bodies: &[Body]) -> f64 {
+    /// cylinders loaded on the gel; `bonds` is the lattice's bond list (the bonds' share is
+    /// found by power iteration on it).
+    pub fn max_mode_rate(&self, gel: &Gel, bonds: &BondTerm, bodies: &[Body]) -> f64 {
+        let bond_part = bonds.max_mode_rate(gel);
         let gel_part: f64 = self.gel_terms.iter().map(|t| t.max_mode_rate(gel)).sum();
         let cylinder_part: f64 = self.cylinder_terms.iter().map(|t| t.max_mode_rate(bodies)).sum();
-        gel_part + Coupling::max_mode_rate(bodies, gel.mass) + cylinder_part
+        bond_part + gel_part + Coupling::max_mode_rate(bodies, gel.mass) + cylinder_part
     }
 }

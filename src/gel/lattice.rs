@@ -25,6 +25,20 @@ pub struct LatticeInfo {
     pub period: Option<f64>,
 }
 
+/// One row of beads as the builder laid it out: beads `first .. first + len` (ids are row-major,
+/// bottom row first), at y = its row's height and x = x0 + k a for k in 0..len, where `shifted`
+/// says whether x0 carries the odd rows' half-spacing shift. Structured kernels read their
+/// stencil from this instead of rediscovering it from positions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LatticeRow {
+    /// Id of the row's first bead.
+    pub first: usize,
+    /// Beads in the row.
+    pub len: usize,
+    /// Whether the row is offset by half a spacing (odd triangular rows).
+    pub shifted: bool,
+}
+
 /// A built lattice: positions, per-component mobility (1 free, 0 fixed), bonds and the surface.
 pub struct Lattice {
     /// Bead positions, row by row from the bottom, each row in order of x.
@@ -38,6 +52,8 @@ pub struct Lattice {
     pub bond_scale: Vec<f64>,
     /// Top-row bead indices in order of increasing x.
     pub surface: Vec<usize>,
+    /// The rows, bottom first.
+    pub rows: Vec<LatticeRow>,
     /// What was built (for summary.json).
     pub info: LatticeInfo,
 }
@@ -62,8 +78,10 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
     let offset = if periodic { 0.0 } else { 0.5 * (width - (even_count - 1) as f64 * a) };
     let mut pos = Vec::new();
     let mut row_of: Vec<Vec<u32>> = Vec::with_capacity(rows);
+    let mut layout = Vec::with_capacity(rows);
     for j in 0..rows {
         let shift = if j % 2 == 1 { odd_shift } else { 0.0 };
+        let first = pos.len();
         let count =
             if periodic { columns_periodic } else { ((width - 2.0 * shift + eps) / a).floor() as usize + 1 };
         let y = j as f64 * row_pitch;
@@ -75,6 +93,7 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
                 })
                 .collect(),
         );
+        layout.push(LatticeRow { first, len: pos.len() - first, shifted: shift != 0.0 });
     }
 
     let mut mobility = vec![Vector::ONE; pos.len()];
@@ -106,7 +125,7 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
         top_y: (rows - 1) as f64 * row_pitch,
         period,
     };
-    Lattice { pos, mobility, bonds, bond_scale, surface, info }
+    Lattice { pos, mobility, bonds, bond_scale, surface, rows: layout, info }
 }
 
 /// Nearest-neighbour bonds (and the square lattice's diagonals), found between adjacent rows

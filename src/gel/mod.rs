@@ -1,9 +1,12 @@
-//! The gel: a bead network held as flat arrays (positions, velocities, forces, mobility mask).
+//! The gel: a bead network, its beads held as structure of arrays (`store`), its lattice
+//! (`lattice`).
 //!
-//! The gel owns its particles; force terms (`crate::force`) add into `force`, the integrator
-//! (`crate::integrate`) moves them, and the coupling layer exchanges forces with the cylinders.
+//! The gel owns its particles. Force terms (`crate::force`) add their forces into the store's
+//! accumulator, the structured kernel (`crate::kernel`) adds the bonds and moves the beads in
+//! one sweep, and the coupling layer exchanges forces with the cylinders.
 
 pub mod lattice;
+pub mod store;
 
 use rapier2d_f64::math::Vector;
 
@@ -33,18 +36,71 @@ pub enum Walls {
     Periodic,
 }
 
-/// The gel's beads. Storage is private to the engine; read it through the accessors (bead
-/// ids are the lattice's row-major order, bottom row first).
+/// Beads by id, as force terms and friction models read them: the gel's store, or plain
+/// arrays (tests, the generic path).
+pub trait BeadView {
+    /// Number of beads.
+    fn bead_count(&self) -> usize;
+    /// Position of bead `id`.
+    fn bead_position(&self, id: usize) -> Vector;
+    /// Velocity of bead `id` (zero where there is none).
+    fn bead_velocity(&self, id: usize) -> Vector;
+    /// Every position in id order (a copy).
+    fn collect_positions(&self) -> Vec<Vector> {
+        (0..self.bead_count()).map(|i| self.bead_position(i)).collect()
+    }
+}
+
+impl BeadView for store::BeadStore {
+    fn bead_count(&self) -> usize {
+        self.len()
+    }
+    fn bead_position(&self, id: usize) -> Vector {
+        self.position(id)
+    }
+    fn bead_velocity(&self, id: usize) -> Vector {
+        self.velocity(id)
+    }
+    fn collect_positions(&self) -> Vec<Vector> {
+        self.positions().collect()
+    }
+}
+
+/// Positions alone (velocities zero).
+impl BeadView for Vec<Vector> {
+    fn bead_count(&self) -> usize {
+        self.len()
+    }
+    fn bead_position(&self, id: usize) -> Vector {
+        self[id]
+    }
+    fn bead_velocity(&self, _id: usize) -> Vector {
+        Vector::ZERO
+    }
+    fn collect_positions(&self) -> Vec<Vector> {
+        self.to_vec()
+    }
+}
+
+/// Positions and velocities as two arrays.
+impl BeadView for (&[Vector], &[Vector]) {
+    fn bead_count(&self) -> usize {
+        self.0.len()
+    }
+    fn bead_position(&self, id: usize) -> Vector {
+        self.0[id]
+    }
+    fn bead_velocity(&self, id: usize) -> Vector {
+        self.1[id]
+    }
+}
+
+/// The gel's beads. Storage is the engine's own (`store::BeadStore`, padded structure of
+/// arrays); read it through the accessors. Bead ids are the lattice's row-major order, bottom
+/// row first.
 pub struct Gel {
-    pub(crate) pos: Vec<Vector>,
-    /// Leap-frog velocities: after a step they are v(n + 1/2).
-    pub(crate) vel: Vec<Vector>,
-    pub(crate) force: Vec<Vector>,
-    /// Per-component mobility: 1 where a bead may move, 0 where a wall or the dish holds it.
-    pub(crate) mobility: Vec<Vector>,
-    /// The unloaded, relaxed gel: the reference of the surface profile.
-    pub(crate) reference: Vec<Vector>,
-    /// Top-row bead indices, in order of x.
+    pub(crate) store: store::BeadStore,
+    /// Top-row bead ids, in order of x.
     pub(crate) surface: Vec<usize>,
     pub(crate) mass: f64,
     pub(crate) damping: f64,
@@ -54,65 +110,74 @@ pub struct Gel {
 
 impl Gel {
     /// The beads of a built lattice, at rest, with their mass and damping.
-    pub fn from_lattice(l: lattice::Lattice, mass: f64, damping: f64) -> Gel {
-        let n = l.pos.len();
+    pub fn from_lattice(l: &lattice::Lattice, mass: f64, damping: f64) -> Gel {
         Gel {
-            reference: l.pos.clone(),
-            pos: l.pos,
-            vel: vec![Vector::ZERO; n],
-            force: vec![Vector::ZERO; n],
-            mobility: l.mobility,
-            surface: l.surface,
+            store: store::BeadStore::from_lattice(l),
+            surface: l.surface.clone(),
             mass,
             damping,
             period: l.info.period,
-            lattice: l.info,
+            lattice: l.info.clone(),
         }
     }
 
     /// Number of beads.
     pub fn len(&self) -> usize {
-        self.pos.len()
+        self.store.len()
     }
 
     /// Whether the gel has no beads.
     pub fn is_empty(&self) -> bool {
-        self.pos.is_empty()
+        self.store.is_empty()
     }
 
     /// Position of bead `i`.
     pub fn position(&self, i: usize) -> Vector {
-        self.pos[i]
+        self.store.position(i)
     }
 
     /// Velocity of bead `i` (the leap-frog's half-step velocity v(n - 1/2)).
     pub fn velocity(&self, i: usize) -> Vector {
-        self.vel[i]
+        self.store.velocity(i)
     }
 
     /// Position of bead `i` in the unloaded, relaxed gel.
     pub fn reference_position(&self, i: usize) -> Vector {
-        self.reference[i]
+        self.store.reference(i)
     }
 
     /// Every bead's position, in id order.
-    pub fn positions(&self) -> impl ExactSizeIterator<Item = Vector> + '_ {
-        self.pos.iter().copied()
+    pub fn positions(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.store.positions()
     }
 
     /// Every bead's velocity, in id order.
-    pub fn velocities(&self) -> impl ExactSizeIterator<Item = Vector> + '_ {
-        self.vel.iter().copied()
+    pub fn velocities(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.store.velocities()
     }
 
     /// Every bead's unloaded position, in id order.
-    pub fn reference_positions(&self) -> impl ExactSizeIterator<Item = Vector> + '_ {
-        self.reference.iter().copied()
+    pub fn reference_positions(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.store.references()
     }
 
     /// Every bead's mobility per component (1 free, 0 held by a wall or the dish), in id order.
-    pub fn mobilities(&self) -> impl ExactSizeIterator<Item = Vector> + '_ {
-        self.mobility.iter().copied()
+    pub fn mobilities(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.store.mobilities()
+    }
+
+    /// The positions as a flat array `x0, y0, x1, y1, ...` in id order (a copy).
+    pub fn flat_positions(&self) -> Vec<f64> {
+        let mut out = vec![0.0; 2 * self.len()];
+        self.store.copy_positions_to(&mut out);
+        out
+    }
+
+    /// The velocities as a flat array `vx0, vy0, ...` in id order (a copy).
+    pub fn flat_velocities(&self) -> Vec<f64> {
+        let mut out = vec![0.0; 2 * self.len()];
+        self.store.copy_velocities_to(&mut out);
+        out
     }
 
     /// The top-row (free-surface) bead ids, in order of x.
@@ -120,9 +185,19 @@ impl Gel {
         &self.surface
     }
 
+    /// The surface profile xi(x) of the top row (`compute::surface_profile`).
+    pub fn surface_profile(&self) -> Vec<crate::compute::SurfacePoint> {
+        crate::compute::surface_profile(self)
+    }
+
     /// Mass of a bead.
     pub fn bead_mass(&self) -> f64 {
         self.mass
+    }
+
+    /// Viscous damping b of every bead.
+    pub fn damping(&self) -> f64 {
+        self.damping
     }
 
     /// The period in x, with periodic walls.
@@ -137,21 +212,16 @@ impl Gel {
 
     /// x range of the beads (a cylinder centre outside it has left a non-periodic gel).
     pub fn span(&self) -> (f64, f64) {
-        self.pos.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.x), hi.max(p.x)))
-    }
-
-    /// The surface profile xi(x) of the top row (`compute::surface_profile`).
-    pub fn surface_profile(&self) -> Vec<crate::compute::SurfacePoint> {
-        crate::compute::surface_profile(self)
+        self.positions().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.x), hi.max(p.x)))
     }
 
     /// Kinetic energy with the stored (half-step) velocities.
     pub fn kinetic_energy(&self) -> f64 {
-        0.5 * self.mass * self.vel.iter().map(|v| v.length_squared()).sum::<f64>()
+        0.5 * self.mass * self.velocities().map(|v| v.length_squared()).sum::<f64>()
     }
 
-    /// Largest force on a bead that is free to move (the residual of a relaxation).
-    pub fn max_free_force(&self) -> f64 {
-        self.force.iter().zip(&self.mobility).map(|(f, m)| (*f * *m).length()).fold(0.0, f64::max)
+    /// Memory the beads take, per bead (the store with its padding).
+    pub fn bytes_per_bead(&self) -> f64 {
+        self.store.bytes_per_bead()
     }
 }

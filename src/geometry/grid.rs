@@ -105,14 +105,15 @@ impl CellGrid {
         }
         let (r0, r1) = (self.row(centre.y - radius), self.row(centre.y + radius));
         let (c0, c1) = (self.column(centre.x - radius), self.column(centre.x + radius));
-        let columns: Vec<usize> = match self.period {
-            Some(_) if (c1 - c0 + 1) as usize >= self.nx => (0..self.nx).collect(),
-            Some(_) => (c0..=c1).map(|c| self.wrap_column(c)).collect(),
-            None => (self.wrap_column(c0)..=self.wrap_column(c1)).collect(),
+        // Columns as a range of (unwrapped) indices, each wrapped on the way: no allocation.
+        let (c0, c1) = match self.period {
+            Some(_) if (c1 - c0 + 1) as usize >= self.nx => (0, self.nx as isize - 1),
+            Some(_) => (c0, c1),
+            None => (self.wrap_column(c0) as isize, self.wrap_column(c1) as isize),
         };
         for row in r0..=r1 {
-            for &col in &columns {
-                let c = row * self.nx + col;
+            for col in c0..=c1 {
+                let c = row * self.nx + self.wrap_column(col);
                 for &i in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
                     visit(i as usize);
                 }

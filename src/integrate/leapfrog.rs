@@ -10,11 +10,53 @@
 
 use rapier2d_f64::math::Vector;
 
-use crate::gel::Gel;
+use crate::gel::lattice::Lattice;
+
+/// Beads as plain arrays in id order: the generic path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArrayBeads {
+    /// Positions.
+    pub pos: Vec<Vector>,
+    /// Leap-frog velocities (after a step, v(n + 1/2)).
+    pub vel: Vec<Vector>,
+    /// Forces of this step.
+    pub force: Vec<Vector>,
+    /// Mobility per component (1 free, 0 held).
+    pub mobility: Vec<Vector>,
+    /// Mass of a bead.
+    pub mass: f64,
+    /// Damping b.
+    pub damping: f64,
+}
+
+impl ArrayBeads {
+    /// A lattice's beads at rest.
+    pub fn from_lattice(l: &Lattice, mass: f64, damping: f64) -> Self {
+        let n = l.pos.len();
+        Self {
+            pos: l.pos.clone(),
+            vel: vec![Vector::ZERO; n],
+            force: vec![Vector::ZERO; n],
+            mobility: l.mobility.clone(),
+            mass,
+            damping,
+        }
+    }
+
+    /// Number of beads.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Whether there is no bead.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+}
 
 /// Moves the beads one step; returns the largest displacement of the step and its bead (the
 /// first one, in index order, so the answer does not depend on threads).
-pub(crate) fn leapfrog_step(gel: &mut Gel, dt: f64) -> (f64, usize) {
+pub fn leapfrog_step(gel: &mut ArrayBeads, dt: f64) -> (f64, usize) {
     use rayon::prelude::*;
     let half = 0.5 * gel.damping * dt;
     let step = Coefficients { dt, keep: (1.0 - half) / (1.0 + half), kick: dt / (gel.mass * (1.0 + half)) };
@@ -86,7 +128,7 @@ mod tests {
     #[test]
     fn terminal_velocity_is_f_over_mb() {
         let l = lattice::build(LatticeKind::Triangular, 1.0, 4.0, 2.0, Walls::Free);
-        let mut gel = Gel::from_lattice(l, 2.0, 10.0);
+        let mut gel = ArrayBeads::from_lattice(&l, 2.0, 10.0);
         gel.mobility.iter_mut().for_each(|m| *m = Vector::ONE);
         for _ in 0..2000 {
             gel.force.iter_mut().for_each(|f| *f = Vector::new(3.0, 0.0));
@@ -105,7 +147,7 @@ mod tests {
         let r0 = rest_length(k, 1.0, 1.0).unwrap();
         let l = lattice::build(LatticeKind::Triangular, r0, 8.0, 4.0, Walls::Free);
         let mut bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, None, l.pos.len());
-        let mut gel = Gel::from_lattice(l, 1.0, 0.0);
+        let mut gel = ArrayBeads::from_lattice(&l, 1.0, 0.0);
         gel.mobility.iter_mut().for_each(|m| *m = Vector::ONE);
         let mut rng = SplitMix64::new(11);
         gel.vel.iter_mut().for_each(|v| *v = Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * 0.2);

@@ -20,11 +20,13 @@ pub(crate) fn time_step_bound(rate: f64) -> f64 {
 /// Estimated omega_max^2 of the bond network. Power iteration converges from below; the
 /// caller adds a margin.
 pub(crate) fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
-    let blocks = bonds.linear_stiffness(&gel.pos);
+    let pos: Vec<Vector> = gel.positions().collect();
+    let mobility: Vec<Vector> = gel.mobilities().collect();
+    let blocks = bonds.linear_stiffness(&pos);
     let n = gel.len();
     let mut rng = SplitMix64::new(0x5eed);
     let mut v: Vec<Vector> =
-        (0..n).map(|i| Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * gel.mobility[i]).collect();
+        (0..n).map(|i| Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5) * mobility[i]).collect();
     let mut hv = vec![Vector::ZERO; n];
     let mut lambda = 0.0;
     for _ in 0..iterations {
@@ -43,7 +45,7 @@ pub(crate) fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usiz
             hv[a] += f;
             hv[b] -= f;
         }
-        for (h, m) in hv.iter_mut().zip(&gel.mobility) {
+        for (h, m) in hv.iter_mut().zip(&mobility) {
             *h = *h * *m / gel.mass;
         }
         lambda = v.iter().zip(&hv).map(|(a, b)| a.dot(*b)).sum::<f64>();
@@ -67,7 +69,7 @@ mod tests {
         let r0 = crate::force::bond::rest_length(k, 1.0, 1.0).unwrap();
         let l = lattice::build(LatticeKind::Triangular, r0, 40.0, 20.0, Walls::Periodic);
         let bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, l.info.period, l.pos.len());
-        let gel = Gel::from_lattice(l, 1.0, 10.0);
+        let gel = Gel::from_lattice(&l, 1.0, 10.0);
         let rate = power_iteration_rate(&gel, &bonds, 400);
         let exact = 6.0 * (k - 42.0 / r0.powi(8)); // along-bond curvature at r0 (tension 0)
         assert!(rate <= exact * 1.0001, "rate {rate} above the analytic band edge {exact}");

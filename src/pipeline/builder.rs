@@ -11,8 +11,9 @@ use crate::compute::OutcomeTracker;
 use crate::dynamics::{RigidSetup, RigidWorld};
 use crate::force::bond::{rest_length, BondTerm};
 use crate::force::{Body, CylinderForces, ForceField, Mode};
-use crate::gel::{lattice, Gel};
-use crate::integrate::{leapfrog_step, time_step_bound};
+use crate::gel::lattice::{self, Lattice};
+use crate::gel::Gel;
+use crate::integrate::time_step_bound;
 
 /// What the gel-only relaxation before loading did.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -57,6 +58,9 @@ pub enum BuildError {
         /// Mass of a bead.
         bead_mass: f64,
     },
+    /// The structured kernel does not cover this lattice.
+    #[error("{0}")]
+    Lattice(String),
     /// The stability bound is not a finite positive number.
     #[error(
         "the stability bound of this gel is {bound} (omega_max^2 = {rate}): the parameters are not physical"
@@ -72,8 +76,11 @@ pub enum BuildError {
 /// A simulation under construction.
 pub struct SimulationBuilder {
     params: SimulationParams,
+    threads: usize,
     gel: Option<Gel>,
     field: Option<ForceField>,
+    /// The lattice and its bond list, kept until the time-step check has used them.
+    lattice: Option<(Lattice, BondTerm)>,
     dt_bound: Option<f64>,
     relaxation: Option<Relaxation>,
 }
@@ -81,7 +88,18 @@ pub struct SimulationBuilder {
 impl SimulationBuilder {
     /// Starts from the parameters; nothing is built yet.
     pub fn new(params: SimulationParams) -> Self {
-        Self { params, gel: None, field: None, dt_bound: None, relaxation: None }
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        Self { params, threads, gel: None, field: None, lattice: None, dt_bound: None, relaxation: None }
+    }
+
+    /// The gel kernel's threads (default: every core). Results do not depend on it; a sweep
+    /// that runs one simulation per core gives each one thread.
+    pub fn threads(mut self, threads: usize) -> Self {
+        self.threads = threads.max(1);
+        if let Some(f) = self.field.as_mut() {
+            f.set_threads(self.threads);
+        }
+        self
     }
 
     /// Step 1: the lattice (at the stress-free spacing r0, or at L when pre-stressed), its
@@ -104,9 +122,12 @@ impl SimulationBuilder {
             built.info.period,
             built.pos.len(),
         );
-        let gel = Gel::from_lattice(built, g.bead_mass, g.damping);
-        self.field = Some(ForceField::new(g, bonds, &self.params.contact, &gel));
+        let gel = Gel::from_lattice(&built, g.bead_mass, g.damping);
+        let field = ForceField::new(g, &built, &self.params.contact, &gel, self.params.dt, self.threads)
+            .map_err(|e| BuildError::Lattice(e.to_string()))?;
+        self.field = Some(field);
         self.gel = Some(gel);
+        self.lattice = Some((built, bonds));
         Ok(self)
     }
 
@@ -131,7 +152,8 @@ impl SimulationBuilder {
                 cutoff: c.cutoff,
             })
             .collect();
-        let rate = self.field.as_ref().expect("built").max_mode_rate(gel, &bodies);
+        let (_, bonds) = self.lattice.as_ref().expect("built");
+        let rate = self.field.as_ref().expect("built").max_mode_rate(gel, bonds, &bodies);
         let bound = time_step_bound(rate);
         if !(bound.is_finite() && bound > 0.0) {
             return Err(BuildError::NoBound { bound, rate });
@@ -159,21 +181,26 @@ impl SimulationBuilder {
             return Ok(self);
         }
         let (tolerance, max_steps) = (self.params.gel.relax_tolerance, self.params.gel.relax_max_steps);
-        let dt = self.params.dt;
         let gel = self.gel.as_mut().expect("built");
         let field = self.field.as_mut().expect("built");
         let mut none = CylinderForces::default();
         let mut steps = 0;
         let relaxation = loop {
-            // A non-finite energy shows in the residual, which ends the loop.
-            let _ = field.compute(gel, &[], &mut none, Mode::Dynamics);
-            let residual = gel.max_free_force();
+            // Every bead's force now (a non-finite one shows in the residual, which ends the loop).
+            let _ = field.compute(gel, &[], &mut none, Mode::Minimisation);
+            let residual = field
+                .bead_forces()
+                .iter()
+                .zip(gel.mobilities())
+                .map(|(f, m)| (*f * m).length())
+                .fold(0.0, f64::max);
             if residual < tolerance || steps >= max_steps || !residual.is_finite() {
-                gel.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
-                gel.reference = gel.pos.clone();
+                gel.store.zero_velocities();
+                gel.store.set_reference_to_positions();
                 break Relaxation { steps, residual_force: residual, converged: residual < tolerance };
             }
-            leapfrog_step(gel, dt);
+            let _ = field.compute(gel, &[], &mut none, Mode::Dynamics);
+            field.advance_gel(gel, false);
             steps += 1;
         };
         self.relaxation = Some(relaxation);
@@ -186,7 +213,8 @@ impl SimulationBuilder {
         let mut b = self.relax_gel()?;
         let p = b.params;
         let gel = b.gel.take().expect("built");
-        let top = gel.surface.iter().map(|&i| gel.pos[i].y).fold(f64::NEG_INFINITY, f64::max);
+        b.lattice = None;
+        let top = gel.surface.iter().map(|&i| gel.position(i).y).fold(f64::NEG_INFINITY, f64::max);
         let hold = p.release_time > 0.0;
         let rigid = RigidWorld::new(RigidSetup {
             cylinders: &p.cylinders,
@@ -221,6 +249,7 @@ impl SimulationBuilder {
             cluster_gap: p.cluster_gap,
             outcome: OutcomeTracker::new(p.rest_speed),
             gel_speed: f64::INFINITY,
+            track_energy: false,
             gel_span: gel.span(),
             gel,
             rigid,

@@ -39,7 +39,6 @@ use crate::force::coupling::Contact;
 use crate::force::field::NonFinite;
 use crate::force::{Body, CylinderForces, Energies, ForceField, Mode};
 use crate::gel::Gel;
-use crate::integrate::leapfrog_step;
 
 /// A gel and its cylinders, stepping together. Build one with `Simulation::new` or
 /// `SimulationBuilder`; read it through the accessors (its storage is the engine's own).
@@ -74,6 +73,8 @@ pub struct Simulation {
     outcome: OutcomeTracker,
     /// Largest bead speed of the last leap-frog step (infinite before the first).
     gel_speed: f64,
+    /// Whether each step also computes the bond energy (`set_energy_tracking`).
+    track_energy: bool,
     /// x range of the beads: a cylinder centre outside it has left the gel.
     gel_span: (f64, f64),
 }
@@ -134,8 +135,7 @@ impl Simulation {
                 gel_force: self.forces.gel[i],
                 driving_force: self.rigid.driving_force(i, self.forces.total[i]),
                 contacts: &contacts[first..first + count],
-                bead_pos: &self.gel.pos,
-                bead_vel: &self.gel.vel,
+                beads: &self.gel.store,
                 period: self.gel.period,
                 dt: self.dt,
             };
@@ -152,8 +152,8 @@ impl Simulation {
             );
             let mut power = out.power(&self.states[i]);
             for &(bead, f) in &self.reactions {
-                power += f.dot(self.gel.vel[bead as usize]);
-                self.gel.force[bead as usize] += f;
+                power += f.dot(self.gel.velocity(bead as usize));
+                self.gel.store.add_force(bead as usize, f);
             }
             self.friction_power[i] = power;
             self.friction_force[i] = out.force;
@@ -170,16 +170,15 @@ impl Simulation {
     /// The leap-frog; a bead that jumps by half a spacing in one step means the integration has
     /// gone unstable, and the run stops there rather than fling beads across the domain.
     fn gel_step(&mut self) -> Result<(), RunError> {
-        let (moved, bead) = leapfrog_step(&mut self.gel, self.dt);
+        let report = self.field.advance_gel(&mut self.gel, self.track_energy);
+        let (moved, bead) = (report.max_displacement, report.bead);
         self.gel_speed = moved / self.dt;
         if moved.is_nan() || moved > 0.5 * self.gel.lattice.spacing {
+            let p = self.gel.position(bead);
             return Err(RunError::Unstable {
                 step: self.step,
                 time: self.time,
-                particle: format!(
-                    "bead {bead} at ({:.4}, {:.4})",
-                    self.gel.pos[bead].x, self.gel.pos[bead].y
-                ),
+                particle: format!("bead {bead} at ({:.4}, {:.4})", p.x, p.y),
                 term: "leap-frog".into(),
                 detail: format!(
                     ": it moved {moved:.3e} in one step (more than half a lattice spacing), so the run is \
@@ -191,9 +190,12 @@ impl Simulation {
     }
 
     fn non_finite(&self, e: NonFinite) -> RunError {
-        let bead = (0..self.gel.len())
-            .find(|&i| !(self.gel.force[i].is_finite() && self.gel.pos[i].is_finite()))
-            .map(|i| format!("bead {i} at ({:.4}, {:.4})", self.gel.pos[i].x, self.gel.pos[i].y))
+        let bead = self
+            .gel
+            .positions()
+            .enumerate()
+            .find(|(_, p)| !p.is_finite())
+            .map(|(i, p)| format!("bead {i} at ({:.4}, {:.4})", p.x, p.y))
             .unwrap_or_else(|| "a bead".into());
         RunError::Unstable {
             step: self.step,
@@ -333,9 +335,23 @@ impl Simulation {
         self.field.contacts()
     }
 
-    /// The energy of each force term at the last evaluation.
+    /// The energy of each force term at its last evaluation: the coupling and the
+    /// cylinder-side terms at every `compute_forces`; the bonds at each step only with
+    /// `set_energy_tracking(true)` (the sweep that computes them is the one that moves the
+    /// beads, so after `advance` the bond energy is that of the positions the step started from).
     pub fn energies(&self) -> &Energies {
         self.field.energies()
+    }
+
+    /// Whether each step also sums the bond energy (off by default: nothing in a run needs it,
+    /// and the sweep is faster without it).
+    pub fn set_energy_tracking(&mut self, on: bool) {
+        self.track_energy = on;
+    }
+
+    /// The gel kernel's threads from now on (results do not depend on it).
+    pub fn set_threads(&mut self, threads: usize) {
+        self.field.set_threads(threads.max(1));
     }
 
     /// Largest bead speed of the last step.
@@ -389,9 +405,16 @@ impl Simulation {
         self.states[i] = state;
     }
 
-    /// Engine-internal access for the minimiser.
+    /// Engine-internal access for the minimiser (which moves beads by hand: the field's
+    /// spatial queries start afresh).
     pub(crate) fn parts_mut(&mut self) -> (&mut Gel, &mut RigidWorld) {
+        self.field.beads_moved();
         (&mut self.gel, &mut self.rigid)
+    }
+
+    /// Every bead's total force at the last minimisation evaluation (`Mode::Minimisation`).
+    pub(crate) fn bead_forces(&self) -> &[Vector] {
+        self.field.bead_forces()
     }
 
     /// The field's forces on the cylinders at the last evaluation.

@@ -120,10 +120,8 @@ pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, Ru
 fn load(sim: &mut Simulation, x: &[f64]) {
     let nb = sim.gel().len();
     let (gel, rigid) = sim.parts_mut();
-    for (i, p) in gel.pos.iter_mut().enumerate() {
-        *p = Vector::new(x[2 * i], x[2 * i + 1]);
-    }
-    gel.vel.iter_mut().for_each(|v| *v = Vector::ZERO);
+    gel.store.set_positions_from(&x[..2 * nb]);
+    gel.store.zero_velocities();
     for i in 0..rigid.len() {
         let mut s = rigid.state(i);
         s.pos = Vector::new(x[2 * (nb + i)], x[2 * (nb + i) + 1]);
@@ -137,9 +135,8 @@ fn load(sim: &mut Simulation, x: &[f64]) {
 /// (the dynamics' own terms, each cylinder's weight as a dead load); returns the total energy.
 fn forces(sim: &mut Simulation, f: &mut [f64]) -> Result<f64, RunError> {
     sim.field_forces(Mode::Minimisation)?;
-    let gel = sim.gel();
-    let nb = gel.len();
-    for (i, (force, m)) in gel.force.iter().zip(&gel.mobility).enumerate() {
+    let nb = sim.gel().len();
+    for (i, (force, m)) in sim.bead_forces().iter().zip(sim.gel().mobilities()).enumerate() {
         f[2 * i] = force.x * m.x;
         f[2 * i + 1] = force.y * m.y;
     }

@@ -101,6 +101,7 @@ impl Scenario {
     pub fn build_error(&self, e: BuildError) -> InputError {
         let field = match e {
             BuildError::NoRestLength { .. } => "gel.stiffness",
+            BuildError::Lattice(_) => "gel.width",
             BuildError::TimeStep { .. } | BuildError::NoBound { .. } => "run.dt",
         };
         InputError::Invalid {

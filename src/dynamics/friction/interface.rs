@@ -72,7 +72,7 @@ impl FrictionModel for Interface {
             let arm = input.arm(c.bead);
             let tangent = arm.normalize().perp();
             let surface = s.vel + s.omega * arm.perp();
-            let slip = (surface - input.bead_vel[c.bead as usize]).dot(tangent);
+            let slip = (surface - input.bead_velocity(c.bead)).dot(tangent);
             let f = -self.gamma * (c.force_on_cylinder.length() / load) * slip * tangent;
             out.force += f;
             out.torque += arm.perp_dot(f);

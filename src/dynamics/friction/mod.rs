@@ -30,6 +30,7 @@ use rapier2d_f64::math::Vector;
 
 use super::CylinderState;
 use crate::force::coupling::Contact;
+use crate::gel::BeadView;
 use crate::geometry::separation;
 
 /// What a friction model may look at.
@@ -48,10 +49,8 @@ pub struct FrictionInput<'a> {
     pub driving_force: Vector,
     /// Beads within the cylinder's cutoff, with their forces on it.
     pub contacts: &'a [Contact],
-    /// Every bead's position (indexed by `Contact::bead`).
-    pub bead_pos: &'a [Vector],
-    /// Every bead's velocity (the leap-frog's v(n - 1/2)).
-    pub bead_vel: &'a [Vector],
+    /// The beads (by `Contact::bead`): positions, and velocities (the leap-frog's v(n - 1/2)).
+    pub beads: &'a dyn BeadView,
     /// Period of the gel in x, if its walls are periodic (for bead-to-centre vectors).
     pub period: Option<f64>,
     /// The time step.
@@ -66,7 +65,12 @@ impl FrictionInput<'_> {
 
     /// Vector from the cylinder's centre to a bead.
     pub fn arm(&self, bead: u32) -> Vector {
-        separation(self.state.pos, self.bead_pos[bead as usize], self.period)
+        separation(self.state.pos, self.beads.bead_position(bead as usize), self.period)
+    }
+
+    /// A bead's velocity.
+    pub fn bead_velocity(&self, bead: u32) -> Vector {
+        self.beads.bead_velocity(bead as usize)
     }
 }
 
