@@ -51,4 +51,7 @@ pub enum RunError {
     Output(#[from] std::io::Error),
     #[error("{0}")]
     Csv(#[from] csv::Error),
+    /// An observer stopped the run (the Python front: an exception in a callback, or Ctrl-C).
+    #[error("stopped: {0}")]
+    Stopped(String),
 }

@@ -62,10 +62,23 @@ impl RunFolder {
         sim: &mut Simulation,
         progress: &mut dyn FnMut(&Simulation),
     ) -> Result<RunReport, RunError> {
+        self.execute_with(scenario, sim, &mut [], progress)
+    }
+
+    /// `execute` with more observers, called after the folder's own writers (they write
+    /// nothing into the folder, so its files are those of `execute`: the Python front).
+    pub fn execute_with(
+        &self,
+        scenario: &Scenario,
+        sim: &mut Simulation,
+        extra: &mut [&mut dyn Observer],
+        progress: &mut dyn FnMut(&Simulation),
+    ) -> Result<RunReport, RunError> {
         self.write_scenario(scenario)?;
         let mut dumps = self.dumps(scenario, sim)?;
         let mut observers: Vec<&mut dyn Observer> =
             dumps.iter_mut().map(|d| d.as_mut() as &mut dyn Observer).collect();
+        observers.extend(extra.iter_mut().map(|o| &mut **o as &mut dyn Observer));
         let mut result = sim.run(&scenario.run_plan(), &mut observers, progress);
         if let Ok(report) = &mut result {
             if report.outcome == Outcome::Running && sim.cylinder_count() > 1 {

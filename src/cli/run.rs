@@ -98,27 +98,50 @@ fn progress_bar(s: &Scenario, quiet: bool) -> ProgressBar {
     bar
 }
 
+/// The scenario's own word for a value (its serde name: `triangular`, `coalesced`).
+fn word<T: serde::Serialize>(value: &T) -> String {
+    match serde_json::to_value(value) {
+        Ok(serde_json::Value::String(s)) => s,
+        Ok(other) => other.to_string(),
+        Err(_) => "?".into(),
+    }
+}
+
 fn print_summary(s: &Scenario, sim: &Simulation, r: &RunReport, folder: &RunFolder) {
     let gaps: Vec<String> = r.final_gaps.iter().map(|g| format!("{g:.3}")).collect();
+    let lattice = sim.gel().lattice();
+    let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
     println!("cheerios {} · {}", cheerios::VERSION, s.name);
     println!(
-        "  gel        {} beads ({:?}, spacing {:.5}), {} cylinders",
+        "  gel        {} beads ({}, spacing {:.5}), {}",
         sim.gel().len(),
-        sim.gel().lattice().kind,
-        sim.gel().lattice().spacing,
-        sim.cylinder_count()
+        word(&lattice.kind),
+        lattice.spacing,
+        plural(sim.cylinder_count(), "cylinder", "cylinders")
     );
+    let reached = r.outcome_time.map(|t| format!(" at t = {t:.2}")).unwrap_or_default();
+    println!("  outcome    {} ({}){reached}", r.outcome, plural(r.cluster_count, "cluster", "clusters"));
     println!(
-        "  outcome    {} ({} cluster(s)), stopped by {:?}",
-        r.outcome, r.cluster_count, r.stopped_because
+        "  stopped    {} (run.stop_when = {}, run.duration = {})",
+        word(&r.stopped_because),
+        word(&s.run.stop_when),
+        s.run.duration
     );
-    if let Some(t) = r.outcome_time {
-        println!("  reached at t = {t:.2}");
-    }
     println!("  final gaps [{}]", gaps.join(", "));
     println!(
         "  simulated  t = {:.2} in {} steps; wall {:.2} s ({:.0} steps/s, {:.3e} bead-steps/s)",
         r.simulated_time, r.steps, r.wall_seconds, r.steps_per_second, r.bead_steps_per_second
     );
-    println!("  output     {}", folder.dir.display());
+    let dir = folder.dir.display();
+    println!("  output     {dir}");
+    println!("next:");
+    println!("  cheerios analyze {dir}    measure it (Lc and A, the coalescence law) and draw its figures");
+    if s.frame_interval().is_some() {
+        println!("  cheerios render {dir}     a snapshot of the gel (add --gif movie.gif for a movie)");
+    } else {
+        println!(
+            "  cheerios render {dir}     a snapshot of the gel: needs frames, so run again with \
+             --set output.frames=true"
+        );
+    }
 }

@@ -36,6 +36,11 @@ pub trait Observer {
     fn finish(&mut self, _sim: &Simulation, _report: &RunReport) -> Result<(), RunError> {
         Ok(())
     }
+    /// Called after every step (keep it cheap); an error stops the run there. For observers
+    /// that must react between output times: the Python front checks Ctrl-C here.
+    fn after_step(&mut self, _sim: &Simulation) -> Result<(), RunError> {
+        Ok(())
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -111,6 +116,9 @@ impl Simulation {
                 break reason;
             }
             self.advance()?;
+            for o in observers.iter_mut() {
+                o.after_step(self)?;
+            }
             if self.step % 200 == 0 {
                 progress(self);
             }
