@@ -1,0 +1,202 @@
+"""Run folders, analyses and sweeps: thin pure-Python helpers over the native module.
+
+Everything that computes goes through the library (``cheerios._native``); this module only
+reads files back with pandas and shapes arguments.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+
+import pandas as pd
+
+from . import _native
+from ._native import Observation, Scenario
+
+PathLike = Union[str, "os.PathLike[str]"]
+ScenarioLike = Union[Scenario, PathLike]
+
+__all__ = ["Run", "Analysis", "run", "read_run", "analyze", "sweep"]
+
+
+def _scenario(scenario: ScenarioLike, set: Optional[Sequence[str]] = None) -> Scenario:
+    """A Scenario from a Scenario or a path, with ``set`` overrides on top."""
+    if isinstance(scenario, Scenario):
+        return scenario.with_set(list(set)) if set else scenario
+    return Scenario.load(os.fspath(scenario), set=list(set or []))
+
+
+class Analysis(dict):
+    """``cheerios analyze``'s result (analysis.json's content) as a dict, with shortcuts to
+    the numbers most asked for. Keys: ``run``, ``cylinders``, ``final_time``, ``outcome``,
+    ``outcome_time``, ``reference`` (the lone-cylinder profile: ``profile.fit`` with
+    ``decay_length``, ``amplitude``, their ``*_se``, ``r_squared``; ``profile.window``,
+    ``profile.window_sensitivity``), ``settling``, ``coalescence`` (two cylinders: the
+    Fig. 2D law: ``fit``, ``predicted_slope``, ``slope_ratio``, ``slope_ratio_se``,
+    ``slope_ratio_window_range``, ``series`` of (t, l, Y), ``contact_time``),
+    ``depth_vs_gap``, ``clusters`` (the cluster history), ``notes``."""
+
+    @property
+    def fit(self) -> Dict[str, Any]:
+        """The exponential fit of the lone-cylinder profile."""
+        return self["reference"]["profile"]["fit"]
+
+    @property
+    def lc(self) -> float:
+        """The decay length Lc of the surface profile."""
+        return self.fit["decay_length"]
+
+    @property
+    def lc_se(self) -> float:
+        """The standard error of Lc."""
+        return self.fit["decay_length_se"]
+
+    @property
+    def amplitude(self) -> float:
+        """The amplitude A of the surface profile's exponential."""
+        return self.fit["amplitude"]
+
+    @property
+    def amplitude_se(self) -> float:
+        """The standard error of A."""
+        return self.fit["amplitude_se"]
+
+    @property
+    def lc_range(self) -> List[float]:
+        """[smallest, largest] Lc over the other fit windows (the window spread)."""
+        return self["reference"]["profile"]["window_sensitivity"]["decay_length_range"]
+
+    @property
+    def amplitude_range(self) -> List[float]:
+        """[smallest, largest] A over the other fit windows."""
+        return self["reference"]["profile"]["window_sensitivity"]["amplitude_range"]
+
+    @property
+    def coalescence(self) -> Optional[Dict[str, Any]]:
+        """The Fig. 2D coalescence law of a two-cylinder run, or None."""
+        return self.get("coalescence")
+
+
+def analyze(run_dir: PathLike, reference: Optional[PathLike] = None, write: bool = False) -> Analysis:
+    """Measures a run folder as ``cheerios analyze RUN_DIR [--reference DIR]`` does.
+
+    A many-cylinder run needs the lone-cylinder profile of its gel: from ``reference`` (a
+    single-cylinder run folder) or, by default, a lone cylinder settled in-process. With
+    ``write=True`` analysis.json and the figures are written into the folder as by the CLI
+    (their paths under ``"figures"``). Raises ``AnalysisError`` naming the file at fault.
+    """
+    ref = None if reference is None else os.fspath(reference)
+    return Analysis(_native.analyze(os.fspath(run_dir), ref, write))
+
+
+@dataclass
+class Run:
+    """A run folder read back: ``cylinders.csv`` and ``surface.csv`` as DataFrames,
+    ``summary.json`` as a dict, ``scenario.toml`` as a ``Scenario`` (None for files that are
+    missing, as in a run that failed before writing them)."""
+
+    dir: Path
+    summary: Optional[Dict[str, Any]]
+    cylinders: pd.DataFrame
+    surface: pd.DataFrame
+    scenario: Optional[Scenario] = field(repr=False)
+
+    @property
+    def frames(self) -> Optional[Path]:
+        """``frames.xyz``, if the run wrote frames (``output.frames = true``)."""
+        p = self.dir / "frames.xyz"
+        return p if p.exists() else None
+
+    @property
+    def times(self) -> List[float]:
+        """The output times (cylinders.csv's ``t`` values)."""
+        return sorted(self.cylinders["t"].unique().tolist())
+
+    def surface_at(self, t: Optional[float] = None) -> pd.DataFrame:
+        """surface.csv's rows at the output time nearest ``t`` (the last one by default)."""
+        times = self.surface["t"].unique()
+        if len(times) == 0:
+            return self.surface
+        pick = times.max() if t is None else times[abs(times - t).argmin()]
+        return self.surface[self.surface["t"] == pick].reset_index(drop=True)
+
+    def analyze(self, reference: Optional[PathLike] = None, write: bool = False) -> Analysis:
+        """``analyze(self.dir, reference, write)``."""
+        return analyze(self.dir, reference, write)
+
+
+def read_run(path: PathLike) -> Run:
+    """Reads any run folder (from ``cheerios run``, ``sweep``, ``relax`` or ``run``)."""
+    d = Path(path)
+    if not d.is_dir():
+        raise FileNotFoundError(f"{d}: no such run folder")
+
+    def csv(name: str) -> pd.DataFrame:
+        p = d / name
+        return pd.read_csv(p) if p.exists() and p.stat().st_size > 0 else pd.DataFrame()
+
+    summary_path = d / "summary.json"
+    summary = json.loads(summary_path.read_text()) if summary_path.exists() else None
+    scenario_path = d / "scenario.toml"
+    scenario = Scenario.load(os.fspath(scenario_path)) if scenario_path.exists() else None
+    return Run(d, summary, csv("cylinders.csv"), csv("surface.csv"), scenario)
+
+
+def run(
+    scenario: ScenarioLike,
+    out: Optional[PathLike] = None,
+    *,
+    force: bool = False,
+    observer: Optional[Callable[[Observation], Any]] = None,
+    set: Optional[Sequence[str]] = None,
+) -> Run:
+    """``cheerios run FILE [--out DIR] [--force] [--set ...]`` in one call: builds the
+    simulation, writes its run folder (the same bytes as the CLI) and reads it back.
+
+    ``scenario`` is a ``Scenario`` or a path; ``out`` defaults to ``runs/<name>/`` (or
+    ``runs/<name>-2/``, ...). ``observer(observation)`` is called at every output interval.
+    """
+    sim = _scenario(scenario, set).simulation()
+    folder = sim.run_folder(None if out is None else os.fspath(out), force=force, observer=observer)
+    return read_run(folder)
+
+
+def _axis(key: str, values: Union[str, Sequence[Any]]) -> str:
+    if isinstance(values, str):
+        return f"{key}={values}"
+
+    def literal(v: Any) -> str:
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        return repr(v) if isinstance(v, float) else str(v)
+
+    return f"{key}=" + ",".join(literal(v) for v in values)
+
+
+def sweep(
+    scenario: ScenarioLike,
+    grid: Union[Mapping[str, Union[str, Sequence[Any]]], Sequence[str]],
+    *,
+    set: Optional[Sequence[str]] = None,
+    jobs: int = 1,
+    out: Optional[PathLike] = None,
+) -> pd.DataFrame:
+    """``cheerios sweep FILE --grid ... [--jobs N] [--out DIR]``: one run folder per grid
+    point (``jobs`` at a time; the results do not depend on it), resumed if stopped, then
+    sweep.csv and its figure in the sweep folder (default ``sweeps/<name>/``).
+
+    ``grid`` maps each key to ``"START:STOP:STEP"`` (inclusive), ``"V1,V2,..."`` or a list of
+    values, e.g. ``{"cylinders.gap": "4:12:2", "friction.model": ["viscous", "coulomb"]}``;
+    or is a list of ``"KEY=VALUES"`` strings, as ``--grid`` takes them. The first axis varies
+    slowest. Returns sweep.csv as a DataFrame; ``df.attrs`` holds ``dir``, ``csv``,
+    ``figure`` and how many points ran, were kept from before, and failed.
+    """
+    specs = [_axis(k, v) for k, v in grid.items()] if isinstance(grid, Mapping) else list(grid)
+    res = _native.sweep_grid(_scenario(scenario, set), specs, jobs, None if out is None else os.fspath(out))
+    df = pd.read_csv(res["csv"], keep_default_na=False, na_values=[""])
+    df.attrs.update(res)
+    return df

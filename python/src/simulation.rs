@@ -1,0 +1,623 @@
+//! `cheerios.Simulation`: the library's `Simulation` behind a mutex, stepped with the GIL
+//! released, read through its accessors into fresh NumPy arrays.
+//!
+//! Why copies: the beads' storage is the engine's own and is about to become a padded
+//! structure-of-arrays (issue 9), and a simulation steps with the GIL released while other
+//! Python threads may hold arrays; a view into its storage would change under them. Copies
+//! cost one pass over the beads (4,724 for the paper's gel), far less than one step.
+//!
+//! Ctrl-C: stepping polls `Python::check_signals` every `POLL` of wall time (re-acquiring the
+//! GIL for a moment), through `Observer::after_step` inside `Simulation::run`, so a
+//! `KeyboardInterrupt` (or any signal handler's exception) stops a run within that time.
+
+use std::sync::{Mutex, MutexGuard, TryLockError};
+use std::time::{Duration, Instant};
+
+use cheerios::compute::neighbour_gaps;
+use cheerios::dynamics::CylinderState;
+use cheerios::output::RunFolder;
+use cheerios::pipeline::params::StopWhen;
+use cheerios::scenario::default_run_dir;
+use cheerios::{Observation, Observer, RunError, RunReport, Simulation};
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::{PyFileExistsError, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::convert::{f64_array, to_py, xy_array};
+use crate::errors::{run_error, scenario_error};
+use crate::scenario::PyScenario;
+
+/// Wall time between two signal checks while stepping.
+const POLL: Duration = Duration::from_millis(50);
+
+/// The run's hook into Python: calls the observer at every output time and checks signals
+/// between steps. A Python exception is kept here and the run stopped with
+/// `RunError::Stopped`; the caller raises the kept exception itself.
+struct Hook<'a> {
+    callback: Option<&'a Py<PyAny>>,
+    error: Option<PyErr>,
+    last_poll: Instant,
+}
+
+impl<'a> Hook<'a> {
+    fn new(callback: Option<&'a Py<PyAny>>) -> Self {
+        Self { callback, error: None, last_poll: Instant::now() }
+    }
+
+    fn stop(&mut self, e: PyErr) -> RunError {
+        let text = Python::attach(|py| {
+            let name = e.get_type(py).name().map(|n| n.to_string()).unwrap_or_else(|_| "exception".into());
+            let value = e.value(py).to_string();
+            if value.is_empty() {
+                name
+            } else {
+                format!("{name}: {value}")
+            }
+        });
+        self.error = Some(e);
+        RunError::Stopped(format!("{text} (raised in Python)"))
+    }
+
+    /// Checks signals if `POLL` has passed since the last check.
+    fn poll(&mut self) -> Result<(), RunError> {
+        if self.last_poll.elapsed() < POLL {
+            return Ok(());
+        }
+        self.last_poll = Instant::now();
+        Python::attach(|py| py.check_signals()).map_err(|e| self.stop(e))
+    }
+
+    /// The kept exception, or the library's error as `RunError`.
+    fn into_error(self, py: Python<'_>, e: &RunError) -> PyErr {
+        self.error.unwrap_or_else(|| run_error(py, e))
+    }
+}
+
+impl Observer for Hook<'_> {
+    fn observe(&mut self, sim: &Simulation, obs: &Observation) -> Result<(), RunError> {
+        let Some(callback) = self.callback.filter(|_| obs.is_output) else {
+            return Ok(());
+        };
+        let called = Python::attach(|py| -> PyResult<()> {
+            let o = Bound::new(py, PyObservation::new(py, sim, obs)?)?;
+            callback.call1(py, (o,))?;
+            py.check_signals()
+        });
+        self.last_poll = Instant::now();
+        called.map_err(|e| self.stop(e))
+    }
+
+    fn after_step(&mut self, _sim: &Simulation) -> Result<(), RunError> {
+        self.poll()
+    }
+}
+
+/// What a simulation holds behind its lock.
+struct Inner {
+    sim: Simulation,
+    /// The report of the last `run`.
+    report: Option<RunReport>,
+}
+
+/// A gel and its cylinders, stepping together: the library's ``Simulation``.
+///
+/// Build one with ``Simulation(scenario)`` or ``scenario.simulation()``; advance it with
+/// ``step(n)`` or ``run(...)`` (both release the GIL; Ctrl-C raises ``KeyboardInterrupt``
+/// within about 50 ms); write a run folder with ``run_folder(out)``, byte for byte as
+/// ``cheerios run`` does.
+///
+/// Every array it returns is a fresh copy (NumPy owns it): it stays valid after the
+/// simulation is gone, writing to it changes nothing in the simulation, and it does not
+/// change when the simulation steps. The engine's bead storage is its own (about to become a
+/// padded structure-of-arrays), so bead arrays are always copies; that is one pass over the
+/// beads, far cheaper than a step.
+///
+/// While it steps, the simulation is busy: other threads (and the run's own observer, which
+/// gets an ``Observation`` instead) get ``RuntimeError`` from its methods.
+#[pyclass(frozen, module = "cheerios._native", name = "Simulation")]
+pub struct PySimulation {
+    inner: Mutex<Inner>,
+    scenario: Py<PyScenario>,
+}
+
+impl PySimulation {
+    /// Builds the simulation of a scenario with the GIL released.
+    pub fn build(py: Python<'_>, scenario: &Bound<'_, PyScenario>) -> PyResult<PySimulation> {
+        let s = &scenario.get().scenario;
+        let sim = py.detach(|| s.simulation()).map_err(|e| scenario_error(py, &e))?;
+        Ok(PySimulation {
+            inner: Mutex::new(Inner { sim, report: None }),
+            scenario: scenario.clone().unbind(),
+        })
+    }
+
+    fn lock(&self) -> PyResult<MutexGuard<'_, Inner>> {
+        self.inner.try_lock().map_err(|e| match e {
+            TryLockError::WouldBlock => PyRuntimeError::new_err(
+                "the simulation is busy stepping (in another thread, or this is its own observer: \
+                 read the Observation it is given instead)",
+            ),
+            TryLockError::Poisoned(_) => PyRuntimeError::new_err(
+                "the simulation is unusable: an earlier call panicked inside the engine",
+            ),
+        })
+    }
+
+    /// Runs `f` on the simulation with the GIL released, with a hook calling `observer`;
+    /// raises the hook's exception or the library's error.
+    fn stepping<T: Send>(
+        &self,
+        py: Python<'_>,
+        observer: Option<&Py<PyAny>>,
+        f: impl FnOnce(&mut Simulation, &mut Hook) -> Result<T, RunError> + Send,
+    ) -> PyResult<(T, MutexGuard<'_, Inner>)> {
+        if let Some(o) = observer {
+            if !o.bind(py).is_callable() {
+                return Err(PyValueError::new_err("observer must be callable: observer(observation)"));
+            }
+        }
+        let mut inner = self.lock()?;
+        let sim = &mut inner.sim;
+        let mut hook = Hook::new(observer);
+        let result = py.detach(|| f(sim, &mut hook));
+        match result {
+            Ok(v) => Ok((v, inner)),
+            Err(e) => Err(hook.into_error(py, &e)),
+        }
+    }
+}
+
+fn states_arrays<'py>(py: Python<'py>, states: &[CylinderState]) -> [Bound<'py, PyAny>; 4] {
+    [
+        xy_array(py, states.iter().map(|s| [s.pos.x, s.pos.y])).into_any(),
+        xy_array(py, states.iter().map(|s| [s.vel.x, s.vel.y])).into_any(),
+        f64_array(py, states.iter().map(|s| s.angle)).into_any(),
+        f64_array(py, states.iter().map(|s| s.omega)).into_any(),
+    ]
+}
+
+fn energies_dict<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, e) in sim.energies().iter() {
+        d.set_item(name, e)?;
+    }
+    Ok(d)
+}
+
+fn gaps_of(sim: &Simulation, states: &[CylinderState]) -> Vec<f64> {
+    let pos: Vec<_> = states.iter().map(|s| s.pos).collect();
+    neighbour_gaps(&pos, &sim.radii(), sim.gel().period())
+}
+
+fn int_array(py: Python<'_>, values: impl IntoIterator<Item = usize>) -> Bound<'_, PyArray1<i64>> {
+    PyArray1::from_vec(py, values.into_iter().map(|v| v as i64).collect())
+}
+
+fn parse_stop_when(s: &str) -> PyResult<StopWhen> {
+    serde_json::from_value(serde_json::Value::String(s.into()))
+        .map_err(|e| PyValueError::new_err(format!("stop_when: {e}")))
+}
+
+#[pymethods]
+impl PySimulation {
+    /// Builds the simulation of ``scenario`` (lattice, time-step check, gel relaxation,
+    /// cylinders placed) with the GIL released; a build error raises ``ScenarioError`` naming
+    /// the field (``run.dt``, ``gel.stiffness``).
+    #[new]
+    fn new(py: Python<'_>, scenario: &Bound<'_, PyScenario>) -> PyResult<PySimulation> {
+        Self::build(py, scenario)
+    }
+
+    /// Advances ``n`` steps (each: forces, friction, Rapier, leap-frog) with the GIL
+    /// released. No observer is called and the outcome is not tracked (``run`` does both).
+    /// Raises ``RunError`` if the state goes unstable, ``KeyboardInterrupt`` on Ctrl-C (the
+    /// simulation stays consistent, at the last whole step).
+    #[pyo3(signature = (n = 1))]
+    fn step(&self, py: Python<'_>, n: u64) -> PyResult<()> {
+        self.stepping(py, None, |sim, hook| {
+            for _ in 0..n {
+                sim.step()?;
+                hook.poll()?;
+            }
+            Ok(())
+        })
+        .map(|_| ())
+    }
+
+    /// Runs the scenario's run loop (``Simulation::run``) with the GIL released: for the
+    /// scenario's ``run.duration`` (or ``duration``, or ``until`` an absolute time), stopping
+    /// early by ``stop_when`` (``"never"``, ``"coalesced"``, ``"decided"``; default the
+    /// scenario's ``run.stop_when``). ``observer(observation)`` is called at every output
+    /// interval (``interval``, default the scenario's ``output.interval``) with an
+    /// ``Observation``; an exception raised in it stops the run and propagates, as does
+    /// Ctrl-C (``KeyboardInterrupt``). Returns the run report (summary.json's fields) as a
+    /// dict; ``outcome`` and ``report`` keep it.
+    #[pyo3(signature = (duration = None, *, until = None, stop_when = None, interval = None, observer = None))]
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        duration: Option<f64>,
+        until: Option<f64>,
+        stop_when: Option<String>,
+        interval: Option<f64>,
+        observer: Option<Py<PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let mut plan = self.scenario.get().scenario.run_plan();
+        plan.frame_interval = None;
+        let (time, dt) = {
+            let inner = self.lock()?;
+            (inner.sim.time(), inner.sim.dt())
+        };
+        match (duration, until) {
+            (Some(_), Some(_)) => return Err(PyValueError::new_err("give duration or until, not both")),
+            (Some(d), None) => plan.duration = d,
+            (None, Some(t)) => plan.duration = t - time,
+            (None, None) => {}
+        }
+        if plan.duration.is_nan() || plan.duration < 0.0 {
+            return Err(PyValueError::new_err(format!(
+                "nothing to run: duration {} (the simulation is at t = {time})",
+                plan.duration
+            )));
+        }
+        if let Some(s) = stop_when {
+            plan.stop_when = parse_stop_when(&s)?;
+        }
+        if let Some(i) = interval {
+            if i.is_nan() || i < dt {
+                return Err(PyValueError::new_err(format!("interval must be >= dt = {dt}, got {i}")));
+            }
+            plan.output_interval = i;
+        }
+        let (report, mut inner) = self.stepping(py, observer.as_ref(), |sim, hook| {
+            sim.run(&plan, &mut [hook as &mut dyn Observer], &mut |_| {})
+        })?;
+        let out = to_py(py, &report)?;
+        inner.report = Some(report);
+        Ok(out)
+    }
+
+    /// Runs a fresh simulation into a run folder exactly as ``cheerios run`` does (the same
+    /// library call, ``RunFolder::execute``, so the same bytes): ``scenario.toml``,
+    /// ``cylinders.csv``, ``surface.csv`` (and ``frames.xyz``), ``summary.json``. ``out``
+    /// defaults to ``runs/<name>/`` (``runs/<name>-2/``, ... when taken); an existing ``out``
+    /// is refused (``FileExistsError``) unless ``force``. ``observer`` as in ``run``.
+    /// Returns the folder's path.
+    #[pyo3(signature = (out = None, *, force = false, observer = None))]
+    fn run_folder(
+        &self,
+        py: Python<'_>,
+        out: Option<std::path::PathBuf>,
+        force: bool,
+        observer: Option<Py<PyAny>>,
+    ) -> PyResult<String> {
+        let scenario = &self.scenario.get().scenario;
+        {
+            let inner = self.lock()?;
+            if inner.sim.step_count() > 0 || inner.report.is_some() {
+                return Err(PyRuntimeError::new_err(format!(
+                    "run_folder needs a fresh simulation (this one is at step {}): its scenario.toml \
+                     must reproduce the run",
+                    inner.sim.step_count()
+                )));
+            }
+        }
+        let dir = out.unwrap_or_else(|| default_run_dir(&scenario.name));
+        let existed = dir.exists();
+        let folder = RunFolder::create(&dir, force).map_err(|m| {
+            if existed && !force {
+                PyFileExistsError::new_err(m)
+            } else {
+                PyOSError::new_err(m)
+            }
+        })?;
+        let (report, mut inner) = self.stepping(py, observer.as_ref(), |sim, hook| {
+            folder.execute_with(scenario, sim, &mut [hook as &mut dyn Observer], &mut |_| {})
+        })?;
+        inner.report = Some(report);
+        Ok(dir.display().to_string())
+    }
+
+    /// The scenario it was built from.
+    #[getter]
+    fn scenario(&self, py: Python<'_>) -> Py<PyScenario> {
+        self.scenario.clone_ref(py)
+    }
+
+    /// Simulated time.
+    #[getter]
+    fn time(&self) -> PyResult<f64> {
+        Ok(self.lock()?.sim.time())
+    }
+
+    /// Steps taken.
+    #[getter]
+    fn step_count(&self) -> PyResult<u64> {
+        Ok(self.lock()?.sim.step_count())
+    }
+
+    /// The time step.
+    #[getter]
+    fn dt(&self) -> PyResult<f64> {
+        Ok(self.lock()?.sim.dt())
+    }
+
+    /// The stability bound the time step was checked against.
+    #[getter]
+    fn dt_bound(&self) -> PyResult<f64> {
+        Ok(self.lock()?.sim.dt_bound())
+    }
+
+    /// Number of beads.
+    #[getter]
+    fn bead_count(&self) -> PyResult<usize> {
+        Ok(self.lock()?.sim.gel().len())
+    }
+
+    fn __len__(&self) -> PyResult<usize> {
+        self.bead_count()
+    }
+
+    /// Number of cylinders.
+    #[getter]
+    fn cylinder_count(&self) -> PyResult<usize> {
+        Ok(self.lock()?.sim.cylinder_count())
+    }
+
+    /// Whether the cylinders' x has been released (``cylinders.release_time``).
+    #[getter]
+    fn released(&self) -> PyResult<bool> {
+        Ok(self.lock()?.sim.released())
+    }
+
+    /// The period in x with periodic walls, else None.
+    #[getter]
+    fn period(&self) -> PyResult<Option<f64>> {
+        Ok(self.lock()?.sim.gel().period())
+    }
+
+    /// The outcome of the last ``run`` (``"complete"``, ``"arrested"``, ``"running"``), or
+    /// None before any run (``step`` alone does not track it).
+    #[getter]
+    fn outcome(&self) -> PyResult<Option<String>> {
+        Ok(self.lock()?.report.as_ref().map(|r| r.outcome.to_string()))
+    }
+
+    /// The report of the last ``run`` (as returned by it), or None.
+    #[getter]
+    fn report<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let inner = self.lock()?;
+        inner.report.as_ref().map(|r| to_py(py, r)).transpose()
+    }
+
+    /// The lattice as built (summary.json's ``lattice``): kind, spacing, rows, beads, bonds,
+    /// top_y, period.
+    #[getter]
+    fn lattice<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, self.lock()?.sim.gel().lattice())
+    }
+
+    /// What the gel-only relaxation before loading did: steps, residual_force, converged.
+    #[getter]
+    fn relaxation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.lock()?.sim.relaxation())
+    }
+
+    /// Bead positions, (N, 2) float64, bead ids in the lattice's row-major order (bottom row
+    /// first). A copy.
+    fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(xy_array(py, self.lock()?.sim.gel().positions().map(|v| [v.x, v.y])))
+    }
+
+    /// Bead velocities, (N, 2) float64: the leap-frog's half-step velocities. A copy.
+    fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(xy_array(py, self.lock()?.sim.gel().velocities().map(|v| [v.x, v.y])))
+    }
+
+    /// Bead positions in the unloaded, relaxed gel (the surface profile's reference), (N, 2).
+    /// A copy.
+    fn reference_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(xy_array(py, self.lock()?.sim.gel().reference_positions().map(|v| [v.x, v.y])))
+    }
+
+    /// Per-component mobility of each bead, (N, 2): 1 free, 0 held by a wall or the dish.
+    fn mobilities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(xy_array(py, self.lock()?.sim.gel().mobilities().map(|v| [v.x, v.y])))
+    }
+
+    /// The top-row (free-surface) bead ids, in order of x, int64.
+    fn surface_ids<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i64>>> {
+        Ok(int_array(py, self.lock()?.sim.gel().surface().iter().copied()))
+    }
+
+    /// The surface profile ``(x, xi)``: each top-row bead's x and its height minus its height
+    /// in the unloaded gel (surface.csv's columns), float64 arrays in order of x.
+    fn surface_profile<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let profile = self.lock()?.sim.gel().surface_profile();
+        let x = f64_array(py, profile.iter().map(|p| p.x));
+        let xi = f64_array(py, profile.iter().map(|p| p.xi));
+        PyTuple::new(py, [x, xi])
+    }
+
+    /// Cylinder centres now, (M, 2), in id order.
+    fn cylinder_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let [pos, ..] = states_arrays(py, &self.lock()?.sim.current_states());
+        Ok(pos)
+    }
+
+    /// Cylinder centre velocities now, (M, 2).
+    fn cylinder_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let [_, vel, ..] = states_arrays(py, &self.lock()?.sim.current_states());
+        Ok(vel)
+    }
+
+    /// Cylinder rotation angles now, (M,).
+    fn cylinder_angles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let [_, _, angle, _] = states_arrays(py, &self.lock()?.sim.current_states());
+        Ok(angle)
+    }
+
+    /// Cylinder angular velocities now, (M,).
+    fn cylinder_omegas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let [.., omega] = states_arrays(py, &self.lock()?.sim.current_states());
+        Ok(omega)
+    }
+
+    /// Every cylinder's state now: ``{"positions", "velocities", "angles", "omegas"}``.
+    fn cylinder_states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let [pos, vel, angle, omega] = states_arrays(py, &self.lock()?.sim.current_states());
+        let d = PyDict::new(py);
+        d.set_item("positions", pos)?;
+        d.set_item("velocities", vel)?;
+        d.set_item("angles", angle)?;
+        d.set_item("omegas", omega)?;
+        Ok(d)
+    }
+
+    /// The cylinders' static properties, arrays in id order: ``{"radius", "mass", "weight",
+    /// "sigma", "cutoff"}``.
+    fn cylinders<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let inner = self.lock()?;
+        let c = inner.sim.cylinders();
+        let d = PyDict::new(py);
+        d.set_item("radius", f64_array(py, c.iter().map(|c| c.radius)))?;
+        d.set_item("mass", f64_array(py, c.iter().map(|c| c.mass)))?;
+        d.set_item("weight", f64_array(py, c.iter().map(|c| c.weight)))?;
+        d.set_item("sigma", f64_array(py, c.iter().map(|c| c.sigma)))?;
+        d.set_item("cutoff", f64_array(py, c.iter().map(|c| c.cutoff)))?;
+        Ok(d)
+    }
+
+    /// The gel's force on each cylinder, (M, 2), at the last force evaluation: after
+    /// ``run`` at the final positions (cylinders.csv's fx_gel, fy_gel), after ``step`` at the
+    /// positions one step back.
+    fn gel_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(xy_array(py, self.lock()?.sim.gel_forces_on_cylinders().iter().map(|v| [v.x, v.y])))
+    }
+
+    /// The friction force on each cylinder at the last force evaluation, (M, 2).
+    fn friction_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(xy_array(py, self.lock()?.sim.friction_forces().iter().map(|v| [v.x, v.y])))
+    }
+
+    /// Whether static friction holds each cylinder, (M,) bool.
+    fn held<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        Ok(PyArray1::from_slice(py, self.lock()?.sim.held()))
+    }
+
+    /// Cluster label of each cylinder now (0, 1, ... from the left), int64.
+    fn clusters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i64>>> {
+        Ok(int_array(py, self.lock()?.sim.clusters()))
+    }
+
+    /// Number of clusters now.
+    #[getter]
+    fn cluster_count(&self) -> PyResult<usize> {
+        Ok(self.lock()?.sim.clusters().iter().max().map_or(0, |m| m + 1))
+    }
+
+    /// Edge-to-edge gaps between neighbours in x now (M - 1, or M with periodic walls: the
+    /// last across the seam).
+    fn gaps<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let inner = self.lock()?;
+        Ok(f64_array(py, gaps_of(&inner.sim, &inner.sim.current_states())))
+    }
+
+    /// The energy of each force term at the last evaluation, by name (``bond``, ``coupling``,
+    /// ...).
+    fn energies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        energies_dict(py, &self.lock()?.sim)
+    }
+
+    /// The beads' kinetic energy (with the stored half-step velocities).
+    #[getter]
+    fn kinetic_energy(&self) -> PyResult<f64> {
+        Ok(self.lock()?.sim.gel().kinetic_energy())
+    }
+
+    fn __repr__(&self) -> String {
+        let name = self.scenario.get().scenario.name.clone();
+        match self.lock() {
+            Ok(i) => format!(
+                "<cheerios.Simulation {name:?}: {} beads, {} cylinders, t = {}, step {}>",
+                i.sim.gel().len(),
+                i.sim.cylinder_count(),
+                i.sim.time(),
+                i.sim.step_count()
+            ),
+            Err(_) => format!("<cheerios.Simulation {name:?} (busy)>"),
+        }
+    }
+}
+
+/// The state at one output time, as an observer sees it (forces evaluated at the same
+/// positions: a row of cylinders.csv). Arrays are copies, in cylinder id order.
+#[pyclass(frozen, get_all, module = "cheerios._native", name = "Observation")]
+pub struct PyObservation {
+    /// Simulated time.
+    time: f64,
+    /// Step number.
+    step: u64,
+    /// Cylinder centres, (M, 2).
+    positions: Py<PyAny>,
+    /// Cylinder centre velocities, (M, 2).
+    velocities: Py<PyAny>,
+    /// Rotation angles, (M,).
+    angles: Py<PyAny>,
+    /// Angular velocities, (M,).
+    omegas: Py<PyAny>,
+    /// The gel's force on each cylinder, (M, 2).
+    gel_forces: Py<PyAny>,
+    /// The friction force on each cylinder, (M, 2).
+    friction_forces: Py<PyAny>,
+    /// Cluster label of each cylinder (0, 1, ... from the left), int64 (M,).
+    clusters: Py<PyAny>,
+    /// Number of clusters.
+    cluster_count: usize,
+    /// Edge-to-edge gaps between neighbours in x.
+    gaps: Py<PyAny>,
+    /// The outcome so far: "running", "complete" or "arrested".
+    outcome: String,
+    /// The surface profile: top-row x and xi (surface.csv's rows at this time).
+    surface_x: Py<PyAny>,
+    surface_xi: Py<PyAny>,
+    /// The energy of each force term, by name.
+    energies: Py<PyAny>,
+}
+
+impl PyObservation {
+    fn new(py: Python<'_>, sim: &Simulation, obs: &Observation) -> PyResult<PyObservation> {
+        let [positions, velocities, angles, omegas] = states_arrays(py, obs.states);
+        let profile = sim.gel().surface_profile();
+        Ok(PyObservation {
+            time: obs.time,
+            step: obs.step,
+            positions: positions.unbind(),
+            velocities: velocities.unbind(),
+            angles: angles.unbind(),
+            omegas: omegas.unbind(),
+            gel_forces: xy_array(py, obs.gel_force.iter().map(|v| [v.x, v.y])).into_any().unbind(),
+            friction_forces: xy_array(py, sim.friction_forces().iter().map(|v| [v.x, v.y]))
+                .into_any()
+                .unbind(),
+            clusters: int_array(py, obs.clusters.iter().copied()).into_any().unbind(),
+            cluster_count: obs.cluster_count,
+            gaps: f64_array(py, obs.gaps.iter().copied()).into_any().unbind(),
+            outcome: obs.outcome.to_string(),
+            surface_x: f64_array(py, profile.iter().map(|p| p.x)).into_any().unbind(),
+            surface_xi: f64_array(py, profile.iter().map(|p| p.xi)).into_any().unbind(),
+            energies: energies_dict(py, sim)?.into_any().unbind(),
+        })
+    }
+}
+
+#[pymethods]
+impl PyObservation {
+    fn __repr__(&self) -> String {
+        format!(
+            "<cheerios.Observation t = {}, step {}, {} cluster(s), {}>",
+            self.time, self.step, self.cluster_count, self.outcome
+        )
+    }
+}
