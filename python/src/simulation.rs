@@ -115,7 +115,7 @@ struct Inner {
 ///
 /// While it steps, the simulation is busy: other threads (and the run's own observer, which
 /// gets an ``Observation`` instead) get ``RuntimeError`` from its methods.
-#[pyclass(frozen, module = "cheerios._native", name = "Simulation")]
+#[pyclass(frozen, weakref, module = "cheerios._native", name = "Simulation")]
 pub struct PySimulation {
     inner: Mutex<Inner>,
     scenario: Py<PyScenario>,

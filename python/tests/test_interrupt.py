@@ -1,0 +1,71 @@
+"""Ctrl-C during a long run raises KeyboardInterrupt within a second: a child process runs a
+simulation for a million time units, is sent SIGINT, and the time to its exit is measured."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+CHILD = r"""
+import sys, time, cheerios
+s = cheerios.Scenario.load(sys.argv[1], set=["run.duration=1000000", "run.stop_when=never"])
+sim = s.simulation()
+how = sys.argv[2]
+print("started", flush=True)
+try:
+    if how == "run":
+        sim.run()
+    elif how == "observer":
+        sim.run(interval=1000.0, observer=lambda o: None)
+    elif how == "step":
+        sim.step(10**9)
+    elif how == "run_folder":
+        sim.run_folder(sys.argv[3])
+    print("not interrupted", flush=True)
+except KeyboardInterrupt:
+    t = time.monotonic()
+    print(f"KeyboardInterrupt at step {sim.step_count}", flush=True)
+    sim.step(1)  # still usable
+    print("usable", flush=True)
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT")
+@pytest.mark.parametrize("how", ["run", "observer", "step", "run_folder"])
+def test_ctrl_c_raises_keyboard_interrupt_within_a_second(how, scenarios, tmp_path):
+    p = subprocess.Popen(
+        [sys.executable, "-c", CHILD, str(scenarios / "pair.toml"), how, str(tmp_path / "run")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert p.stdout.readline().strip() == "started"
+        time.sleep(1.5)  # well into the run
+        assert p.poll() is None
+        sent = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        line = p.stdout.readline()
+        elapsed = time.monotonic() - sent
+        # Read through the same buffered pipe (communicate() would skip what it buffered).
+        out = p.stdout.read()
+        err = p.stderr.read()
+        p.wait(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert line.startswith("KeyboardInterrupt at step"), (line, out, err)
+    assert int(line.split()[-1]) > 100
+    assert "usable" in out, err
+    print(f"{how}: KeyboardInterrupt {elapsed * 1000:.0f} ms after SIGINT")
+    assert elapsed < 1.0, f"{how}: {elapsed:.2f} s from SIGINT to KeyboardInterrupt"
+    if how == "run_folder":
+        import json
+
+        summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+        assert summary["status"] == "failed" and "KeyboardInterrupt" in summary["error"]

@@ -1,0 +1,82 @@
+"""A scenario built in Python and the same scenario run by the CLI write the same run folder,
+byte for byte (summary.json's wall-clock fields aside); run folders read back as DataFrames."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+import cheerios
+from conftest import PAIR_SHORT, PAIR_SHORT_TOML, run_cli
+
+WALL_CLOCK = ("wall_seconds", "steps_per_second", "bead_steps_per_second")
+
+
+def without_wall_clock(text: str) -> str:
+    return "".join(
+        line for line in text.splitlines(keepends=True) if not any(f'"{k}":' in line for k in WALL_CLOCK)
+    )
+
+
+def assert_same_folder(a: Path, b: Path, frames: bool = False) -> None:
+    names = sorted(p.name for p in a.iterdir())
+    assert names == sorted(p.name for p in b.iterdir())
+    expected = {"scenario.toml", "cylinders.csv", "surface.csv", "summary.json"} | ({"frames.xyz"} if frames else set())
+    assert set(names) == expected
+    for name in names:
+        x, y = (a / name).read_bytes(), (b / name).read_bytes()
+        if name == "summary.json":
+            x, y = without_wall_clock(x.decode()).encode(), without_wall_clock(y.decode()).encode()
+        assert x == y, f"{name} differs between {a} and {b}"
+
+
+def test_dict_scenario_writes_the_cli_run_folder_byte_for_byte(tmp_path, cli):
+    file = tmp_path / "pair-short.toml"
+    file.write_text(PAIR_SHORT_TOML)
+    o = run_cli(cli, "run", file, "--out", tmp_path / "cli", "--quiet", cwd=tmp_path)
+    assert o.returncode == 0, o.stderr
+    s = cheerios.Scenario.from_dict(PAIR_SHORT)
+    r = cheerios.run(s, tmp_path / "py")
+    assert r.dir == tmp_path / "py"
+    assert_same_folder(tmp_path / "cli", tmp_path / "py", frames=True)
+
+
+def test_load_with_overrides_matches_cli_set(tmp_path, cli, scenarios):
+    sets = ["run.duration=12", "output.interval=3", "cylinders.gap=6"]
+    args = [a for s in sets for a in ("--set", s)]
+    o = run_cli(cli, "run", scenarios / "pair.toml", "--out", tmp_path / "cli", "--quiet", *args, cwd=tmp_path)
+    assert o.returncode == 0, o.stderr
+    sim = cheerios.Scenario.load(scenarios / "pair.toml", set=sets).simulation()
+    assert sim.run_folder(tmp_path / "py") == str(tmp_path / "py")
+    assert_same_folder(tmp_path / "cli", tmp_path / "py")
+
+
+def test_run_folder_refuses_an_existing_folder_and_a_used_simulation(tmp_path, scenarios):
+    s = cheerios.Scenario.load(scenarios / "pair.toml", set=["run.duration=1"])
+    cheerios.run(s, tmp_path / "a")
+    with pytest.raises(FileExistsError, match="--force"):
+        cheerios.run(s, tmp_path / "a")
+    cheerios.run(s, tmp_path / "a", force=True)
+    sim = s.simulation()
+    sim.step(3)
+    with pytest.raises(RuntimeError, match="fresh simulation"):
+        sim.run_folder(tmp_path / "b")
+
+
+def test_read_run_gives_dataframes_and_the_summary(tmp_path, scenarios):
+    r = cheerios.run(scenarios / "pair.toml", tmp_path / "run", set=["run.duration=5"])
+    assert list(r.cylinders.columns[:8]) == ["t", "id", "x", "y", "angle", "vx", "vy", "omega"]
+    assert list(r.surface.columns) == ["t", "x", "y", "xi"]
+    assert r.times == [float(t) for t in range(6)]
+    assert len(r.cylinders) == 2 * 6
+    assert r.summary["status"] == "finished" and r.summary["steps"] == 500
+    assert r.summary["lattice"]["beads"] == 4724
+    assert isinstance(r.scenario, cheerios.Scenario) and r.scenario.name == "pair"
+    assert len(r.surface_at()) == len(r.surface_at(0.0)) > 50
+    assert r.frames is None
+    again = cheerios.read_run(str(tmp_path / "run"))
+    pd.testing.assert_frame_equal(again.cylinders, r.cylinders)
+    with pytest.raises(FileNotFoundError):
+        cheerios.read_run(tmp_path / "nothing")
