@@ -491,7 +491,7 @@ impl PySimulation {
 
     /// The gel's force on each cylinder, (M, 2), at the last force evaluation: after
     /// ``run`` at the final positions (cylinders.csv's fx_gel, fy_gel), after ``step`` at the
-    /// positions one step back.
+    /// positions one step back; (0, 2) before the first step.
     fn gel_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         Ok(xy_array(py, self.lock()?.sim.gel_forces_on_cylinders().iter().map(|v| [v.x, v.y])))
     }

@@ -1,0 +1,212 @@
+"""Type stubs of the native module ``cheerios._native`` (PyO3, python/src/). The classes are
+re-exported by ``cheerios``; their docstrings (``help(cheerios.Simulation)``) are the
+module's own."""
+
+import os
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+_Path = Union[str, "os.PathLike[str]"]
+F64 = npt.NDArray[np.float64]
+I64 = npt.NDArray[np.int64]
+
+class Scenario:
+    """A scenario: the gel, the cylinders, friction, the run and its output, validated.
+
+    ``Scenario.load(path, set=[...])``, ``Scenario.from_dict(d)``, ``Scenario.from_toml(text)``;
+    bad input raises ``cheerios.ScenarioError``. Immutable: ``with_set`` returns a new one.
+    """
+
+    @staticmethod
+    def load(path: _Path, set: Optional[Sequence[str]] = None) -> "Scenario":
+        """Reads, overrides (``"KEY=VALUE"``, values TOML) and validates a scenario file, as
+        ``cheerios run FILE --set ...`` does."""
+    @staticmethod
+    def from_dict(
+        data: Mapping[str, Any], name: Optional[str] = None, set: Optional[Sequence[str]] = None
+    ) -> "Scenario":
+        """A scenario from nested dicts (the TOML tables); None values are left out."""
+    @staticmethod
+    def from_toml(
+        text: str, name: Optional[str] = None, set: Optional[Sequence[str]] = None, origin: str = "<string>"
+    ) -> "Scenario":
+        """A scenario from TOML text; ``origin`` names it in messages."""
+    def with_set(self, set: Sequence[str]) -> "Scenario":
+        """The same input with more ``"KEY=VALUE"`` overrides on top."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def origin(self) -> str:
+        """Its file, ``"<dict>"`` or ``"<string>"``."""
+    @property
+    def overrides(self) -> List[str]: ...
+    @property
+    def source(self) -> str:
+        """The TOML text it was parsed from (before the overrides)."""
+    @property
+    def cylinder_count(self) -> int: ...
+    def resolved(self) -> str:
+        """The scenario as run, TOML: every default filled in, cylinders one by one (what
+        ``cheerios check`` prints; a run folder's scenario.toml)."""
+    def resolved_dict(self) -> Dict[str, Any]:
+        """``resolved()`` as nested dicts."""
+    def to_toml(self) -> str:
+        """The scenario as parsed (overrides applied), TOML."""
+    def to_dict(self) -> Dict[str, Any]: ...
+    def check(self) -> Dict[str, Any]:
+        """Builds the lattice and checks the time step (``cheerios check``):
+        ``{"beads", "cylinders", "dt", "dt_bound"}``."""
+    def simulation(self) -> "Simulation":
+        """Builds the simulation (GIL released)."""
+
+class Observation:
+    """The state at one output time (a row of cylinders.csv per cylinder). Arrays are copies."""
+
+    @property
+    def time(self) -> float: ...
+    @property
+    def step(self) -> int: ...
+    @property
+    def positions(self) -> F64:
+        """Cylinder centres, (M, 2)."""
+    @property
+    def velocities(self) -> F64:
+        """(M, 2)."""
+    @property
+    def angles(self) -> F64:
+        """(M,)."""
+    @property
+    def omegas(self) -> F64:
+        """(M,)."""
+    @property
+    def gel_forces(self) -> F64:
+        """The gel's force on each cylinder, (M, 2)."""
+    @property
+    def friction_forces(self) -> F64:
+        """(M, 2)."""
+    @property
+    def clusters(self) -> I64:
+        """Cluster label of each cylinder, (M,)."""
+    @property
+    def cluster_count(self) -> int: ...
+    @property
+    def gaps(self) -> F64:
+        """Edge-to-edge gaps between neighbours in x."""
+    @property
+    def outcome(self) -> str:
+        """``"running"``, ``"complete"`` or ``"arrested"``."""
+    @property
+    def surface_x(self) -> F64: ...
+    @property
+    def surface_xi(self) -> F64:
+        """The surface profile at this time (surface.csv's rows)."""
+    @property
+    def energies(self) -> Dict[str, float]: ...
+
+Observer = Callable[[Observation], Any]
+
+class Simulation:
+    """A gel and its cylinders stepping together (the library's ``Simulation``).
+
+    Every array returned is a fresh copy: valid after the simulation is gone, never changed
+    by it, and writing to it changes nothing in it. Stepping releases the GIL; Ctrl-C raises
+    ``KeyboardInterrupt`` within about 50 ms. While it steps its methods raise
+    ``RuntimeError`` (busy) in other threads and in its own observer.
+    """
+
+    def __init__(self, scenario: Scenario) -> None: ...
+    def step(self, n: int = 1) -> None:
+        """Advances ``n`` steps (no observer, no outcome tracking)."""
+    def run(
+        self,
+        duration: Optional[float] = None,
+        *,
+        until: Optional[float] = None,
+        stop_when: Optional[str] = None,
+        interval: Optional[float] = None,
+        observer: Optional[Observer] = None,
+    ) -> Dict[str, Any]:
+        """The run loop: for ``duration`` (default the scenario's), or ``until`` a time,
+        stopping early by ``stop_when`` (``"never"``, ``"coalesced"``, ``"decided"``), calling
+        ``observer`` at every output ``interval``. Returns the run report (a dict)."""
+    def run_folder(
+        self, out: Optional[_Path] = None, *, force: bool = False, observer: Optional[Observer] = None
+    ) -> str:
+        """Runs a fresh simulation into a run folder exactly as ``cheerios run`` does;
+        returns its path."""
+    @property
+    def scenario(self) -> Scenario: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def step_count(self) -> int: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def dt_bound(self) -> float: ...
+    @property
+    def bead_count(self) -> int: ...
+    def __len__(self) -> int: ...
+    @property
+    def cylinder_count(self) -> int: ...
+    @property
+    def released(self) -> bool: ...
+    @property
+    def period(self) -> Optional[float]: ...
+    @property
+    def outcome(self) -> Optional[str]:
+        """The outcome of the last ``run``, or None."""
+    @property
+    def report(self) -> Optional[Dict[str, Any]]:
+        """The report of the last ``run``, or None."""
+    @property
+    def lattice(self) -> Dict[str, Any]: ...
+    @property
+    def relaxation(self) -> Dict[str, Any]: ...
+    @property
+    def cluster_count(self) -> int: ...
+    @property
+    def kinetic_energy(self) -> float: ...
+    def positions(self) -> F64:
+        """Bead positions, (N, 2), a copy."""
+    def velocities(self) -> F64:
+        """Bead (half-step) velocities, (N, 2), a copy."""
+    def reference_positions(self) -> F64:
+        """Bead positions in the unloaded gel, (N, 2), a copy."""
+    def mobilities(self) -> F64:
+        """Per-component mobility (1 free, 0 held), (N, 2)."""
+    def surface_ids(self) -> I64:
+        """Top-row bead ids in order of x."""
+    def surface_profile(self) -> Tuple[F64, F64]:
+        """``(x, xi)`` of the top row."""
+    def cylinder_positions(self) -> F64: ...
+    def cylinder_velocities(self) -> F64: ...
+    def cylinder_angles(self) -> F64: ...
+    def cylinder_omegas(self) -> F64: ...
+    def cylinder_states(self) -> Dict[str, F64]:
+        """``{"positions", "velocities", "angles", "omegas"}``."""
+    def cylinders(self) -> Dict[str, F64]:
+        """``{"radius", "mass", "weight", "sigma", "cutoff"}``."""
+    def gel_forces(self) -> F64:
+        """The gel's force on each cylinder at the last force evaluation, (M, 2) ((0, 2)
+        before the first step)."""
+    def friction_forces(self) -> F64: ...
+    def held(self) -> npt.NDArray[np.bool_]: ...
+    def clusters(self) -> I64: ...
+    def gaps(self) -> F64: ...
+    def energies(self) -> Dict[str, float]: ...
+
+def analyze(run_dir: _Path, reference: Optional[_Path] = None, write: bool = False) -> Dict[str, Any]:
+    """``cheerios analyze`` as a dict (``cheerios.analyze`` wraps it in ``Analysis``)."""
+
+def sweep_grid(scenario: Scenario, grid: Sequence[str], jobs: int = 1, out: Optional[_Path] = None) -> Dict[str, Any]:
+    """The native half of ``cheerios.sweep``."""
+
+def parse_grid(grid: Sequence[str]) -> List[Tuple[str, List[str]]]:
+    """``["KEY=START:STOP:STEP", "KEY=V1,V2"]`` into ``[(key, [values])]``."""
