@@ -69,3 +69,30 @@ def test_ctrl_c_raises_keyboard_interrupt_within_a_second(how, scenarios, tmp_pa
 
         summary = json.loads((tmp_path / "run" / "summary.json").read_text())
         assert summary["status"] == "failed" and "KeyboardInterrupt" in summary["error"]
+
+
+def test_stepping_releases_the_gil_and_locks_the_simulation(scenarios):
+    import threading
+
+    import cheerios
+
+    sim = cheerios.Scenario.load(scenarios / "pair.toml").simulation()
+    other = cheerios.Scenario.load(scenarios / "pair.toml").simulation()
+    worker = threading.Thread(target=sim.step, args=(3000,))
+    ticks, busy = 0, 0
+    started = time.monotonic()
+    worker.start()
+    while worker.is_alive():
+        ticks += 1  # Python runs here while the worker steps: the GIL is free
+        try:
+            sim.time
+        except RuntimeError as e:
+            assert "busy" in str(e)
+            busy += 1
+        if ticks == 1:
+            other.step(300)  # and two simulations step at once
+        time.sleep(0.001)
+    worker.join()
+    elapsed = time.monotonic() - started
+    assert sim.step_count == 3000 and other.step_count == 300
+    assert ticks > 20 and busy > 20, (ticks, busy, elapsed)
