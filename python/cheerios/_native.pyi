@@ -140,6 +140,17 @@ class Simulation:
     ) -> str:
         """Runs a fresh simulation into a run folder exactly as ``cheerios run`` does;
         returns its path."""
+    def relax(
+        self,
+        tolerance: float = 1e-7,
+        max_steps: int = 500_000,
+        *,
+        write: bool = False,
+        out: Optional[_Path] = None,
+        force: bool = False,
+    ) -> Dict[str, Any]:
+        """The loaded static equilibrium by FIRE (``cheerios relax``); returns the FIRE report;
+        ``write=True`` also writes ``cheerios relax``'s one-frame run folder (``"dir"``)."""
     @property
     def scenario(self) -> Scenario: ...
     @property

@@ -17,6 +17,8 @@ use cheerios::compute::neighbour_gaps;
 use cheerios::dynamics::CylinderState;
 use cheerios::output::RunFolder;
 use cheerios::pipeline::params::StopWhen;
+use cheerios::relax::output::write_relaxed;
+use cheerios::relax::{relax, RelaxOptions};
 use cheerios::scenario::default_run_dir;
 use cheerios::{Observation, Observer, RunError, RunReport, Simulation};
 use numpy::{PyArray1, PyArray2};
@@ -98,6 +100,8 @@ struct Inner {
     sim: Simulation,
     /// The report of the last `run`.
     report: Option<RunReport>,
+    /// Whether `relax` has moved it (FIRE takes no time steps).
+    relaxed: bool,
 }
 
 /// A gel and its cylinders, stepping together: the library's ``Simulation``.
@@ -127,7 +131,7 @@ impl PySimulation {
         let s = &scenario.get().scenario;
         let sim = py.detach(|| s.simulation()).map_err(|e| scenario_error(py, &e))?;
         Ok(PySimulation {
-            inner: Mutex::new(Inner { sim, report: None }),
+            inner: Mutex::new(Inner { sim, report: None, relaxed: false }),
             scenario: scenario.clone().unbind(),
         })
     }
@@ -142,6 +146,20 @@ impl PySimulation {
                 "the simulation is unusable: an earlier call panicked inside the engine",
             ),
         })
+    }
+
+    /// Refuses a simulation that has moved (stepped, run or relaxed): a run folder's
+    /// scenario.toml must reproduce it.
+    fn check_fresh(&self, what: &str) -> PyResult<()> {
+        let inner = self.lock()?;
+        if inner.sim.step_count() > 0 || inner.report.is_some() || inner.relaxed {
+            return Err(PyRuntimeError::new_err(format!(
+                "{what} needs a fresh simulation (this one is at step {}): its run folder's \
+                 scenario.toml must reproduce the run",
+                inner.sim.step_count()
+            )));
+        }
+        Ok(())
     }
 
     /// Runs `f` on the simulation with the GIL released, with a hook calling `observer`;
@@ -192,6 +210,18 @@ fn gaps_of(sim: &Simulation, states: &[CylinderState]) -> Vec<f64> {
 
 fn int_array(py: Python<'_>, values: impl IntoIterator<Item = usize>) -> Bound<'_, PyArray1<i64>> {
     PyArray1::from_vec(py, values.into_iter().map(|v| v as i64).collect())
+}
+
+/// `RunFolder::create`, an existing folder refused (`FileExistsError`) unless `force`.
+fn create_folder(dir: &std::path::Path, force: bool) -> PyResult<RunFolder> {
+    let existed = dir.exists();
+    RunFolder::create(dir, force).map_err(|m| {
+        if existed && !force {
+            PyFileExistsError::new_err(m)
+        } else {
+            PyOSError::new_err(m)
+        }
+    })
 }
 
 fn parse_stop_when(s: &str) -> PyResult<StopWhen> {
@@ -293,30 +323,60 @@ impl PySimulation {
         observer: Option<Py<PyAny>>,
     ) -> PyResult<String> {
         let scenario = &self.scenario.get().scenario;
-        {
-            let inner = self.lock()?;
-            if inner.sim.step_count() > 0 || inner.report.is_some() {
-                return Err(PyRuntimeError::new_err(format!(
-                    "run_folder needs a fresh simulation (this one is at step {}): its scenario.toml \
-                     must reproduce the run",
-                    inner.sim.step_count()
-                )));
-            }
-        }
+        self.check_fresh("run_folder")?;
         let dir = out.unwrap_or_else(|| default_run_dir(&scenario.name));
-        let existed = dir.exists();
-        let folder = RunFolder::create(&dir, force).map_err(|m| {
-            if existed && !force {
-                PyFileExistsError::new_err(m)
-            } else {
-                PyOSError::new_err(m)
-            }
-        })?;
+        let folder = create_folder(&dir, force)?;
         let (report, mut inner) = self.stepping(py, observer.as_ref(), |sim, hook| {
             folder.execute_with(scenario, sim, &mut [hook as &mut dyn Observer], &mut |_| {})
         })?;
         inner.report = Some(report);
         Ok(dir.display().to_string())
+    }
+
+    /// The loaded static equilibrium by FIRE energy minimisation of beads and cylinders
+    /// (``cheerios relax``), with the GIL released: converged when every free force component
+    /// is below ``tolerance``, or after ``max_steps``. Returns the FIRE report (``converged``,
+    /// ``steps``, ``residual_force``, ``energy``, ...); not converging is no error, read
+    /// ``converged``. With ``write=True`` (a fresh simulation only) also writes the one-frame
+    /// run folder ``cheerios relax`` writes, into ``out`` (default ``runs/<name>-relaxed/``);
+    /// its path is the report's ``"dir"``. Ctrl-C is seen when the minimisation ends.
+    #[pyo3(signature = (tolerance = 1e-7, max_steps = 500_000, *, write = false, out = None, force = false))]
+    fn relax<'py>(
+        &self,
+        py: Python<'py>,
+        tolerance: f64,
+        max_steps: u64,
+        write: bool,
+        out: Option<std::path::PathBuf>,
+        force: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if !(tolerance.is_finite() && tolerance > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "tolerance must be a positive number, got {tolerance}"
+            )));
+        }
+        let scenario = &self.scenario.get().scenario;
+        let folder = if write {
+            self.check_fresh("relax(write=True)")?;
+            let dir = out.unwrap_or_else(|| default_run_dir(&format!("{}-relaxed", scenario.name)));
+            Some(create_folder(&dir, force)?)
+        } else {
+            None
+        };
+        let options = RelaxOptions { force_tolerance: tolerance, max_steps };
+        let (report, mut inner) = self.stepping(py, None, |sim, _| {
+            let report = relax(sim, options)?;
+            if let Some(f) = &folder {
+                write_relaxed(scenario, sim, f, &report)?;
+            }
+            Ok(report)
+        })?;
+        inner.relaxed = true;
+        let out = to_py(py, &report)?;
+        if let Some(f) = &folder {
+            out.set_item("dir", f.dir.display().to_string())?;
+        }
+        Ok(out)
     }
 
     /// The scenario it was built from.

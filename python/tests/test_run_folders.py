@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -80,3 +81,23 @@ def test_read_run_gives_dataframes_and_the_summary(tmp_path, scenarios):
     pd.testing.assert_frame_equal(again.cylinders, r.cylinders)
     with pytest.raises(FileNotFoundError):
         cheerios.read_run(tmp_path / "nothing")
+
+
+def test_relax_writes_the_cli_relax_folder(tmp_path, cli, scenarios):
+    sets = ["gel.width=40", "gel.depth=12", "cylinders.radius=2"]
+    args = [a for s in sets for a in ("--set", s)]
+    o = run_cli(
+        cli, "relax", scenarios / "single.toml", "--out", tmp_path / "cli", "--tolerance", "1e-5", "--quiet", *args,
+        cwd=tmp_path,
+    )
+    assert o.returncode == 0, o.stderr
+    sim = cheerios.Scenario.load(scenarios / "single.toml", set=sets).simulation()
+    report = sim.relax(1e-5, write=True, out=tmp_path / "py")
+    assert report["converged"] and report["residual_force"] < 1e-5 and report["dir"] == str(tmp_path / "py")
+    assert_same_folder(tmp_path / "cli", tmp_path / "py")
+    # In memory: the equilibrium's state, read as arrays.
+    other = cheerios.Scenario.load(scenarios / "single.toml", set=sets).simulation()
+    assert other.relax(1e-5)["steps"] == report["steps"]
+    np.testing.assert_array_equal(other.cylinder_positions(), sim.cylinder_positions())
+    with pytest.raises(RuntimeError, match="fresh"):
+        other.relax(write=True, out=tmp_path / "again")
