@@ -23,7 +23,7 @@ PAIR = ROOT / "scenarios" / "pair.toml"
 repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 3
 cli = sys.argv[2] if len(sys.argv) > 2 else str(ROOT / "target" / "release" / "cheerios")
 
-walls = {"cli": [], "python run folder": [], "python in memory": [], "python in memory + observer": []}
+walls: dict[str, list[float]] = {"cli": [], "python run folder": [], "python in memory": [], "python in memory + observer": []}
 with tempfile.TemporaryDirectory() as tmp:
     for k in range(repeats):
         t = time.perf_counter()
@@ -38,7 +38,7 @@ with tempfile.TemporaryDirectory() as tmp:
         cheerios.Scenario.load(PAIR).simulation().run()
         walls["python in memory"].append(time.perf_counter() - t)
 
-        seen = []
+        seen: list[float] = []
         t = time.perf_counter()
         cheerios.Scenario.load(PAIR).simulation().run(observer=lambda o: seen.append(o.gaps[0]))
         walls["python in memory + observer"].append(time.perf_counter() - t)

@@ -3,17 +3,19 @@ re-exported by ``cheerios``; their docstrings (``help(cheerios.Simulation)``) ar
 module's own."""
 
 import os
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
+__all__ = ["__version__", "Scenario", "Simulation", "Observation", "analyze", "sweep_grid", "parse_grid"]
 __version__: str
 
 _Path = Union[str, "os.PathLike[str]"]
-F64 = npt.NDArray[np.float64]
-I64 = npt.NDArray[np.int64]
+_F64 = npt.NDArray[np.float64]
+_I64 = npt.NDArray[np.int64]
 
+@final
 class Scenario:
     """A scenario: the gel, the cylinders, friction, the run and its output, validated.
 
@@ -65,6 +67,7 @@ class Scenario:
     def simulation(self) -> "Simulation":
         """Builds the simulation (GIL released)."""
 
+@final
 class Observation:
     """The state at one output time (a row of cylinders.csv per cylinder). Arrays are copies."""
 
@@ -73,44 +76,45 @@ class Observation:
     @property
     def step(self) -> int: ...
     @property
-    def positions(self) -> F64:
+    def positions(self) -> _F64:
         """Cylinder centres, (M, 2)."""
     @property
-    def velocities(self) -> F64:
+    def velocities(self) -> _F64:
         """(M, 2)."""
     @property
-    def angles(self) -> F64:
+    def angles(self) -> _F64:
         """(M,)."""
     @property
-    def omegas(self) -> F64:
+    def omegas(self) -> _F64:
         """(M,)."""
     @property
-    def gel_forces(self) -> F64:
+    def gel_forces(self) -> _F64:
         """The gel's force on each cylinder, (M, 2)."""
     @property
-    def friction_forces(self) -> F64:
+    def friction_forces(self) -> _F64:
         """(M, 2)."""
     @property
-    def clusters(self) -> I64:
+    def clusters(self) -> _I64:
         """Cluster label of each cylinder, (M,)."""
     @property
     def cluster_count(self) -> int: ...
     @property
-    def gaps(self) -> F64:
+    def gaps(self) -> _F64:
         """Edge-to-edge gaps between neighbours in x."""
     @property
     def outcome(self) -> str:
         """``"running"``, ``"complete"`` or ``"arrested"``."""
     @property
-    def surface_x(self) -> F64: ...
+    def surface_x(self) -> _F64: ...
     @property
-    def surface_xi(self) -> F64:
+    def surface_xi(self) -> _F64:
         """The surface profile at this time (surface.csv's rows)."""
     @property
     def energies(self) -> Dict[str, float]: ...
 
-Observer = Callable[[Observation], Any]
+_Observer = Callable[[Observation], Any]
 
+@final
 class Simulation:
     """A gel and its cylinders stepping together (the library's ``Simulation``).
 
@@ -120,7 +124,7 @@ class Simulation:
     ``RuntimeError`` (busy) in other threads and in its own observer.
     """
 
-    def __init__(self, scenario: Scenario) -> None: ...
+    def __new__(cls, scenario: Scenario) -> "Simulation": ...
     def step(self, n: int = 1) -> None:
         """Advances ``n`` steps (no observer, no outcome tracking)."""
     def run(
@@ -130,13 +134,13 @@ class Simulation:
         until: Optional[float] = None,
         stop_when: Optional[str] = None,
         interval: Optional[float] = None,
-        observer: Optional[Observer] = None,
+        observer: Optional[_Observer] = None,
     ) -> Dict[str, Any]:
         """The run loop: for ``duration`` (default the scenario's), or ``until`` a time,
         stopping early by ``stop_when`` (``"never"``, ``"coalesced"``, ``"decided"``), calling
         ``observer`` at every output ``interval``. Returns the run report (a dict)."""
     def run_folder(
-        self, out: Optional[_Path] = None, *, force: bool = False, observer: Optional[Observer] = None
+        self, out: Optional[_Path] = None, *, force: bool = False, observer: Optional[_Observer] = None
     ) -> str:
         """Runs a fresh simulation into a run folder exactly as ``cheerios run`` does;
         returns its path."""
@@ -184,33 +188,33 @@ class Simulation:
     def cluster_count(self) -> int: ...
     @property
     def kinetic_energy(self) -> float: ...
-    def positions(self) -> F64:
+    def positions(self) -> _F64:
         """Bead positions, (N, 2), a copy."""
-    def velocities(self) -> F64:
+    def velocities(self) -> _F64:
         """Bead (half-step) velocities, (N, 2), a copy."""
-    def reference_positions(self) -> F64:
+    def reference_positions(self) -> _F64:
         """Bead positions in the unloaded gel, (N, 2), a copy."""
-    def mobilities(self) -> F64:
+    def mobilities(self) -> _F64:
         """Per-component mobility (1 free, 0 held), (N, 2)."""
-    def surface_ids(self) -> I64:
+    def surface_ids(self) -> _I64:
         """Top-row bead ids in order of x."""
-    def surface_profile(self) -> Tuple[F64, F64]:
+    def surface_profile(self) -> Tuple[_F64, _F64]:
         """``(x, xi)`` of the top row."""
-    def cylinder_positions(self) -> F64: ...
-    def cylinder_velocities(self) -> F64: ...
-    def cylinder_angles(self) -> F64: ...
-    def cylinder_omegas(self) -> F64: ...
-    def cylinder_states(self) -> Dict[str, F64]:
+    def cylinder_positions(self) -> _F64: ...
+    def cylinder_velocities(self) -> _F64: ...
+    def cylinder_angles(self) -> _F64: ...
+    def cylinder_omegas(self) -> _F64: ...
+    def cylinder_states(self) -> Dict[str, _F64]:
         """``{"positions", "velocities", "angles", "omegas"}``."""
-    def cylinders(self) -> Dict[str, F64]:
+    def cylinders(self) -> Dict[str, _F64]:
         """``{"radius", "mass", "weight", "sigma", "cutoff"}``."""
-    def gel_forces(self) -> F64:
+    def gel_forces(self) -> _F64:
         """The gel's force on each cylinder at the last force evaluation, (M, 2) ((0, 2)
         before the first step)."""
-    def friction_forces(self) -> F64: ...
+    def friction_forces(self) -> _F64: ...
     def held(self) -> npt.NDArray[np.bool_]: ...
-    def clusters(self) -> I64: ...
-    def gaps(self) -> F64: ...
+    def clusters(self) -> _I64: ...
+    def gaps(self) -> _F64: ...
     def energies(self) -> Dict[str, float]: ...
 
 def analyze(run_dir: _Path, reference: Optional[_Path] = None, write: bool = False) -> Dict[str, Any]:
