@@ -119,4 +119,7 @@ pub enum RunError {
     /// A CSV file of the run folder cannot be written.
     #[error("{0}")]
     Csv(#[from] csv::Error),
+    /// An observer stopped the run (the Python front: an exception in a callback, or Ctrl-C).
+    #[error("stopped: {0}")]
+    Stopped(String),
 }
