@@ -80,6 +80,8 @@ enum Command {
         #[arg(long, default_value = "scenarios")]
         scenarios: PathBuf,
     },
+    /// Time the whole coupled step on gels of several sizes, structured kernel against the generic baseline
+    Bench(cli::bench::BenchArgs),
     /// Draw a run from its frames.xyz: a snapshot of the last frame, or a movie with --gif
     Render {
         /// The run folder (it must hold frames.xyz: run with --set output.frames=true)
@@ -122,5 +124,6 @@ fn main() -> ExitCode {
             cli::render::render_command(&run_dir, gif, max_frames, quiet)
         }
         Command::Sweep(args) => cli::sweep::sweep_command(&args),
+        Command::Bench(args) => cli::bench::bench_command(&args),
     }
 }

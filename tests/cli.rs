@@ -73,7 +73,7 @@ fn broken_scenarios_exit_2_naming_the_field() {
             "unstable dt",
             "[cylinders]\ncount = 1\n[run]\ndt = 0.05",
             &[],
-            &["run.dt", "stability bound", "0.0179"],
+            &["run.dt", "stability bound", "{bound}"],
         ),
         ("unstable drag", "[cylinders]\ncount = 1\n[friction]\nzeta = 300.0", &[], &["run.dt", "zeta"]),
         // The gel-cylinder wall under a load 3e5 times the default is in the time-step bound.
@@ -94,6 +94,14 @@ fn broken_scenarios_exit_2_naming_the_field() {
         ("bad --set value", "[cylinders]\ncount = 1", &["--set", "run.dt=fast"], &["run.dt", "invalid type"]),
         ("--set without =", "[cylinders]\ncount = 1", &["--set", "run.dt"], &["KEY=VALUE"]),
     ];
+    // The bound the message must quote, computed by the library for the same scenario at a
+    // stable dt (so the test follows the bound, not a number typed in).
+    let bound = cheerios::scenario::Scenario::from_toml_str("[cylinders]\ncount = 1", Path::new("b.toml"), None, &[])
+        .unwrap()
+        .simulation()
+        .unwrap()
+        .dt_bound();
+    let bound = format!("{bound:.4}");
     for (i, (what, body, extra, words)) in cases.iter().enumerate() {
         let file = dir.path().join(format!("case{i}.toml"));
         std::fs::write(&file, body).unwrap();
@@ -113,6 +121,7 @@ fn broken_scenarios_exit_2_naming_the_field() {
                 "{what}: the message does not name the file\n{msg}"
             );
             for w in *words {
+                let w = if *w == "{bound}" { bound.as_str() } else { w };
                 assert!(msg.contains(w), "{what}: the message lacks `{w}`\n{msg}");
             }
             assert!(!out_dir.exists(), "{what}: a run folder was made for bad input");

@@ -1,6 +1,7 @@
 //! The command line's subcommands, one file each.
 
 pub mod analyze;
+pub mod bench;
 pub mod relax;
 pub mod render;
 pub mod reproduce;

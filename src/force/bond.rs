@@ -6,7 +6,7 @@ use rapier2d_f64::math::Vector;
 use super::GelForce;
 use crate::gel::Gel;
 use crate::geometry::separation;
-use crate::integrate::power_iteration_rate;
+use crate::integrate::{band_edge_rate, power_iteration_rate, BondList, POWER_ITERATIONS, POWER_MARGIN};
 
 /// The bonds of the network, eq. 5 (a `GelForce`), cut into blocks for the parallel kernel.
 pub struct BondTerm {
@@ -91,6 +91,17 @@ impl BondTerm {
         Self { pairs, rest, stiffness, lj_length, period, block, block_start }
     }
 
+    /// The bonds as the stability estimates read them; `rest` reads `self.rest`.
+    pub(crate) fn list<'a>(&'a self, rest: &'a dyn Fn(usize) -> f64) -> BondList<'a> {
+        BondList {
+            pairs: &self.pairs,
+            rest,
+            stiffness: self.stiffness,
+            lj_length: self.lj_length,
+            period: self.period,
+        }
+    }
+
     /// Number of blocks.
     pub fn block_count(&self) -> usize {
         self.block_start.len() - 1
@@ -158,10 +169,12 @@ impl GelForce for BondTerm {
         self.accumulate_with(pos, force, self.pairs.len() >= PARALLEL_MIN_BONDS)
     }
 
-    /// Power iteration on the network's mass-weighted Hessian (`integrate::stability`): it
-    /// converges from below, so a 5 % margin is added.
+    /// The lattice's band edge when the network is an undeformed lattice (a bound, one pass over
+    /// the bonds); otherwise power iteration on the network's mass-weighted Hessian, which
+    /// converges from below, so a 5 % margin is added (`integrate::stability`).
     fn max_mode_rate(&self, gel: &Gel) -> f64 {
-        power_iteration_rate(gel, self, 300) * 1.05
+        band_edge_rate(gel, &self.list(&|i| self.rest[i]))
+            .unwrap_or_else(|| power_iteration_rate(gel, self, POWER_ITERATIONS) * POWER_MARGIN)
     }
 }
 

@@ -23,7 +23,9 @@ use super::coupling::{Contact, Coupling};
 use super::soft_contact::SoftContact;
 use super::{Body, CylinderForce, GelForce};
 use crate::gel::lattice::Lattice;
+use crate::gel::store::BeadStore;
 use crate::gel::Gel;
+use crate::integrate::{leapfrog_step, ArrayBeads};
 use crate::kernel::{BondParams, KernelError, KernelOptions, LatticeKernel, Leapfrog, StepReport};
 use crate::pipeline::params::{ContactModel, ContactParams, GelParams};
 
@@ -94,10 +96,46 @@ pub struct NonFinite {
     pub energy: f64,
 }
 
+/// How the bonds and the leap-frog are computed. Both give the same physics; their bits differ
+/// at rounding (each bead sums its bonds in another order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BondPath {
+    /// The structured row sweep with the fused leap-frog (`crate::kernel`): the default.
+    Structured,
+    /// The bond list (`BondTerm`) and `integrate::leapfrog_step` on an id-ordered copy of the
+    /// beads: the path for a lattice the sweep does not cover, and the benchmark's baseline.
+    Generic,
+}
+
+/// The bonds on one of the two paths (one per simulation, so the size difference is moot).
+#[allow(clippy::large_enum_variant)]
+enum Bonds {
+    Structured(LatticeKernel),
+    Generic(Box<GenericBonds>),
+}
+
+/// The generic path's state: the bond list and the beads mirrored in id order.
+struct GenericBonds {
+    term: BondTerm,
+    beads: ArrayBeads,
+}
+
+impl GenericBonds {
+    /// Bond forces (plus the accumulator's, plus `body`) into `beads.force`; the bond energy.
+    fn forces(&mut self, store: &mut BeadStore, body: Vector) -> f64 {
+        store.export_to(&mut self.beads);
+        let b = &mut self.beads;
+        let energy = self.term.accumulate(&b.pos, &mut b.force);
+        b.force.iter_mut().for_each(|f| *f += body);
+        energy
+    }
+}
+
 /// The force terms of one simulation.
 pub struct ForceField {
-    /// The bonds, swept with the leap-frog.
-    kernel: LatticeKernel,
+    /// The bonds, swept with the leap-frog (or the generic path).
+    bonds: Bonds,
     leapfrog: Leapfrog,
     /// Uniform force on every bead (gel gravity; zero without it).
     body: Vector,
@@ -114,8 +152,8 @@ pub struct ForceField {
 }
 
 impl ForceField {
-    /// Every term the parameters ask for: the lattice's bonds (the structured kernel on
-    /// `threads` threads), cohesion and gel gravity if they are on, the coupling, and soft
+    /// Every term the parameters ask for: the lattice's bonds (the structured kernel with
+    /// `options`, or the generic path: `path`), cohesion and gel gravity if they are on, the coupling, and soft
     /// contact with `contact = "soft"`.
     pub fn new(
         gel: &GelParams,
@@ -123,11 +161,38 @@ impl ForceField {
         contact: &ContactParams,
         beads: &Gel,
         dt: f64,
-        threads: usize,
+        options: KernelOptions,
+        path: Option<BondPath>,
     ) -> Result<ForceField, KernelError> {
-        let bonds =
+        let params =
             BondParams { stiffness: gel.stiffness, bond_length: gel.bond_length, lj_length: gel.bond_length };
-        let kernel = LatticeKernel::new(lattice, bonds, KernelOptions::threads(threads))?;
+        let structured = match path {
+            Some(BondPath::Generic) => None,
+            Some(BondPath::Structured) => Some(LatticeKernel::new(lattice, params, options)?),
+            // A lattice the sweep does not cover runs on the bond list; a SIMD path the CPU
+            // lacks is still an error.
+            None => match LatticeKernel::new(lattice, params, options) {
+                Ok(kernel) => Some(kernel),
+                Err(KernelError::Unsupported(_)) => None,
+                Err(e) => return Err(e),
+            },
+        };
+        let bonds = match structured {
+            Some(kernel) => Bonds::Structured(kernel),
+            None => {
+                let rest = lattice.bond_scale.iter().map(|s| s * gel.bond_length).collect();
+                let term = BondTerm::new(
+                    lattice.bonds.clone(),
+                    rest,
+                    gel.stiffness,
+                    gel.bond_length,
+                    lattice.info.period,
+                    lattice.pos.len(),
+                );
+                let beads = ArrayBeads::from_lattice(lattice, gel.bead_mass, gel.damping);
+                Bonds::Generic(Box::new(GenericBonds { term, beads }))
+            }
+        };
         let mut gel_terms: Vec<Box<dyn GelForce>> = Vec::new();
         if let Some(rc) = gel.cohesion_cutoff {
             gel_terms.push(Box::new(CohesionTerm::new(gel.bond_length, rc, &lattice.bonds, beads.period())));
@@ -140,7 +205,7 @@ impl ForceField {
             }));
         }
         Ok(ForceField {
-            kernel,
+            bonds,
             leapfrog: Leapfrog::new(gel.bead_mass, gel.damping, dt),
             body: Vector::new(0.0, -gel.bead_mass * gel.gravity),
             gel_terms,
@@ -205,7 +270,16 @@ impl ForceField {
         }
         if mode == Mode::Minimisation {
             self.bead_forces.resize(gel.len(), Vector::ZERO);
-            let bonds = self.kernel.evaluate(&mut gel.store, self.body, &mut self.bead_forces);
+            let bonds = match &mut self.bonds {
+                Bonds::Structured(kernel) => {
+                    kernel.evaluate(&mut gel.store, self.body, &mut self.bead_forces)
+                }
+                Bonds::Generic(g) => {
+                    let e = g.forces(&mut gel.store, self.body);
+                    self.bead_forces.copy_from_slice(&g.beads.force);
+                    e
+                }
+            };
             self.energies.set("bond", bonds);
             if self.body != Vector::ZERO {
                 self.energies.set("gel gravity", -gel.positions().map(|p| self.body.dot(p)).sum::<f64>());
@@ -222,7 +296,15 @@ impl ForceField {
     /// `compute` (and friction) added, plus gravity, move the beads to x(n+1). `energy` asks
     /// for the bond energy at x(n) (it goes into `energies`).
     pub fn advance_gel(&mut self, gel: &mut Gel, energy: bool) -> StepReport {
-        let report = self.kernel.step(&mut gel.store, &self.leapfrog, self.body, energy);
+        let report = match &mut self.bonds {
+            Bonds::Structured(kernel) => kernel.step(&mut gel.store, &self.leapfrog, self.body, energy),
+            Bonds::Generic(g) => {
+                let e = g.forces(&mut gel.store, self.body);
+                let (max_displacement, bead) = leapfrog_step(&mut g.beads, self.leapfrog.dt);
+                gel.store.import_from(&g.beads);
+                StepReport { max_displacement, bead, energy: energy.then_some(e) }
+            }
+        };
         self.coupling.note_displacement(report.max_displacement);
         if let Some(e) = report.energy {
             self.energies.set("bond", e);
@@ -242,7 +324,25 @@ impl ForceField {
 
     /// Runs the kernel on `threads` threads from now on (results do not depend on it).
     pub fn set_threads(&mut self, threads: usize) {
-        self.kernel.set_threads(threads);
+        if let Bonds::Structured(kernel) = &mut self.bonds {
+            kernel.set_threads(threads);
+        }
+    }
+
+    /// The path's name, with the structured kernel's SIMD path (`structured avx2`).
+    pub fn bond_path_name(&self) -> String {
+        match &self.bonds {
+            Bonds::Structured(kernel) => format!("structured {}", kernel.simd().name()),
+            Bonds::Generic(_) => "generic".into(),
+        }
+    }
+
+    /// Which path the bonds take.
+    pub fn bond_path(&self) -> BondPath {
+        match self.bonds {
+            Bonds::Structured(_) => BondPath::Structured,
+            Bonds::Generic(_) => BondPath::Generic,
+        }
     }
 
     /// The energies of the last evaluation of each term (the bonds' at the last step that
@@ -258,10 +358,9 @@ impl ForceField {
     }
 
     /// The sum of every term's bound on omega_max^2 (`integrate::stability`), with the
-    /// cylinders loaded on the gel; `bonds` is the lattice's bond list (the bonds' share is
-    /// found by power iteration on it).
-    pub fn max_mode_rate(&self, gel: &Gel, bonds: &BondTerm, bodies: &[Body]) -> f64 {
-        let bond_part = bonds.max_mode_rate(gel);
+    /// cylinders loaded on the gel; `bond_part` is the lattice's bond network's share (the
+    /// structured kernel holds no bond list to estimate it from).
+    pub fn max_mode_rate(&self, gel: &Gel, bond_part: f64, bodies: &[Body]) -> f64 {
         let gel_part: f64 = self.gel_terms.iter().map(|t| t.max_mode_rate(gel)).sum();
         let cylinder_part: f64 = self.cylinder_terms.iter().map(|t| t.max_mode_rate(bodies)).sum();
         bond_part + gel_part + Coupling::max_mode_rate(bodies, gel.mass) + cylinder_part

@@ -20,7 +20,7 @@ pub mod field;
 pub mod gravity;
 pub mod soft_contact;
 
-pub use field::{CylinderForces, Energies, ForceField, Mode};
+pub use field::{BondPath, CylinderForces, Energies, ForceField, Mode};
 
 use rapier2d_f64::math::Vector;
 

@@ -141,8 +141,11 @@ fn topology(
         LatticeKind::Triangular => &[1.0],
         LatticeKind::Square => &[1.0, std::f64::consts::SQRT_2],
     };
-    let mut bonds = Vec::new();
-    let mut scale = Vec::new();
+    // At most 3 (triangular) or 4 (square) bonds per bead: reserved once, so that a 1M-bead
+    // gel's lists do not pass through doubling reallocations (a transient third copy).
+    let most = pos.len() * (1 + shells.len() * 2);
+    let mut bonds = Vec::with_capacity(most);
+    let mut scale = Vec::with_capacity(most);
     for j in 0..rows.len() {
         for dj in 0..=1 {
             let Some(other) = rows.get(j + dj) else { continue };

@@ -22,6 +22,7 @@
 use rapier2d_f64::math::Vector;
 
 use super::lattice::{Lattice, LatticeRow};
+use crate::integrate::ArrayBeads;
 
 /// f64 lanes of the widest vector the kernel uses (AVX-512): rows are aligned to this.
 pub const LANES: usize = 8;
@@ -360,6 +361,35 @@ impl BeadStore {
             x[s] = v[0];
             y[s] = v[1];
         }
+    }
+
+    /// Copies positions, velocities and the force accumulator into `beads` (id order), for the
+    /// generic bond path; the accumulator is zeroed (its forces now live in `beads.force`).
+    pub(crate) fn export_to(&mut self, beads: &mut ArrayBeads) {
+        let (x, y, vx, vy) = (self.x.as_slice(), self.y.as_slice(), self.vx.as_slice(), self.vy.as_slice());
+        let (fx, fy) = (self.fx.as_slice(), self.fy.as_slice());
+        for r in &self.rows {
+            for k in 0..r.len {
+                let (i, s) = (r.first_id + k, r.slot + k);
+                beads.pos[i] = Vector::new(x[s], y[s]);
+                beads.vel[i] = Vector::new(vx[s], vy[s]);
+                beads.force[i] = Vector::new(fx[s], fy[s]);
+            }
+        }
+        self.clear_forces();
+    }
+
+    /// Takes positions and velocities back from `beads` (after the generic path's step).
+    pub(crate) fn import_from(&mut self, beads: &ArrayBeads) {
+        let (x, y) = (self.x.as_mut_slice(), self.y.as_mut_slice());
+        let (vx, vy) = (self.vx.as_mut_slice(), self.vy.as_mut_slice());
+        for r in &self.rows {
+            for k in 0..r.len {
+                let (i, s) = (r.first_id + k, r.slot + k);
+                (x[s], y[s], vx[s], vy[s]) = (beads.pos[i].x, beads.pos[i].y, beads.vel[i].x, beads.vel[i].y);
+            }
+        }
+        self.sync_ghosts();
     }
 
     /// Refreshes the ghost copies of every row (periodic gels; a no-op otherwise).

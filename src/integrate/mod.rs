@@ -7,4 +7,7 @@ mod leapfrog;
 mod stability;
 
 pub use leapfrog::{leapfrog_step, ArrayBeads};
-pub(crate) use stability::{power_iteration_rate, time_step_bound};
+pub(crate) use stability::{
+    band_edge_rate, lattice_bond_rate, power_iteration_rate, time_step_bound, BondList, POWER_ITERATIONS,
+    POWER_MARGIN,
+};

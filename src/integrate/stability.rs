@@ -1,20 +1,169 @@
 //! The time-step bound: leap-frog is stable while omega_max dt < 2, omega_max^2 the largest
 //! eigenvalue of M^-1 H (H the Hessian of the energy, restricted to mobile components). Each
 //! force term bounds its own share (`GelForce::max_mode_rate`, ...); the eigenvalue of a sum
-//! of symmetric terms is at most the sum of theirs (Weyl), so the shares add. The bond
-//! network's share, by far the largest, is found here by power iteration: no lattice factor is
-//! assumed, so the square lattice, walls and pre-stress are all covered. (Centred damping does
-//! not change the bound.)
+//! of symmetric terms is at most the sum of theirs (Weyl), so the shares add. (Centred damping
+//! does not change the bound.)
+//!
+//! The bond network's share, by far the largest, comes from one of two estimates:
+//! - `band_edge_rate`, when every bond is a translate of a few stencil bonds (the built
+//!   lattices, before any load): the largest
+//!   eigenvalue of the infinite lattice's dynamical matrix (a compressed bond's negative
+//!   transverse term left out, which can only raise it). It is an upper bound for the
+//!   finite gel: each bond's Hessian block is positive semi-definite then, so dropping the bonds
+//!   past a free edge can only lower the spectrum, pinning a component takes a principal
+//!   submatrix (Cauchy interlacing), and a periodic gel's modes are a subset of the lattice's
+//!   plane waves. It costs one pass over the bonds, so start-up stays short on 1M beads.
+//! - `power_iteration_rate` otherwise (a deformed or irregular network): it converges from
+//!   below, and the caller adds a margin.
+
+use std::f64::consts::TAU;
 
 use rapier2d_f64::math::Vector;
 
-use crate::force::bond::BondTerm;
+use crate::force::bond::{bond_energy, BondTerm};
+use crate::gel::lattice::Lattice;
 use crate::gel::Gel;
+use crate::geometry::separation;
 use crate::util::SplitMix64;
 
 /// The leap-frog's largest stable time step for a summed omega_max^2 of `rate`.
 pub(crate) fn time_step_bound(rate: f64) -> f64 {
     2.0 / rate.sqrt()
+}
+
+/// A bond network as the estimates read it, borrowed from a `BondTerm` or a built lattice.
+pub(crate) struct BondList<'a> {
+    /// Bonded pairs.
+    pub pairs: &'a [[u32; 2]],
+    /// Rest length of bond i.
+    pub rest: &'a dyn Fn(usize) -> f64,
+    /// Spring constant K.
+    pub stiffness: f64,
+    /// L of the -(L/r)^6 term.
+    pub lj_length: f64,
+    /// Period in x, with periodic walls.
+    pub period: Option<f64>,
+}
+
+/// The bond network's share of omega_max^2 for a just-built lattice: its band edge, or (an
+/// irregular network) power iteration with a 5 % margin on the bond term built from it.
+pub(crate) fn lattice_bond_rate(gel: &Gel, lattice: Lattice, stiffness: f64, bond_length: f64) -> f64 {
+    let scale = &lattice.bond_scale;
+    let list = BondList {
+        pairs: &lattice.bonds,
+        rest: &|i| scale[i] * bond_length,
+        stiffness,
+        lj_length: bond_length,
+        period: lattice.info.period,
+    };
+    if let Some(rate) = band_edge_rate(gel, &list) {
+        return rate;
+    }
+    let rest = lattice.bond_scale.iter().map(|s| s * bond_length).collect();
+    let n = lattice.pos.len();
+    let bonds = BondTerm::new(lattice.bonds, rest, stiffness, bond_length, lattice.info.period, n);
+    power_iteration_rate(gel, &bonds, POWER_ITERATIONS) * POWER_MARGIN
+}
+
+/// Power iteration's steps and the margin over its estimate (it converges from below).
+pub(crate) const POWER_ITERATIONS: usize = 300;
+pub(crate) const POWER_MARGIN: f64 = 1.05;
+
+/// One class of bonds: the separation from the lower-id bead to the other, and the bond's
+/// Hessian block k u u^T + t (I - u u^T).
+#[derive(Debug, Clone, Copy)]
+struct StencilBond {
+    d: Vector,
+    rest: f64,
+    along: f64,
+    across: f64,
+}
+
+/// Bonds of one stencil at most (the square lattice with diagonals has four per bead).
+const MAX_STENCIL: usize = 6;
+
+/// Phase samples per reciprocal axis, a multiple of 6 so that the high-symmetry points of the
+/// triangular and square lattices (phases pi, 2 pi / 3, pi / 2) are samples. The maximum
+/// sits at one of them for both lattices; elsewhere a smooth maximum between samples is
+/// missed by (pi / 384)^2 / 2 ~ 3e-5 of the band width at most, covered by `SAMPLING_MARGIN`.
+const PHASE_SAMPLES: usize = 384;
+const SAMPLING_MARGIN: f64 = 1.0e-3;
+
+/// omega_max^2 of the infinite lattice whose bonds are this gel's, if the gel is one: every
+/// bond a translate of one of a few stencil bonds (same rest length) with a non-negative
+/// along-bond stiffness (negative tensions are dropped, see below). `None` otherwise (the caller falls back to
+/// power iteration). See the module's first lines for why this bounds the finite gel.
+pub(crate) fn band_edge_rate(gel: &Gel, bonds: &BondList) -> Option<f64> {
+    let scale = (0..bonds.pairs.len()).map(|i| (bonds.rest)(i)).fold(0.0, f64::max);
+    if bonds.pairs.is_empty() || scale.is_nan() || scale <= 0.0 {
+        return None;
+    }
+    let same = |a: Vector, b: Vector| (a - b).length() <= 1e-9 * scale;
+    let l6 = bonds.lj_length.powi(6);
+    let mut stencil: Vec<StencilBond> = Vec::new();
+    for (i, &[a, b]) in bonds.pairs.iter().enumerate() {
+        let rest = (bonds.rest)(i);
+        let d = separation(gel.position(a as usize), gel.position(b as usize), bonds.period);
+        if let Some(c) = stencil.iter().find(|c| same(c.d, d) || same(c.d, -d)) {
+            if (c.rest - rest).abs() > 1e-12 * scale {
+                return None;
+            }
+            continue;
+        }
+        if stencil.len() == MAX_STENCIL {
+            return None;
+        }
+        let r = d.length();
+        let (_, du) = bond_energy(bonds.stiffness, rest, l6, r);
+        // A compressed bond (the square lattice's diagonals, rest sqrt 2 l on a spacing below
+        // l) has a negative transverse term t (I - u u^T): semi-definite negative, so dropping
+        // it can only raise the spectrum, and the band edge of the rest still bounds the gel.
+        let (along, across) = (bonds.stiffness - 42.0 * l6 / r.powi(8), (du / r).max(0.0));
+        if along.is_nan() || along < 0.0 {
+            return None;
+        }
+        stencil.push(StencilBond { d, rest, along, across });
+    }
+    // Two primitive vectors: the shortest bond and the shortest one not parallel to it; every
+    // stencil bond must be an integer combination of them (a Bravais lattice).
+    let mut by_length = stencil.clone();
+    by_length.sort_by(|p, q| p.d.length().total_cmp(&q.d.length()));
+    let a1 = by_length[0].d;
+    let a2 = by_length.iter().map(|c| c.d).find(|d| a1.perp_dot(*d).abs() > 1e-6 * scale * scale)?;
+    let det = a1.perp_dot(a2);
+    let mut steps: Vec<(f64, f64)> = Vec::with_capacity(stencil.len());
+    for c in &stencil {
+        let (n1, n2) = (c.d.perp_dot(a2) / det, a1.perp_dot(c.d) / det);
+        if (n1 - n1.round()).abs() > 1e-6 || (n2 - n2.round()).abs() > 1e-6 {
+            return None;
+        }
+        steps.push((n1.round(), n2.round()));
+    }
+    // D(q) = (1/m) sum over stencil bonds of 2 (1 - cos(q . d)) P_d (each bond is the pair of
+    // neighbours +d and -d); q . d = n1 theta1 + n2 theta2 with theta_i = q . a_i on the torus.
+    let blocks: Vec<[f64; 3]> = stencil
+        .iter()
+        .map(|c| {
+            let u = c.d / c.d.length();
+            let (k, t) = (c.along, c.across);
+            [t + (k - t) * u.x * u.x, (k - t) * u.x * u.y, t + (k - t) * u.y * u.y]
+        })
+        .collect();
+    let mut best = 0.0f64;
+    for i in 0..PHASE_SAMPLES {
+        let theta1 = TAU * i as f64 / PHASE_SAMPLES as f64;
+        for j in 0..PHASE_SAMPLES {
+            let theta2 = TAU * j as f64 / PHASE_SAMPLES as f64;
+            let mut m = [0.0; 3];
+            for (&(n1, n2), p) in steps.iter().zip(&blocks) {
+                let w = 2.0 * (1.0 - (n1 * theta1 + n2 * theta2).cos());
+                m.iter_mut().zip(p).for_each(|(m, p)| *m += w * p);
+            }
+            let (mean, half) = (0.5 * (m[0] + m[2]), 0.5 * (m[0] - m[2]));
+            best = best.max(mean + (half * half + m[1] * m[1]).sqrt());
+        }
+    }
+    Some(best / gel.mass * (1.0 + SAMPLING_MARGIN))
 }
 
 /// Estimated omega_max^2 of the bond network. Power iteration converges from below; the
@@ -74,5 +223,48 @@ mod tests {
         let exact = 6.0 * (k - 42.0 / r0.powi(8)); // along-bond curvature at r0 (tension 0)
         assert!(rate <= exact * 1.0001, "rate {rate} above the analytic band edge {exact}");
         assert!(rate > 0.95 * exact, "rate {rate} far below the band edge {exact}");
+        // The band edge itself is the analytic value, to the sampling margin.
+        let edge = band_edge_rate(&gel, &bonds.list(&|i| bonds.rest[i]))
+            .expect("a built lattice is a Bravais lattice");
+        assert!((edge / (exact * (1.0 + SAMPLING_MARGIN)) - 1.0).abs() < 1e-9, "band edge {edge} vs {exact}");
+    }
+
+    /// On every built lattice and wall the band edge bounds power iteration's estimate from
+    /// above, and not by much: power iteration converges from below to the finite gel's
+    /// largest eigenvalue, which the interlacing argument puts below the band edge; the walls
+    /// cost a finite gel only a few % of it.
+    #[test]
+    fn band_edge_bounds_every_built_lattice() {
+        let k = 2000.0;
+        let r0 = crate::force::bond::rest_length(k, 1.0, 1.0).unwrap();
+        for kind in [LatticeKind::Triangular, LatticeKind::Square] {
+            for walls in [Walls::Pinned, Walls::Roller, Walls::Free, Walls::Periodic] {
+                let l = lattice::build(kind, r0, 31.0, 12.0, walls);
+                let bonds =
+                    BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, l.info.period, l.pos.len());
+                let gel = Gel::from_lattice(&l, 1.0, 10.0);
+                let edge = band_edge_rate(&gel, &bonds.list(&|i| bonds.rest[i]))
+                    .unwrap_or_else(|| panic!("{kind:?} {walls:?}: a built lattice is a Bravais lattice"));
+                let power = power_iteration_rate(&gel, &bonds, 2000);
+                assert!(
+                    power <= edge,
+                    "{kind:?} {walls:?}: power iteration {power} above the band edge {edge}"
+                );
+                assert!(power > 0.9 * edge, "{kind:?} {walls:?}: power iteration {power} far below {edge}");
+            }
+        }
+    }
+
+    /// A deformed network is not a lattice: the estimate falls back to power iteration.
+    #[test]
+    fn a_deformed_gel_has_no_band_edge() {
+        let k = 2000.0;
+        let r0 = crate::force::bond::rest_length(k, 1.0, 1.0).unwrap();
+        let l = lattice::build(LatticeKind::Triangular, r0, 20.0, 8.0, Walls::Pinned);
+        let bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, l.info.period, l.pos.len());
+        let mut gel = Gel::from_lattice(&l, 1.0, 10.0);
+        let p = gel.position(40);
+        gel.store.set_position(40, p + Vector::new(0.01, 0.02));
+        assert!(band_edge_rate(&gel, &bonds.list(&|i| bonds.rest[i])).is_none());
     }
 }

@@ -160,26 +160,63 @@ impl Plan {
         out
     }
 
+    /// The stencil bond from `owner` to `other`, if there is one: its kind (0 the bond to the
+    /// right, 1 + u up type u) and rest length in bond lengths.
+    fn stencil_bond(&self, owner: usize, other: usize) -> Option<(usize, f64)> {
+        let j = self.rows.partition_point(|r| r.first_id + r.len <= owner);
+        let row = self.rows.get(j)?;
+        let c = owner - row.first_id;
+        if c < row.right && other == row.first_id + (c + 1) % row.len {
+            return Some((0, 1.0));
+        }
+        let (up, above) = (row.up.as_ref()?, self.rows.get(j + 1)?);
+        (0..self.up_types).find_map(|u| {
+            let (lo, hi) = up.range[u];
+            let k = (c as isize + up.offset[u]).rem_euclid(above.len as isize) as usize;
+            ((lo..hi).contains(&c) && other == above.first_id + k).then_some((1 + u, self.up_scale[u]))
+        })
+    }
+
     /// The stencil must give exactly the builder's bonds and rest lengths, or the kernel would
-    /// silently simulate another network.
+    /// silently simulate another network: as many bonds, each of the builder's a stencil bond
+    /// with its rest length, none twice. One pass and a flag per stencil bond (a few bytes a
+    /// bead), not two sorted copies of the bond list (which cost 100 MB on 1M beads).
     fn check_bonds(&self, l: &Lattice) -> Result<(), KernelError> {
-        let mut ours = self.bonds();
-        let mut theirs: Vec<([u32; 2], f64)> =
-            l.bonds.iter().zip(&l.bond_scale).map(|(&[a, b], &s)| ([a.min(b), a.max(b)], s)).collect();
-        ours.sort_by_key(|b| b.0);
-        theirs.sort_by_key(|b| b.0);
-        if ours.len() != theirs.len() {
+        let implied: usize = self
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(j, r)| {
+                let up: usize = match (&r.up, self.rows.get(j + 1)) {
+                    (Some(up), Some(_)) => up.range[..self.up_types].iter().map(|(lo, hi)| hi - lo).sum(),
+                    _ => 0,
+                };
+                r.right + up
+            })
+            .sum();
+        if implied != l.bonds.len() {
             return Err(KernelError::Unsupported(format!(
-                "the stencil gives {} bonds, the lattice has {}",
-                ours.len(),
-                theirs.len()
+                "the stencil gives {implied} bonds, the lattice has {}",
+                l.bonds.len()
             )));
         }
-        if let Some((o, t)) = ours.iter().zip(&theirs).find(|(o, t)| o.0 != t.0 || o.1 != t.1) {
-            return Err(KernelError::Unsupported(format!(
-                "the stencil's bond {:?} (rest {}) is not the lattice's {:?} (rest {})",
-                o.0, o.1, t.0, t.1
-            )));
+        let kinds = 1 + self.up_types;
+        let mut seen = vec![false; kinds * l.pos.len()];
+        for (&[a, b], &scale) in l.bonds.iter().zip(&l.bond_scale) {
+            let (a, b) = (a as usize, b as usize);
+            let found = (self.stencil_bond(a, b).map(|(k, rest)| (a, k, rest)))
+                .or_else(|| self.stencil_bond(b, a).map(|(k, rest)| (b, k, rest)));
+            match found {
+                Some((owner, k, rest)) if rest == scale && !seen[owner * kinds + k] => {
+                    seen[owner * kinds + k] = true
+                }
+                _ => {
+                    return Err(KernelError::Unsupported(format!(
+                        "the lattice's bond {:?} (rest {scale}) is not a stencil bond, or appears twice",
+                        [a, b]
+                    )))
+                }
+            }
         }
         Ok(())
     }

@@ -9,11 +9,12 @@ use super::params::SimulationParams;
 use super::Simulation;
 use crate::compute::OutcomeTracker;
 use crate::dynamics::{RigidSetup, RigidWorld};
-use crate::force::bond::{rest_length, BondTerm};
-use crate::force::{Body, CylinderForces, ForceField, Mode};
+use crate::force::bond::rest_length;
+use crate::force::{Body, BondPath, CylinderForces, ForceField, Mode};
 use crate::gel::lattice::{self, Lattice};
 use crate::gel::Gel;
-use crate::integrate::time_step_bound;
+use crate::integrate::{lattice_bond_rate, time_step_bound};
+use crate::kernel::{KernelOptions, SimdPath};
 
 /// What the gel-only relaxation before loading did.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -79,8 +80,13 @@ pub struct SimulationBuilder {
     threads: usize,
     gel: Option<Gel>,
     field: Option<ForceField>,
-    /// The lattice and its bond list, kept until the time-step check has used them.
-    lattice: Option<(Lattice, BondTerm)>,
+    /// The bonds' path (None: the structured kernel where it covers the lattice).
+    bond_path: Option<BondPath>,
+    /// The structured kernel's SIMD path (None: `CHEERIOS_SIMD`, else the CPU's best).
+    simd: Option<SimdPath>,
+    /// The built lattice, until the time-step check has bounded its bond network (then
+    /// dropped: the structured kernel holds the topology implicitly).
+    lattice: Option<Lattice>,
     dt_bound: Option<f64>,
     relaxation: Option<Relaxation>,
 }
@@ -89,7 +95,17 @@ impl SimulationBuilder {
     /// Starts from the parameters; nothing is built yet.
     pub fn new(params: SimulationParams) -> Self {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        Self { params, threads, gel: None, field: None, lattice: None, dt_bound: None, relaxation: None }
+        Self {
+            params,
+            threads,
+            bond_path: None,
+            simd: None,
+            gel: None,
+            field: None,
+            lattice: None,
+            dt_bound: None,
+            relaxation: None,
+        }
     }
 
     /// The gel kernel's threads (default: every core). Results do not depend on it; a sweep
@@ -100,6 +116,25 @@ impl SimulationBuilder {
             f.set_threads(self.threads);
         }
         self
+    }
+
+    /// Forces the bonds onto one path (`BondPath::Generic` is the benchmark's baseline); by
+    /// default the structured kernel, or the bond list on a lattice it does not cover. Call
+    /// before the lattice is built.
+    pub fn bond_path(mut self, path: BondPath) -> Self {
+        self.bond_path = Some(path);
+        self
+    }
+
+    /// Forces the structured kernel's instruction set (every path gives the same bits; an
+    /// error at `build_lattice` if the CPU lacks it). Call before the lattice is built.
+    pub fn simd(mut self, path: SimdPath) -> Self {
+        self.simd = Some(path);
+        self
+    }
+
+    fn kernel_options(&self) -> KernelOptions {
+        KernelOptions { threads: self.threads, simd: self.simd, ..Default::default() }
     }
 
     /// Step 1: the lattice (at the stress-free spacing r0, or at L when pre-stressed), its
@@ -114,20 +149,20 @@ impl SimulationBuilder {
             .ok_or(BuildError::NoRestLength { stiffness: g.stiffness, bond_length: l })?;
         let spacing = if g.prestressed { l } else { r0 };
         let built = lattice::build(g.lattice, spacing, g.width, g.depth, g.walls);
-        let bonds = BondTerm::new(
-            built.bonds.clone(),
-            built.bond_scale.iter().map(|s| s * l).collect(),
-            g.stiffness,
-            l,
-            built.info.period,
-            built.pos.len(),
-        );
         let gel = Gel::from_lattice(&built, g.bead_mass, g.damping);
-        let field = ForceField::new(g, &built, &self.params.contact, &gel, self.params.dt, self.threads)
-            .map_err(|e| BuildError::Lattice(e.to_string()))?;
+        let field = ForceField::new(
+            g,
+            &built,
+            &self.params.contact,
+            &gel,
+            self.params.dt,
+            self.kernel_options(),
+            self.bond_path,
+        )
+        .map_err(|e| BuildError::Lattice(e.to_string()))?;
         self.field = Some(field);
         self.gel = Some(gel);
-        self.lattice = Some((built, bonds));
+        self.lattice = Some(built);
         Ok(self)
     }
 
@@ -152,8 +187,9 @@ impl SimulationBuilder {
                 cutoff: c.cutoff,
             })
             .collect();
-        let (_, bonds) = self.lattice.as_ref().expect("built");
-        let rate = self.field.as_ref().expect("built").max_mode_rate(gel, bonds, &bodies);
+        let built = self.lattice.take().expect("built");
+        let bond_rate = lattice_bond_rate(gel, built, self.params.gel.stiffness, self.params.gel.bond_length);
+        let rate = self.field.as_ref().expect("built").max_mode_rate(gel, bond_rate, &bodies);
         let bound = time_step_bound(rate);
         if !(bound.is_finite() && bound > 0.0) {
             return Err(BuildError::NoBound { bound, rate });

@@ -79,6 +79,31 @@ pub struct Simulation {
     gel_span: (f64, f64),
 }
 
+/// Wall time spent in each stage of the step, summed over `steps` steps
+/// (`Simulation::step_timed`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StageTimes {
+    /// Stage 1: every force term but the bonds (coupling, cohesion, cylinder terms).
+    pub field: std::time::Duration,
+    /// Stage 2: the friction models.
+    pub friction: std::time::Duration,
+    /// Stage 3: Rapier's step.
+    pub rigid: std::time::Duration,
+    /// Stage 4: the bonds and the beads' leap-frog (the gel kernel).
+    pub gel: std::time::Duration,
+    /// The finiteness checks after the step.
+    pub checks: std::time::Duration,
+    /// Steps timed.
+    pub steps: u64,
+}
+
+impl StageTimes {
+    /// Every stage's time.
+    pub fn total(&self) -> std::time::Duration {
+        self.field + self.friction + self.rigid + self.gel + self.checks
+    }
+}
+
 impl Simulation {
     /// Builds the simulation in the builder's four steps.
     pub fn new(params: SimulationParams) -> Result<Simulation, BuildError> {
@@ -91,12 +116,42 @@ impl Simulation {
         self.advance()
     }
 
-    /// Stages 1-2: every force of this step, from the positions of this step.
-    pub fn compute_forces(&mut self) -> Result<(), RunError> {
+    /// `step`, with the wall time of each stage added to `times` (the benchmark's breakdown).
+    /// The same stages in the same order: the same bits as `step`.
+    pub fn step_timed(&mut self, times: &mut StageTimes) -> Result<(), RunError> {
+        let clock = std::time::Instant::now();
+        self.release_if_due();
+        self.field_forces(Mode::Dynamics)?;
+        let field = clock.elapsed();
+        self.friction_stage();
+        let friction = clock.elapsed();
+        self.rigid_step();
+        let rigid = clock.elapsed();
+        self.gel_step()?;
+        let gel = clock.elapsed();
+        self.step += 1;
+        self.time = self.step as f64 * self.dt;
+        let result = self.check_state();
+        let end = clock.elapsed();
+        times.field += field;
+        times.friction += friction - field;
+        times.rigid += rigid - friction;
+        times.gel += gel - rigid;
+        times.checks += end - gel;
+        times.steps += 1;
+        result
+    }
+
+    fn release_if_due(&mut self) {
         if !self.released && self.time >= self.release_time {
             self.rigid.release();
             self.released = true;
         }
+    }
+
+    /// Stages 1-2: every force of this step, from the positions of this step.
+    pub fn compute_forces(&mut self) -> Result<(), RunError> {
+        self.release_if_due();
         self.field_forces(Mode::Dynamics)?;
         self.friction_stage();
         Ok(())
@@ -262,6 +317,12 @@ impl Simulation {
     /// What the gel-only relaxation before loading did.
     pub fn relaxation(&self) -> Relaxation {
         self.relaxation
+    }
+
+    /// Which path the gel's bonds take, with the structured kernel's SIMD path:
+    /// `structured avx512`, `structured scalar`, `generic`.
+    pub fn bond_path_name(&self) -> String {
+        self.field.bond_path_name()
     }
 
     /// The gel.

@@ -73,7 +73,7 @@ pub(crate) fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// Colours of several series, distinguishable in print.
-pub(crate) fn series_colour(i: usize) -> RGBColor {
+pub fn series_colour(i: usize) -> RGBColor {
     const C: [RGBColor; 8] = [
         RGBColor(31, 119, 180),
         RGBColor(214, 39, 40),
