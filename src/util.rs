@@ -24,3 +24,69 @@ impl SplitMix64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 }
+
+/// Writes `bytes` to `path` crash-safely: into a temporary file beside it, fsynced, then
+/// renamed over `path` (and the folder fsynced), so a reader, or the file after a crash,
+/// holds the old content or the new one, never a part. The temporary file is removed when
+/// a step fails.
+pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    // The process id keeps two writers of the same file from sharing a temporary file.
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result?;
+    sync_dir(path.parent().unwrap_or(std::path::Path::new(".")));
+    Ok(())
+}
+
+/// Fsyncs a folder so that a rename inside it survives a crash (best effort: some file
+/// systems cannot open a folder for syncing, and then nothing more can be done).
+pub fn sync_dir(dir: &std::path::Path) {
+    let dir = if dir.as_os_str().is_empty() { std::path::Path::new(".") } else { dir };
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+/// FNV-1a, 64 bits: a small, fixed, well-known hash for digests that must be the same on
+/// every machine and version (settings digests, the recorded content of finished files). It
+/// detects accidental change, not tampering.
+#[derive(Debug, Clone)]
+pub struct Fnv64(u64);
+
+impl Default for Fnv64 {
+    fn default() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv64 {
+    /// Feeds `bytes`.
+    pub fn update(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+
+    /// The digest as 16 hex digits.
+    pub fn hex(&self) -> String {
+        format!("{:016x}", self.0)
+    }
+
+    /// The digest of `bytes` as 16 hex digits.
+    pub fn of(bytes: &[u8]) -> String {
+        let mut h = Self::default();
+        h.update(bytes);
+        h.hex()
+    }
+}

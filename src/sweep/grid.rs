@@ -3,7 +3,7 @@
 //! axis varying slowest. Values stay TOML text and become `--set KEY=VALUE` overrides.
 
 /// One swept scenario key and its values (TOML literals, e.g. `4`, `0.005`, `coulomb`).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Axis {
     /// The dotted scenario key, e.g. `cylinders.gap`.
     pub key: String,
@@ -12,8 +12,9 @@ pub struct Axis {
 }
 
 /// At most this many points in one sweep (a typo such as 0:1000:0.001 would otherwise
-/// start a million runs).
-pub const MAX_POINTS: usize = 10_000;
+/// start a million runs). Defined here until `cheerios::scenario::limits` holds the
+/// project's limits; then this becomes a re-export of that constant.
+pub const MAX_SWEEP_POINTS: usize = 10_000;
 
 impl Axis {
     /// Parses `KEY=START:STOP:STEP` (inclusive) or `KEY=V1,V2,...`.
@@ -69,8 +70,8 @@ fn range(raw: &str) -> Result<Vec<String>, String> {
     }
     // A small tolerance so that 0:0.3:0.1 includes 0.3 despite rounding.
     let count = ((b - a) / h + 1e-9).floor() + 1.0;
-    if count > MAX_POINTS as f64 {
-        return Err(format!("{count} values, more than {MAX_POINTS}"));
+    if count > MAX_SWEEP_POINTS as f64 {
+        return Err(format!("{count} values, more than {MAX_SWEEP_POINTS}"));
     }
     Ok((0..count as usize).map(|i| tidy(a + h * i as f64)).collect())
 }
@@ -85,12 +86,43 @@ fn tidy(v: f64) -> String {
     format!("{}", (v * scale).round() / scale)
 }
 
+/// Checks a grid as a whole: at least one axis, no key twice (the second axis would be run
+/// but every row labelled with the first), at most `MAX_SWEEP_POINTS` points. Returns the
+/// number of points.
+pub fn check_axes(axes: &[Axis]) -> Result<usize, String> {
+    if axes.is_empty() {
+        return Err("a sweep needs at least one --grid axis".into());
+    }
+    for (i, a) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|b| b.key == a.key) {
+            return Err(format!(
+                "--grid {} is given twice; give one --grid per key, with all its values",
+                a.key
+            ));
+        }
+    }
+    let total = axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.values.len())).unwrap_or(usize::MAX);
+    if total > MAX_SWEEP_POINTS {
+        return Err(format!("the grid has {total} points, more than {MAX_SWEEP_POINTS}"));
+    }
+    Ok(total)
+}
+
+/// The value indices of point `index` in grid order (first axis slowest), without listing
+/// the others: a `--point` run of a 10,000-point plan builds one point, not all.
+pub fn combination_at(axes: &[Axis], index: usize) -> Vec<usize> {
+    let mut rest = index;
+    let mut digits = vec![0; axes.len()];
+    for (d, a) in digits.iter_mut().zip(axes).rev() {
+        *d = rest % a.values.len();
+        rest /= a.values.len();
+    }
+    digits
+}
+
 /// Every combination of value indices, in grid order (first axis slowest).
 pub fn combinations(axes: &[Axis]) -> Result<Vec<Vec<usize>>, String> {
-    let total = axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.values.len())).unwrap_or(usize::MAX);
-    if total > MAX_POINTS {
-        return Err(format!("the grid has {total} points, more than {MAX_POINTS}"));
-    }
+    check_axes(axes)?;
     let mut points = vec![Vec::new()];
     for axis in axes {
         points = points
@@ -122,9 +154,17 @@ mod tests {
         let model = Axis::parse("friction.model=viscous, coulomb").unwrap();
         assert_eq!(model.values, ["viscous", "coulomb"]);
         assert!(model.numbers().is_none() && mu.numbers().is_some());
-        let c = combinations(&[model, mu]).unwrap();
+        let c = combinations(&[model.clone(), mu.clone()]).unwrap();
         assert_eq!(c.len(), 8);
         assert_eq!((c[0].clone(), c[1].clone(), c[4].clone()), (vec![0, 0], vec![0, 1], vec![1, 0]));
+        let axes = [model.clone(), mu.clone()];
+        for (k, combo) in c.iter().enumerate() {
+            assert_eq!(&combination_at(&axes, k), combo, "point {k}");
+        }
+        // The same key twice was run along the second axis but labelled with the first.
+        let twice = [mu.clone(), Axis::parse("friction.mu_static=1,2").unwrap()];
+        assert!(check_axes(&twice).unwrap_err().contains("friction.mu_static is given twice"));
+        assert!(check_axes(&[]).is_err());
         for bad in
             ["gap", "=1,2", "a.b=1:0:1", "a.b=0:1:0", "a.b=0:1", "a.b=x:1:1", "a.b=1,,2", "a.b=0:1e9:1e-3"]
         {

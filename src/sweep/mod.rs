@@ -1,20 +1,79 @@
-//! Parameter sweeps: one run folder per grid point, run in parallel (one run per rayon worker;
-//! runs share nothing and their arithmetic does not depend on the thread count, so the results
-//! do not depend on the number of jobs), resumable (a point
-//! whose folder holds a finished summary.json of the same scenario is not run again), and
-//! summarised in `sweep.csv` (grid order) and a phase diagram (`plot`).
+//! Parameter sweeps as a plan on disk whose points any process on any machine runs, in any
+//! order, exactly once in effect, then collected (docs/cluster.md):
+//!
+//! - `plan`: the grid, every point's resolved scenario, the manifest and the settings digest;
+//! - `point`: one point as an idempotent unit of work (lock, work folder, atomic placement);
+//! - `collect`: sweep.csv (grid order) and the figure (`plot`) from the placed results;
+//! - `slurm`: the array job that runs the points, and its dependent collect job.
+//!
+//! An in-process sweep is the same three steps on this machine, the points on a rayon pool
+//! (one run per worker; runs share nothing and their arithmetic does not depend on the
+//! thread count, so the results do not depend on the number of jobs).
 
+pub mod collect;
 mod grid;
+mod lock;
+pub mod plan;
 pub mod plot;
+pub mod point;
+pub mod slurm;
 
-pub use grid::{combinations, Axis, MAX_POINTS};
+pub use grid::{check_axes, combination_at, combinations, Axis, MAX_SWEEP_POINTS};
+pub use lock::{Holder, HEARTBEAT_INTERVAL, STALE_AFTER};
 
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 use crate::error::InputError;
-use crate::output::RunFolder;
-use crate::{Scenario, Simulation};
+use crate::Scenario;
+
+/// A sweep command that could not go on: bad input (exit 2), or a file that could not be
+/// written (exit 1).
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// Bad input: a grid, a plan, a scenario, a refused `--out`.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// A file or folder that could not be written.
+    #[error("{0}")]
+    Io(String),
+}
+
+impl SweepError {
+    /// The exit code: 2 for bad input, 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            SweepError::Input(_) => 2,
+            SweepError::Io(_) => 1,
+        }
+    }
+}
+
+/// Runs at the same time are capped at this many per core (`available_parallelism`): more
+/// only queue for the cores, and thousands of threads exhaust the machine. Defined here until
+/// `cheerios::scenario::limits` holds the project's limits.
+pub const JOBS_PER_CORE: usize = 4;
+
+/// The largest `--jobs` accepted on this machine: `JOBS_PER_CORE` x its cores.
+pub fn max_jobs() -> usize {
+    JOBS_PER_CORE * std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Checks `--jobs`: at least 1, at most `max_jobs()`.
+pub fn check_jobs(jobs: usize) -> Result<(), String> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if jobs == 0 {
+        Err("--jobs must be at least 1".into())
+    } else if jobs > max_jobs() {
+        Err(format!(
+            "--jobs {jobs} is more than {} ({JOBS_PER_CORE} x the {cores} cores of this machine); \
+             more runs at once than that only wait for the cores",
+            max_jobs()
+        ))
+    } else {
+        Ok(())
+    }
+}
 
 /// One grid point: its values (one per axis), its folder and its scenario.
 #[derive(Debug, Clone)]
@@ -27,6 +86,13 @@ pub struct Point {
     pub dir: PathBuf,
     /// Its scenario, with the point's values applied.
     pub scenario: Scenario,
+}
+
+impl Point {
+    /// Its folder's name inside the sweep folder.
+    pub fn folder(&self) -> String {
+        self.dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+    }
 }
 
 /// One row of sweep.csv, read back from the point's summary.json.
@@ -65,6 +131,8 @@ pub struct Tally {
     pub skipped: usize,
     /// Points run that failed.
     pub failed: usize,
+    /// Points left to another live process that holds their lock.
+    pub busy: usize,
 }
 
 /// Hooks for a progress display; called from worker threads.
@@ -73,31 +141,22 @@ pub trait Monitor: Sync {
     fn steps(&self, _steps: u64) {}
     /// A point is done (run or skipped).
     fn point_done(&self, _row: &Row, _skipped: bool) {}
+    /// A point is left to the live process that holds its lock.
+    fn point_busy(&self, _folder: &str, _holder: Option<&Holder>) {}
+    /// A point's lock was taken over from a dead holder (why).
+    fn took_over(&self, _folder: &str, _why: &str) {}
 }
 
 impl Monitor for () {}
 
 /// Reads the scenario once per point (the file, then `set`, then the point's values), so a
-/// bad value anywhere is refused before anything runs.
+/// bad value anywhere is refused before anything runs. The same points as `plan::plan`.
 pub fn points(file: &Path, set: &[String], axes: &[Axis], out: &Path) -> Result<Vec<Point>, InputError> {
-    let combos = combinations(axes).map_err(InputError::Usage)?;
-    combos
-        .into_iter()
-        .enumerate()
-        .map(|(index, combo)| {
-            let values: Vec<String> = combo.iter().zip(axes).map(|(&i, a)| a.values[i].clone()).collect();
-            let mut overrides = set.to_vec();
-            overrides.extend(axes.iter().zip(&values).map(|(a, v)| format!("{}={v}", a.key)));
-            let mut scenario = Scenario::load(file, &overrides)?;
-            let name = folder_name(index, axes, &values);
-            scenario.name = format!("{}/{name}", scenario.name);
-            Ok(Point { index, values, dir: out.join(name), scenario })
-        })
-        .collect()
+    Ok(plan::plan(file, set, axes, out)?.points)
 }
 
 /// `007_gap-8_mu_static-0.005`: the index keeps grid order, the rest says what it holds.
-fn folder_name(index: usize, axes: &[Axis], values: &[String]) -> String {
+pub(crate) fn folder_name(index: usize, axes: &[Axis], values: &[String]) -> String {
     let mut name = format!("{index:03}");
     for (a, v) in axes.iter().zip(values) {
         let v: String =
@@ -112,69 +171,50 @@ pub fn planned_steps(p: &Point) -> u64 {
     (p.scenario.run.duration / p.scenario.run.dt).round() as u64
 }
 
-/// Whether a point's folder already holds a finished run of exactly this scenario.
+/// Whether a point's folder holds a whole, finished result of exactly this scenario (its
+/// files as recorded when it was placed).
 pub fn is_done(p: &Point) -> bool {
-    let finished = read_row(p).is_some_and(|r| r.status == "finished");
-    let same = std::fs::read_to_string(p.dir.join("scenario.toml"))
-        .is_ok_and(|text| text.ends_with(&p.scenario.resolved().to_toml()));
-    finished && same
+    point::state(p) == point::State::Finished
 }
 
-/// Runs every point not done yet on `jobs` threads; returns the rows in grid order.
+/// Runs every point not done yet on `jobs` threads, each as `cheerios sweep --point` runs it
+/// (`point::run_point`); returns the rows of the points that have a result, in grid order.
 pub fn run(points: &[Point], jobs: usize, monitor: &dyn Monitor) -> Result<(Vec<Row>, Tally), String> {
+    check_jobs(jobs)?;
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
+        .num_threads(jobs)
         .build()
         .map_err(|e| format!("cannot start {jobs} worker threads: {e}"))?;
-    let results: Vec<(Row, bool)> = pool.install(|| {
+    let results: Vec<(Option<Row>, point::Done)> = pool.install(|| {
         points
             .par_iter()
             .map(|p| {
-                let skipped = is_done(p);
-                if !skipped {
-                    run_point(p, monitor);
+                let done = point::run_point(p, monitor).unwrap_or_else(|e| {
+                    point::Done::Ran(point::State::Damaged(format!("{}: {e}", p.dir.display())))
+                });
+                if let point::Done::Busy(holder) = &done {
+                    monitor.point_busy(&p.folder(), holder.as_ref());
+                    return (None, done);
                 }
-                let row = read_row(p).unwrap_or_else(|| failed_row(p, "no summary.json was written".into()));
-                monitor.point_done(&row, skipped);
-                (row, skipped)
+                let row = match &done {
+                    point::Done::Ran(point::State::Damaged(why)) => failed_row(p, why.clone()),
+                    _ => read_row(p).unwrap_or_else(|| failed_row(p, "no summary.json was written".into())),
+                };
+                monitor.point_done(&row, done == point::Done::Kept);
+                (Some(row), done)
             })
             .collect()
     });
     let mut tally = Tally::default();
-    for (row, skipped) in &results {
-        match (skipped, row.status.as_str()) {
-            (true, _) => tally.skipped += 1,
-            (false, "finished") => tally.ran += 1,
+    for (row, done) in &results {
+        match (done, row.as_ref().map(|r| r.status.as_str())) {
+            (point::Done::Kept, _) => tally.skipped += 1,
+            (point::Done::Busy(_), _) => tally.busy += 1,
+            (_, Some("finished")) => tally.ran += 1,
             _ => tally.failed += 1,
         }
     }
-    Ok((results.into_iter().map(|(r, _)| r).collect(), tally))
-}
-
-/// One run into the point's folder (replacing a stale or failed one).
-fn run_point(p: &Point, monitor: &dyn Monitor) {
-    let fail = |message: String| {
-        // A run that cannot start still leaves a summary, so the sweep shows why.
-        let _ = std::fs::create_dir_all(&p.dir);
-        let text = serde_json::json!({ "status": "failed", "error": message }).to_string();
-        let _ = std::fs::write(p.dir.join("summary.json"), text);
-    };
-    let mut sim = match p.scenario.simulation() {
-        Ok(sim) => sim,
-        Err(e) => return fail(e.to_string()),
-    };
-    let folder = match RunFolder::create(&p.dir, true) {
-        Ok(f) => f,
-        Err(e) => return fail(e),
-    };
-    let mut reported = 0;
-    let mut progress = |sim: &Simulation| {
-        monitor.steps(sim.step_count() - reported);
-        reported = sim.step_count();
-    };
-    // A failed run writes its own summary.json (status "failed", the error).
-    let _ = folder.execute(&p.scenario, &mut sim, &mut progress);
-    monitor.steps(planned_steps(p).saturating_sub(reported));
+    Ok((results.into_iter().filter_map(|(r, _)| r).collect(), tally))
 }
 
 fn failed_row(p: &Point, error: String) -> Row {
@@ -194,17 +234,22 @@ fn failed_row(p: &Point, error: String) -> Row {
 }
 
 fn folder_of(p: &Point) -> String {
-    p.dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+    p.folder()
 }
 
 /// The row of a point from its summary.json, if there is one.
 pub(crate) fn read_row(p: &Point) -> Option<Row> {
-    let text = std::fs::read_to_string(p.dir.join("summary.json")).ok()?;
+    read_row_at(p.index, &p.values, &p.dir)
+}
+
+/// The row of point `index` (with `values`) from the summary.json in `dir`, if there is one.
+pub(crate) fn read_row_at(index: usize, values: &[String], dir: &Path) -> Option<Row> {
+    let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     let s = |k: &str| v.get(k).and_then(|x| x.as_str()).unwrap_or_default().to_string();
     Some(Row {
-        index: p.index,
-        values: p.values.clone(),
+        index,
+        values: values.to_vec(),
         status: s("status"),
         outcome: s("outcome"),
         stopped_because: s("stopped_because"),
@@ -217,7 +262,7 @@ pub(crate) fn read_row(p: &Point) -> Option<Row> {
             .map(|a| a.iter().filter_map(|g| g.as_f64()).collect())
             .unwrap_or_default(),
         error: v.get("error").and_then(|x| x.as_str()).map(str::to_string),
-        folder: folder_of(p),
+        folder: dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
     })
 }
 
@@ -225,7 +270,8 @@ pub(crate) fn read_row(p: &Point) -> Option<Row> {
 /// column, so the file is the same whatever the number of jobs.
 pub fn write_csv(path: &Path, axes: &[Axis], rows: &[Row]) -> Result<(), String> {
     let err = |e: csv::Error| format!("cannot write {}: {e}", path.display());
-    let mut w = csv::Writer::from_path(path).map_err(err)?;
+    // Built in memory, then written crash-safely: a reader never sees half a table.
+    let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["point".to_string()];
     header.extend(axes.iter().map(|a| a.key.clone()));
     header.extend(
@@ -264,7 +310,8 @@ pub fn write_csv(path: &Path, axes: &[Axis], rows: &[Row]) -> Result<(), String>
         ]);
         w.write_record(&record).map_err(err)?;
     }
-    w.flush().map_err(|e| format!("cannot write {}: {e}", path.display()))
+    let bytes = w.into_inner().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    crate::util::write_atomic(path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 /// How many rows have each outcome (failed runs count as `failed`).

@@ -1,0 +1,263 @@
+//! The lock of a sweep point: a file created atomically (`create_new`, O_EXCL) holding the
+//! holder's pid, hostname, start time and attempt name, its modification time refreshed by a
+//! heartbeat while the point runs. A lock whose holder is dead is taken over: on the same
+//! host when the process is gone (`/proc/PID`), on any host when the heartbeat is older than
+//! `STALE_AFTER`. The lock only saves duplicate work: that two runs of a point leave one
+//! valid result rests on the atomic rename that places a result (`point.rs`).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::thread::JoinHandle;
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+
+/// How often a running point refreshes its lock's modification time.
+pub const HEARTBEAT_INTERVAL: Duration = Duration::from_secs(30);
+
+/// A lock whose modification time is older than this is stale, whoever holds it (ten
+/// heartbeats: a busy file server or a clock skew of a few minutes between hosts does not
+/// make a live point look dead).
+pub const STALE_AFTER: Duration = Duration::from_secs(300);
+
+/// Who holds a lock, as written in it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Holder {
+    /// Process id.
+    pub pid: u32,
+    /// Hostname (`/proc/sys/kernel/hostname`).
+    pub host: String,
+    /// Start of the attempt, seconds since the Unix epoch.
+    pub started: u64,
+    /// The attempt's unique name (host, pid, time, counter), also its work folder's suffix.
+    pub attempt: String,
+}
+
+impl Holder {
+    /// This process, for a new attempt.
+    pub fn me() -> Holder {
+        static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let now = SystemTime::now().duration_since(UNIX_EPOCH).unwrap_or_default();
+        let host = hostname();
+        let safe: String =
+            host.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' }).collect();
+        Holder {
+            pid: std::process::id(),
+            attempt: format!("{safe}-{}-{}-{n}", std::process::id(), now.as_nanos()),
+            host,
+            started: now.as_secs(),
+        }
+    }
+
+    fn to_text(&self) -> String {
+        format!("pid={}\nhost={}\nstarted={}\nattempt={}\n", self.pid, self.host, self.started, self.attempt)
+    }
+
+    fn parse(text: &str) -> Option<Holder> {
+        let field = |k: &str| {
+            text.lines().find_map(|l| l.strip_prefix(k).and_then(|r| r.strip_prefix('='))).map(str::to_string)
+        };
+        Some(Holder {
+            pid: field("pid")?.parse().ok()?,
+            host: field("host")?,
+            started: field("started")?.parse().ok()?,
+            attempt: field("attempt")?,
+        })
+    }
+}
+
+impl std::fmt::Display for Holder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "process {} on {} (started at {} s since 1970)", self.pid, self.host, self.started)
+    }
+}
+
+/// This machine's hostname (empty names become `unknown`).
+pub fn hostname() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .map(|h| h.trim().to_string())
+        .filter(|h| !h.is_empty())
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// Whether process `pid` of this host is alive: `/proc/PID` exists and is no zombie. Where
+/// `/proc` is missing (not Linux), every process counts as alive and only the heartbeat
+/// timeout frees a lock.
+fn process_alive(pid: u32) -> bool {
+    if !Path::new("/proc/self").exists() {
+        return true;
+    }
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        // The state is the field after the parenthesised command name.
+        Ok(stat) => !matches!(
+            stat.rsplit(')').next().map(str::trim_start).and_then(|s| s.chars().next()),
+            Some('Z' | 'X')
+        ),
+        Err(_) => false,
+    }
+}
+
+/// Why a lock found in place may be taken over, or `None` while its holder counts as alive.
+fn stale_because(path: &Path, text: &str) -> Option<String> {
+    let age = std::fs::metadata(path)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| SystemTime::now().duration_since(t).ok())
+        .unwrap_or_default();
+    if age > STALE_AFTER {
+        return Some(format!(
+            "its heartbeat is {} s old (stale after {} s)",
+            age.as_secs(),
+            STALE_AFTER.as_secs()
+        ));
+    }
+    let holder = Holder::parse(text)?;
+    (holder.host == hostname() && !process_alive(holder.pid))
+        .then(|| format!("its {holder} is no longer running"))
+}
+
+/// What `acquire` found.
+pub enum Acquired {
+    /// The lock is ours until the `Lock` is released or dropped.
+    Taken(Lock),
+    /// A live process holds it (its lock text, parsed when it could be).
+    Held(Option<Holder>),
+}
+
+/// A held lock; its heartbeat thread runs until `release` (or drop).
+pub struct Lock {
+    path: PathBuf,
+    holder: Holder,
+    stop: Option<mpsc::Sender<()>>,
+    heartbeat: Option<JoinHandle<()>>,
+    /// Why a previous holder's lock was taken over, if it was.
+    pub took_over: Option<String>,
+}
+
+/// Takes the lock at `path` for `holder`, taking over a stale one.
+pub fn acquire(path: &Path, holder: &Holder) -> std::io::Result<Acquired> {
+    let mut took_over = None;
+    // Two rounds: a stale lock removed in the first may be re-taken by someone else at once.
+    for _ in 0..3 {
+        match std::fs::OpenOptions::new().write(true).create_new(true).open(path) {
+            Ok(mut f) => {
+                f.write_all(holder.to_text().as_bytes())?;
+                f.sync_all()?;
+                return Ok(Acquired::Taken(Lock::start(path, holder, took_over)));
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                // A lock just created may still be empty; then only its age can free it.
+                let text = std::fs::read_to_string(path).unwrap_or_default();
+                match stale_because(path, &text) {
+                    Some(why) => {
+                        // Renamed away rather than removed, so that of two processes taking
+                        // over at once only one removes it (the other's rename fails).
+                        let aside = path.with_extension(format!("stale.{}", holder.attempt));
+                        if std::fs::rename(path, &aside).is_ok() {
+                            let _ = std::fs::remove_file(&aside);
+                            took_over = Some(why);
+                        }
+                    }
+                    None => return Ok(Acquired::Held(Holder::parse(&text))),
+                }
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    Ok(Acquired::Held(Holder::parse(&text)))
+}
+
+impl Lock {
+    fn start(path: &Path, holder: &Holder, took_over: Option<String>) -> Lock {
+        let (stop, ticks) = mpsc::channel::<()>();
+        let (p, me) = (path.to_path_buf(), holder.attempt.clone());
+        let heartbeat = std::thread::spawn(move || {
+            while let Err(mpsc::RecvTimeoutError::Timeout) = ticks.recv_timeout(HEARTBEAT_INTERVAL) {
+                // Refresh only a lock that is still ours (a taken-over one is left alone).
+                let ours = std::fs::read_to_string(&p)
+                    .is_ok_and(|t| Holder::parse(&t).is_some_and(|h| h.attempt == me));
+                if !ours {
+                    return;
+                }
+                if let Ok(f) = std::fs::OpenOptions::new().write(true).open(&p) {
+                    let _ = f.set_modified(SystemTime::now());
+                }
+            }
+        });
+        Lock {
+            path: path.to_path_buf(),
+            holder: holder.clone(),
+            stop: Some(stop),
+            heartbeat: Some(heartbeat),
+            took_over,
+        }
+    }
+
+    /// Stops the heartbeat and removes the lock if it is still ours.
+    pub fn release(mut self) {
+        self.finish();
+    }
+
+    fn finish(&mut self) {
+        if let Some(stop) = self.stop.take() {
+            let _ = stop.send(());
+        }
+        if let Some(h) = self.heartbeat.take() {
+            let _ = h.join();
+        }
+        let ours = std::fs::read_to_string(&self.path)
+            .is_ok_and(|t| Holder::parse(&t).is_some_and(|h| h.attempt == self.holder.attempt));
+        if ours {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
+}
+
+impl Drop for Lock {
+    fn drop(&mut self) {
+        self.finish();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lock_is_exclusive_until_released_and_a_dead_holder_is_taken_over() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("p.lock");
+        let (a, b) = (Holder::me(), Holder::me());
+        assert_ne!(a.attempt, b.attempt, "two attempts of one process have their own names");
+        let Acquired::Taken(lock) = acquire(&path, &a).unwrap() else { panic!("a free lock is taken") };
+        // The same process is alive: the second attempt leaves the point to the first.
+        match acquire(&path, &b).unwrap() {
+            Acquired::Held(Some(h)) => assert_eq!(h, a),
+            _ => panic!("a live holder's lock was taken"),
+        }
+        lock.release();
+        assert!(!path.exists(), "release removes the lock");
+        // A holder on this host whose process has exited (a child, reaped): taken over.
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let dead = child.id();
+        child.wait().unwrap();
+        let ghost = Holder { pid: dead, ..Holder::me() };
+        std::fs::write(&path, ghost.to_text()).unwrap();
+        let Acquired::Taken(lock) = acquire(&path, &b).unwrap() else {
+            panic!("a dead holder's lock was kept")
+        };
+        assert!(lock.took_over.as_deref().unwrap().contains("no longer running"));
+        drop(lock);
+        // Another host's lock: live while its heartbeat is fresh, stale once it is old.
+        let remote = Holder { host: "elsewhere".into(), pid: 1, ..Holder::me() };
+        std::fs::write(&path, remote.to_text()).unwrap();
+        assert!(matches!(acquire(&path, &b).unwrap(), Acquired::Held(Some(_))));
+        let old = SystemTime::now() - STALE_AFTER - Duration::from_secs(5);
+        std::fs::OpenOptions::new().write(true).open(&path).unwrap().set_modified(old).unwrap();
+        let Acquired::Taken(lock) = acquire(&path, &b).unwrap() else { panic!("a stale lock was kept") };
+        assert!(lock.took_over.as_deref().unwrap().contains("heartbeat"));
+    }
+}

@@ -1,0 +1,258 @@
+//! One sweep point as an idempotent unit of work (`cheerios sweep --point K DIR`, and each
+//! point of an in-process sweep): a finished point is left as it is; otherwise the point's
+//! lock is taken (`lock.rs`), the run goes into a work folder of its own attempt
+//! (`DIR/.work/partial/<folder>.<attempt>/`), every file of the result is recorded (size and
+//! FNV-1a digest, `sweep-point.json`) and fsynced, and the whole folder is renamed into
+//! place. A rename onto a folder that already holds a result fails, so two processes that
+//! run the same point leave one result, whole; a result whose files no longer match their
+//! record (damaged after it finished) does not count as finished and is run again.
+
+use serde::{Deserialize, Serialize};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use super::lock::{self, Acquired, Holder};
+use super::{planned_steps, Monitor, Point};
+use crate::output::RunFolder;
+use crate::util::{sync_dir, write_atomic, Fnv64};
+use crate::Simulation;
+
+/// The record of a placed result, `<folder>/sweep-point.json`.
+pub const RECORD: &str = "sweep-point.json";
+
+/// `sweep-point.json`: what the result held when it was placed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    /// Point index.
+    pub point: usize,
+    /// FNV-1a of the resolved scenario the point ran.
+    pub scenario_digest: String,
+    /// `finished` or `failed` (summary.json's status).
+    pub status: String,
+    /// Every file of the result but this record, by name.
+    pub files: Vec<RecordedFile>,
+}
+
+/// One file of a placed result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RecordedFile {
+    /// File name inside the point's folder.
+    pub name: String,
+    /// Its size in bytes.
+    pub bytes: u64,
+    /// FNV-1a of its content.
+    pub fnv1a64: String,
+}
+
+/// What a point's folder holds.
+#[derive(Debug, Clone, PartialEq)]
+pub enum State {
+    /// No result.
+    Missing,
+    /// A whole result of a finished run.
+    Finished,
+    /// A whole result of a run that failed (summary.json says why; run again by `--point`).
+    Failed(String),
+    /// Something that is not a whole result of this point (why): run again by `--point`.
+    Damaged(String),
+}
+
+/// What `run_point` did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Done {
+    /// The point was finished already: nothing run.
+    Kept,
+    /// A live process holds the point's lock: left to it.
+    Busy(Option<Holder>),
+    /// Ran; its state now.
+    Ran(State),
+}
+
+/// Folder of the sweep's machinery: locks, work folders of running attempts, and results
+/// being replaced.
+fn work_root(p: &Point) -> PathBuf {
+    p.dir.parent().unwrap_or(Path::new(".")).join(".work")
+}
+
+fn digest_file(path: &Path) -> std::io::Result<(u64, String)> {
+    let mut f = std::fs::File::open(path)?;
+    let mut h = Fnv64::default();
+    let mut buf = vec![0u8; 1 << 16];
+    let mut bytes = 0u64;
+    loop {
+        let n = f.read(&mut buf)?;
+        if n == 0 {
+            return Ok((bytes, h.hex()));
+        }
+        bytes += n as u64;
+        h.update(&buf[..n]);
+    }
+}
+
+/// The state of the point in `dir` whose resolved scenario has digest `scenario_digest`.
+pub fn state_of(dir: &Path, scenario_digest: &str) -> State {
+    if !dir.exists() {
+        return State::Missing;
+    }
+    let record: Record = match std::fs::read_to_string(dir.join(RECORD)) {
+        Ok(text) => match serde_json::from_str(&text) {
+            Ok(r) => r,
+            Err(e) => return State::Damaged(format!("{RECORD} is unreadable ({e})")),
+        },
+        Err(_) => return State::Damaged(format!("no {RECORD}: not a result placed by a sweep")),
+    };
+    if record.scenario_digest != scenario_digest {
+        return State::Damaged("it holds a run of another scenario".into());
+    }
+    for f in &record.files {
+        match digest_file(&dir.join(&f.name)) {
+            Err(e) => return State::Damaged(format!("{}: {e}", f.name)),
+            Ok((bytes, digest)) if bytes != f.bytes || digest != f.fnv1a64 => {
+                return State::Damaged(format!(
+                    "{} changed after the point finished ({bytes} bytes, {} recorded)",
+                    f.name, f.bytes
+                ))
+            }
+            Ok(_) => {}
+        }
+    }
+    if record.status == "finished" {
+        State::Finished
+    } else {
+        let error = super::read_row_at(0, &[], dir).and_then(|r| r.error).unwrap_or_default();
+        State::Failed(error)
+    }
+}
+
+/// The state of point `p`'s folder.
+pub fn state(p: &Point) -> State {
+    state_of(&p.dir, &super::plan::scenario_digest(p))
+}
+
+/// Runs point `p` unless it is finished or another live process runs it (module docs).
+pub fn run_point(p: &Point, monitor: &dyn Monitor) -> std::io::Result<Done> {
+    if state(p) == State::Finished {
+        return Ok(Done::Kept);
+    }
+    let root = work_root(p);
+    let (locks, partial) = (root.join("locks"), root.join("partial"));
+    std::fs::create_dir_all(&locks)?;
+    std::fs::create_dir_all(&partial)?;
+    let me = Holder::me();
+    let lock = match lock::acquire(&locks.join(format!("{}.lock", p.folder())), &me)? {
+        Acquired::Taken(lock) => lock,
+        Acquired::Held(holder) => return Ok(Done::Busy(holder)),
+    };
+    if let Some(why) = &lock.took_over {
+        monitor.took_over(&p.folder(), why);
+    }
+    // Another process may have placed the result between the first look and the lock.
+    if state(p) == State::Finished {
+        lock.release();
+        return Ok(Done::Kept);
+    }
+    let work = partial.join(format!("{}.{}", p.folder(), me.attempt));
+    // RESUME: the one place where an interrupted point continues. Today every earlier
+    // attempt's work folder of this point (all are dead: we hold the lock) is removed and the
+    // point runs from scratch. With checkpoints, this becomes: take the newest earlier attempt
+    // for which `cheerios::output::checkpoint::has_checkpoint(dir)` holds, rename it to
+    // `work`, and call the resume entry point on it instead of `run_into` (the other attempts
+    // are removed as now).
+    clear_earlier_attempts(&partial, &p.folder(), &work)?;
+    run_into(p, &work, monitor);
+    let state = finish(p, &work, &root);
+    lock.release();
+    Ok(Done::Ran(state?))
+}
+
+/// Removes the work folders of earlier attempts at this point.
+fn clear_earlier_attempts(partial: &Path, folder: &str, keep: &Path) -> std::io::Result<()> {
+    let prefix = format!("{folder}.");
+    for entry in std::fs::read_dir(partial)? {
+        let path = entry?.path();
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        if name.starts_with(&prefix) && path != keep {
+            std::fs::remove_dir_all(&path)?;
+        }
+    }
+    Ok(())
+}
+
+/// One run of the point into `work` (a run that cannot start leaves a failed summary).
+fn run_into(p: &Point, work: &Path, monitor: &dyn Monitor) {
+    let fail = |message: String| {
+        let _ = std::fs::create_dir_all(work);
+        let text = serde_json::json!({ "status": "failed", "error": message }).to_string();
+        let _ = write_atomic(&work.join("summary.json"), text.as_bytes());
+    };
+    let mut sim = match p.scenario.simulation() {
+        Ok(sim) => sim,
+        Err(e) => return fail(e.to_string()),
+    };
+    let folder = match RunFolder::create(work, true) {
+        Ok(f) => f,
+        Err(e) => return fail(e),
+    };
+    let mut reported = 0;
+    let mut progress = |sim: &Simulation| {
+        monitor.steps(sim.step_count() - reported);
+        reported = sim.step_count();
+    };
+    // A failed run writes its own summary.json (status "failed", the error).
+    let _ = folder.execute(&p.scenario, &mut sim, &mut progress);
+    monitor.steps(planned_steps(p).saturating_sub(reported));
+}
+
+/// Records and fsyncs the result in `work`, then renames it into place (module docs).
+fn finish(p: &Point, work: &Path, root: &Path) -> std::io::Result<State> {
+    let status = super::read_row_at(p.index, &p.values, work).map(|r| r.status).unwrap_or_default();
+    if status.is_empty() {
+        // Not even a failed summary (the folder could not be written): nothing to place.
+        let _ = std::fs::remove_dir_all(work);
+        return Ok(State::Damaged("the run wrote no summary.json".into()));
+    }
+    let mut files = Vec::new();
+    let mut names: Vec<String> = std::fs::read_dir(work)?
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != RECORD && !n.ends_with(".tmp"))
+        .collect();
+    names.sort();
+    for name in names {
+        let path = work.join(&name);
+        std::fs::File::open(&path)?.sync_all()?;
+        let (bytes, fnv1a64) = digest_file(&path)?;
+        files.push(RecordedFile { name, bytes, fnv1a64 });
+    }
+    let record = Record { point: p.index, scenario_digest: super::plan::scenario_digest(p), status, files };
+    let json = serde_json::to_string_pretty(&record).expect("a record serialises") + "\n";
+    write_atomic(&work.join(RECORD), json.as_bytes())?;
+    sync_dir(work);
+    match state(p) {
+        // Someone else's result is in place already: ours is the same run, discarded.
+        State::Finished => {
+            std::fs::remove_dir_all(work)?;
+            return Ok(State::Finished);
+        }
+        State::Missing => {}
+        // Not a whole result of this point: moved aside, then removed.
+        _ => {
+            let trash = root.join("trash");
+            std::fs::create_dir_all(&trash)?;
+            let aside = trash.join(work.file_name().unwrap_or_default());
+            if std::fs::rename(&p.dir, &aside).is_ok() {
+                let _ = std::fs::remove_dir_all(&aside);
+            }
+        }
+    }
+    if let Err(e) = std::fs::rename(work, &p.dir) {
+        if !p.dir.exists() {
+            return Err(e);
+        }
+        // A result was placed in the meantime (a rename onto a non-empty folder fails).
+        let _ = std::fs::remove_dir_all(work);
+    }
+    sync_dir(p.dir.parent().unwrap_or(Path::new(".")));
+    Ok(state(p))
+}
