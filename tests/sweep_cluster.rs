@@ -91,16 +91,29 @@ fn points_run_by_separate_processes_in_any_order_collect_to_the_in_process_table
     let killed = order[0];
     let k = killed.to_string();
     let lock = planned.join(".work/locks").join(format!("{}.lock", names[killed]));
-    let mut child = spawn(&["sweep", "--point", &k, &dir]);
-    let started = Instant::now();
-    while !lock.exists() {
-        assert!(started.elapsed() < Duration::from_secs(30), "point {killed} never took its lock");
-        std::thread::sleep(Duration::from_millis(2));
+    // A point takes ~50 ms here: it is killed as soon as it holds its lock. Should it win the
+    // race and finish first, its result is removed and it is tried again (the test needs one
+    // real kill mid-run, asserted below).
+    let mut killed_mid_run = false;
+    for _ in 0..20 {
+        let mut child = spawn(&["sweep", "--point", &k, &dir]);
+        let started = Instant::now();
+        while !lock.exists() && child.try_wait().unwrap().is_none() {
+            assert!(started.elapsed() < Duration::from_secs(30), "point {killed} never took its lock");
+            std::thread::sleep(Duration::from_micros(500));
+        }
+        child.kill().unwrap();
+        let signalled = child.wait().unwrap().code().is_none();
+        let result = planned.join(&names[killed]);
+        if signalled && !result.exists() {
+            killed_mid_run = true;
+            break;
+        }
+        // Finished (or placed its result just before the signal): clear it, and again.
+        let _ = std::fs::remove_dir_all(&result);
+        let _ = std::fs::remove_file(&lock);
     }
-    std::thread::sleep(Duration::from_millis(50));
-    child.kill().unwrap();
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), None, "the point finished before it was killed: kill sooner");
+    assert!(killed_mid_run, "point {killed} finished before every one of 20 kills");
     assert!(lock.exists(), "a killed process leaves its lock");
     assert!(!planned.join(&names[killed]).exists(), "a killed point has no result");
     let o = cheerios(&["sweep", "--collect", &dir]);
