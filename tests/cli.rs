@@ -96,11 +96,12 @@ fn broken_scenarios_exit_2_naming_the_field() {
     ];
     // The bound the message must quote, computed by the library for the same scenario at a
     // stable dt (so the test follows the bound, not a number typed in).
-    let bound = cheerios::scenario::Scenario::from_toml_str("[cylinders]\ncount = 1", Path::new("b.toml"), None, &[])
-        .unwrap()
-        .simulation()
-        .unwrap()
-        .dt_bound();
+    let bound =
+        cheerios::scenario::Scenario::from_toml_str("[cylinders]\ncount = 1", Path::new("b.toml"), None, &[])
+            .unwrap()
+            .simulation()
+            .unwrap()
+            .dt_bound();
     let bound = format!("{bound:.4}");
     for (i, (what, body, extra, words)) in cases.iter().enumerate() {
         let file = dir.path().join(format!("case{i}.toml"));
