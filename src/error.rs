@@ -113,6 +113,19 @@ pub enum RunError {
         /// Largest x of a bead.
         hi: f64,
     },
+    /// The state is finite but no longer a gel holding cylinders (`compute::sanity`): beads
+    /// through the pinned bottom row, a cylinder sunk to it.
+    #[error("not physical at step {step} (t = {time}): {detail} [{quantity}]")]
+    Unphysical {
+        /// The step at which it was found.
+        step: u64,
+        /// Simulated time of that step.
+        time: f64,
+        /// The scenario quantity most likely at fault (`gel.gravity`, `cylinders.weight`).
+        quantity: String,
+        /// What was found and what to change.
+        detail: String,
+    },
     /// A file of the run folder cannot be written.
     #[error("cannot write output: {0}")]
     Output(#[from] std::io::Error),

@@ -90,6 +90,9 @@ enum Command {
         /// At most this many frames in the movie (evenly spaced)
         #[arg(long, default_value_t = 200)]
         max_frames: usize,
+        /// Replace the --gif file if it exists
+        #[arg(long)]
+        force: bool,
         #[arg(long, short)]
         quiet: bool,
     },
@@ -118,8 +121,8 @@ fn main() -> ExitCode {
         Command::Reproduce { quick, out, force, scenarios } => {
             cli::reproduce::reproduce_command(out, quick, force, scenarios)
         }
-        Command::Render { run_dir, gif, max_frames, quiet } => {
-            cli::render::render_command(&run_dir, gif, max_frames, quiet)
+        Command::Render { run_dir, gif, max_frames, force, quiet } => {
+            cli::render::render_command(&run_dir, gif, max_frames, force, quiet)
         }
         Command::Sweep(args) => cli::sweep::sweep_command(&args),
     }

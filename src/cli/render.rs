@@ -1,5 +1,6 @@
 //! `cheerios render RUN_DIR --gif movie.gif`: an animated movie of a run from its frames.xyz,
-//! with a progress bar; without --gif, a snapshot of the last frame.
+//! with a progress bar; without --gif, a snapshot of the last frame (snapshot.png/.svg in the
+//! run folder, redrawn each time). An existing --gif file is kept unless --force.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -9,7 +10,13 @@ use super::{BAD_INPUT, FAILED};
 use cheerios::plot::figures::snapshot_of_last_frame;
 use cheerios::plot::movie::{render_gif, MovieOptions};
 
-pub fn render_command(dir: &Path, gif: Option<PathBuf>, max_frames: usize, quiet: bool) -> ExitCode {
+pub fn render_command(
+    dir: &Path,
+    gif: Option<PathBuf>,
+    max_frames: usize,
+    force: bool,
+    quiet: bool,
+) -> ExitCode {
     let xyz = dir.join("frames.xyz");
     if !xyz.is_file() {
         eprintln!(
@@ -28,6 +35,10 @@ pub fn render_command(dir: &Path, gif: Option<PathBuf>, max_frames: usize, quiet
             Err(e) => fail(&e),
         };
     };
+    if let Err(e) = claim(&gif, force) {
+        eprintln!("error: {e}");
+        return ExitCode::from(if e.contains("--force") { BAD_INPUT } else { FAILED });
+    }
     let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(0) };
     bar.set_style(
         ProgressStyle::with_template(
@@ -48,8 +59,52 @@ pub fn render_command(dir: &Path, gif: Option<PathBuf>, max_frames: usize, quiet
             }
             ExitCode::SUCCESS
         }
-        Err(e) => fail(&e),
+        Err(e) => {
+            // A half-written movie is no movie: it goes, and the message says so.
+            // Only a regular file is removed (never a device such as /dev/full).
+            let removed = gif.metadata().is_ok_and(|m| m.is_file()) && std::fs::remove_file(&gif).is_ok();
+            fail(&format!(
+                "{}{}",
+                sentence(&e),
+                if removed { format!(" ({} removed)", gif.display()) } else { String::new() }
+            ))
+        }
     }
+}
+
+/// Makes sure the movie can be written where asked before any frame is drawn: an existing
+/// file is refused without `force`, and a missing folder or a read-only one is reported as a
+/// sentence with the path (the plotting library would report `IOError(Os { .. })`).
+fn claim(gif: &Path, force: bool) -> Result<(), String> {
+    let mut open = std::fs::OpenOptions::new();
+    open.write(true);
+    if force {
+        open.create(true).truncate(true);
+    } else {
+        open.create_new(true);
+    }
+    match open.open(gif) {
+        Ok(_) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+            Err(format!("{}: already exists; give --force to replace it", gif.display()))
+        }
+        Err(e) => Err(format!("cannot write {}: {e}", gif.display())),
+    }
+}
+
+/// The plotting library's errors carry Rust debug text (`IOError(Os { code: 28, kind:
+/// StorageFull, message: "No space left on device" })`): keep the system's message only.
+fn sentence(e: &str) -> String {
+    let (Some(io), Some(m)) = (e.find("Os {"), e.find("message: \"")) else {
+        return e.to_string();
+    };
+    let message = e[m + "message: \"".len()..].split('"').next().unwrap_or_default();
+    // What comes before the library's text is the path ("movie.gif: Drawing backend error: ").
+    let path = e[..io].split(": ").next().unwrap_or_default();
+    if path.contains('(') {
+        return format!("cannot write: {message}");
+    }
+    format!("cannot write {path}: {message}")
 }
 
 /// A corrupt frames.xyz is bad input; anything else (a full disk) is a failure.
@@ -59,5 +114,21 @@ fn fail(e: &str) -> ExitCode {
         ExitCode::from(BAD_INPUT)
     } else {
         ExitCode::from(FAILED)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn library_io_errors_become_a_sentence_with_the_path() {
+        let raw = "out/movie.gif: Drawing backend error: IOError(Os { code: 28, kind: StorageFull, \
+                   message: \"No space left on device\" })";
+        assert_eq!(sentence(raw), "cannot write out/movie.gif: No space left on device");
+        let gif = "/dev/full: GifEncodingError(Io(Os { code: 28, kind: StorageFull, message: \"No space \
+                   left on device\" }))";
+        assert_eq!(sentence(gif), "cannot write /dev/full: No space left on device");
+        assert_eq!(sentence("frames.xyz: line 3: bad"), "frames.xyz: line 3: bad");
     }
 }

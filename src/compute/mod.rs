@@ -4,6 +4,7 @@
 mod clusters;
 mod outcome;
 pub mod prediction;
+pub mod sanity;
 mod surface;
 
 pub use clusters::{cluster_labels, neighbour_gaps, neighbour_pairs, pair_gap};

@@ -18,11 +18,27 @@ pub(crate) fn time_step_bound(rate: f64) -> f64 {
 }
 
 /// Estimated omega_max^2 of the bond network. Power iteration converges from below; the
-/// caller adds a margin.
+/// caller adds a margin. The iteration runs on the stiffness blocks divided by the largest of
+/// them (and the result is multiplied back), so that a huge K (1e160) does not overflow the
+/// vector norms to infinity and report a rate of 0; a block that is not finite gives an
+/// infinite rate, which the time-step check refuses.
 pub(crate) fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
     let pos: Vec<Vector> = gel.positions().collect();
     let mobility: Vec<Vector> = gel.mobilities().collect();
-    let blocks = bonds.linear_stiffness(&pos);
+    let mut blocks = bonds.linear_stiffness(&pos);
+    let scale = blocks.iter().map(|&(k, t, _)| k.abs().max(t.abs())).fold(0.0, f64::max);
+    if !scale.is_finite()
+        || blocks.iter().any(|&(k, t, u)| !(k.is_finite() && t.is_finite() && u.is_finite()))
+    {
+        return f64::INFINITY;
+    }
+    if scale == 0.0 {
+        return 0.0;
+    }
+    blocks.iter_mut().for_each(|(k, t, _)| {
+        *k /= scale;
+        *t /= scale;
+    });
     let n = gel.len();
     let mut rng = SplitMix64::new(0x5eed);
     let mut v: Vec<Vector> =
@@ -51,7 +67,7 @@ pub(crate) fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usiz
         lambda = v.iter().zip(&hv).map(|(a, b)| a.dot(*b)).sum::<f64>();
         std::mem::swap(&mut v, &mut hv);
     }
-    lambda
+    lambda * scale
 }
 
 #[cfg(test)]
@@ -74,5 +90,22 @@ mod tests {
         let exact = 6.0 * (k - 42.0 / r0.powi(8)); // along-bond curvature at r0 (tension 0)
         assert!(rate <= exact * 1.0001, "rate {rate} above the analytic band edge {exact}");
         assert!(rate > 0.95 * exact, "rate {rate} far below the band edge {exact}");
+    }
+
+    /// The iteration is scale-free: K = 1e160 gives 1e157 times the rate of K = 1000 (to the
+    /// last few digits: the -(L/r)^6 share differs, 1e-4 relative at K = 1000), not 0 from an
+    /// overflowed norm (issue 10: `gel.stiffness=1e160` passed `check`).
+    #[test]
+    fn huge_stiffness_does_not_overflow_the_iteration() {
+        let l = lattice::build(LatticeKind::Triangular, 1.0, 20.0, 10.0, Walls::Pinned);
+        let gel = Gel::from_lattice(&l, 1.0, 10.0);
+        let rate = |k: f64| {
+            let bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, None, l.pos.len());
+            power_iteration_rate(&gel, &bonds, 200)
+        };
+        let (small, huge) = (rate(1000.0), rate(1e160));
+        assert!(huge.is_finite() && huge > 0.0, "rate at K = 1e160 is {huge}");
+        let ratio = huge / small / 1e157;
+        assert!((ratio - 1.0).abs() < 0.05, "rate ratio {ratio} (times 1e157)");
     }
 }

@@ -42,9 +42,9 @@ pub enum BuildError {
     },
     /// dt is above the stability bound of the stiffest terms.
     #[error(
-        "dt = {dt} is above the leap-frog stability bound {bound:.5} of this gel and its cylinders \
-         (2 / omega_max, omega_max^2 = {rate:.1}, the sum of every force term's bound; K = {stiffness}, \
-         bead mass {bead_mass}): use dt <= {:.4}", 0.9 * bound
+        "dt = {dt} is above the leap-frog stability bound {bound:.4e} of this gel and its cylinders \
+         (2 / omega_max, omega_max^2 = {rate:.4e}, the sum of every force term's bound; K = {}, \
+         bead mass {}): use dt <= {:.3e}", crate::util::number(*.stiffness), crate::util::number(*.bead_mass), 0.9 * .bound
     )]
     TimeStep {
         /// The time step asked for.
@@ -63,7 +63,8 @@ pub enum BuildError {
     Lattice(String),
     /// The stability bound is not a finite positive number.
     #[error(
-        "the stability bound of this gel is {bound} (omega_max^2 = {rate}): the parameters are not physical"
+        "the stability bound is not finite: 2 / omega_max = {bound:e} (omega_max^2 = {rate:e}); the \
+         parameters are not physical"
     )]
     NoBound {
         /// The bound, 2 / omega_max.

@@ -135,6 +135,15 @@ impl Simulation {
             if is_output || is_frame {
                 self.notify(observers, outcome, is_output, is_frame)?;
             }
+            if is_output {
+                crate::compute::sanity::check(
+                    &self.gel,
+                    self.rigid.cylinders(),
+                    &self.states,
+                    self.step,
+                    self.time,
+                )?;
+            }
             if let Some(reason) = stop {
                 break reason;
             }

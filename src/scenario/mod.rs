@@ -4,8 +4,10 @@
 //! scenario reference documents the same values, and every run echoes the resolved scenario
 //! (all defaults filled in, cylinders listed one by one) into its output folder.
 
+pub mod limits;
 mod overrides;
 mod params;
+mod shape;
 mod validate;
 
 pub use overrides::apply_override;
@@ -259,8 +261,7 @@ pub struct CylinderSpec {
 impl Scenario {
     /// Reads, overrides and validates a scenario file. Errors name the file and the field.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, InputError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| InputError::Io { path: path.to_path_buf(), message: e.to_string() })?;
+        let text = read_capped(path)?;
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
         Self::from_toml_str(&text, path, stem.as_deref(), overrides)
     }
@@ -279,8 +280,14 @@ impl Scenario {
                 field: e.path().to_string(),
                 message: format!("{}{source}", e.inner().to_string().trim_end()),
             };
+        if text.len() as u64 > limits::MAX_SCENARIO_BYTES {
+            return Err(too_large(&file));
+        }
         let mut table: toml::Table = toml::from_str(text)
             .map_err(|e| InputError::Parse { path: file.clone(), message: e.to_string() })?;
+        // Tables given as arrays (`run = [0.005, 10.0]`) would be read field by field in order
+        // by serde: refuse them before the typed pass accepts them.
+        shape::check(&table).map_err(|p| InputError::Invalid { path: file.clone(), problems: vec![p] })?;
         // A typed pass over the file itself, so that messages point at its lines.
         serde_path_to_error::deserialize::<_, Scenario>(toml::Deserializer::new(text))
             .map_err(|e| schema_error(e, ""))?;
@@ -291,6 +298,10 @@ impl Scenario {
                 message,
             })?;
         }
+        shape::check(&table).map_err(|mut p| {
+            p.message.push_str(" (after the --set overrides)");
+            InputError::Invalid { path: file.clone(), problems: vec![p] }
+        })?;
         if !table.contains_key("name") {
             if let Some(name) = default_name {
                 table.insert("name".into(), toml::Value::String(name.into()));
@@ -410,6 +421,42 @@ impl Scenario {
     /// The scenario as TOML text.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario serialises")
+    }
+}
+
+/// The scenario file's text, read with a cap of `limits::MAX_SCENARIO_BYTES` (so that
+/// `/dev/zero` is refused at once), as UTF-8 with the first bad byte located.
+fn read_capped(path: &Path) -> Result<String, InputError> {
+    use std::io::Read;
+    let io = |e: std::io::Error| InputError::Io { path: path.to_path_buf(), message: e.to_string() };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let mut bytes = Vec::new();
+    file.take(limits::MAX_SCENARIO_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > limits::MAX_SCENARIO_BYTES {
+        return Err(too_large(path));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let before = &e.as_bytes()[..at];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = at - before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) + 1;
+        InputError::Parse {
+            path: path.to_path_buf(),
+            message: format!(
+                "not UTF-8 text: invalid byte 0x{:02x} at byte {at} (line {line}, column {column})",
+                e.as_bytes()[at]
+            ),
+        }
+    })
+}
+
+fn too_large(path: &Path) -> InputError {
+    InputError::Io {
+        path: path.to_path_buf(),
+        message: format!(
+            "larger than {} bytes (the limit of a scenario file): not a scenario",
+            limits::MAX_SCENARIO_BYTES
+        ),
     }
 }
 

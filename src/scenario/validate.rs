@@ -6,6 +6,7 @@
 use super::{ContactModel, CylinderSpec, Scenario, Walls};
 use crate::dynamics::friction::FrictionContext;
 use crate::error::Problem;
+use crate::util::number;
 
 struct Checker(Vec<Problem>);
 
@@ -17,29 +18,37 @@ impl Checker {
         if v.is_finite() {
             true
         } else {
-            self.fail(field, format!("must be a finite number, got {v}"));
+            self.fail(field, format!("must be a finite number, got {}", number(v)));
             false
         }
     }
     fn positive(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v <= 0.0 {
-            self.fail(field, format!("must be > 0, got {v}"));
+            self.fail(field, format!("must be > 0, got {}", number(v)));
         }
     }
     fn non_negative(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v < 0.0 {
-            self.fail(field, format!("must be >= 0, got {v}"));
+            self.fail(field, format!("must be >= 0, got {}", number(v)));
         }
     }
     fn at_least(&mut self, field: &str, v: f64, min: f64, why: &str) {
         if self.finite(field, v) && v < min {
-            self.fail(field, format!("must be >= {min} ({why}), got {v}"));
+            self.fail(field, format!("must be >= {min} ({why}), got {}", number(v)));
         }
     }
 }
 
 pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
+    // Sizes first: the checks below build the cylinder list, which a huge count would allocate.
+    let limits = super::limits::problems(s);
+    if !limits.is_empty() {
+        return limits;
+    }
     let mut c = Checker(Vec::new());
+    if let Some(message) = super::limits::name_problem(&s.name) {
+        c.fail("name", message);
+    }
     let g = &s.gel;
     c.positive("gel.stiffness", g.stiffness);
     c.positive("gel.bond_length", g.bond_length);
@@ -47,6 +56,9 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     c.positive("gel.bead_mass", g.bead_mass);
     c.at_least("gel.cohesion_cutoff", g.cohesion_cutoff, 1.0, "in units of L, beyond the bond");
     c.finite("gel.gravity", g.gravity);
+    if s.run.solver_iterations == 0 {
+        c.fail("run.solver_iterations", "must be >= 1, got 0".into());
+    }
     c.positive("gel.relax_tolerance", g.relax_tolerance);
     if g.stiffness > 0.0 && g.bond_length > 0.0 && g.stiffness.is_finite() {
         if g.width.is_finite() && g.width < 4.0 * g.bond_length {
@@ -107,9 +119,6 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
         c.non_negative("run.cluster_gap", v);
     }
     c.positive("run.rest_speed", r.rest_speed);
-    if r.solver_iterations == 0 {
-        c.fail("run.solver_iterations", "must be >= 1, got 0".into());
-    }
     check_friction(s, &mut c);
     if r.dt > 0.0 {
         c.at_least("output.interval", s.output.interval(), r.dt, "at least one step");
@@ -141,6 +150,8 @@ fn check_geometry(s: &Scenario, c: &mut Checker) {
     }
     let w = s.gel.width;
     let periodic = s.gel.walls == Walls::Periodic;
+    let mut outside = Reported::default();
+    let mut sunk = Reported::default();
     for (i, sp) in specs.iter().enumerate() {
         let inside = if periodic {
             (0.0..w).contains(&sp.x)
@@ -148,48 +159,121 @@ fn check_geometry(s: &Scenario, c: &mut Checker) {
             sp.x - sp.radius >= 0.0 && sp.x + sp.radius <= w
         };
         if !inside {
-            c.fail(
-                &field(i, "x"),
-                format!(
-                    "cylinder {i} at x = {:.4} (radius {}) lies outside the gel, which spans \
-                     0 <= x <= {w}",
-                    sp.x, sp.radius
-                ),
-            );
+            outside.add(field(i, "x"), || format!("cylinder {i} at x = {:.4} (radius {})", sp.x, sp.radius));
         }
         if sp.height < sp.radius {
-            c.fail(
-                &field(i, "height"),
-                format!(
-                    "cylinder {i} starts with its centre {} above the surface, inside the gel: \
-                     the height must be at least its radius {}",
-                    sp.height, sp.radius
-                ),
-            );
+            sunk.add(field(i, "height"), || {
+                format!("cylinder {i} (height {}, radius {})", sp.height, sp.radius)
+            });
         }
     }
-    for i in 0..specs.len() {
-        for j in i + 1..specs.len() {
-            let mut dx = (specs[j].x - specs[i].x).abs();
-            if periodic {
-                dx = dx.min(w - dx);
-            }
-            let dy = (specs[j].height - specs[i].height).abs();
-            let d = dx.hypot(dy);
-            let contact = specs[i].radius + specs[j].radius;
-            if d < contact - 1e-9 {
-                c.fail(
-                    &field(j, "x"),
-                    format!("cylinders {i} and {j} overlap: centres {d:.4} apart, radii sum to {contact}"),
-                );
-            }
-        }
-    }
+    outside.report(c, &format!("lies outside the gel, which spans 0 <= x <= {w}"));
+    sunk.report(c, "starts with its centre inside the gel: the height must be at least the radius");
+    let mut overlapping = Reported::default();
+    for_each_overlap(&specs, periodic.then_some(w), |i, j, d, contact| {
+        overlapping.add_pair((i, j), || {
+            let text = format!("cylinders {i} and {j} (centres {d:.4} apart, radii sum to {contact})");
+            (field(j, "x"), text)
+        });
+    });
+    overlapping.report(c, "overlap");
     if s.cylinders.contact == ContactModel::Soft && specs.len() > 1 && s.cylinders.contact_friction > 0.0 {
         c.fail(
             "cylinders.contact_friction",
             "has no effect with contact = \"soft\" (no Rapier contacts); set it to 0".into(),
         );
+    }
+}
+
+/// Instances of one geometry problem: the first few are described, the rest counted, so that
+/// 10,000 overlapping cylinders give one line, not 50 million.
+#[derive(Default)]
+struct Reported {
+    field: Option<String>,
+    examples: Vec<String>,
+    count: usize,
+    /// For pairs met in no particular order: the smallest (i, j) kept, with field and text.
+    pairs: Vec<((usize, usize), String, String)>,
+}
+
+impl Reported {
+    const EXAMPLES: usize = 3;
+
+    fn add(&mut self, field: String, describe: impl FnOnce() -> String) {
+        self.count += 1;
+        if self.examples.len() < Self::EXAMPLES {
+            self.examples.push(describe());
+        }
+        self.field.get_or_insert(field);
+    }
+
+    /// Like `add`, for pairs met in any order: the examples are the first pairs in (i, j)
+    /// order, so the message does not depend on the order of the search.
+    fn add_pair(&mut self, pair: (usize, usize), describe: impl FnOnce() -> (String, String)) {
+        self.count += 1;
+        if self.pairs.len() < Self::EXAMPLES || pair < self.pairs[Self::EXAMPLES - 1].0 {
+            let (field, text) = describe();
+            self.pairs.push((pair, field, text));
+            self.pairs.sort_by_key(|p| p.0);
+            self.pairs.truncate(Self::EXAMPLES);
+        }
+    }
+
+    fn report(mut self, c: &mut Checker, what: &str) {
+        if !self.pairs.is_empty() {
+            self.field = Some(self.pairs[0].1.clone());
+            self.examples = self.pairs.iter().map(|p| p.2.clone()).collect();
+        }
+        let Some(field) = self.field else { return };
+        let more = self.count - self.examples.len();
+        let tail = if more > 0 { format!(" and {more} more") } else { String::new() };
+        let examples = self.examples.join("; ");
+        if self.count == 1 {
+            c.fail(&field, format!("{examples}: {what}"));
+        } else {
+            c.fail(&field, format!("{} cases: {examples}{tail}: {what}", self.count));
+        }
+    }
+}
+
+/// Calls `found(i, j, centre distance, radii sum)` once for every overlapping pair (i < j;
+/// in no particular order), by a sweep over the cylinders sorted by x: only pairs closer in x
+/// than twice the largest radius are compared, so the check is O(n log n) plus the number of
+/// near pairs, and nothing is stored per pair. On a periodic gel of period `period`, the
+/// cylinders near x = 0 are also compared as copies shifted by it.
+fn for_each_overlap(
+    specs: &[CylinderSpec],
+    period: Option<f64>,
+    mut found: impl FnMut(usize, usize, f64, f64),
+) {
+    let reach = 2.0 * specs.iter().map(|s| s.radius).fold(0.0, f64::max);
+    let mut order: Vec<(f64, usize)> = specs.iter().enumerate().map(|(i, s)| (s.x, i)).collect();
+    if let Some(p) = period {
+        order.extend(specs.iter().enumerate().filter(|(_, s)| s.x < reach).map(|(i, s)| (s.x + p, i)));
+    }
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    for (k, &(xa, a)) in order.iter().enumerate() {
+        for &(xb, b) in order[k + 1..].iter().take_while(|(xb, _)| xb - xa < reach) {
+            if a == b {
+                continue;
+            }
+            let dx = xb - xa;
+            // A pair is met once directly and, near the seam, once more through a copy: count
+            // it only where dx is its minimum image.
+            if let Some(p) = period {
+                let direct = (specs[a].x - specs[b].x).abs();
+                if dx > direct.min(p - direct) + 1e-12 * p {
+                    continue;
+                }
+            }
+            let (i, j) = (a.min(b), a.max(b));
+            let dy = specs[j].height - specs[i].height;
+            let d2 = dx * dx + dy * dy;
+            let contact = specs[i].radius + specs[j].radius;
+            if d2 < (contact - 1e-9).powi(2) {
+                found(i, j, d2.sqrt(), contact);
+            }
+        }
     }
 }
 

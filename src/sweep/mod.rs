@@ -90,7 +90,8 @@ pub fn points(file: &Path, set: &[String], axes: &[Axis], out: &Path) -> Result<
             overrides.extend(axes.iter().zip(&values).map(|(a, v)| format!("{}={v}", a.key)));
             let mut scenario = Scenario::load(file, &overrides)?;
             let name = folder_name(index, axes, &values);
-            scenario.name = format!("{}/{name}", scenario.name);
+            // `name` is one folder name (no `/`: scenario::limits::name_problem).
+            scenario.name = format!("{}.{name}", scenario.name);
             Ok(Point { index, values, dir: out.join(name), scenario })
         })
         .collect()

@@ -1,0 +1,249 @@
+//! Every size limit of the program, in one place, and the checks that apply them to a scenario
+//! before anything is allocated (the lattice, the cylinder list, the force field).
+//!
+//! Why limits at all: a typo (`count = 4294967297`, `width = 1e6`) must be refused in
+//! milliseconds with the field named, not abort on a 481 GB allocation or hang in validation.
+//! Each limit is far above any study the program is meant for (the README's "Limits" table
+//! documents them, once); the memory estimate then refuses what is within the limits but
+//! larger than this machine's available memory.
+
+use super::{Scenario, Walls};
+use crate::error::Problem;
+use crate::force::bond::rest_length;
+use crate::gel::LatticeKind;
+use crate::util::number;
+
+/// Largest scenario file read, in bytes (1 MiB): a scenario is a few hundred bytes, a list
+/// of 10,000 cylinders about 300 kB; `/dev/zero` or a binary file given by mistake is refused
+/// after reading this much.
+pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
+
+/// Most cylinders in a scenario (`cylinders.count`, or entries of `[[cylinders.list]]`).
+pub const MAX_CYLINDERS: usize = 10_000;
+
+/// Most beads in a gel (from `gel.width`, `gel.depth` and the lattice spacing, computed
+/// before the lattice is built): 16 Mi, sixteen times the largest gel the benchmarks run.
+pub const MAX_BEADS: u64 = 1 << 24;
+
+/// Largest `gel.cohesion_cutoff`, in bond lengths L: the -(L/r)^6 cohesion at 10 L is 1e-6
+/// of its value at L, and each bead's neighbour list grows as the cutoff squared.
+pub const MAX_COHESION_CUTOFF: f64 = 10.0;
+
+/// Most Rapier solver iterations per step (`run.solver_iterations`; Rapier's default is 4).
+pub const MAX_SOLVER_ITERATIONS: usize = 1000;
+
+/// Most points of a sweep grid (`cheerios sweep --grid`).
+pub const MAX_SWEEP_POINTS: usize = 10_000;
+
+/// `--jobs` may be at most this many times the machine's cores (`max_jobs`).
+pub const JOBS_PER_CORE: usize = 4;
+
+/// Longest `name`, in bytes (it becomes a folder name; file systems allow 255).
+pub const MAX_NAME_BYTES: usize = 128;
+
+/// Heap bytes per bead at the peak of building a simulation (the lattice and its bond list,
+/// the padded bead store, the force field, the power iteration of the time-step check), as
+/// measured by the counting allocator of `tests/fuzz_input.rs`, rounded up.
+pub const BYTES_PER_BEAD: u64 = 512;
+
+/// Heap bytes per cohesion pair (its bead pair and the neighbour list's bookkeeping); a bead
+/// has about pi (cutoff / spacing)^2 / 2 pairs (`tests/fuzz_input.rs` measures it).
+pub const BYTES_PER_COHESION_PAIR: u64 = 16;
+
+/// Heap bytes per cylinder (a Rapier body and collider, its friction model and per-step state).
+pub const BYTES_PER_CYLINDER: u64 = 4096;
+
+/// The most `--jobs` this machine accepts: `JOBS_PER_CORE` times its cores.
+pub fn max_jobs() -> usize {
+    JOBS_PER_CORE * std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// The machine's available memory in bytes (`MemAvailable` of `/proc/meminfo`), or `None`
+/// where that cannot be read (then no memory check is made).
+pub fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    kib.checked_mul(1024)
+}
+
+/// The lattice spacing the gel will be built at: L when pre-stressed, else the stress-free
+/// rest length r0 (L where K is too soft to have one; the build reports that itself).
+fn spacing(s: &Scenario) -> f64 {
+    let g = &s.gel;
+    if g.prestressed {
+        g.bond_length
+    } else {
+        rest_length(g.stiffness, g.bond_length, g.bond_length).unwrap_or(g.bond_length)
+    }
+}
+
+/// Beads of the gel `gel::lattice::build` would make, computed in floating point (so that
+/// an absurd width gives a huge number, not an overflow) without building anything.
+pub fn bead_count(s: &Scenario) -> f64 {
+    let g = &s.gel;
+    let a = spacing(s);
+    let eps = 1e-9 * a;
+    let row_pitch = match g.lattice {
+        LatticeKind::Triangular => a * 3f64.sqrt() / 2.0,
+        LatticeKind::Square => a,
+    };
+    let rows = ((g.depth + eps) / row_pitch).floor() + 1.0;
+    if g.walls == Walls::Periodic {
+        return rows * (g.width / a).round().max(1.0);
+    }
+    let even = ((g.width + eps) / a).floor() + 1.0;
+    let odd = match g.lattice {
+        LatticeKind::Triangular => ((g.width - a + eps) / a).floor() + 1.0,
+        LatticeKind::Square => even,
+    };
+    (rows / 2.0).ceil() * even + (rows / 2.0).floor() * odd
+}
+
+/// Cohesion pairs per bead at the scenario's cutoff (0 without cohesion).
+fn cohesion_pairs_per_bead(s: &Scenario) -> f64 {
+    if !s.gel.cohesion {
+        return 0.0;
+    }
+    let a = spacing(s);
+    let area_per_bead = match s.gel.lattice {
+        LatticeKind::Triangular => a * a * 3f64.sqrt() / 2.0,
+        LatticeKind::Square => a * a,
+    };
+    let cutoff = s.gel.cohesion_cutoff * s.gel.bond_length;
+    0.5 * std::f64::consts::PI * cutoff * cutoff / area_per_bead
+}
+
+/// The heap a simulation of this scenario needs at its peak, in bytes (an estimate from the
+/// bead count and the measured costs above).
+pub fn memory_estimate(s: &Scenario) -> f64 {
+    let beads = bead_count(s);
+    let cylinders = cylinder_count(s) as f64;
+    beads * (BYTES_PER_BEAD as f64 + cohesion_pairs_per_bead(s) * BYTES_PER_COHESION_PAIR as f64)
+        + cylinders * BYTES_PER_CYLINDER as f64
+}
+
+/// Cylinders the scenario asks for (the list's length, or `count`).
+fn cylinder_count(s: &Scenario) -> usize {
+    if s.cylinders.list.is_empty() {
+        s.cylinders.count.unwrap_or(0)
+    } else {
+        s.cylinders.list.len()
+    }
+}
+
+/// Human-readable bytes: `1.5 GB`.
+pub fn format_bytes(b: f64) -> String {
+    const UNITS: [&str; 6] = ["B", "kB", "MB", "GB", "TB", "PB"];
+    let mut v = b;
+    for unit in UNITS {
+        if v < 1000.0 {
+            return format!("{v:.1} {unit}");
+        }
+        v /= 1000.0;
+    }
+    format!("{b:.3e} B")
+}
+
+/// The limits this scenario exceeds, each naming its field. Only needs the typed scenario
+/// (nothing built); `validate` runs it first and stops there if it reports anything. Numbers
+/// that are not finite are left to the range checks.
+pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
+    let mut out = Vec::new();
+    let mut fail = |field: &str, message: String| out.push(Problem { field: field.into(), message });
+    let c = &s.cylinders;
+    if let Some(n) = c.count {
+        if n > MAX_CYLINDERS && c.list.is_empty() {
+            fail(
+                "cylinders.count",
+                format!("must be at most {MAX_CYLINDERS} (the limit of cylinders), got {n}"),
+            );
+        }
+    }
+    if c.list.len() > MAX_CYLINDERS {
+        fail(
+            "cylinders.list",
+            format!("has {} entries, more than {MAX_CYLINDERS} (the limit of cylinders)", c.list.len()),
+        );
+    }
+    let g = &s.gel;
+    if g.cohesion_cutoff.is_finite() && g.cohesion_cutoff > MAX_COHESION_CUTOFF {
+        fail(
+            "gel.cohesion_cutoff",
+            format!(
+                "must be at most {MAX_COHESION_CUTOFF} (bond lengths), got {}",
+                number(g.cohesion_cutoff)
+            ),
+        );
+    }
+    if s.run.solver_iterations > MAX_SOLVER_ITERATIONS {
+        fail(
+            "run.solver_iterations",
+            format!("must be at most {MAX_SOLVER_ITERATIONS}, got {}", s.run.solver_iterations),
+        );
+    }
+    let sizes = [g.width, g.depth, g.bond_length, g.stiffness];
+    if sizes.iter().all(|v| v.is_finite() && *v > 0.0) && g.width >= 4.0 * g.bond_length {
+        let beads = bead_count(s);
+        if beads.is_nan() || beads > MAX_BEADS as f64 {
+            // Blame the dimension that holds the more beads.
+            let a = spacing(s);
+            let field = if g.width / a >= g.depth / a { "gel.width" } else { "gel.depth" };
+            fail(
+                field,
+                format!(
+                    "the gel (width {}, depth {}, spacing {a:.4}) would have {beads:.3e} beads, more \
+                     than {MAX_BEADS} (the limit of beads)",
+                    number(g.width),
+                    number(g.depth)
+                ),
+            );
+        }
+    }
+    if !out.is_empty() {
+        return out;
+    }
+    if let Some(available) = available_memory() {
+        let need = memory_estimate(s);
+        if need > available as f64 {
+            let field = if s.gel.cohesion && cohesion_pairs_per_bead(s) > 20.0 {
+                "gel.cohesion_cutoff"
+            } else {
+                "gel.width"
+            };
+            out.push(Problem {
+                field: field.into(),
+                message: format!(
+                    "this scenario needs about {} of memory ({:.3e} beads, {} cylinders), more than the \
+                     {} this machine has available",
+                    format_bytes(need),
+                    bead_count(s),
+                    cylinder_count(s),
+                    format_bytes(available as f64)
+                ),
+            });
+        }
+    }
+    out
+}
+
+/// Problems with `name`: it becomes the folder `runs/<name>/`, so it must be one plain path
+/// component: 1 to `MAX_NAME_BYTES` characters from A-Z a-z 0-9 `_ - . + =`, not starting
+/// with `.` or `-` (no hidden folders, no `.`/`..`, nothing a shell reads as an option).
+pub fn name_problem(name: &str) -> Option<String> {
+    let allowed = |c: char| c.is_ascii_alphanumeric() || "_-.+=".contains(c);
+    if name.is_empty() {
+        Some("must not be empty (it names the run folder runs/<name>/)".into())
+    } else if name.len() > MAX_NAME_BYTES {
+        Some(format!("must be at most {MAX_NAME_BYTES} characters, got {}", name.len()))
+    } else if let Some(bad) = name.chars().find(|&c| !allowed(c)) {
+        Some(format!(
+            "{name:?} has the character {bad:?}: a name is one folder name of A-Z a-z 0-9 _ - . + = \
+             (no path separators)"
+        ))
+    } else if name.starts_with('.') || name.starts_with('-') {
+        Some(format!("{name:?} must not start with `.` or `-`"))
+    } else {
+        None
+    }
+}
