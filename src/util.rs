@@ -35,3 +35,13 @@ pub fn number(v: f64) -> String {
         format!("{v:e}")
     }
 }
+
+/// `v` with `digits` decimals where that is readable (1e-4 <= |v| < 1e9, or 0), else in
+/// scientific notation with `digits` decimals of the mantissa.
+pub fn decimals(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&v.abs()) {
+        format!("{v:.digits$}")
+    } else {
+        format!("{v:.digits$e}")
+    }
+}

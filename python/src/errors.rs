@@ -57,9 +57,9 @@ pub fn scenario_error(py: Python<'_>, e: &InputError) -> PyErr {
 /// `RunError(message, step, time)`: a run that started and could not go on.
 pub fn run_error(py: Python<'_>, e: &RunError) -> PyErr {
     let (step, time) = match e {
-        RunError::Unstable { step, time, .. } | RunError::LeftGel { step, time, .. } => {
-            (Some(*step), Some(*time))
-        }
+        RunError::Unstable { step, time, .. }
+        | RunError::LeftGel { step, time, .. }
+        | RunError::Unphysical { step, time, .. } => (Some(*step), Some(*time)),
         _ => (None, None),
     };
     match (e.to_string(), step, time).into_pyobject(py) {

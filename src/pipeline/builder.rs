@@ -42,9 +42,14 @@ pub enum BuildError {
     },
     /// dt is above the stability bound of the stiffest terms.
     #[error(
-        "dt = {dt} is above the leap-frog stability bound {bound:.4e} of this gel and its cylinders \
-         (2 / omega_max, omega_max^2 = {rate:.4e}, the sum of every force term's bound; K = {}, \
-         bead mass {}): use dt <= {:.3e}", crate::util::number(*.stiffness), crate::util::number(*.bead_mass), 0.9 * .bound
+        "dt = {dt} is above the leap-frog stability bound {} of this gel and its cylinders \
+         (2 / omega_max, omega_max^2 = {}, the sum of every force term's bound; K = {}, \
+         bead mass {}): use dt <= {}",
+        crate::util::decimals(*.bound, 5),
+        crate::util::decimals(*.rate, 1),
+        crate::util::number(*.stiffness),
+        crate::util::number(*.bead_mass),
+        crate::util::decimals(0.9 * .bound, 4)
     )]
     TimeStep {
         /// The time step asked for.

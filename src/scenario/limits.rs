@@ -247,3 +247,39 @@ pub fn name_problem(name: &str) -> Option<String> {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gel::lattice;
+
+    /// The count made without building is the built lattice's, for every lattice and wall
+    /// (the memory estimate and the bead limit rely on it), at widths that are not a whole
+    /// number of spacings.
+    #[test]
+    fn bead_count_is_the_built_lattices() {
+        for kind in [LatticeKind::Triangular, LatticeKind::Square] {
+            for walls in [Walls::Pinned, Walls::Roller, Walls::Free, Walls::Periodic] {
+                for (width, depth) in [(20.3, 7.7), (31.0, 12.0), (4.5, 2.0)] {
+                    let mut s = Scenario::default();
+                    (s.gel.lattice, s.gel.walls, s.gel.width, s.gel.depth) = (kind, walls, width, depth);
+                    let built = lattice::build(kind, spacing(&s), width, depth, walls);
+                    assert_eq!(
+                        bead_count(&s),
+                        built.pos.len() as f64,
+                        "{kind:?} {walls:?} {width} x {depth}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn names_are_one_plain_folder_name() {
+        assert_eq!(name_problem("pair_K-500.v2+x=1"), None);
+        for bad in ["", ".", "..", ".hidden", "-rf", "a/b", "/abs", "a\\b", "a b", "caf\u{e9}"] {
+            assert!(name_problem(bad).is_some(), "{bad:?} accepted");
+        }
+        assert!(name_problem(&"a".repeat(MAX_NAME_BYTES + 1)).is_some());
+    }
+}
