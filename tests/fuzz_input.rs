@@ -426,6 +426,8 @@ fn sizes_are_refused_before_allocation_with_the_field_named() {
         ("gel.width=1e308", "gel.width"),
         ("run.solver_iterations=4294967296", "run.solver_iterations"),
         ("gel.cohesion_cutoff=1e6", "gel.cohesion_cutoff"),
+        // Found by hand beyond the list: a run of 1e302 steps passed check.
+        ("run.dt=1e-300", "run.duration"),
     ] {
         let (e, heap, secs) = refused(&[set]);
         assert_eq!(field_of(&e), field, "{set}: {e}");

@@ -23,7 +23,7 @@ pub fn check(args: &ScenarioArgs) -> ExitCode {
                 "ok: {} beads, {} cylinders, dt = {} (stability bound {:.5})",
                 b.gel().map_or(0, |g| g.len()),
                 b.params().cylinders.len(),
-                s.run.dt,
+                cheerios::util::number(s.run.dt),
                 b.dt_bound().unwrap_or(f64::NAN)
             );
             ExitCode::SUCCESS

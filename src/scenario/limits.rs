@@ -32,6 +32,10 @@ pub const MAX_COHESION_CUTOFF: f64 = 10.0;
 /// Most Rapier solver iterations per step (`run.solver_iterations`; Rapier's default is 4).
 pub const MAX_SOLVER_ITERATIONS: usize = 1000;
 
+/// Most steps of a run, `run.duration / run.dt` (1e12: three years at 10,000 steps/s; a
+/// 1e5-time-unit study at dt = 0.01 is 1e7), so that `dt = 1e-300` is refused, not run for ever.
+pub const MAX_STEPS: f64 = 1e12;
+
 /// Most points of a sweep grid (`cheerios sweep --grid`).
 pub const MAX_SWEEP_POINTS: usize = 10_000;
 
@@ -180,6 +184,18 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
         fail(
             "run.solver_iterations",
             format!("must be at most {MAX_SOLVER_ITERATIONS}, got {}", s.run.solver_iterations),
+        );
+    }
+    let (dt, duration) = (s.run.dt, s.run.duration);
+    if dt.is_finite() && duration.is_finite() && dt > 0.0 && duration > 0.0 && duration / dt > MAX_STEPS {
+        fail(
+            "run.duration",
+            format!(
+                "run.duration / run.dt = {} / {} = {:.3e} steps, more than {MAX_STEPS:e} (the limit of steps)",
+                number(duration),
+                number(dt),
+                duration / dt
+            ),
         );
     }
     let sizes = [g.width, g.depth, g.bond_length, g.stiffness];
