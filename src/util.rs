@@ -90,3 +90,24 @@ impl Fnv64 {
         h.hex()
     }
 }
+
+/// A number for a message: plain where that is short, else in scientific notation (so that
+/// `1e308` is not printed with 309 digits).
+pub fn number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// `v` with `digits` decimals where that is readable (1e-4 <= |v| < 1e9, or 0), else in
+/// scientific notation with `digits` decimals of the mantissa.
+pub fn decimals(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&v.abs()) {
+        format!("{v:.digits$}")
+    } else {
+        format!("{v:.digits$e}")
+    }
+}

@@ -43,9 +43,14 @@ pub enum BuildError {
     },
     /// dt is above the stability bound of the stiffest terms.
     #[error(
-        "dt = {dt} is above the leap-frog stability bound {bound:.5} of this gel and its cylinders \
-         (2 / omega_max, omega_max^2 = {rate:.1}, the sum of every force term's bound; K = {stiffness}, \
-         bead mass {bead_mass}): use dt <= {:.4}", 0.9 * bound
+        "dt = {dt} is above the leap-frog stability bound {} of this gel and its cylinders \
+         (2 / omega_max, omega_max^2 = {}, the sum of every force term's bound; K = {}, \
+         bead mass {}): use dt <= {}",
+        crate::util::decimals(*.bound, 5),
+        crate::util::decimals(*.rate, 1),
+        crate::util::number(*.stiffness),
+        crate::util::number(*.bead_mass),
+        crate::util::decimals(0.9 * .bound, 4)
     )]
     TimeStep {
         /// The time step asked for.
@@ -64,7 +69,8 @@ pub enum BuildError {
     Lattice(String),
     /// The stability bound is not a finite positive number.
     #[error(
-        "the stability bound of this gel is {bound} (omega_max^2 = {rate}): the parameters are not physical"
+        "the stability bound is not finite: 2 / omega_max = {bound:e} (omega_max^2 = {rate:e}); the \
+         parameters are not physical"
     )]
     NoBound {
         /// The bound, 2 / omega_max.

@@ -11,10 +11,7 @@ pub struct Axis {
     pub values: Vec<String>,
 }
 
-/// At most this many points in one sweep (a typo such as 0:1000:0.001 would otherwise
-/// start a million runs). Defined here until `cheerios::scenario::limits` holds the
-/// project's limits; then this becomes a re-export of that constant.
-pub const MAX_SWEEP_POINTS: usize = 10_000;
+pub use crate::scenario::limits::MAX_SWEEP_POINTS;
 
 impl Axis {
     /// Parses `KEY=START:STOP:STEP` (inclusive) or `KEY=V1,V2,...`.

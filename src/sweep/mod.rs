@@ -49,15 +49,7 @@ impl SweepError {
     }
 }
 
-/// Runs at the same time are capped at this many per core (`available_parallelism`): more
-/// only queue for the cores, and thousands of threads exhaust the machine. Defined here until
-/// `cheerios::scenario::limits` holds the project's limits.
-pub const JOBS_PER_CORE: usize = 4;
-
-/// The largest `--jobs` accepted on this machine: `JOBS_PER_CORE` x its cores.
-pub fn max_jobs() -> usize {
-    JOBS_PER_CORE * std::thread::available_parallelism().map_or(1, |n| n.get())
-}
+pub use crate::scenario::limits::{max_jobs, JOBS_PER_CORE};
 
 /// Checks `--jobs`: at least 1, at most `max_jobs()`.
 pub fn check_jobs(jobs: usize) -> Result<(), String> {

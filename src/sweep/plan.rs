@@ -136,7 +136,8 @@ impl Plan {
         let mut scenario =
             Scenario::from_toml_str(source, &self.origin, self.origin_stem.as_deref(), &overrides)?;
         let name = folder_name(k, &self.axes, &values);
-        scenario.name = format!("{}/{name}", scenario.name);
+        // One folder name (no `/`: `scenario::limits::name_problem`).
+        scenario.name = format!("{}.{name}", scenario.name);
         Ok(Point { index: k, values, dir: out.join(name), scenario })
     }
 
