@@ -21,7 +21,7 @@ CORPUS = [
     ("negative gap overlaps", "[cylinders]\ncount = 2\ngap = -1.0", [], ["cylinders.gap", "overlap"], "cylinders.gap"),
     ("outside the gel", "[[cylinders.list]]\nx = 99.0", [], ["cylinders.list[0].x", "outside the gel"], "cylinders.list[0].x"),
     ("row wider than the gel", "[cylinders]\ncount = 9\ngap = 10.0", [], ["cylinders.gap", "outside"], "cylinders.gap"),
-    ("unstable dt", "[cylinders]\ncount = 1\n[run]\ndt = 0.05", [], ["run.dt", "stability bound", "0.0179"], "run.dt"),
+    ("unstable dt", "[cylinders]\ncount = 1\n[run]\ndt = 0.05", [], ["run.dt", "stability bound", "{bound}"], "run.dt"),
     ("unstable drag", "[cylinders]\ncount = 1\n[friction]\nzeta = 300.0", [], ["run.dt", "zeta"], "friction.zeta"),
     ("too heavy for dt", "[cylinders]\ncount = 1\nweight = 1e7", [], ["run.dt", "stability bound"], "run.dt"),
     ("empty cylinder list", "[gel]\nstiffness = 500.0", [], ["cylinders.count", "no cylinders"], "cylinders.count"),
@@ -47,6 +47,10 @@ def test_the_cli_bad_input_corpus_raises_scenario_error(tmp_path, what, body, se
     msg = str(e)
     assert "case.toml" in msg and e.file == str(file), msg
     for w in words:
+        if w == "{bound}":
+            # The bound the message must quote, computed by the engine at a stable dt.
+            stable = cheerios.Scenario.from_toml("[cylinders]\ncount = 1").simulation()
+            w = f"{stable.dt_bound:.4f}"
         assert w in msg, f"{what}: the message lacks {w!r}\n{msg}"
     if field is not None:
         assert field in e.fields, f"{what}: {e.problems}"

@@ -21,6 +21,23 @@ pub struct ScenarioArgs {
     /// Override a field, e.g. --set gel.stiffness=500 (repeatable)
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Threads of the gel kernel (default: every core); the output does not depend on it
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: Option<u16>,
+}
+
+impl ScenarioArgs {
+    /// The scenario's simulation, every build step done, on `--threads` kernel threads.
+    pub fn simulation(
+        &self,
+        s: &cheerios::scenario::Scenario,
+    ) -> Result<cheerios::pipeline::Simulation, cheerios::error::InputError> {
+        let mut builder = s.builder()?;
+        if let Some(t) = self.threads {
+            builder = builder.threads(t as usize);
+        }
+        builder.build().map_err(|e| s.build_error(e))
+    }
 }
 
 /// Where a command writes its run folder.

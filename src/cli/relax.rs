@@ -19,7 +19,7 @@ pub fn relax_command(
     max_steps: u64,
     quiet: bool,
 ) -> ExitCode {
-    let loaded = Scenario::load(&args.file, &args.set).and_then(|s| s.simulation().map(|sim| (s, sim)));
+    let loaded = Scenario::load(&args.file, &args.set).and_then(|s| args.simulation(&s).map(|sim| (s, sim)));
     let (s, mut sim) = match loaded {
         Ok(v) => v,
         Err(e) => {

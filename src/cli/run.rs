@@ -50,7 +50,7 @@ pub fn run_command(args: &ScenarioArgs, out: Option<PathBuf>, force: bool, quiet
 
 fn load(args: &ScenarioArgs) -> Result<(Scenario, Simulation), InputError> {
     let s = Scenario::load(&args.file, &args.set)?;
-    let sim = s.simulation()?;
+    let sim = args.simulation(&s)?;
     Ok((s, sim))
 }
 
