@@ -122,4 +122,74 @@ pub enum RunError {
     /// An observer stopped the run (the Python front: an exception in a callback, or Ctrl-C).
     #[error("stopped: {0}")]
     Stopped(String),
+    /// A file of the run folder could not be written whole (a full disk, a lost mount): it is
+    /// the file named, and it is incomplete or, for the files written atomically, absent.
+    #[error("cannot write {}: {message}; that file is incomplete", file.display())]
+    Write {
+        /// The file.
+        file: PathBuf,
+        /// The system's reason.
+        message: String,
+    },
+    /// A signal (SIGINT, SIGTERM) asked the run to stop: it finished its step and wrote a
+    /// checkpoint (`cheerios resume` continues it).
+    #[error(
+        "interrupted by {} at step {step} (t = {time}); checkpoint written to {}: continue with \
+         `cheerios resume {}`",
+        signal_name(*signal), checkpoint.display(), checkpoint.parent().unwrap_or(checkpoint).display()
+    )]
+    Interrupted {
+        /// The signal's number (2 SIGINT, 15 SIGTERM).
+        signal: i32,
+        /// The step reached.
+        step: u64,
+        /// Simulated time of that step.
+        time: f64,
+        /// The checkpoint written.
+        checkpoint: PathBuf,
+    },
+    /// A run folder cannot be resumed (no checkpoint, a damaged one, files shorter than it
+    /// records, a scenario changed since): nothing was run.
+    #[error("{}: cannot resume: {message}", path.display())]
+    Resume {
+        /// The file at fault.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// Exit status of bad input (the scenario, the command line, a run folder that cannot be resumed).
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit status of a run that started and failed.
+pub const EXIT_FAILED: u8 = 1;
+
+impl RunError {
+    /// The process exit status this error gives: 128 + the signal for an interrupted run (130
+    /// SIGINT, 143 SIGTERM, the shells' convention), 2 for a run folder that cannot be resumed,
+    /// 1 for a run that failed.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            RunError::Interrupted { signal, .. } => 128u8.saturating_add(*signal as u8),
+            RunError::Resume { .. } => EXIT_BAD_INPUT,
+            _ => EXIT_FAILED,
+        }
+    }
+}
+
+impl InputError {
+    /// The process exit status this error gives: always 2 (nothing was run).
+    pub fn exit_code(&self) -> u8 {
+        EXIT_BAD_INPUT
+    }
+}
+
+/// The usual name of a signal number.
+pub fn signal_name(signal: i32) -> String {
+    match signal {
+        2 => "SIGINT".into(),
+        15 => "SIGTERM".into(),
+        1 => "SIGHUP".into(),
+        n => format!("signal {n}"),
+    }
 }

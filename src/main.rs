@@ -1,4 +1,4 @@
-//! The `cheerios` command line: `run`, `sweep`, `check`, `analyze`, `render`, `relax`, `reproduce`.
+//! The `cheerios` command line: `run`, `resume`, `sweep`, `check`, `analyze`, `render`, `relax`, `reproduce`.
 
 mod cli;
 
@@ -27,6 +27,15 @@ enum Command {
         scenario: ScenarioArgs,
         #[command(flatten)]
         output: OutputArgs,
+        /// No progress bar and no summary
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Continue a run stopped by Ctrl-C, SIGTERM or a kill from its last checkpoint, into the
+    /// same folder (its files end as the uninterrupted run's)
+    Resume {
+        /// The run folder (it must hold checkpoint.bin)
+        run_dir: PathBuf,
         /// No progress bar and no summary
         #[arg(long, short)]
         quiet: bool,
@@ -121,6 +130,7 @@ fn main() -> ExitCode {
         Command::Render { run_dir, gif, max_frames, quiet } => {
             cli::render::render_command(&run_dir, gif, max_frames, quiet)
         }
+        Command::Resume { run_dir, quiet } => cli::resume::resume_command(&run_dir, quiet),
         Command::Sweep(args) => cli::sweep::sweep_command(&args),
     }
 }

@@ -127,10 +127,7 @@ pub fn py_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> Result<toml::Table, (
 }
 
 /// An (n, 2) float64 array of 2-vectors, copied.
-pub fn xy_array<'py>(
-    py: Python<'py>,
-    points: impl Iterator<Item = [f64; 2]>,
-) -> Bound<'py, PyArray2<f64>> {
+pub fn xy_array<'py>(py: Python<'py>, points: impl Iterator<Item = [f64; 2]>) -> Bound<'py, PyArray2<f64>> {
     let flat: Vec<f64> = points.flatten().collect();
     let n = flat.len() / 2;
     let a = Array2::from_shape_vec((n, 2), flat).expect("n rows of 2");

@@ -4,7 +4,9 @@ pub mod analyze;
 pub mod relax;
 pub mod render;
 pub mod reproduce;
+pub mod resume;
 pub mod run;
+pub mod signals;
 pub mod sweep;
 
 use std::path::PathBuf;

@@ -4,10 +4,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use super::{ScenarioArgs, BAD_INPUT, FAILED};
-use cheerios::output::RunFolder;
+use super::{ScenarioArgs, BAD_INPUT};
+use cheerios::output::{RunControl, RunFolder};
 use cheerios::scenario::default_run_dir;
-use cheerios::{InputError, RunReport, Scenario, Simulation};
+use cheerios::{InputError, RunError, RunReport, Scenario, Simulation};
 
 /// Validates and prints the resolved scenario; builds the lattice and checks the time step
 /// (the first two build steps), without relaxing the gel or running anything.
@@ -45,7 +45,8 @@ pub fn run_command(args: &ScenarioArgs, out: Option<PathBuf>, force: bool, quiet
             return ExitCode::from(BAD_INPUT);
         }
     };
-    run(&s, &mut sim, &folder, quiet)
+    let control = RunControl { stop: Some(super::signals::install()), threads: None };
+    run_in(&s, &mut sim, &folder, &control, false, quiet)
 }
 
 fn load(args: &ScenarioArgs) -> Result<(Scenario, Simulation), InputError> {
@@ -59,7 +60,16 @@ fn bad_input(e: &InputError) -> ExitCode {
     ExitCode::from(BAD_INPUT)
 }
 
-fn run(s: &Scenario, sim: &mut Simulation, folder: &RunFolder, quiet: bool) -> ExitCode {
+/// Runs `sim` into `folder` (a new run, or `resumed` from a checkpoint) and reports it; the
+/// exit status comes from the error's type (`RunError::exit_code`).
+pub fn run_in(
+    s: &Scenario,
+    sim: &mut Simulation,
+    folder: &RunFolder,
+    control: &RunControl,
+    resumed: bool,
+    quiet: bool,
+) -> ExitCode {
     let bar = progress_bar(s, quiet);
     let started = std::time::Instant::now();
     let mut progress = |sim: &Simulation| {
@@ -67,7 +77,11 @@ fn run(s: &Scenario, sim: &mut Simulation, folder: &RunFolder, quiet: bool) -> E
         bar.set_position((sim.time() * 100.0).round() as u64);
         bar.set_message(format!("t = {:.1}  {:.0} steps/s", sim.time(), sim.step_count() as f64 / wall));
     };
-    let result = folder.execute(s, sim, &mut progress);
+    let result = if resumed {
+        folder.continue_run(s, sim, control, &mut [], &mut progress)
+    } else {
+        folder.execute_controlled(s, sim, control, &mut [], &mut progress)
+    };
     bar.finish_and_clear();
     match result {
         Ok(report) => {
@@ -76,12 +90,23 @@ fn run(s: &Scenario, sim: &mut Simulation, folder: &RunFolder, quiet: bool) -> E
             }
             ExitCode::SUCCESS
         }
+        Err(e @ RunError::Interrupted { .. }) => {
+            eprintln!("{e}");
+            ExitCode::from(e.exit_code())
+        }
+        Err(e @ RunError::Write { .. }) => {
+            eprintln!(
+                "error: run failed: {e}\n(the other files of {} are whole up to their last interval)",
+                folder.dir.display()
+            );
+            ExitCode::from(e.exit_code())
+        }
         Err(e) => {
             eprintln!(
                 "error: run failed: {e}\n(output up to the last interval is in {})",
                 folder.dir.display()
             );
-            ExitCode::from(FAILED)
+            ExitCode::from(e.exit_code())
         }
     }
 }

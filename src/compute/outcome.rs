@@ -8,10 +8,10 @@
 //!   `running` (nothing ever stops exactly); the run reports when each open pair is predicted
 //!   to touch instead (`compute::prediction`).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The outcome of a run (see the module doc).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// Neither complete nor arrested (yet).
@@ -50,8 +50,9 @@ pub struct OutcomeInput {
     pub released: bool,
 }
 
-/// The outcome over a run: decided step by step, with the time it was first reached.
-#[derive(Debug, Clone)]
+/// The outcome over a run: decided step by step, with the time it was first reached (a
+/// checkpoint holds it whole).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OutcomeTracker {
     /// The gel and the cylinders are at rest when nothing moves faster than this.
     pub rest_speed: f64,

@@ -15,10 +15,10 @@
 //! is the Fig. 2D law exactly: `(exp(l/Lc) - exp(l_c/Lc)) / slope`. It is a two-body estimate
 //! from the current gap: the other neighbours' dents and the current velocities are left out.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The lone cylinder's profile as the law needs it.
-#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
 pub struct LoneLaw {
     /// Dent amplitude A of the fit `xi = -A exp(-d/Lc)`, divided by the lone cylinder's weight.
     pub amplitude_per_weight: f64,
@@ -34,7 +34,7 @@ impl LoneLaw {
 }
 
 /// One neighbouring pair not in contact.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ContactPrediction {
     /// Cylinder ids, left then right (across the seam for the last pair of a periodic gel).
     pub pair: [usize; 2],

@@ -2,12 +2,13 @@
 
 use std::fs::File;
 use std::io::BufWriter;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::{WriterContext, WriterParams};
 use crate::error::RunError;
+use crate::output::format::CylinderRow;
 use crate::pipeline::{Observation, Observer, Simulation};
 use crate::plugin::PluginParams;
 
@@ -28,40 +29,32 @@ impl WriterParams for CylinderRows {
     }
 
     fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
-        Ok(Box::new(CylindersCsv::create(&ctx.dir.join(Self::FILE))?))
+        let path = ctx.dir.join(Self::FILE);
+        Ok(Box::new(if ctx.append { CylindersCsv::append(&path)? } else { CylindersCsv::create(&path)? }))
     }
 }
 
 /// The writer of `cylinders.csv`.
 pub struct CylindersCsv {
     out: csv::Writer<BufWriter<File>>,
+    path: PathBuf,
 }
 
 impl CylindersCsv {
     /// The columns, in order (README, "Output reference").
-    pub const HEADER: [&'static str; 14] = [
-        "t",
-        "id",
-        "x",
-        "y",
-        "angle",
-        "vx",
-        "vy",
-        "omega",
-        "fx_gel",
-        "fy_gel",
-        "fx_friction",
-        "fy_friction",
-        "cluster",
-        "slip_ratio",
-    ];
+    pub const HEADER: [&'static str; 14] = CylinderRow::HEADER;
 
     /// A new file with its header.
     pub fn create(path: &Path) -> Result<Self, RunError> {
-        let mut out = csv::Writer::from_writer(super::create(path)?);
-        out.write_record(Self::HEADER)?;
-        out.flush()?;
-        Ok(Self { out })
+        let mut out = csv::Writer::from_writer(super::create(path, false)?);
+        out.write_record(Self::HEADER).map_err(super::write_error(path))?;
+        out.flush().map_err(|e| RunError::Write { file: path.to_path_buf(), message: e.to_string() })?;
+        Ok(Self { out, path: path.to_path_buf() })
+    }
+
+    /// The existing file (resuming: truncated to a checkpoint), written on at its end.
+    pub fn append(path: &Path) -> Result<Self, RunError> {
+        Ok(Self { out: csv::Writer::from_writer(super::create(path, true)?), path: path.to_path_buf() })
     }
 }
 
@@ -70,39 +63,30 @@ impl Observer for CylindersCsv {
         if !obs.is_output {
             return Ok(());
         }
+        let named = super::write_error(&self.path);
         for (i, s) in obs.states.iter().enumerate() {
             let f = obs.gel_force[i];
             let fr = sim.friction_forces()[i];
-            self.out.write_record(&[
-                fmt(obs.time),
-                i.to_string(),
-                fmt(s.pos.x),
-                fmt(s.pos.y),
-                fmt(s.angle),
-                fmt(s.vel.x),
-                fmt(s.vel.y),
-                fmt(s.omega),
-                fmt(f.x),
-                fmt(f.y),
-                fmt(fr.x),
-                fmt(fr.y),
-                obs.clusters[i].to_string(),
-                // (v_x + omega r_c) / v_x: 0 rolling, 1 sliding; empty at rest or off the gel.
-                sim.slip_ratio(i).map(fmt).unwrap_or_default(),
-            ])?;
+            let row = CylinderRow {
+                t: obs.time,
+                id: i,
+                x: s.pos.x,
+                y: s.pos.y,
+                angle: s.angle,
+                vx: s.vel.x,
+                vy: s.vel.y,
+                omega: s.omega,
+                fx_gel: f.x,
+                fy_gel: f.y,
+                fx_friction: fr.x,
+                fy_friction: fr.y,
+                cluster: obs.clusters[i],
+                slip_ratio: sim.slip_ratio(i),
+            };
+            self.out.write_record(row.record()).map_err(&named)?;
         }
-        self.out.flush()?;
+        // Whole rows of the interval reach the file together (a crash leaves whole intervals).
+        self.out.flush().map_err(|e| RunError::Write { file: self.path.clone(), message: e.to_string() })?;
         Ok(())
-    }
-}
-
-/// Shortest text that reads back as the same f64 (Rust's formatting round-trips); exponent
-/// notation for very small or large magnitudes keeps the columns short.
-pub(crate) fn fmt(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 || (1e-4..1e15).contains(&a) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
     }
 }

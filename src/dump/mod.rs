@@ -6,6 +6,7 @@
 //! (a struct whose fields are its keys of `[output]`, with their defaults: `WriterParams`), its
 //! constructor and the `Observer` that writes; the line in `writers!` below names it.
 
+pub use checkpoint::Checkpointer;
 pub use cylinders_csv::CylindersCsv;
 pub use surface_csv::SurfaceCsv;
 pub use xyz::ExtendedXyz;
@@ -18,10 +19,21 @@ use crate::error::RunError;
 use crate::pipeline::Observer;
 use crate::plugin::{read_params, union, KeyRegistry, KeyTable, PluginParams};
 
-/// Creates a new file; refuses to replace one (run folders are never silently overwritten).
-pub(crate) fn create(path: &Path) -> Result<BufWriter<File>, RunError> {
-    let file = std::fs::OpenOptions::new().write(true).create_new(true).open(path)?;
+/// Creates a new file, refusing to replace one (run folders are never silently overwritten);
+/// or, resuming (`append`), opens the existing one to write on at its end. Errors name the file.
+pub(crate) fn create(path: &Path, append: bool) -> Result<BufWriter<File>, RunError> {
+    let file = if append {
+        std::fs::OpenOptions::new().append(true).open(path)
+    } else {
+        std::fs::OpenOptions::new().write(true).create_new(true).open(path)
+    };
+    let file = file.map_err(|e| RunError::Write { file: path.to_path_buf(), message: e.to_string() })?;
     Ok(BufWriter::new(file))
+}
+
+/// A write error of the file at `path`, named (`RunError::Write`).
+pub(crate) fn write_error(path: &Path) -> impl Fn(csv::Error) -> RunError + '_ {
+    move |e| RunError::Write { file: path.to_path_buf(), message: e.to_string() }
 }
 
 /// What a writer is made with.
@@ -31,6 +43,11 @@ pub struct WriterContext<'a> {
     /// The simulation box for formats that record one: the gel's width (or period), and its
     /// depth plus room for the cylinders above it.
     pub cell: [f64; 2],
+    /// Resuming from a checkpoint: write on at the end of the existing files (truncated to the
+    /// checkpoint), without headers.
+    pub append: bool,
+    /// The stop flag the checkpointer watches (a signal, the Python front).
+    pub stop: Option<crate::output::checkpoint::StopFlag>,
 }
 
 /// A writer's settings, defined in the writer's own file.
@@ -162,6 +179,7 @@ writers! {
     cylinders_csv::CylinderRows,
     surface_csv::SurfaceRows,
     xyz::Frames,
+    checkpoint::Checkpoints,
 }
 
 /// The `[output]` table.

@@ -2,14 +2,14 @@
 
 use std::fs::File;
 use std::io::BufWriter;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::cylinders_csv::fmt;
 use super::{WriterContext, WriterParams};
 use crate::compute::surface_profile;
 use crate::error::RunError;
+use crate::output::format::SurfaceRow;
 use crate::pipeline::{Observation, Observer, Simulation};
 use crate::plugin::PluginParams;
 
@@ -30,22 +30,29 @@ impl WriterParams for SurfaceRows {
     }
 
     fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
-        Ok(Box::new(SurfaceCsv::create(&ctx.dir.join(Self::FILE))?))
+        let path = ctx.dir.join(Self::FILE);
+        Ok(Box::new(if ctx.append { SurfaceCsv::append(&path)? } else { SurfaceCsv::create(&path)? }))
     }
 }
 
 /// The writer of `surface.csv`.
 pub struct SurfaceCsv {
     out: csv::Writer<BufWriter<File>>,
+    path: PathBuf,
 }
 
 impl SurfaceCsv {
     /// A new file with its header.
     pub fn create(path: &Path) -> Result<Self, RunError> {
-        let mut out = csv::Writer::from_writer(super::create(path)?);
-        out.write_record(["t", "x", "y", "xi"])?;
-        out.flush()?;
-        Ok(Self { out })
+        let mut out = csv::Writer::from_writer(super::create(path, false)?);
+        out.write_record(SurfaceRow::HEADER).map_err(super::write_error(path))?;
+        out.flush().map_err(|e| RunError::Write { file: path.to_path_buf(), message: e.to_string() })?;
+        Ok(Self { out, path: path.to_path_buf() })
+    }
+
+    /// The existing file (resuming: truncated to a checkpoint), written on at its end.
+    pub fn append(path: &Path) -> Result<Self, RunError> {
+        Ok(Self { out: csv::Writer::from_writer(super::create(path, true)?), path: path.to_path_buf() })
     }
 }
 
@@ -54,11 +61,13 @@ impl Observer for SurfaceCsv {
         if !obs.is_output {
             return Ok(());
         }
-        let t = fmt(obs.time);
+        let named = super::write_error(&self.path);
         for p in surface_profile(sim.gel()) {
-            self.out.write_record([t.as_str(), &fmt(p.x), &fmt(p.y), &fmt(p.xi)])?;
+            let row = SurfaceRow { t: obs.time, x: p.x, y: p.y, xi: p.xi };
+            self.out.write_record(row.record()).map_err(&named)?;
         }
-        self.out.flush()?;
+        // Whole rows of the interval reach the file together (a crash leaves whole intervals).
+        self.out.flush().map_err(|e| RunError::Write { file: self.path.clone(), message: e.to_string() })?;
         Ok(())
     }
 }

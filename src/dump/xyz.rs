@@ -4,12 +4,13 @@
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::{WriterContext, WriterParams};
 use crate::error::RunError;
+use crate::output::format::FrameHeader;
 use crate::pipeline::{Observation, Observer, Simulation};
 use crate::plugin::PluginParams;
 
@@ -52,7 +53,8 @@ impl WriterParams for Frames {
     }
 
     fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
-        Ok(Box::new(ExtendedXyz::create(&ctx.dir.join(Self::FILE), ctx.cell)?))
+        let path = ctx.dir.join(Self::FILE);
+        Ok(Box::new(ExtendedXyz { out: super::create(&path, ctx.append)?, cell: ctx.cell, path }))
     }
 }
 
@@ -62,12 +64,13 @@ pub struct ExtendedXyz {
     /// The box written in each frame's `Lattice`: the gel's width (or period) and its depth
     /// plus room for the cylinders above it.
     cell: [f64; 2],
+    path: PathBuf,
 }
 
 impl ExtendedXyz {
     /// A new file at `path` with the given box.
     pub fn create(path: &Path, cell: [f64; 2]) -> Result<Self, RunError> {
-        Ok(Self { out: super::create(path)?, cell })
+        Ok(Self { out: super::create(path, false)?, cell, path: path.to_path_buf() })
     }
 }
 
@@ -76,26 +79,25 @@ impl Observer for ExtendedXyz {
         if !obs.is_frame {
             return Ok(());
         }
+        self.write_frame(sim, obs).map_err(|e| RunError::Write { file: self.path.clone(), message: e.to_string() })
+    }
+}
+
+impl ExtendedXyz {
+    fn write_frame(&mut self, sim: &Simulation, obs: &Observation) -> std::io::Result<()> {
         let gel = sim.gel();
         let n = gel.len() + obs.states.len();
         let bead_radius = 0.5 * gel.lattice().spacing;
-        let pbc = if gel.period().is_some() { "T F F" } else { "F F F" };
-        let [w, h] = self.cell;
+        let header = FrameHeader { cell: self.cell, time: obs.time, step: obs.step, periodic: gel.period().is_some() };
         let o = &mut self.out;
         writeln!(o, "{n}")?;
-        writeln!(
-            o,
-            "Lattice=\"{w} 0 0 0 {h} 0 0 0 1\" Properties=species:S:1:pos:R:3:radius:R:1:dy:R:1:sigma:R:1 \
-             Time={} step={} pbc=\"{pbc}\"",
-            obs.time, obs.step
-        )?;
+        writeln!(o, "{}", header.line())?;
         for (p, r) in gel.positions().zip(gel.reference_positions()) {
             writeln!(o, "B {} {} 0 {bead_radius} {} 0", p.x, p.y, p.y - r.y)?;
         }
         for (s, c) in obs.states.iter().zip(sim.cylinders()) {
             writeln!(o, "C {} {} 0 {} 0 {}", s.pos.x, s.pos.y, c.radius, c.sigma)?;
         }
-        o.flush()?;
-        Ok(())
+        o.flush()
     }
 }

@@ -5,7 +5,7 @@
 pub mod friction;
 mod rigid;
 
-pub use rigid::{Cylinder, CylinderState, RigidSetup, RigidWorld};
+pub use rigid::{Cylinder, CylinderState, RigidSetup, RigidSnapshot, RigidWorld};
 
 use rapier2d_f64::math::Vector;
 

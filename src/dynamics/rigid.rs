@@ -80,6 +80,27 @@ pub struct RigidWorld {
     pub(crate) cylinders: Vec<Cylinder>,
 }
 
+/// Everything of the Rapier world that changes as it steps (checkpoints): Rapier's own sets
+/// (bodies, colliders, joints, islands, broad and narrow phase with the contacts' warm-start
+/// impulses, integration parameters), serialised by Rapier's `serde-serialize`, and our
+/// per-step records. `PhysicsPipeline` and `CCDSolver` are workspace only and made anew.
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+pub struct RigidSnapshot {
+    params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    held_x: bool,
+    user_force: Vec<Vector>,
+    before: Vec<Vector>,
+    contact_force: Vec<Vector>,
+}
+
 /// How the world is built.
 pub struct RigidSetup<'a> {
     /// The cylinders, in id order.
@@ -174,6 +195,55 @@ impl RigidWorld {
             no_rotation: !rotation,
             cylinders,
         }
+    }
+
+    /// The world's changing state, copied (see `RigidSnapshot`).
+    pub fn snapshot(&self) -> RigidSnapshot {
+        RigidSnapshot {
+            params: self.params,
+            islands: self.islands.clone(),
+            broad_phase: self.broad_phase.clone(),
+            narrow_phase: self.narrow_phase.clone(),
+            bodies: self.bodies.clone(),
+            colliders: self.colliders.clone(),
+            impulse_joints: self.impulse_joints.clone(),
+            multibody_joints: self.multibody_joints.clone(),
+            soft_bodies: self.soft_bodies.clone(),
+            held_x: self.held_x,
+            user_force: self.user_force.clone(),
+            before: self.before.clone(),
+            contact_force: self.contact_force.clone(),
+        }
+    }
+
+    /// Replaces the world's changing state by `s` (a snapshot of a world built from the same
+    /// parameters: the cylinders' handles stay valid); fresh workspaces for the pipeline.
+    pub fn restore(&mut self, s: RigidSnapshot) -> Result<(), String> {
+        let n = self.cylinders.len();
+        if s.contact_force.len() != n || s.bodies.len() != self.bodies.len() {
+            return Err(format!(
+                "the checkpoint holds {} cylinders ({} Rapier bodies), the scenario {n} ({})",
+                s.contact_force.len(),
+                s.bodies.len(),
+                self.bodies.len()
+            ));
+        }
+        self.params = s.params;
+        self.islands = s.islands;
+        self.broad_phase = s.broad_phase;
+        self.narrow_phase = s.narrow_phase;
+        self.bodies = s.bodies;
+        self.colliders = s.colliders;
+        self.impulse_joints = s.impulse_joints;
+        self.multibody_joints = s.multibody_joints;
+        self.soft_bodies = s.soft_bodies;
+        self.held_x = s.held_x;
+        self.user_force = s.user_force;
+        self.before = s.before;
+        self.contact_force = s.contact_force;
+        self.ccd = CCDSolver::new();
+        self.pipeline = PhysicsPipeline::new();
+        Ok(())
     }
 
     /// The cylinders' static properties, in id order.

@@ -2,12 +2,12 @@
 //! topology.
 
 use rapier2d_f64::math::Vector;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::{LatticeKind, Walls};
 
 /// What the builder made, echoed into `summary.json` so a run's geometry is on record.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LatticeInfo {
     /// Triangular or square.
     pub kind: LatticeKind,

@@ -122,6 +122,62 @@ pub struct BeadStore {
     period: Option<f64>,
 }
 
+/// The arrays of a store that change as the gel moves (checkpoints), every slot with its
+/// padding and ghosts copied as is, so a restored store is the same bits: positions,
+/// velocities, the force accumulator (zero between steps) and the unloaded reference. The
+/// mobility factors and the layout come from the lattice and are rebuilt from the scenario.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BeadArrays {
+    /// Beads in the store (a check against the rebuilt lattice).
+    pub beads: usize,
+    /// x, y, vx, vy, fx, fy, rx, ry, each over every slot.
+    pub arrays: Vec<Vec<f64>>,
+}
+
+impl BeadStore {
+    fn moving(&self) -> [&Aligned; 8] {
+        [&self.x, &self.y, &self.vx, &self.vy, &self.fx, &self.fy, &self.rx, &self.ry]
+    }
+
+    /// The arrays that change (see `BeadArrays`), copied.
+    pub fn arrays(&self) -> BeadArrays {
+        BeadArrays {
+            beads: self.beads,
+            arrays: self.moving().iter().map(|a| a.as_slice().to_vec()).collect(),
+        }
+    }
+
+    /// Replaces the arrays that change by `saved` (from a store of the same lattice).
+    pub fn restore_arrays(&mut self, saved: &BeadArrays) -> Result<(), String> {
+        let slots = self.x.as_slice().len();
+        if saved.beads != self.beads
+            || saved.arrays.len() != 8
+            || saved.arrays.iter().any(|a| a.len() != slots)
+        {
+            return Err(format!(
+                "the checkpoint holds {} beads in {} slots, the scenario's gel {} beads in {slots}",
+                saved.beads,
+                saved.arrays.first().map_or(0, Vec::len),
+                self.beads
+            ));
+        }
+        let targets = [
+            &mut self.x,
+            &mut self.y,
+            &mut self.vx,
+            &mut self.vy,
+            &mut self.fx,
+            &mut self.fy,
+            &mut self.rx,
+            &mut self.ry,
+        ];
+        for (t, a) in targets.into_iter().zip(&saved.arrays) {
+            t.as_mut_slice().copy_from_slice(a);
+        }
+        Ok(())
+    }
+}
+
 impl BeadStore {
     /// The lattice's beads at rest, its positions as the reference, its wall mask as mobility.
     pub fn from_lattice(l: &Lattice) -> Self {

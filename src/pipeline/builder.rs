@@ -3,7 +3,7 @@
 //! gel, place the cylinders. A step called before the one it needs runs that one first.
 
 use rapier2d_f64::math::Vector;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::params::SimulationParams;
 use super::Simulation;
@@ -16,7 +16,7 @@ use crate::gel::Gel;
 use crate::integrate::time_step_bound;
 
 /// What the gel-only relaxation before loading did.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Relaxation {
     /// Leap-frog steps taken (0 for a stress-free lattice).
     pub steps: u64,
@@ -251,9 +251,18 @@ impl SimulationBuilder {
             gel_speed: f64::INFINITY,
             track_energy: false,
             gel_span: gel.span(),
+            run_origin: None,
             gel,
             rigid,
         })
+    }
+
+    /// Takes the gel-only relaxation as already done (`relaxation` its record): resuming from
+    /// a checkpoint, whose beads (and unloaded reference) replace the lattice's afterwards,
+    /// skips step 3 instead of repeating it.
+    pub fn relaxed_before(mut self, relaxation: Relaxation) -> Self {
+        self.relaxation = Some(relaxation);
+        self
     }
 
     /// All four steps.

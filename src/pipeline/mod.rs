@@ -19,15 +19,18 @@
 //!
 //! - `params`: the engine's parameters (what a simulation is built from, and a run plan);
 //! - `builder`: `SimulationBuilder`, the simulation made in explicit steps;
-//! - `run`: the run loop, observers and the run report.
+//! - `run`: the run loop, observers and the run report;
+//! - `snapshot`: the engine's whole changing state, for checkpoints and bitwise resume.
 
 mod builder;
 pub mod params;
 mod run;
+mod snapshot;
 
 pub use builder::{BuildError, Relaxation, SimulationBuilder};
 pub use params::{RunPlan, SimulationParams};
 pub use run::{Observation, Observer, RunReport, StopReason};
+pub use snapshot::EngineState;
 
 use rapier2d_f64::math::Vector;
 
@@ -77,6 +80,9 @@ pub struct Simulation {
     track_energy: bool,
     /// x range of the beads: a cylinder centre outside it has left the gel.
     gel_span: (f64, f64),
+    /// The step the current `run` started from (None outside `run`); a checkpoint taken
+    /// inside a run keeps it, so the resumed run ends at the same step and counts the same.
+    run_origin: Option<u64>,
 }
 
 impl Simulation {

@@ -1,7 +1,7 @@
 //! Running a simulation to its end: output intervals, observers, stop conditions, the report.
 
 use rapier2d_f64::math::Vector;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 use super::params::{RunPlan, StopWhen};
@@ -51,7 +51,7 @@ pub trait Observer {
 }
 
 /// Why a run stopped (`stopped_because` in summary.json).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StopReason {
     /// It ran for its whole duration.
@@ -63,7 +63,7 @@ pub enum StopReason {
 }
 
 /// What a finished run reports (summary.json holds it).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunReport {
     /// The outcome at the end: complete, arrested or running.
     pub outcome: Outcome,
@@ -110,8 +110,21 @@ impl Simulation {
         observers: &mut [&mut dyn Observer],
         progress: &mut dyn FnMut(&Simulation),
     ) -> Result<RunReport, RunError> {
+        // A simulation restored from a checkpoint taken inside a run continues that run.
+        let first_step = *self.run_origin.get_or_insert(self.step);
+        let result = self.run_from(first_step, plan, observers, progress);
+        self.run_origin = None;
+        result
+    }
+
+    fn run_from(
+        &mut self,
+        first_step: u64,
+        plan: &RunPlan,
+        observers: &mut [&mut dyn Observer],
+        progress: &mut dyn FnMut(&Simulation),
+    ) -> Result<RunReport, RunError> {
         let started = Instant::now();
-        let first_step = self.step;
         let every = |interval: f64| ((interval / self.dt).round() as u64).max(1);
         let output_every = every(plan.output_interval);
         let frame_every = every(plan.frame_interval.unwrap_or(plan.output_interval));

@@ -19,7 +19,7 @@ pub fn write_relaxed(
     relax: &RelaxReport,
 ) -> Result<(), RunError> {
     folder.write_scenario(scenario)?;
-    let mut dumps = folder.dumps(scenario, sim)?;
+    let mut dumps = folder.dumps(scenario, sim, false, None)?;
     let states: Vec<_> = (0..sim.cylinder_count()).map(|i| sim.cylinder_state(i)).collect();
     let clusters = sim.clusters();
     let pos: Vec<_> = states.iter().map(|s| s.pos).collect();

@@ -124,6 +124,25 @@ pub trait FrictionModel: Send {
     fn exerts_torque(&self) -> bool {
         false
     }
+    /// The state the model carries from step to step, as numbers a checkpoint stores (none for
+    /// every model so far: each one's output depends on this step's input alone). A model that
+    /// keeps state must return it here and take it back in `restore_state`, or a resumed run
+    /// would differ from an uninterrupted one.
+    fn state(&self) -> Vec<f64> {
+        Vec::new()
+    }
+    /// Takes back what `state` returned (from a checkpoint); `Err` says why it does not fit.
+    fn restore_state(&mut self, state: &[f64]) -> Result<(), String> {
+        if state.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "the {} friction model keeps no state, the checkpoint holds {} numbers",
+                self.name(),
+                state.len()
+            ))
+        }
+    }
 }
 
 /// The parameters of one model, defined in the model's own file with their defaults, their

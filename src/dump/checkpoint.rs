@@ -1,0 +1,118 @@
+//! `checkpoint.bin`: the run's whole state between two steps (`output::checkpoint`), written
+//! every `checkpoint_interval` of simulated time (off by default), every
+//! `checkpoint_wall_seconds` of wall-clock time (300 by default, so a long run never loses
+//! more than a few minutes), and when a signal stops the run. It is removed when the run
+//! finishes (a finished run has nothing to resume) and kept when it fails or is interrupted.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use super::{WriterContext, WriterParams};
+use crate::error::RunError;
+use crate::output::checkpoint::{write_checkpoint, StopFlag};
+use crate::pipeline::{Observation, Observer, RunReport, Simulation};
+use crate::plugin::PluginParams;
+
+/// The checkpoint settings (keys of `[output]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Checkpoints {
+    /// Simulated time between checkpoints; none by default (the wall-clock interval still
+    /// applies).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub checkpoint_interval: Option<f64>,
+    /// Wall-clock seconds between checkpoints; 0 turns them off (a signal still writes one).
+    pub checkpoint_wall_seconds: f64,
+}
+
+impl Default for Checkpoints {
+    fn default() -> Self {
+        Self { checkpoint_interval: None, checkpoint_wall_seconds: 300.0 }
+    }
+}
+
+impl PluginParams for Checkpoints {
+    const KEYS: &'static [&'static str] = &["checkpoint_interval", "checkpoint_wall_seconds"];
+}
+
+impl WriterParams for Checkpoints {
+    const FILE: &'static str = "checkpoint.bin";
+
+    fn enabled(&self) -> bool {
+        true
+    }
+
+    fn check(&self, dt: f64, out: &mut Vec<(&'static str, String)>) {
+        if let Some(v) = self.checkpoint_interval {
+            if !(v.is_finite() && v >= dt) {
+                out.push(("checkpoint_interval", format!("must be >= {dt} (at least one step), got {v}")));
+            }
+        }
+        let w = self.checkpoint_wall_seconds;
+        if !(w.is_finite() && w >= 0.0) {
+            out.push(("checkpoint_wall_seconds", format!("must be a number of seconds >= 0 (0: off), got {w}")));
+        }
+    }
+
+    fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
+        let scenario_path = ctx.dir.join("scenario.toml");
+        let scenario_toml = std::fs::read_to_string(&scenario_path)
+            .map_err(|e| RunError::Write { file: scenario_path, message: e.to_string() })?;
+        Ok(Box::new(Checkpointer {
+            dir: ctx.dir.to_path_buf(),
+            interval: self.checkpoint_interval,
+            wall: (self.checkpoint_wall_seconds > 0.0).then(|| Duration::from_secs_f64(self.checkpoint_wall_seconds)),
+            last: Instant::now(),
+            stop: ctx.stop.clone(),
+            scenario_toml,
+        }))
+    }
+}
+
+/// The writer of `checkpoint.bin`: an observer that acts between steps (`after_step`).
+pub struct Checkpointer {
+    dir: PathBuf,
+    interval: Option<f64>,
+    wall: Option<Duration>,
+    last: Instant,
+    stop: Option<StopFlag>,
+    scenario_toml: String,
+}
+
+impl Observer for Checkpointer {
+    fn observe(&mut self, _sim: &Simulation, _obs: &Observation) -> Result<(), RunError> {
+        Ok(())
+    }
+
+    fn after_step(&mut self, sim: &Simulation) -> Result<(), RunError> {
+        let signal = self.stop.as_ref().and_then(StopFlag::requested);
+        let every = |interval: f64| ((interval / sim.dt()).round() as u64).max(1);
+        let due = signal.is_some()
+            || self.interval.is_some_and(|i| sim.step_count() % every(i) == 0)
+            || self.wall.is_some_and(|w| self.last.elapsed() >= w);
+        if due {
+            write_checkpoint(&self.dir, sim, &self.scenario_toml)?;
+            self.last = Instant::now();
+        }
+        match signal {
+            Some(signal) => Err(RunError::Interrupted {
+                signal,
+                step: sim.step_count(),
+                time: sim.time(),
+                checkpoint: self.dir.join(Checkpoints::FILE),
+            }),
+            None => Ok(()),
+        }
+    }
+
+    fn finish(&mut self, _sim: &Simulation, _report: &RunReport) -> Result<(), RunError> {
+        match std::fs::remove_file(self.dir.join(Checkpoints::FILE)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(RunError::Write { file: self.dir.join(Checkpoints::FILE), message: e.to_string() })
+            }
+            _ => Ok(()),
+        }
+    }
+}

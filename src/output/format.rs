@@ -1,0 +1,320 @@
+//! The formats of a run folder's files, as serde types: the one definition that the writers
+//! (`dump`, `output`) and the readers (`analysis`, `lone`, `sweep`, `resume`) share.
+//!
+//! | file | type | written by | read by |
+//! |---|---|---|---|
+//! | `cylinders.csv` | `CylinderRow`, one per cylinder per output interval | `dump::CylindersCsv` | `analysis::run_data` |
+//! | `surface.csv` | `SurfaceRow`, one per top-row bead per output interval | `dump::SurfaceCsv` | `analysis::run_data` |
+//! | `summary.json` | `Summary` (the `RunReport` flattened into it) | `RunFolder` | `analysis`, `sweep` |
+//! | `frames.xyz` | `FrameHeader`, the comment line of each frame | `dump::ExtendedXyz` | `analysis::frames` |
+//! | `checkpoint.bin` | `Checkpoint` (binary, `output::checkpoint`) | `dump::Checkpointer` | `cheerios resume` |
+//!
+//! CSV numbers are written by `number` (the shortest text that reads back as the same f64), so
+//! a row read back is the row written, bit for bit (the round-trip tests below).
+
+use serde::{Deserialize, Serialize};
+
+use crate::gel::LatticeInfo;
+use crate::pipeline::{EngineState, Relaxation, RunReport};
+
+/// Shortest text that reads back as the same f64 (Rust's formatting round-trips); exponent
+/// notation for very small or large magnitudes keeps the columns short.
+pub fn number(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e15).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// One row of `cylinders.csv`: one cylinder at one output time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CylinderRow {
+    /// Output time.
+    pub t: f64,
+    /// Cylinder id.
+    pub id: usize,
+    /// Centre x.
+    pub x: f64,
+    /// Centre y.
+    pub y: f64,
+    /// Rotation angle.
+    pub angle: f64,
+    /// Velocity of the centre, x.
+    pub vx: f64,
+    /// Velocity of the centre, y.
+    pub vy: f64,
+    /// Angular velocity.
+    pub omega: f64,
+    /// The gel's total force on the cylinder, x.
+    pub fx_gel: f64,
+    /// The gel's total force on the cylinder, y.
+    pub fy_gel: f64,
+    /// Friction force, x.
+    pub fx_friction: f64,
+    /// Friction force, y.
+    pub fy_friction: f64,
+    /// Cluster label (0, 1, ... from the left).
+    pub cluster: usize,
+    /// (v_x + omega r_c) / v_x: 0 rolling, 1 sliding; empty at rest or off the gel.
+    pub slip_ratio: Option<f64>,
+}
+
+impl CylinderRow {
+    /// The columns, in order (README, "Output reference").
+    pub const HEADER: [&'static str; 14] = [
+        "t",
+        "id",
+        "x",
+        "y",
+        "angle",
+        "vx",
+        "vy",
+        "omega",
+        "fx_gel",
+        "fy_gel",
+        "fx_friction",
+        "fy_friction",
+        "cluster",
+        "slip_ratio",
+    ];
+
+    /// The row as the file's text fields.
+    pub fn record(&self) -> [String; 14] {
+        [
+            number(self.t),
+            self.id.to_string(),
+            number(self.x),
+            number(self.y),
+            number(self.angle),
+            number(self.vx),
+            number(self.vy),
+            number(self.omega),
+            number(self.fx_gel),
+            number(self.fy_gel),
+            number(self.fx_friction),
+            number(self.fy_friction),
+            self.cluster.to_string(),
+            self.slip_ratio.map(number).unwrap_or_default(),
+        ]
+    }
+}
+
+/// One row of `surface.csv`: one top-row bead at one output time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SurfaceRow {
+    /// Output time.
+    pub t: f64,
+    /// Bead x.
+    pub x: f64,
+    /// Bead y.
+    pub y: f64,
+    /// Height minus the height in the unloaded gel.
+    pub xi: f64,
+}
+
+impl SurfaceRow {
+    /// The columns, in order.
+    pub const HEADER: [&'static str; 4] = ["t", "x", "y", "xi"];
+
+    /// The row as the file's text fields.
+    pub fn record(&self) -> [String; 4] {
+        [number(self.t), number(self.x), number(self.y), number(self.xi)]
+    }
+}
+
+/// The comment line of one frame of `frames.xyz` (extended XYZ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameHeader {
+    /// The box: the gel's width (or period) and its depth plus room for the cylinders.
+    pub cell: [f64; 2],
+    /// Simulated time.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// Periodic in x.
+    pub periodic: bool,
+}
+
+impl FrameHeader {
+    /// The per-atom columns every frame declares.
+    pub const PROPERTIES: &'static str = "species:S:1:pos:R:3:radius:R:1:dy:R:1:sigma:R:1";
+
+    /// The line as written.
+    pub fn line(&self) -> String {
+        let [w, h] = self.cell;
+        let pbc = if self.periodic { "T F F" } else { "F F F" };
+        format!(
+            "Lattice=\"{w} 0 0 0 {h} 0 0 0 1\" Properties={} Time={} step={} pbc=\"{pbc}\"",
+            Self::PROPERTIES,
+            self.time,
+            self.step
+        )
+    }
+
+    /// Reads a comment line back; `Err` says which field is missing or malformed.
+    pub fn parse(line: &str) -> Result<FrameHeader, String> {
+        let field = |key: &str| -> Result<&str, String> {
+            let start =
+                line.find(&format!("{key}=")).ok_or_else(|| format!("no {key}= field"))? + key.len() + 1;
+            let rest = &line[start..];
+            Ok(match rest.strip_prefix('"') {
+                Some(q) => q.split('"').next().unwrap_or(""),
+                None => rest.split_whitespace().next().unwrap_or(""),
+            })
+        };
+        let num = |key: &str, text: &str| {
+            text.parse::<f64>().map_err(|_| format!("{key} is not a number: {text:?}"))
+        };
+        let lattice: Vec<&str> = field("Lattice")?.split_whitespace().collect();
+        if lattice.len() != 9 {
+            return Err(format!("Lattice holds {} numbers, expected 9", lattice.len()));
+        }
+        let properties = field("Properties")?;
+        if properties != Self::PROPERTIES {
+            return Err(format!("Properties={properties}, expected {}", Self::PROPERTIES));
+        }
+        let step = field("step")?;
+        Ok(FrameHeader {
+            cell: [num("Lattice", lattice[0])?, num("Lattice", lattice[4])?],
+            time: num("Time", field("Time")?)?,
+            step: step.parse().map_err(|_| format!("step is not a whole number: {step:?}"))?,
+            periodic: field("pbc")?.starts_with('T'),
+        })
+    }
+}
+
+/// How a run ended (`status` in summary.json).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// It ran to its end (duration or stop condition).
+    Finished,
+    /// It stopped on an error (`error` says which).
+    Failed,
+    /// A signal stopped it; `checkpoint.bin` holds its state (`cheerios resume`).
+    Interrupted,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Version of the program that ran.
+    pub cheerios_version: String,
+    /// Scenario name.
+    pub scenario: String,
+    /// How the run ended.
+    pub status: RunStatus,
+    /// The error of a failed or interrupted run.
+    pub error: Option<String>,
+    /// Steps taken when an interrupted run stopped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interrupted_at_step: Option<u64>,
+    /// The run report of a finished run (its fields written at the top level).
+    #[serde(flatten)]
+    pub report: Option<RunReport>,
+    /// The lattice as built.
+    pub lattice: LatticeInfo,
+    /// The gel-only relaxation before loading.
+    pub gel_relaxation: Relaxation,
+    /// The time step.
+    pub dt: f64,
+    /// The stability bound dt was checked against.
+    pub dt_stability_bound: f64,
+    /// Each cylinder's resolved properties.
+    pub cylinders: Vec<CylinderSummary>,
+}
+
+/// One cylinder in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CylinderSummary {
+    /// Cylinder id (the `id` of cylinders.csv).
+    pub id: usize,
+    /// Radius R.
+    pub radius: f64,
+    /// Gel-cylinder length scale sigma.
+    pub sigma: f64,
+    /// Weight.
+    pub weight: f64,
+    /// Inertial mass.
+    pub mass: f64,
+}
+
+/// The first bytes of `checkpoint.bin` (the format's name and version; the rest is
+/// `Checkpoint` in postcard's binary encoding).
+pub const CHECKPOINT_MAGIC: &[u8; 16] = b"cheerios-ckpt-01";
+
+/// The length in bytes of one output file when a checkpoint was written.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileLength {
+    /// The file's name in the run folder.
+    pub file: String,
+    /// Its length then.
+    pub bytes: u64,
+}
+
+/// `checkpoint.bin`: everything a run needs to continue from a step as if it had never stopped.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// Version of the program that wrote it (a resume refuses another version: the same bits
+    /// are only promised by the same program).
+    pub cheerios_version: String,
+    /// The run folder's `scenario.toml` as it was (a resume refuses an edited one).
+    pub scenario_toml: String,
+    /// Each output file's length (a resume truncates each file to it).
+    pub files: Vec<FileLength>,
+    /// The engine's state.
+    pub engine: EngineState,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn csv_round_trip<T: serde::de::DeserializeOwned>(header: &[&str], record: &[String]) -> T {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(header).unwrap();
+        w.write_record(record).unwrap();
+        let bytes = w.into_inner().unwrap();
+        let mut r = csv::Reader::from_reader(bytes.as_slice());
+        r.deserialize().next().expect("one row").expect("it reads")
+    }
+
+    /// Awkward values (tiny, huge, negative zero's sign lost to 0 only in text "-0", a missing
+    /// slip ratio) come back as the same bits: the reader measures what the writer wrote.
+    #[test]
+    fn csv_rows_round_trip() {
+        for slip in [None, Some(0.25), Some(-3.0e-17)] {
+            let row = CylinderRow {
+                t: 0.1 + 0.2,
+                id: 3,
+                x: 1e-300,
+                y: -7.25e20,
+                angle: std::f64::consts::PI,
+                vx: -1.0 / 3.0,
+                vy: 5e-5,
+                omega: 0.0,
+                fx_gel: 123456.789,
+                fy_gel: f64::MIN_POSITIVE,
+                fx_friction: -0.0001,
+                fy_friction: 9.999999999999999e14,
+                cluster: 1,
+                slip_ratio: slip,
+            };
+            let back: CylinderRow = csv_round_trip(&CylinderRow::HEADER, &row.record());
+            assert_eq!(back, row);
+        }
+        let s = SurfaceRow { t: 2.5, x: 1.0 / 7.0, y: 39.99999999999999, xi: -3.3e-9 };
+        let back: SurfaceRow = csv_round_trip(&SurfaceRow::HEADER, &s.record());
+        assert_eq!(back, s);
+    }
+
+    #[test]
+    fn frame_header_round_trips_and_names_bad_fields() {
+        let h = FrameHeader { cell: [100.0, 43.25], time: 0.1 + 0.2, step: 60, periodic: true };
+        assert_eq!(FrameHeader::parse(&h.line()), Ok(h));
+        let bad = h.line().replace("step=60", "step=6x");
+        assert!(FrameHeader::parse(&bad).unwrap_err().contains("step"), "the field is named");
+    }
+}
