@@ -149,7 +149,7 @@ pub fn analyze(dir: &Path, lone: Option<&LoneReference>) -> Result<Analysis, Ana
         }
     };
     let top_y =
-        data.summary.as_ref().and_then(|v| v["lattice"]["top_y"].as_f64()).unwrap_or_else(|| {
+        data.summary.as_ref().map(|s| s.lattice.top_y).unwrap_or_else(|| {
             data.final_surface.iter().map(|r| r.y - r.xi).fold(f64::NEG_INFINITY, f64::max)
         });
     let surface = surface_points(&data);
@@ -164,7 +164,8 @@ pub fn analyze(dir: &Path, lone: Option<&LoneReference>) -> Result<Analysis, Ana
             centre_height: d.y - top_y,
         })
         .collect();
-    let mut notes = Vec::new();
+    // What reading dropped (a torn row, an incomplete last interval) comes first.
+    let mut notes = data.warnings.clone();
     let fit = &lone.profile.fit;
     let (coalescence, depth_vs_gap) = if n == 2 {
         let radius = [disks[0].radius, disks[1].radius];
@@ -211,9 +212,9 @@ pub fn analyze(dir: &Path, lone: Option<&LoneReference>) -> Result<Analysis, Ana
         run: s.name.clone(),
         cylinders: n,
         final_time: data.last_cylinders().t,
-        outcome: summary.and_then(|v| v["outcome"].as_str().map(String::from)),
-        outcome_time: summary.and_then(|v| v["outcome_time"].as_f64()),
-        static_friction_use: summary.and_then(|v| v["static_friction_use"].as_f64()),
+        outcome: summary.and_then(|s| s.report.as_ref()).map(|r| r.outcome.to_string()),
+        outcome_time: summary.and_then(|s| s.report.as_ref()).and_then(|r| r.outcome_time),
+        static_friction_use: summary.and_then(|s| s.report.as_ref()).and_then(|r| r.static_friction_use),
         reference: lone,
         settling,
         coalescence,

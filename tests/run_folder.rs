@@ -1,0 +1,105 @@
+//! Reading run folders back with the types that wrote them (`output::format`): summary.json
+//! reads back as the `Summary` written, and a run cut short mid-write (a kill, a full disk)
+//! is measured on its complete output intervals only.
+
+mod common;
+
+use std::path::Path;
+
+use cheerios::analysis::analyze;
+use cheerios::output::{RunFolder, RunStatus};
+use common::{run_into, scenario_path};
+
+fn copy_folder(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, to.join(p.file_name().unwrap())).unwrap();
+    }
+}
+
+/// Keeps the first `keep` lines of a text file.
+fn keep_lines(path: &Path, keep: usize) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let kept: String = text.split_inclusive('\n').take(keep).collect();
+    std::fs::write(path, kept).unwrap();
+}
+
+fn lines(path: &Path) -> usize {
+    std::fs::read_to_string(path).unwrap().lines().count()
+}
+
+/// The case: the last 72 rows of surface.csv lost (as a full disk leaves it). The
+/// analysis must give exactly the settling depth of the run cut cleanly after its last
+/// complete interval (both files), and say what it dropped; before the fix it measured the
+/// partial profile (0.0068 instead of 0.032 on the 100-unit run).
+#[test]
+fn an_incomplete_last_surface_interval_is_dropped_not_measured() {
+    let tmp = tempfile::tempdir().unwrap();
+    let full = tmp.path().join("full");
+    run_into(&scenario_path("single.toml"), &full, &["run.duration=30", "output.interval=5"]);
+    let surface_lines = lines(&full.join("surface.csv"));
+    let intervals = 7; // t = 0, 5, ..., 30
+    let per_interval = (surface_lines - 1) / intervals;
+    assert_eq!((surface_lines - 1) % intervals, 0, "whole intervals of {per_interval} rows");
+    assert!(per_interval > 72, "72 rows is part of an interval ({per_interval} rows)");
+
+    // The run cut cleanly after t = 25 in both files: what the complete intervals say.
+    let clean = tmp.path().join("clean");
+    copy_folder(&full, &clean);
+    keep_lines(&clean.join("surface.csv"), surface_lines - per_interval);
+    keep_lines(&clean.join("cylinders.csv"), lines(&full.join("cylinders.csv")) - 1);
+    // The damaged one: only the last 72 rows of surface.csv gone, and a torn row for good
+    // measure (the row before them cut 12 bytes short: it still parses, as wrong numbers).
+    let torn = tmp.path().join("torn");
+    copy_folder(&full, &torn);
+    keep_lines(&torn.join("surface.csv"), surface_lines - 72);
+    let text = std::fs::read_to_string(torn.join("surface.csv")).unwrap();
+    std::fs::write(torn.join("surface.csv"), &text[..text.len() - 12]).unwrap();
+
+    let (a_clean, a_torn, a_full) =
+        (analyze(&clean, None).unwrap(), analyze(&torn, None).unwrap(), analyze(&full, None).unwrap());
+    assert_eq!(a_clean.final_time, 25.0);
+    assert_eq!(a_torn.final_time, 25.0, "measured at the last time complete in both files");
+    assert_eq!(
+        a_torn.settling[0].settling_depth.to_bits(),
+        a_clean.settling[0].settling_depth.to_bits(),
+        "the same depth as the complete intervals give"
+    );
+    assert_eq!(
+        a_torn.reference.profile.fit.decay_length.to_bits(),
+        a_clean.reference.profile.fit.decay_length.to_bits()
+    );
+    let notes = a_torn.notes.join("\n");
+    assert!(notes.contains("surface.csv: torn last row (no end of line) dropped"), "{notes}");
+    assert!(notes.contains("incomplete last output interval t = 30"), "{notes}");
+    assert!(notes.contains("cylinders.csv: 1 output interval(s) after t = 25 dropped"), "{notes}");
+    assert!(
+        a_full.notes.iter().all(|n| !n.contains("dropped")),
+        "a whole run drops nothing: {:?}",
+        a_full.notes
+    );
+    // The whole run's depth is of t = 30: reading the damaged file must not have measured
+    // anything of that interval (the settling is still going on, so the depths differ).
+    assert_ne!(a_full.settling[0].settling_depth, a_torn.settling[0].settling_depth);
+}
+
+/// summary.json reads back typed, as written (the run report included), and its status is
+/// the enum the writers use.
+#[test]
+fn summary_json_reads_back_as_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    run_into(&scenario_path("pair.toml"), &dir, &["run.duration=2"]);
+    let summary = RunFolder::read_summary(&dir).unwrap().expect("a summary");
+    assert_eq!(summary.status, RunStatus::Finished);
+    let report = summary.report.as_ref().expect("a finished run's report");
+    assert_eq!(report.steps, 200);
+    assert_eq!(summary.cylinders.len(), 2);
+    // Written again from the typed value, it is the same text: no field is lost or renamed.
+    let again = serde_json::to_string_pretty(&summary).unwrap() + "\n";
+    assert_eq!(again, std::fs::read_to_string(dir.join("summary.json")).unwrap());
+    std::fs::write(dir.join("summary.json"), "{\"status\": \"finished\"").unwrap();
+    let err = RunFolder::read_summary(&dir).unwrap_err();
+    assert!(err.contains("summary.json") && err.contains("not a cheerios summary"), "{err}");
+}
