@@ -14,8 +14,9 @@
 //! - `pipeline`: the engine's parameters, `SimulationBuilder`, `Simulation` with its step as
 //!   named stages, and the run loop with observers;
 //! - `compute`: observables (surface profile, gaps, clusters, outcome, predicted contacts);
-//! - `dump`: the writers of the run folder (CSV, extended XYZ; one file each);
-//! - `output`: the run folder itself (`scenario.toml`, `summary.json`);
+//! - `dump`: the writers of the run folder (CSV, extended XYZ, checkpoints; one file each);
+//! - `output`: the run folder itself (`scenario.toml`, `summary.json`), the serde types of
+//!   every file in it (`output::format`), checkpoints and bitwise resume (`output::checkpoint`);
 //! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3);
 //! - `lone`: the lone-cylinder reference a many-cylinder analysis needs, made by running;
 //! - `relax`: static equilibria by FIRE energy minimisation on the same force field;

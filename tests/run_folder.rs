@@ -103,3 +103,38 @@ fn summary_json_reads_back_as_written() {
     let err = RunFolder::read_summary(&dir).unwrap_err();
     assert!(err.contains("summary.json") && err.contains("not a cheerios summary"), "{err}");
 }
+
+/// frames.xyz cut short (mid-line, or between lines of a frame) yields the whole frames before
+/// the cut and says it dropped the last; a whole file drops nothing.
+#[test]
+fn a_frame_cut_short_is_dropped_with_a_note() {
+    use cheerios::analysis::frames::FrameReader;
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    run_into(
+        &scenario_path("pair.toml"),
+        &dir,
+        &["run.duration=2", "output.frames=true", "output.frame_interval=1"],
+    );
+    let path = dir.join("frames.xyz");
+    let count = |path: &Path| {
+        let mut r = FrameReader::open(path).unwrap();
+        let mut times = Vec::new();
+        while let Some(f) = r.next_frame(true).unwrap() {
+            times.push(f.time);
+        }
+        (times, r.dropped().map(String::from))
+    };
+    let (whole, none) = count(&path);
+    assert_eq!(whole, [0.0, 1.0, 2.0]);
+    assert_eq!(none, None);
+    let len = std::fs::metadata(&path).unwrap().len();
+    for cut in [7, 5000] {
+        let copy = tmp.path().join(format!("cut{cut}.xyz"));
+        std::fs::copy(&path, &copy).unwrap();
+        std::fs::OpenOptions::new().write(true).open(&copy).unwrap().set_len(len - cut).unwrap();
+        let (times, dropped) = count(&copy);
+        assert_eq!(times, [0.0, 1.0], "cut {cut} bytes short");
+        assert!(dropped.is_some_and(|d| d.contains("last frame is incomplete")));
+    }
+}

@@ -2,10 +2,11 @@
 //! so that a long movie never holds the whole file in memory.
 
 use std::fs::File;
-use std::io::{BufRead, BufReader, Lines};
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
 use super::AnalysisError;
+use crate::output::format::FrameHeader;
 
 /// One frame: beads (x, y, dy) and cylinders (x, y, radius, sigma).
 #[derive(Debug, Clone, Default)]
@@ -23,8 +24,10 @@ pub struct Frame {
 /// A `frames.xyz` file open for reading, frame by frame.
 pub struct FrameReader {
     path: PathBuf,
-    lines: Lines<BufReader<File>>,
+    lines: BufReader<File>,
     line_no: usize,
+    /// Set when the file ended inside a frame (a run cut short): that frame was dropped.
+    dropped: Option<String>,
 }
 
 impl FrameReader {
@@ -33,16 +36,38 @@ impl FrameReader {
         let file = File::open(path).map_err(|e| {
             AnalysisError::new(path, &format!("cannot read ({e}); run with output.frames = true to write it"))
         })?;
-        Ok(Self { path: path.to_path_buf(), lines: BufReader::new(file).lines(), line_no: 0 })
+        Ok(Self { path: path.to_path_buf(), lines: BufReader::new(file), line_no: 0, dropped: None })
     }
 
     fn line(&mut self) -> Result<Option<String>, AnalysisError> {
         self.line_no += 1;
-        match self.lines.next() {
-            None => Ok(None),
-            Some(Ok(l)) => Ok(Some(l)),
-            Some(Err(e)) => Err(self.fail(&format!("cannot read: {e}"))),
+        let mut line = String::new();
+        match self.lines.read_line(&mut line) {
+            Ok(0) => Ok(None),
+            // The writer ends every line: one without an end is torn (a write cut short).
+            Ok(_) if !line.ends_with('\n') => Ok(None),
+            Ok(_) => {
+                line.pop();
+                Ok(Some(line))
+            }
+            Err(e) => Err(self.fail(&format!("cannot read: {e}"))),
         }
+    }
+
+    /// Why the last frame was dropped, if the file ends inside one (a run cut short: the
+    /// frames before it are whole).
+    pub fn dropped(&self) -> Option<&str> {
+        self.dropped.as_deref()
+    }
+
+    /// The file ended inside a frame: drop it, say so, and end there.
+    fn cut_short(&mut self, what: &str) -> Result<Option<Frame>, AnalysisError> {
+        self.dropped = Some(format!(
+            "{}: the last frame is incomplete ({what} at line {}) and was dropped",
+            self.path.display(),
+            self.line_no
+        ));
+        Ok(None)
     }
 
     fn fail(&self, message: &str) -> AnalysisError {
@@ -56,15 +81,11 @@ impl FrameReader {
             return Ok(None);
         }
         let n: usize = count.trim().parse().map_err(|_| self.fail("expected the particle count"))?;
-        let header = self.line()?.ok_or_else(|| self.fail("truncated frame header"))?;
-        let time = header
-            .split_whitespace()
-            .find_map(|w| w.strip_prefix("Time="))
-            .and_then(|v| v.parse::<f64>().ok())
-            .ok_or_else(|| self.fail("the header has no Time="))?;
+        let Some(header) = self.line()? else { return self.cut_short("no header") };
+        let time = FrameHeader::parse(&header).map_err(|m| self.fail(&format!("frame header: {m}")))?.time;
         let mut frame = Frame { time, ..Frame::default() };
         for _ in 0..n {
-            let line = self.line()?.ok_or_else(|| self.fail("truncated frame"))?;
+            let Some(line) = self.line()? else { return self.cut_short("fewer particles than its count") };
             if !keep {
                 continue;
             }
