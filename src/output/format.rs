@@ -224,6 +224,9 @@ pub struct Summary {
     pub dt_stability_bound: f64,
     /// Each cylinder's resolved properties.
     pub cylinders: Vec<CylinderSummary>,
+    /// What the minimisation did (`cheerios relax`'s run folders only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relax: Option<crate::relax::RelaxReport>,
 }
 
 /// One cylinder in `summary.json`.

@@ -32,7 +32,8 @@ impl RunFolder {
     /// Creates `dir`; an existing folder is refused unless `force`, and then emptied whole
     /// (the old run's analysis, figures and checkpoint go too: nothing of it may pass for
     /// the new run's). Only a folder that looks like a run folder (it holds `scenario.toml`
-    /// or `summary.json`) or an empty one is emptied: `--force` never wipes another folder.
+    /// or `summary.json`, or only files a run writes) or an empty one is emptied: `--force`
+    /// never wipes another folder.
     pub fn create(dir: &Path, force: bool) -> Result<RunFolder, String> {
         if dir.exists() {
             if !force {
@@ -48,7 +49,15 @@ impl RunFolder {
                 .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .collect();
-            let run_folder = ["scenario.toml", "summary.json"].iter().any(|n| dir.join(n).is_file());
+            // A folder killed before its scenario.toml was renamed into place holds only
+            // run-folder files (or their temporary copies): that is a run folder too.
+            let own_file = |p: &PathBuf| {
+                let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                crate::dump::ALL_FILES.contains(&name.as_str())
+                    || (name.starts_with('.') && name.ends_with(".tmp"))
+            };
+            let run_folder = ["scenario.toml", "summary.json"].iter().any(|n| dir.join(n).is_file())
+                || entries.iter().all(own_file);
             if !entries.is_empty() && !run_folder {
                 return Err(format!(
                     "{} exists and is not a run folder (no scenario.toml or summary.json): --force replaces \
@@ -223,6 +232,7 @@ impl Summary {
                     mass: c.mass,
                 })
                 .collect(),
+            relax: None,
         }
     }
 }

@@ -60,6 +60,8 @@ pub enum StopReason {
     Coalesced,
     /// The outcome was decided as an arrest (`stop_when = "decided"`).
     Arrested,
+    /// The minimiser reached the static equilibrium (`cheerios relax`'s run folders).
+    Relaxed,
 }
 
 /// What a finished run reports (summary.json holds it).

@@ -42,7 +42,7 @@ impl Default for RelaxOptions {
 }
 
 /// What a minimisation did (written under `relax` in summary.json).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct RelaxReport {
     /// Whether the residual fell below `force_tolerance`.
     pub converged: bool,

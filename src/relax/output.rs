@@ -2,8 +2,6 @@
 //! `scenario.toml`, `cylinders.csv`, `surface.csv`, `frames.xyz` when asked for, and
 //! `summary.json`, which also records the FIRE report under `relax`.
 
-use serde_json::Value;
-
 use super::RelaxReport;
 use crate::compute::{neighbour_gaps, Outcome};
 use crate::error::RunError;
@@ -42,7 +40,7 @@ pub fn write_relaxed(
     };
     let report = RunReport {
         outcome,
-        stopped_because: StopReason::Duration,
+        stopped_because: StopReason::Relaxed,
         outcome_time: Some(sim.time()),
         steps: relax.steps,
         simulated_time: sim.time(),
@@ -61,13 +59,6 @@ pub fn write_relaxed(
         d.observe(sim, &obs)?;
         d.finish(sim, &report)?;
     }
-    let mut summary =
-        serde_json::to_value(Summary::new(scenario, sim, &Ok(report))).expect("a summary serialises");
-    if let Value::Object(map) = &mut summary {
-        map.insert("stopped_because".into(), Value::String("relaxed".into()));
-        map.insert("relax".into(), serde_json::to_value(relax).expect("a report serialises"));
-    }
-    let text = serde_json::to_string_pretty(&summary).expect("JSON serialises");
-    std::fs::write(folder.dir.join("summary.json"), text + "\n")?;
-    Ok(())
+    let summary = Summary { relax: Some(relax.clone()), ..Summary::new(scenario, sim, &Ok(report)) };
+    folder.write_summary(&summary)
 }
