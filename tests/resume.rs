@@ -169,7 +169,7 @@ fn wait_for_checkpoint(child: &mut Child, dir: &Path) -> bool {
 }
 
 const PROCESS_RUN: [&str; 5] = [
-    "run.duration=120",
+    "run.duration=200",
     "output.frames=true",
     "output.frame_interval=10",
     // Often, so that a kill finds one recent; the wall-clock checkpoints (every 0.05 s here)

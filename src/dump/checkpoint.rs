@@ -1,8 +1,9 @@
 //! `checkpoint.bin`: the run's whole state between two steps (`output::checkpoint`), written
 //! every `checkpoint_interval` of simulated time (off by default), every
 //! `checkpoint_wall_seconds` of wall-clock time (300 by default, so a long run never loses
-//! more than a few minutes), and when a signal stops the run. It is removed when the run
-//! finishes (a finished run has nothing to resume) and kept when it fails or is interrupted.
+//! more than a few minutes), and when a signal stops the run. `RunFolder` removes it once a
+//! finished run's summary.json is written (a finished run has nothing to resume; a run killed
+//! before that is resumed from it), and keeps it when the run fails or is interrupted.
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -12,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::{WriterContext, WriterParams};
 use crate::error::RunError;
 use crate::output::checkpoint::{write_checkpoint, StopFlag};
-use crate::pipeline::{Observation, Observer, RunReport, Simulation};
+use crate::pipeline::{Observation, Observer, Simulation};
 use crate::plugin::PluginParams;
 
 /// The checkpoint settings (keys of `[output]`).
@@ -104,15 +105,6 @@ impl Observer for Checkpointer {
                 checkpoint: self.dir.join(Checkpoints::FILE),
             }),
             None => Ok(()),
-        }
-    }
-
-    fn finish(&mut self, _sim: &Simulation, _report: &RunReport) -> Result<(), RunError> {
-        match std::fs::remove_file(self.dir.join(Checkpoints::FILE)) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                Err(RunError::Write { file: self.dir.join(Checkpoints::FILE), message: e.to_string() })
-            }
-            _ => Ok(()),
         }
     }
 }

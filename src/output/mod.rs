@@ -176,6 +176,17 @@ impl RunFolder {
             }
         }
         self.write_summary(&Summary::new(scenario, sim, &result))?;
+        if result.is_ok() {
+            // Only now: a run killed between its last step and a whole summary.json is
+            // resumed from its last checkpoint (and ends with the same bytes).
+            let path = self.dir.join(checkpoint::CHECKPOINT_FILE);
+            match std::fs::remove_file(&path) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(RunError::Write { file: path, message: format!("cannot remove: {e}") })
+                }
+                _ => {}
+            }
+        }
         result
     }
 
