@@ -45,3 +45,31 @@ pub fn write_atomically(
 pub fn write_text_atomically(path: &Path, text: &str) -> Result<(), RunError> {
     write_atomically(path, |out| out.write_all(text.as_bytes()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A write that fails half way (as on a full disk) leaves the old file whole, no temporary
+    /// file, and an error naming the file; a write that succeeds replaces the file.
+    #[test]
+    fn a_failed_write_keeps_the_old_file_and_names_the_new_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("summary.json");
+        write_text_atomically(&path, "old\n").unwrap();
+        let err = write_atomically(&path, |out| {
+            out.write_all(b"half a new fi")?;
+            Err(std::io::Error::new(std::io::ErrorKind::StorageFull, "No space left on device"))
+        })
+        .unwrap_err();
+        let text = err.to_string();
+        assert!(text.contains("summary.json") && text.contains("No space left"), "{text}");
+        assert!(matches!(err, RunError::Write { ref file, .. } if file == &path));
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "old\n");
+        assert!(!temporary_path(&path).exists(), "the temporary file is removed");
+        write_text_atomically(&path, "new\n").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new\n");
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names, ["summary.json"]);
+    }
+}
