@@ -25,27 +25,11 @@ impl SplitMix64 {
     }
 }
 
-/// Writes `bytes` to `path` crash-safely: into a temporary file beside it, fsynced, then
-/// renamed over `path` (and the folder fsynced), so a reader, or the file after a crash,
-/// holds the old content or the new one, never a part. The temporary file is removed when
-/// a step fails.
+/// Writes `bytes` to `path` crash-safely (`output::atomic`: a temporary file beside it,
+/// fsynced, renamed over `path`, the folder fsynced; the temporary file removed on failure).
 pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
     use std::io::Write;
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    // The process id keeps two writers of the same file from sharing a temporary file.
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result?;
-    sync_dir(path.parent().unwrap_or(std::path::Path::new(".")));
-    Ok(())
+    crate::output::atomic::write_atomically_io(path, |out| out.write_all(bytes))
 }
 
 /// Fsyncs a folder so that a rename inside it survives a crash (best effort: some file

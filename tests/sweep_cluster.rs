@@ -328,3 +328,60 @@ fn slurm_scripts_run_every_point_then_collect() {
         assert!(text(&o.stderr).contains(says), "{option}: {}", text(&o.stderr));
     }
 }
+
+/// A point killed (SIGKILL) after it wrote a checkpoint resumes from it when run again, and
+/// its placed files are byte-identical to those of the point run whole in-process. That it
+/// resumed, not reran, is shown by a marker file left in the killed attempt's work folder:
+/// only the resumed attempt (which takes that folder over) carries it into the result.
+#[test]
+fn a_killed_point_resumes_from_its_checkpoint() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = setup(tmp.path());
+    let (inproc, planned) = (tmp.path().join("inproc"), tmp.path().join("planned"));
+    // Checkpoints every 0.5 time units (50 steps) and a long enough run to be caught in one.
+    let set = [
+        "--set",
+        "output.checkpoint_interval=0.5",
+        "--set",
+        "run.duration=400",
+        "--set",
+        "run.stop_when=never",
+    ];
+    let one_point = ["--grid", "cylinders.gap=4", "--grid", "friction.mu_static=0"];
+    let mut args = vec!["sweep", s(&file), "--out", s(&inproc), "-q"];
+    args.extend(set);
+    args.extend(one_point);
+    let o = cheerios(&args);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let mut args = vec!["sweep", s(&file), "--out", s(&planned), "--plan"];
+    args.extend(set);
+    args.extend(one_point);
+    assert!(cheerios(&args).status.success());
+    let name = folders(&planned).remove(0);
+    let partial = planned.join(".work/partial");
+    let mut child = spawn(&["sweep", "--point", "0", s(&planned)]);
+    let started = Instant::now();
+    let attempt = loop {
+        let found = std::fs::read_dir(&partial)
+            .into_iter()
+            .flatten()
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .find(|p| p.join("checkpoint.bin").is_file());
+        if let Some(dir) = found {
+            break dir;
+        }
+        assert!(started.elapsed() < Duration::from_secs(60), "no checkpoint within 60 s");
+        std::thread::sleep(Duration::from_millis(2));
+    };
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!planned.join(&name).exists(), "killed before it finished");
+    std::fs::write(attempt.join("resume-marker"), "left by the killed attempt\n").unwrap();
+    let o = cheerios(&["sweep", "--point", "0", s(&planned)]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let placed = planned.join(&name);
+    assert!(placed.join("resume-marker").is_file(), "the point ran from scratch instead of resuming");
+    for f in ["cylinders.csv", "surface.csv"] {
+        assert!(read(&placed.join(f)) == read(&inproc.join(&name).join(f)), "{f} differs from the whole run");
+    }
+}

@@ -13,8 +13,10 @@ use std::path::{Path, PathBuf};
 
 use super::lock::{self, Acquired, Holder};
 use super::{planned_steps, Monitor, Point};
+use crate::output::checkpoint::{has_checkpoint, resume_run, RunControl, CHECKPOINT_FILE};
 use crate::output::RunFolder;
 use crate::util::{sync_dir, write_atomic, Fnv64};
+use crate::RunError;
 use crate::Simulation;
 
 /// The record of a placed result, `<folder>/sweep-point.json`.
@@ -152,17 +154,72 @@ pub fn run_point(p: &Point, monitor: &dyn Monitor) -> std::io::Result<Done> {
         return Ok(Done::Kept);
     }
     let work = partial.join(format!("{}.{}", p.folder(), me.attempt));
-    // RESUME: the one place where an interrupted point continues. Today every earlier
-    // attempt's work folder of this point (all are dead: we hold the lock) is removed and the
-    // point runs from scratch. With checkpoints, this becomes: take the newest earlier attempt
-    // for which `cheerios::output::checkpoint::has_checkpoint(dir)` holds, rename it to
-    // `work`, and call the resume entry point on it instead of `run_into` (the other attempts
-    // are removed as now).
+    // The one place where an interrupted point continues: every earlier attempt's work folder
+    // of this point is dead (we hold the lock); the newest one holding a checkpoint becomes
+    // this attempt's and resumes from it, the others are removed. A checkpoint that cannot be
+    // resumed (damaged, another version) is dropped and the point runs from scratch.
+    if let Some(earlier) = newest_resumable(&partial, &p.folder())? {
+        std::fs::rename(&earlier, &work)?;
+    }
     clear_earlier_attempts(&partial, &p.folder(), &work)?;
-    run_into(p, &work, monitor);
+    if !(has_checkpoint(&work) && resume_into(p, &work, monitor)) {
+        run_into(p, &work, monitor);
+    }
     let state = finish(p, &work, &root);
     lock.release();
     Ok(Done::Ran(state?))
+}
+
+/// The earlier attempt at this point with the newest checkpoint, if any holds one.
+fn newest_resumable(partial: &Path, folder: &str) -> std::io::Result<Option<PathBuf>> {
+    let prefix = format!("{folder}.");
+    let mut best: Option<(std::time::SystemTime, PathBuf)> = None;
+    for entry in std::fs::read_dir(partial)? {
+        let path = entry?.path();
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        if !name.starts_with(&prefix) || !has_checkpoint(&path) {
+            continue;
+        }
+        let written = std::fs::metadata(path.join(CHECKPOINT_FILE))?.modified()?;
+        if best.as_ref().is_none_or(|(t, _)| written > *t) {
+            best = Some((written, path));
+        }
+    }
+    Ok(best.map(|(_, p)| p))
+}
+
+/// Continues the point's run from the checkpoint in `work`; false when it cannot be resumed
+/// (the folder is then cleared for a fresh run).
+fn resume_into(p: &Point, work: &Path, monitor: &dyn Monitor) -> bool {
+    let control = RunControl { stop: None, threads: Some(kernel_threads()) };
+    let mut reported = None;
+    let mut progress = |sim: &Simulation| {
+        let from = *reported.get_or_insert(sim.step_count());
+        monitor.steps(sim.step_count() - from);
+        reported = Some(sim.step_count());
+    };
+    match resume_run(work, &control, &mut [], &mut progress) {
+        Err(RunError::Resume { .. }) => {
+            let _ = std::fs::remove_dir_all(work);
+            false
+        }
+        // A run that fails after resuming writes its own failed summary, as a fresh one does.
+        _ => {
+            monitor.steps(planned_steps(p).saturating_sub(reported.unwrap_or(0)));
+            true
+        }
+    }
+}
+
+/// Points run side by side share the cores: each gets its share of kernel threads (one, when
+/// a sweep runs a point per core; spinning bands on a taken core cost far more than they
+/// give); a point run alone (`--point`, a Slurm task) gets them all. Bits do not depend on it.
+fn kernel_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match rayon::current_thread_index() {
+        Some(_) => (cores / rayon::current_num_threads()).max(1),
+        None => cores,
+    }
 }
 
 /// Removes the work folders of earlier attempts at this point.
@@ -185,16 +242,10 @@ fn run_into(p: &Point, work: &Path, monitor: &dyn Monitor) {
         let text = serde_json::json!({ "status": "failed", "error": message }).to_string();
         let _ = write_atomic(&work.join("summary.json"), text.as_bytes());
     };
-    // Points run side by side share the cores: each gets its share of kernel threads (one, when
-    // a sweep runs a point per core; spinning bands on a taken core cost far more than they
-    // give); a point run alone (`--point`, a Slurm task) gets them all. Bits do not depend on it.
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = match rayon::current_thread_index() {
-        Some(_) => (cores / rayon::current_num_threads()).max(1),
-        None => cores,
-    };
-    let built =
-        p.scenario.builder().and_then(|b| b.threads(threads).build().map_err(|e| p.scenario.build_error(e)));
+    let built = p
+        .scenario
+        .builder()
+        .and_then(|b| b.threads(kernel_threads()).build().map_err(|e| p.scenario.build_error(e)));
     let mut sim = match built {
         Ok(sim) => sim,
         Err(e) => return fail(e.to_string()),
