@@ -12,6 +12,8 @@
 //! - `sens.*`, the sensitivity table of `cheerios reproduce` (25 runs, 4-9 min on a shared
 //!   2-core machine), only with `-- --ignored` (CI runs it; bless it with the same variable
 //!   and `-- --ignored`);
+//! - `fpair.*` and `ffive.*`, the Coulomb sweeps of docs/friction.md (85 runs, ~20 s), only
+//!   with `-- --ignored`;
 //! - `reference.*` by `tests/reference.rs` (the LAMMPS comparison).
 
 mod common;
@@ -24,6 +26,7 @@ use cheerios::relax::output::write_relaxed;
 use cheerios::relax::{relax, RelaxOptions};
 use cheerios::report::sensitivity::VARIANTS;
 use cheerios::report::{run_study, ReproduceOptions};
+use cheerios::sweep::{self, Axis};
 use cheerios::{Scenario, Simulation};
 use common::markers::{self, format_like};
 use std::collections::BTreeMap;
@@ -240,7 +243,10 @@ fn other_gels(dir: &Path, v: &mut Values) {
 
 /// The key families other tests check (their markers are left to them).
 fn checked_elsewhere(key: &str) -> bool {
-    key.starts_with("reference.") || key.starts_with("sens.")
+    key.starts_with("reference.")
+        || key.starts_with("sens.")
+        || key.starts_with("fpair.")
+        || key.starts_with("ffive.")
 }
 
 #[test]
@@ -285,7 +291,7 @@ fn documented_numbers_match_fresh_runs() {
     // Every key a marker names must be known, also those checked elsewhere.
     let sens = sens_keys();
     for m in markers::all() {
-        let known = values.contains_key(&m.key) || sens.contains(&m.key) || m.key.starts_with("reference.");
+        let known = values.contains_key(&m.key) || sens.contains(&m.key) || checked_elsewhere(&m.key);
         assert!(known, "{}:{}: unknown number marker `{}`", m.file.display(), m.line, m.key);
     }
     markers::check(&values, &|k| !checked_elsewhere(k), "cargo test --release --test docs_numbers");
@@ -386,6 +392,66 @@ fn sensitivity_numbers_match_fresh_runs() {
     markers::check(
         &values,
         &|k| k.starts_with("sens."),
+        "cargo test --release --test docs_numbers -- --ignored",
+    );
+}
+
+/// The two cheap Coulomb sweeps of docs/friction.md ("A worked study"), in process with two
+/// jobs as the page runs them (~20 s): the pair's outcome counts and, per
+/// mu_static, the smallest gap from which every larger gap of the grid arrests; the row's
+/// counts.
+#[test]
+#[ignore = "85 runs, about 20 s on two cores: run with -- --ignored (CI does)"]
+fn friction_study_numbers_match_fresh_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep_of = |file: &str, axes: &[&str], out: &str| {
+        let axes: Vec<Axis> = axes.iter().map(|a| Axis::parse(a).unwrap()).collect();
+        let out = dir.path().join(out);
+        std::fs::create_dir_all(&out).unwrap();
+        let set = vec!["friction.mu_kinetic=0".to_string()];
+        let points = sweep::points(&common::scenario_path(file), &set, &axes, &out).unwrap();
+        let (rows, _) = sweep::run(&points, 2, &()).unwrap();
+        assert!(rows.iter().all(|r| r.status == "finished"), "a point failed");
+        rows
+    };
+    let count =
+        |rows: &[sweep::Row], outcome: &str| rows.iter().filter(|r| r.outcome == outcome).count() as f64;
+    let mut v = Values::new();
+
+    let pair = sweep_of(
+        "friction-pair.toml",
+        &["cylinders.gap=4:24:2", "friction.mu_static=0,0.0001,0.0002,0.0003,0.0005"],
+        "pair-coulomb",
+    );
+    put(&mut v, "fpair.complete", count(&pair, "complete"));
+    put(&mut v, "fpair.arrested", count(&pair, "arrested"));
+    for (mu, key) in [("0.0002", "mu2"), ("0.0003", "mu3"), ("0.0005", "mu5")] {
+        let mut by_gap: Vec<(f64, bool)> = pair
+            .iter()
+            .filter(|r| r.values[1] == mu)
+            .map(|r| (r.values[0].parse().unwrap(), r.outcome == "arrested"))
+            .collect();
+        by_gap.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // The smallest gap from which every gap of the grid is arrested.
+        let from = by_gap.iter().rposition(|&(_, arrested)| !arrested).map_or(0, |k| k + 1);
+        assert!(from < by_gap.len(), "mu_static = {mu}: no arrest up to the largest gap");
+        put(&mut v, &format!("fpair.from_{key}"), by_gap[from].0);
+    }
+    let times: Vec<f64> =
+        pair.iter().filter(|r| r.outcome == "arrested").map(|r| r.outcome_time.unwrap()).collect();
+    put(&mut v, "fpair.arrest_t_min", times.iter().copied().fold(f64::INFINITY, f64::min));
+    put(&mut v, "fpair.arrest_t_max", times.iter().copied().fold(0.0, f64::max));
+
+    let five = sweep_of(
+        "friction-five.toml",
+        &["cylinders.gap=4:12:2", "friction.mu_static=0:0.001:0.0002"],
+        "five-coulomb",
+    );
+    put(&mut v, "ffive.complete", count(&five, "complete"));
+    put(&mut v, "ffive.arrested", count(&five, "arrested"));
+    markers::check(
+        &v,
+        &|k| k.starts_with("fpair.") || k.starts_with("ffive."),
         "cargo test --release --test docs_numbers -- --ignored",
     );
 }
