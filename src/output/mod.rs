@@ -15,6 +15,7 @@ pub use format::{CylinderSummary, RunStatus, Summary};
 
 use std::path::{Path, PathBuf};
 
+use crate::analysis::reference::LONE_SETTLE_TIME;
 use crate::compute::Outcome;
 use crate::dump::WriterContext;
 use crate::error::RunError;
@@ -169,8 +170,19 @@ impl RunFolder {
         drop(dumps);
         if let Ok(report) = &mut result {
             if report.outcome == Outcome::Running && sim.cylinder_count() > 1 {
-                // The run has not decided: say when its open pairs would touch.
-                let law = crate::lone::law(scenario);
+                // The run has not decided: say when its open pairs would touch. The law takes a
+                // lone-cylinder run of LONE_SETTLE_TIME on this gel; it is made only when this
+                // run has been at least as long, so the prediction never costs more than the run
+                // (a few steps of a 1M-bead gel would otherwise be followed by a 100 s settle).
+                let lone_steps = (LONE_SETTLE_TIME / sim.dt()).round() as u64;
+                let law = if sim.step_count() >= lone_steps {
+                    crate::lone::law(scenario)
+                } else {
+                    Err(format!(
+                        "it takes a {LONE_SETTLE_TIME}-time-unit run on this gel, longer than this run \
+                         (`cheerios analyze` measures it)"
+                    ))
+                };
                 report.predicted_contacts = sim.predict_contacts(law.as_ref().map_err(String::as_str));
                 report.lone_law = law.ok();
             }
