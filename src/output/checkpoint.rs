@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
-use super::atomic::{temporary_path, write_atomically};
+use super::atomic::write_atomically;
 use super::format::{Checkpoint, FileLength, CHECKPOINT_MAGIC};
 use super::RunFolder;
 use crate::dump::ALL_FILES;
@@ -188,8 +188,15 @@ pub fn prepare_resume(dir: &Path, control: &RunControl) -> Result<(Scenario, Sim
         file.and_then(|file| file.set_len(f.bytes).and_then(|_| file.sync_all()))
             .map_err(|e| RunError::Write { file: path.clone(), message: format!("cannot truncate: {e}") })?;
     }
-    // A checkpoint being written when the run was killed left its temporary file.
-    let _ = std::fs::remove_file(temporary_path(&dir.join(CHECKPOINT_FILE)));
+    // A file being written when the run was killed left its temporary file (named with the
+    // dead process's id: `atomic::temporary_path`); a run folder has one writer, so every
+    // temporary file in it is such a leftover.
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') && name.ends_with(".tmp") && entry.file_type().is_ok_and(|t| t.is_file()) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
     Ok((scenario, sim))
 }
 
