@@ -34,11 +34,7 @@ impl ScenarioArgs {
         &self,
         s: &cheerios::scenario::Scenario,
     ) -> Result<cheerios::pipeline::Simulation, cheerios::error::InputError> {
-        let mut builder = s.builder()?;
-        if let Some(t) = self.threads {
-            builder = builder.threads(t as usize);
-        }
-        builder.build().map_err(|e| s.build_error(e))
+        s.simulation_on(self.threads.map(usize::from))
     }
 }
 

@@ -94,7 +94,17 @@ impl Scenario {
     /// The simulation of this scenario, every build step done; a build error names the field
     /// it comes from.
     pub fn simulation(&self) -> Result<Simulation, InputError> {
-        self.builder()?.build().map_err(|e| self.build_error(e))
+        self.simulation_on(None)
+    }
+
+    /// `simulation` on `threads` kernel threads (None: every core; the bits do not depend on it).
+    pub fn simulation_on(&self, threads: Option<usize>) -> Result<Simulation, InputError> {
+        let builder = self.builder()?;
+        let builder = match threads {
+            Some(t) => builder.threads(t),
+            None => builder,
+        };
+        builder.build().map_err(|e| self.build_error(e))
     }
 
     /// The field a build error is about, with the engine's message.

@@ -242,11 +242,7 @@ fn run_into(p: &Point, work: &Path, monitor: &dyn Monitor) {
         let text = serde_json::json!({ "status": "failed", "error": message }).to_string();
         let _ = write_atomic(&work.join("summary.json"), text.as_bytes());
     };
-    let built = p
-        .scenario
-        .builder()
-        .and_then(|b| b.threads(kernel_threads()).build().map_err(|e| p.scenario.build_error(e)));
-    let mut sim = match built {
+    let mut sim = match p.scenario.simulation_on(Some(kernel_threads())) {
         Ok(sim) => sim,
         Err(e) => return fail(e.to_string()),
     };
