@@ -74,8 +74,8 @@ fn coupled_step(c: &mut Criterion) {
         }
         let (pos, mut bonds, _, _) = network(s.gel.width, s.gel.depth);
         let mut force = vec![Vector::ZERO; pos.len()];
-        g.throughput(Throughput::Elements(sim.beads() as u64));
-        let label = format!("{} beads", sim.beads());
+        g.throughput(Throughput::Elements(sim.gel().len() as u64));
+        let label = format!("{} beads", sim.gel().len());
         g.bench_with_input(BenchmarkId::new("whole step", &label), &(), |b, _| {
             b.iter(|| sim.step().unwrap())
         });

@@ -3,16 +3,19 @@
 //!
 //! `cargo run --release --example observer`
 
-use cheerios::{Observation, Observer, RunError, Scenario, Simulation};
+use cheerios::{Observation, Observer, RunError, Scenario};
 use std::path::Path;
 
 /// Prints the gap between the two cylinders and the gel's pull on the left one.
 struct GapLog;
 
 impl Observer for GapLog {
-    fn observe(&mut self, _sim: &Simulation, obs: &Observation) -> Result<(), RunError> {
+    fn observe(&mut self, obs: &Observation) -> Result<(), RunError> {
         if obs.is_output {
-            println!("t = {:6.1}  gap = {:.4}  pull = {:+.5}", obs.time, obs.gaps[0], obs.gel_force[0].x);
+            println!(
+                "t = {:6.1}  gap = {:.4}  pull = {:+.5}",
+                obs.time, obs.gaps[0], obs.records[0].gel_force.x
+            );
         }
         Ok(())
     }
@@ -25,7 +28,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut sim = scenario.simulation()?;
     println!("{} beads; dt = {} (bound {:.4})", sim.gel().len(), sim.dt(), sim.dt_bound());
     let report = sim.run(&scenario.run_plan(), &mut [&mut GapLog], &mut |_| {})?;
-    let deepest = sim.gel().surface_profile().iter().map(|p| p.xi).fold(f64::INFINITY, f64::min);
+    let deepest =
+        cheerios::compute::surface_profile(sim.gel()).iter().map(|p| p.xi).fold(f64::INFINITY, f64::min);
     println!("{} after {} steps; deepest dent {deepest:.4}", report.outcome, report.steps);
     Ok(())
 }

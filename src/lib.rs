@@ -31,16 +31,15 @@
 
 pub mod analysis;
 pub mod compute;
-pub mod dump;
 pub mod dynamics;
 pub mod error;
 pub mod force;
 pub mod gel;
 pub(crate) mod geometry;
 pub mod integrate;
+pub mod io;
 pub mod kernel;
-pub mod lone;
-pub mod output;
+pub mod ops;
 pub mod pipeline;
 pub mod plot;
 pub mod plugin;

@@ -66,11 +66,12 @@ enum Command {
         /// --out defaults to runs/<name>-relaxed/
         #[command(flatten)]
         output: OutputArgs,
-        /// Converged when every free force component is below this
-        #[arg(long, default_value_t = 1e-7)]
-        tolerance: f64,
-        #[arg(long, default_value_t = 500_000)]
-        max_steps: u64,
+        /// Converged when every free force component is below this [default: 1e-7]
+        #[arg(long)]
+        tolerance: Option<f64>,
+        /// ...or after this many FIRE steps [default: 500000]
+        #[arg(long)]
+        max_steps: Option<u64>,
         #[arg(long, short)]
         quiet: bool,
     },

@@ -8,25 +8,119 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::marker::PhantomData;
 
+/// A bad value of one key of a plug-in table: the key and what was expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeyProblem {
+    /// The key (`zeta`, `cohesion_cutoff`, ...).
+    pub key: String,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
 /// The keys one kind of table may hold.
 pub trait KeyRegistry: 'static {
     /// Every key, in the order the table is written.
     fn keys() -> Vec<&'static str>;
     /// The keys that have a default, with it (an optional key has none).
     fn defaults() -> Vec<(&'static str, toml::Value)>;
+    /// Whether `value` has the type `key` takes (the plug-ins that declare the key read it);
+    /// `Err` says what was expected. Ranges are checked later, against the whole scenario.
+    fn check_value(_key: &str, _value: &toml::Value) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// The keys and values of a flat table being deserialised, in the file's order: each key
+/// checked against `keys` and each value by `check` while the deserialiser is at it, so that
+/// an error carries the key's path and the value's place in the file (`friction.mu_static`,
+/// line 12), not only the table's.
+pub fn deserialize_flat<'de, D: Deserializer<'de>>(
+    d: D,
+    keys: &[&str],
+    check: fn(&str, &toml::Value) -> Result<(), String>,
+) -> Result<Vec<(String, toml::Value)>, D::Error> {
+    struct Value<'k> {
+        key: &'k str,
+        check: fn(&str, &toml::Value) -> Result<(), String>,
+    }
+    impl<'de> serde::de::DeserializeSeed<'de> for Value<'_> {
+        type Value = toml::Value;
+        fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<toml::Value, D::Error> {
+            let v = toml::Value::deserialize(d)?;
+            (self.check)(self.key, &v).map_err(D::Error::custom)?;
+            Ok(v)
+        }
+    }
+    struct Flat<'k> {
+        keys: &'k [&'k str],
+        check: fn(&str, &toml::Value) -> Result<(), String>,
+    }
+    impl<'de> serde::de::Visitor<'de> for Flat<'_> {
+        type Value = Vec<(String, toml::Value)>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a table")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out: Vec<(String, toml::Value)> = Vec::new();
+            while let Some(key) = map.next_key::<String>()? {
+                if !self.keys.contains(&key.as_str()) {
+                    return Err(A::Error::custom(format!(
+                        "unknown field `{key}`, expected one of {}",
+                        self.keys.join(", ")
+                    )));
+                }
+                let value = map.next_value_seed(Value { key: &key, check: self.check })?;
+                out.push((key, value));
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Flat { keys, check })
 }
 
 /// A plug-in's parameters: a serde struct whose fields are its TOML keys.
 pub trait PluginParams: Serialize + DeserializeOwned + Default + Clone + PartialEq + std::fmt::Debug {
-    /// The TOML keys (the serde field names), in the order they are written.
-    const KEYS: &'static [&'static str];
+    /// The TOML keys: the struct's serde field names (renames applied), in field order,
+    /// read from its `Deserialize` impl, so they are never a hand copy that can drift.
+    fn keys() -> &'static [&'static str] {
+        serde_fields::<Self>()
+    }
+}
+
+/// The field names a serde struct's `Deserialize` impl asks for: a deserializer that records
+/// the `fields` of `deserialize_struct` and then stops the deserialization.
+pub fn serde_fields<T: DeserializeOwned>() -> &'static [&'static str] {
+    struct Probe<'a>(&'a mut &'static [&'static str]);
+    impl<'de> Deserializer<'de> for Probe<'_> {
+        type Error = serde::de::value::Error;
+        fn deserialize_any<V: serde::de::Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
+            Err(Self::Error::custom("not a struct"))
+        }
+        fn deserialize_struct<V: serde::de::Visitor<'de>>(
+            self,
+            _name: &'static str,
+            fields: &'static [&'static str],
+            _visitor: V,
+        ) -> Result<V::Value, Self::Error> {
+            *self.0 = fields;
+            Err(Self::Error::custom("fields read"))
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
+            option unit unit_struct newtype_struct seq tuple tuple_struct map enum identifier
+            ignored_any
+        }
+    }
+    let mut fields: &'static [&'static str] = &[];
+    let _ = T::deserialize(Probe(&mut fields));
+    fields
 }
 
 /// A plug-in's keys with the values of `params`, as TOML values (an unset optional key is
 /// left out).
 pub(crate) fn values_of<P: PluginParams>(params: &P) -> Vec<(&'static str, toml::Value)> {
     let table = toml::Table::try_from(params.clone()).expect("plug-in parameters serialise to a table");
-    P::KEYS.iter().filter_map(|&k| table.get(k).map(|v| (k, v.clone()))).collect()
+    P::keys().iter().filter_map(|&k| table.get(k).map(|v| (k, v.clone()))).collect()
 }
 
 /// The keys of several plug-ins, each once, in order.
@@ -45,7 +139,7 @@ pub(crate) fn union(lists: impl IntoIterator<Item = &'static [&'static str]>) ->
 /// A plug-in's parameters read from a table's values (only its own keys; missing keys take
 /// their defaults), or the first bad key and what is wrong with it.
 pub(crate) fn read_params<P: PluginParams>(values: &[(String, toml::Value)]) -> Result<P, (String, String)> {
-    let own: toml::Table = values.iter().filter(|(k, _)| P::KEYS.contains(&k.as_str())).cloned().collect();
+    let own: toml::Table = values.iter().filter(|(k, _)| P::keys().contains(&k.as_str())).cloned().collect();
     serde_path_to_error::deserialize::<_, P>(toml::Value::Table(own))
         .map_err(|e| (e.path().to_string(), e.inner().to_string()))
 }
@@ -72,6 +166,16 @@ impl<R: KeyRegistry> KeyTable<R> {
             }
         }
         t
+    }
+
+    /// A table of these keys and values (each key once, the last value wins); `Err` names a
+    /// key the registry does not hold.
+    pub fn from_entries(values: &[(String, toml::Value)]) -> Result<Self, String> {
+        let mut t = Self::empty();
+        for (k, v) in values {
+            t.set(k, v.clone())?;
+        }
+        Ok(t)
     }
 
     /// The keys and values, in order.
@@ -161,9 +265,8 @@ impl<R: KeyRegistry> Serialize for KeyTable<R> {
 
 impl<'de, R: KeyRegistry> Deserialize<'de> for KeyTable<R> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let raw = toml::Table::deserialize(d)?;
         let mut t = Self::empty();
-        for (k, v) in raw {
+        for (k, v) in deserialize_flat(d, &R::keys(), R::check_value)? {
             t.set(&k, v).map_err(D::Error::custom)?;
         }
         Ok(t)

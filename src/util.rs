@@ -25,13 +25,6 @@ impl SplitMix64 {
     }
 }
 
-/// Writes `bytes` to `path` crash-safely (`output::atomic`: a temporary file beside it,
-/// fsynced, renamed over `path`, the folder fsynced; the temporary file removed on failure).
-pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
-    crate::output::atomic::write_atomically_io(path, |out| out.write_all(bytes))
-}
-
 /// Fsyncs a folder so that a rename inside it survives a crash (best effort: some file
 /// systems cannot open a folder for syncing, and then nothing more can be done).
 pub fn sync_dir(dir: &std::path::Path) {

@@ -7,9 +7,9 @@
 mod common;
 
 use cheerios::analysis::fit::fit_exponential;
-use cheerios::lone::analyze_run;
-use cheerios::output::RunFolder;
-use cheerios::relax::output::write_relaxed;
+use cheerios::analysis::lone::analyze_run;
+use cheerios::io::RunFolder;
+use cheerios::ops::write_relaxed;
 use cheerios::relax::{relax, RelaxOptions};
 use cheerios::util::SplitMix64;
 use cheerios::Scenario;

@@ -3,8 +3,8 @@
 
 mod common;
 
+use cheerios::analysis::lone::analyze_run;
 use cheerios::compute::Outcome;
-use cheerios::lone::analyze_run;
 
 /// five.toml (the paper's Fig. 3 gel): two pairs form before the first triplet, and the
 /// run ends in one cluster (outcome complete).
@@ -54,12 +54,12 @@ fn complete_and_arrested_outcomes() {
     // 1e-10 separates the two by two orders each way.
     let use_ = report.static_friction_use.expect("an arrest reports its use of static friction");
     assert!(use_ > 0.0 && use_ < 1.0, "static friction use {use_}");
-    let x: Vec<f64> = sim.current_states().iter().map(|s| s.pos.x).collect();
+    let x: Vec<f64> = sim.cylinder_states().iter().map(|s| s.pos.x).collect();
     for _ in 0..2000 {
         sim.step().unwrap();
-        assert!(sim.held().iter().all(|&h| h), "a cylinder slipped at t = {}", sim.time());
+        assert!(sim.records().iter().all(|r| r.held()), "a cylinder slipped at t = {}", sim.time());
     }
-    for (i, s) in sim.current_states().iter().enumerate() {
+    for (i, s) in sim.cylinder_states().iter().enumerate() {
         assert!((s.pos.x - x[i]).abs() < 1e-10, "cylinder {i} moved by {:e}", s.pos.x - x[i]);
     }
 }

@@ -17,7 +17,7 @@ fn bits_after(steps: usize, configure: impl FnOnce(SimulationBuilder) -> Simulat
     }
     let mut bits: Vec<u64> = sim.gel().positions().flat_map(|p| [p.x.to_bits(), p.y.to_bits()]).collect();
     bits.extend(sim.gel().velocities().flat_map(|v| [v.x.to_bits(), v.y.to_bits()]));
-    bits.extend(sim.current_states().iter().flat_map(|s| [s.pos.x.to_bits(), s.pos.y.to_bits()]));
+    bits.extend(sim.cylinder_states().iter().flat_map(|s| [s.pos.x.to_bits(), s.pos.y.to_bits()]));
     bits.push(sim.energies().gel().to_bits());
     bits
 }

@@ -18,11 +18,11 @@
 
 mod common;
 
+use cheerios::analysis::lone::analyze_run;
 use cheerios::analysis::Analysis;
 use cheerios::compute::surface_profile;
-use cheerios::lone::analyze_run;
-use cheerios::output::RunFolder;
-use cheerios::relax::output::write_relaxed;
+use cheerios::io::RunFolder;
+use cheerios::ops::write_relaxed;
 use cheerios::relax::{relax, RelaxOptions};
 use cheerios::report::sensitivity::VARIANTS;
 use cheerios::report::{run_study, ReproduceOptions};
@@ -46,7 +46,8 @@ fn load(file: &str, sets: &[&str]) -> Scenario {
 fn run_and_analyze(s: &Scenario, dir: &Path) -> (Simulation, Analysis) {
     let mut sim = s.simulation().expect("the scenario builds");
     let folder = RunFolder::create(dir, true).unwrap();
-    folder.execute(s, &mut sim, &mut |_| {}).expect("the run finishes");
+    cheerios::ops::execute(&folder, s, &mut sim, &Default::default(), &mut [], &mut |_| {})
+        .expect("the run finishes");
     let a = analyze_run(dir, None).expect("the run folder analyses");
     (sim, a)
 }
@@ -219,11 +220,11 @@ fn other_gels(dir: &Path, v: &mut Values) {
     let s = load("single.toml", &["gel.walls=\"periodic\"", "run.duration=200"]);
     let mut sim = s.simulation().unwrap();
     sim.run(&s.run_plan(), &mut [], &mut |_| {}).unwrap();
-    put(v, "periodic.push", sim.gel_forces_on_cylinders()[0].x.abs());
+    put(v, "periodic.push", sim.records()[0].gel_force.x.abs());
     let mut fire = s.simulation().unwrap();
-    let x0 = fire.cylinder_state(0).pos.x;
+    let x0 = fire.state().bodies().state(0).pos.x;
     let report = relax(&mut fire, RelaxOptions { force_tolerance: 1e-7, max_steps: 20_000 }).unwrap();
-    put(v, "periodic.fire_slide", (fire.cylinder_state(0).pos.x - x0).abs());
+    put(v, "periodic.fire_slide", (fire.state().bodies().state(0).pos.x - x0).abs());
     put(v, "periodic.fire_residual", report.residual_force);
 
     // A 300-wide gel: where the dent crosses zero on the right of the cylinder, and its

@@ -17,7 +17,7 @@ fn cylinder_drifts_at_force_over_drag() {
     );
     let (sim, rec, _) = run(&s);
     let w = sim.cylinders()[0].weight;
-    let v = sim.cylinder_state(0).vel.y;
+    let v = sim.state().bodies().state(0).vel.y;
     assert!((v + w / 10.0).abs() < 1e-9 * w, "drift {v} vs -W/zeta = {}", -w / 10.0);
     // Positions advance at that speed between outputs (not only the stored velocity).
     let dy = rec.y[10][0] - rec.y[9][0];
@@ -32,7 +32,7 @@ fn creeping_cylinder_never_sleeps() {
         "[cylinders]\ncount = 1\nheight = 200.0\nweight = 1e-3\n[run]\nduration = 100.0\n[output]\ninterval = 10.0\n",
     );
     let (sim, rec, _) = run(&s);
-    let v = sim.cylinder_state(0).vel.y;
+    let v = sim.state().bodies().state(0).vel.y;
     assert!((v + 1e-4).abs() < 1e-12, "speed {v}, expected -1e-4");
     let moved = rec.y[0][0] - rec.y.last().unwrap()[0];
     // 100 time units at 1e-4, less the 0.1-unit start-up transient.
@@ -45,7 +45,7 @@ fn creeping_cylinder_never_sleeps() {
 fn single_cylinder_dent_is_symmetric_and_downward() {
     let s = bundled("single.toml", &["run.duration=60"]);
     let (sim, _, _) = run(&s);
-    let xc = sim.cylinder_state(0).pos.x;
+    let xc = sim.state().bodies().state(0).pos.x;
     assert!((xc - 0.5 * s.gel.width).abs() < 1e-9, "cylinder drifted off the mirror line: x = {xc}");
     let profile = cheerios::compute::surface_profile(sim.gel());
     let deepest = profile.iter().map(|p| p.xi).fold(f64::INFINITY, f64::min);
@@ -121,7 +121,7 @@ fn damped_total_energy_never_rises() {
     let total = |sim: &cheerios::Simulation| {
         let cyl: f64 = (0..sim.cylinder_count())
             .map(|i| {
-                let st = sim.cylinder_state(i);
+                let st = sim.state().bodies().state(i);
                 let c = &sim.cylinders()[i];
                 c.weight * st.pos.y + 0.5 * c.mass * st.vel.length_squared()
             })

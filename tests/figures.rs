@@ -3,7 +3,7 @@
 
 mod common;
 
-use cheerios::lone::analyze_run;
+use cheerios::analysis::lone::analyze_run;
 use cheerios::plot::figures::draw_for_run;
 use cheerios::plot::movie::{render_gif, MovieOptions};
 use cheerios::plot::FIGURE_SIZE;

@@ -4,7 +4,6 @@
 use cheerios::force::bond::{rest_length, BondTerm};
 use cheerios::force::cohesion::CohesionTerm;
 use cheerios::force::coupling::Coupling;
-use cheerios::force::gravity::GelGravity;
 use cheerios::force::soft_contact::SoftContact;
 use cheerios::force::{Body, CylinderForce, GelForce};
 use cheerios::gel::lattice;
@@ -97,14 +96,6 @@ fn cohesion_forces_are_minus_the_energy_gradient() {
         let total: Vector = f.iter().copied().sum();
         assert!(total.length() < 1e-9, "cohesion forces sum to {total:?}");
     }
-}
-
-#[test]
-fn gravity_force_is_minus_the_energy_gradient() {
-    let (pos, _) = jittered(LatticeKind::Triangular, Walls::Free, 0.1, 5);
-    let mut g = GelGravity(Vector::new(0.0, -0.3));
-    let (_, f) = term_forces(&mut g, &pos);
-    assert_gradient("gravity", pos.len(), &mut |p| term_forces(&mut g, p).0, &f, &pos);
 }
 
 /// Beads and two cylinders at random: the coupling's forces on beads and on cylinders are the

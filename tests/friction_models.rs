@@ -1,22 +1,24 @@
 //! Each friction model against its analytic behaviour, on one Rapier cylinder with no gel:
 //! a constant "gel" force holds its weight (normal load N = weight) and a constant tangential
 //! drive F pushes it, through the engine's own friction stage (`dynamics::apply_friction`, with
-//! the driving force `RigidWorld::driving_force` gives), exactly as the step hands them over.
+//! the driving force `RigidPipeline::driving_force` gives), exactly as the step hands them over.
 
 use cheerios::dynamics::friction::{
-    stribeck_force, Coulomb, Friction, FrictionConfig, FrictionInput, FrictionModel, FrictionParams,
-    Interface, Power, Stribeck, Viscous,
+    stribeck_force, Coulomb, Friction, FrictionConfig, FrictionInput, FrictionMemory, FrictionModel,
+    FrictionParams, Interface, Power, Stribeck, Viscous,
 };
-use cheerios::dynamics::{apply_friction, CylinderState, RigidSetup, RigidWorld};
+use cheerios::dynamics::{apply_friction, CylinderState, RigidBodies, RigidPipeline, RigidSetup};
+use cheerios::dynamics::{ContactModel, ContactParams, CylinderParams};
 use cheerios::force::coupling::Contact;
-use cheerios::pipeline::params::{ContactModel, ContactParams, CylinderParams};
 use rapier2d_f64::math::Vector;
 
 const DT: f64 = 0.01;
 
 /// One cylinder of mass 1, radius 3, weight `weight`, far from anything.
 struct Rig {
-    world: RigidWorld,
+    pipeline: RigidPipeline,
+    bodies: RigidBodies,
+    memory: FrictionMemory,
     model: Box<dyn FrictionModel>,
     weight: f64,
     /// Tangential drive and external torque.
@@ -45,16 +47,20 @@ impl Rig {
             soft_cutoff_factor: 2.0,
             solver_iterations: 4,
         };
-        let world = RigidWorld::new(RigidSetup {
-            cylinders: &[cylinder],
+        let cylinders = [cylinder];
+        let setup = RigidSetup {
+            cylinders: &cylinders,
             contact: &contact,
             surface_y: 0.0,
             dt: DT,
             hold_x: false,
             period: None,
-        });
+        };
+        let pipeline = RigidPipeline::new(&setup);
         Rig {
-            world,
+            bodies: pipeline.bodies(&setup),
+            pipeline,
+            memory: FrictionMemory::default(),
             model: friction.build(),
             weight,
             drive,
@@ -65,13 +71,13 @@ impl Rig {
     }
 
     fn state(&self) -> CylinderState {
-        self.world.state(0)
+        self.bodies.state(0)
     }
 
     fn set_velocity(&mut self, v: f64) {
         let mut s = self.state();
         s.vel.x = v;
-        self.world.set_state(0, s);
+        self.bodies.set_state(0, s);
     }
 
     /// One step; returns the friction's power (stick and bead reactions accounted for).
@@ -90,19 +96,28 @@ impl Rig {
             mass: 1.0,
             radius: 3.0,
             gel_force,
-            driving_force: self.world.driving_force(0, gel_force),
+            driving_force: self.pipeline.driving_force(&self.bodies, 0, gel_force),
             contacts: &contacts,
             beads: &(&bead_pos[..], &[Vector::ZERO][..]),
             period: None,
             dt: DT,
         };
-        let out =
-            apply_friction(&mut self.world, 0, self.model.as_mut(), &input, gel_force, &mut self.reactions);
+        let (model, memory) = (self.model.as_ref(), &mut self.memory);
+        let out = apply_friction(
+            &mut self.pipeline,
+            &mut self.bodies,
+            0,
+            model,
+            memory,
+            &input,
+            gel_force,
+            &mut self.reactions,
+        );
         if self.torque != 0.0 {
             // An external torque on top (rolling-resistance test): set the user force again.
-            self.world.set_force(0, gel_force + out.force, out.torque + self.torque);
+            self.pipeline.set_force(&mut self.bodies, 0, gel_force + out.force, out.torque + self.torque);
         }
-        self.world.step();
+        self.pipeline.step(&mut self.bodies);
         // Beads here are at rest, so reactions do no work.
         out.power(&state)
     }
@@ -297,7 +312,11 @@ fn interface_reactions_conserve_momentum_and_angular_momentum() {
         dt: DT,
     };
     let mut reactions = Vec::new();
-    let out = FrictionParams::build(&Interface::default()).apply(&input, &mut reactions);
+    let out = FrictionParams::build(&Interface::default()).apply(
+        &input,
+        &mut FrictionMemory::default(),
+        &mut reactions,
+    );
     let on_beads: Vector = reactions.iter().map(|r| r.1).sum();
     // Newton's third law term by term: only rounding of O(1) sums is left.
     assert!((out.force + on_beads).length() < 1e-12, "net force {:?}", out.force + on_beads);

@@ -35,7 +35,7 @@ fn friction_power_is_never_positive_over_a_run() {
         let mut dissipated = 0.0;
         for _ in 0..4000 {
             sim.compute_forces().unwrap();
-            for (i, &p) in sim.friction_power().iter().enumerate() {
+            for (i, p) in sim.records().iter().map(|r| r.friction_power).enumerate() {
                 // Each power is a sum of terms that are each <= 0 (a force against a velocity,
                 // or -gamma w s^2 for a bead pair) evaluated in f64: only rounding of the
                 // largest term, ~1e-16 of it, could show up as a positive value.
@@ -65,21 +65,21 @@ fn static_friction_arrests_exactly() {
     let mut sim = s.simulation().unwrap();
     let report = sim.run(&s.run_plan(), &mut [], &mut |_| {}).unwrap();
     assert_eq!(report.outcome, cheerios::compute::Outcome::Arrested);
-    let x: Vec<f64> = sim.current_states().iter().map(|s| s.pos.x).collect();
+    let x: Vec<f64> = sim.cylinder_states().iter().map(|s| s.pos.x).collect();
     for _ in 0..500 {
         sim.step().unwrap();
     }
-    for (i, s) in sim.current_states().iter().enumerate() {
+    for (i, s) in sim.cylinder_states().iter().enumerate() {
         assert_eq!(s.vel.x, 0.0, "cylinder {i}");
         assert_eq!(s.pos.x, x[i], "cylinder {i} crept");
-        assert!(sim.held()[i]);
+        assert!(sim.records()[i].held());
     }
     // The same pair with viscous drag is still moving at that time: its arrest is not exact.
     let mut viscous = pair("").simulation().unwrap();
     for _ in 0..5000 {
         viscous.step().unwrap();
     }
-    assert!(viscous.current_states()[0].vel.x.abs() > 1e-5);
+    assert!(viscous.cylinder_states()[0].vel.x.abs() > 1e-5);
 }
 
 #[test]
@@ -99,12 +99,12 @@ fn per_cylinder_friction_overrides_the_table() {
     for _ in 0..3000 {
         sim.step().unwrap();
     }
-    let x0 = sim.current_states()[0].pos.x;
-    let x1 = sim.current_states()[1].pos.x;
+    let x0 = sim.cylinder_states()[0].pos.x;
+    let x1 = sim.cylinder_states()[1].pos.x;
     for _ in 0..3000 {
         sim.step().unwrap();
     }
-    let st = sim.current_states();
+    let st = sim.cylinder_states();
     assert_eq!(st[0].pos.x, x0, "the coulomb cylinder moved");
     assert!(x1 - st[1].pos.x > 1e-3, "the viscous cylinder did not approach: {} -> {}", x1, st[1].pos.x);
 }
@@ -169,16 +169,16 @@ fn the_gel_pull_at_release_is_the_exact_stick_threshold() {
     // the load N seen at the first free step are the same in every run below.
     let mut probe = released_pair(0.01);
     probe.compute_forces().unwrap();
-    let (pull, load) = (probe.gel_forces_on_cylinders()[0].x, probe.gel_forces_on_cylinders()[0].y);
+    let (pull, load) = (probe.records()[0].gel_force.x, probe.records()[0].gel_force.y);
     assert!(pull > 1e-3 && load > 30.0, "pull {pull}, load {load}");
     let threshold = pull.abs() / load;
     let x_after = |mu: f64| {
         let mut sim = released_pair(mu);
-        let x0 = sim.current_states()[0].pos.x;
+        let x0 = sim.cylinder_states()[0].pos.x;
         for _ in 0..1000 {
             sim.step().unwrap();
         }
-        sim.current_states()[0].pos.x - x0
+        sim.cylinder_states()[0].pos.x - x0
     };
     // 0.1 % above the threshold: held exactly; 0.1 % below: it slides towards its neighbour.
     assert_eq!(x_after(threshold * 1.001), 0.0);

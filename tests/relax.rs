@@ -4,10 +4,10 @@
 
 mod common;
 
+use cheerios::analysis::lone::analyze_run;
 use cheerios::compute::surface_profile;
-use cheerios::lone::analyze_run;
-use cheerios::output::RunFolder;
-use cheerios::relax::output::write_relaxed;
+use cheerios::io::RunFolder;
+use cheerios::ops::write_relaxed;
 use cheerios::relax::{relax, RelaxOptions};
 use cheerios::{Scenario, Simulation};
 use std::path::Path;
@@ -56,7 +56,7 @@ fn fire_reaches_the_damped_dynamics_equilibrium_in_fewer_steps() {
     }
     let diff = max_rel_diff(&fire, &dynamics);
     assert!(diff < 1e-5, "profiles differ by {diff:e} of the dent");
-    let (yf, yd) = (fire.cylinder_state(0).pos.y, dynamics.cylinder_state(0).pos.y);
+    let (yf, yd) = (fire.state().bodies().state(0).pos.y, dynamics.state().bodies().state(0).pos.y);
     assert!((yf - yd).abs() < 1e-6, "cylinder heights {yf} vs {yd}");
     let reached = reached.expect("the dynamics came within 1e-5");
     eprintln!("FIRE {} steps, dynamics {reached} steps to 1e-5; final difference {diff:e}", report.steps);

@@ -1,5 +1,5 @@
 //! Checkpoints and bitwise resume: a run stopped anywhere (a signal, SIGKILL, an observer)
-//! and resumed with `cheerios resume` (or `output::resume_run`) leaves every output file with
+//! and resumed with `cheerios resume` (or `ops::resume_run`) leaves every output file with
 //! the bytes of the uninterrupted run; summary.json differs only in its wall-clock fields.
 //! Also: SIGINT/SIGTERM give exit 130/143, an `interrupted` summary and a resumable
 //! checkpoint; a resume refuses a folder that changed since its checkpoint.
@@ -11,8 +11,10 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use cheerios::output::{has_checkpoint, resume_run, RunControl, RunFolder, RunStatus, StopFlag, Summary};
-use cheerios::{Observation, Observer, RunError, Simulation};
+use cheerios::io::{has_checkpoint, RunFolder, RunStatus, StopFlag, Summary};
+use cheerios::ops::{execute, resume_run, RunControl};
+use cheerios::pipeline::State;
+use cheerios::{Observation, Observer, RunError};
 use common::{bundled, scenario_path};
 
 /// The wall-clock fields of summary.json: the only bytes a resumed run may change.
@@ -63,11 +65,11 @@ struct StopAt {
 }
 
 impl Observer for StopAt {
-    fn observe(&mut self, _: &Simulation, _: &Observation) -> Result<(), RunError> {
+    fn observe(&mut self, _: &Observation) -> Result<(), RunError> {
         Ok(())
     }
-    fn after_step(&mut self, sim: &Simulation) -> Result<(), RunError> {
-        if sim.step_count() == self.at {
+    fn after_step(&mut self, state: &State) -> Result<(), RunError> {
+        if state.step() == self.at {
             self.flag.request(15);
         }
         Ok(())
@@ -94,7 +96,8 @@ fn stopped_and_resumed_runs_match_the_uninterrupted_run_bit_for_bit() {
         let s = bundled(name, sets);
         let full = tmp.path().join(format!("{name}-full"));
         let folder = RunFolder::create(&full, false).unwrap();
-        folder.execute(&s, &mut s.simulation().unwrap(), &mut |_| {}).expect("the full run finishes");
+        execute(&folder, &s, &mut s.simulation().unwrap(), &RunControl::default(), &mut [], &mut |_| {})
+            .expect("the full run finishes");
         assert!(!has_checkpoint(&full), "a finished run keeps no checkpoint");
 
         let cut = tmp.path().join(format!("{name}-cut"));
@@ -102,8 +105,7 @@ fn stopped_and_resumed_runs_match_the_uninterrupted_run_bit_for_bit() {
         let flag = StopFlag::new();
         let control = RunControl { stop: Some(flag.clone()), threads: None };
         let mut stop = StopAt { at: stops[0], flag: flag.clone() };
-        let err = folder
-            .execute_controlled(&s, &mut s.simulation().unwrap(), &control, &mut [&mut stop], &mut |_| {})
+        let err = execute(&folder, &s, &mut s.simulation().unwrap(), &control, &mut [&mut stop], &mut |_| {})
             .expect_err("the stop flag stops the run");
         assert!(
             matches!(err, RunError::Interrupted { step, signal: 15, .. } if step == stops[0] + 1),
@@ -257,8 +259,7 @@ fn resume_refuses_a_folder_that_does_not_match_its_checkpoint() {
         let control = RunControl { stop: Some(flag.clone()), threads: None };
         let mut stop = StopAt { at: 150, flag };
         let folder = RunFolder::create(&dir, false).unwrap();
-        folder
-            .execute_controlled(&s, &mut s.simulation().unwrap(), &control, &mut [&mut stop], &mut |_| {})
+        execute(&folder, &s, &mut s.simulation().unwrap(), &control, &mut [&mut stop], &mut |_| {})
             .unwrap_err();
         dir
     };

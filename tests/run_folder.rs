@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 
 use cheerios::analysis::analyze;
-use cheerios::output::{RunFolder, RunStatus};
+use cheerios::io::{RunFolder, RunStatus};
 use common::{run_into, scenario_path};
 
 fn copy_folder(from: &Path, to: &Path) {

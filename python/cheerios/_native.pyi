@@ -146,8 +146,8 @@ class Simulation:
         returns its path."""
     def relax(
         self,
-        tolerance: float = 1e-7,
-        max_steps: int = 500_000,
+        tolerance: Optional[float] = None,
+        max_steps: Optional[int] = None,
         *,
         write: bool = False,
         out: Optional[_Path] = None,

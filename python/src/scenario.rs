@@ -9,7 +9,6 @@ use pyo3::types::PyDict;
 
 use crate::convert::{py_to_table, table_to_py};
 use crate::errors::{field_error, scenario_error};
-use crate::simulation::PySimulation;
 
 /// A scenario: the gel, the cylinders, friction, the run and its output, validated.
 ///
@@ -171,9 +170,11 @@ impl PyScenario {
     }
 
     /// Builds the simulation (lattice, time-step check, gel relaxation, cylinders placed),
-    /// with the GIL released. Same as ``Simulation(scenario)``.
-    fn simulation(slf: &Bound<'_, Self>) -> PyResult<PySimulation> {
-        PySimulation::build(slf.py(), slf)
+    /// with the GIL released. Same as ``Simulation(scenario)``, which it calls (so that the
+    /// scenario module needs nothing of the simulation module).
+    fn simulation<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let class = slf.py().import("cheerios._native")?.getattr("Simulation")?;
+        class.call1((slf,))
     }
 
     fn __repr__(&self) -> String {

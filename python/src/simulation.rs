@@ -15,10 +15,11 @@ use std::time::{Duration, Instant};
 
 use cheerios::compute::neighbour_gaps;
 use cheerios::dynamics::CylinderState;
-use cheerios::output::RunFolder;
-use cheerios::pipeline::params::StopWhen;
-use cheerios::relax::output::write_relaxed;
-use cheerios::relax::{relax, RelaxOptions};
+use cheerios::force::Energies;
+use cheerios::io::RunFolder;
+use cheerios::ops::relax_into;
+use cheerios::pipeline::{State, StopWhen};
+use cheerios::relax::RelaxOptions;
 use cheerios::scenario::default_run_dir;
 use cheerios::{Observation, Observer, RunError, RunReport, Simulation};
 use numpy::{PyArray1, PyArray2};
@@ -77,12 +78,12 @@ impl<'a> Hook<'a> {
 }
 
 impl Observer for Hook<'_> {
-    fn observe(&mut self, sim: &Simulation, obs: &Observation) -> Result<(), RunError> {
+    fn observe(&mut self, obs: &Observation) -> Result<(), RunError> {
         let Some(callback) = self.callback.filter(|_| obs.is_output) else {
             return Ok(());
         };
         let called = Python::attach(|py| -> PyResult<()> {
-            let o = Bound::new(py, PyObservation::new(py, sim, obs)?)?;
+            let o = Bound::new(py, PyObservation::new(py, obs)?)?;
             callback.call1(py, (o,))?;
             py.check_signals()
         });
@@ -90,7 +91,7 @@ impl Observer for Hook<'_> {
         called.map_err(|e| self.stop(e))
     }
 
-    fn after_step(&mut self, _sim: &Simulation) -> Result<(), RunError> {
+    fn after_step(&mut self, _state: &State) -> Result<(), RunError> {
         self.poll()
     }
 }
@@ -195,9 +196,9 @@ fn states_arrays<'py>(py: Python<'py>, states: &[CylinderState]) -> [Bound<'py, 
     ]
 }
 
-fn energies_dict<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyDict>> {
+fn energies_dict<'py>(py: Python<'py>, energies: &Energies) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    for (name, e) in sim.energies().iter() {
+    for (name, e) in energies.iter() {
         d.set_item(name, e)?;
     }
     Ok(d)
@@ -327,7 +328,14 @@ impl PySimulation {
         let dir = out.unwrap_or_else(|| default_run_dir(&scenario.name));
         let folder = create_folder(&dir, force)?;
         let (report, mut inner) = self.stepping(py, observer.as_ref(), |sim, hook| {
-            folder.execute_with(scenario, sim, &mut [hook as &mut dyn Observer], &mut |_| {})
+            cheerios::ops::execute(
+                &folder,
+                scenario,
+                sim,
+                &Default::default(),
+                &mut [hook as &mut dyn Observer],
+                &mut |_| {},
+            )
         })?;
         inner.report = Some(report);
         Ok(dir.display().to_string())
@@ -335,26 +343,22 @@ impl PySimulation {
 
     /// The loaded static equilibrium by FIRE energy minimisation of beads and cylinders
     /// (``cheerios relax``), with the GIL released: converged when every free force component
-    /// is below ``tolerance``, or after ``max_steps``. Returns the FIRE report (``converged``,
+    /// is below ``tolerance``, or after ``max_steps`` (``None``: the library's defaults). Returns the FIRE report (``converged``,
     /// ``steps``, ``residual_force``, ``energy``, ...); not converging is no error, read
     /// ``converged``. With ``write=True`` (a fresh simulation only) also writes the one-frame
     /// run folder ``cheerios relax`` writes, into ``out`` (default ``runs/<name>-relaxed/``);
     /// its path is the report's ``"dir"``. Ctrl-C is seen when the minimisation ends.
-    #[pyo3(signature = (tolerance = 1e-7, max_steps = 500_000, *, write = false, out = None, force = false))]
+    #[pyo3(signature = (tolerance = None, max_steps = None, *, write = false, out = None, force = false))]
     fn relax<'py>(
         &self,
         py: Python<'py>,
-        tolerance: f64,
-        max_steps: u64,
+        tolerance: Option<f64>,
+        max_steps: Option<u64>,
         write: bool,
         out: Option<std::path::PathBuf>,
         force: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        if !(tolerance.is_finite() && tolerance > 0.0) {
-            return Err(PyValueError::new_err(format!(
-                "tolerance must be a positive number, got {tolerance}"
-            )));
-        }
+        let options = RelaxOptions::given(tolerance, max_steps).map_err(PyValueError::new_err)?;
         let scenario = &self.scenario.get().scenario;
         let folder = if write {
             self.check_fresh("relax(write=True)")?;
@@ -363,14 +367,8 @@ impl PySimulation {
         } else {
             None
         };
-        let options = RelaxOptions { force_tolerance: tolerance, max_steps };
-        let (report, mut inner) = self.stepping(py, None, |sim, _| {
-            let report = relax(sim, options)?;
-            if let Some(f) = &folder {
-                write_relaxed(scenario, sim, f, &report)?;
-            }
-            Ok(report)
-        })?;
+        let (report, mut inner) =
+            self.stepping(py, None, |sim, _| relax_into(scenario, sim, options, folder.as_ref()))?;
         inner.relaxed = true;
         let out = to_py(py, &report)?;
         if let Some(f) = &folder {
@@ -494,7 +492,7 @@ impl PySimulation {
     /// The surface profile ``(x, xi)``: each top-row bead's x and its height minus its height
     /// in the unloaded gel (surface.csv's columns), float64 arrays in order of x.
     fn surface_profile<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        let profile = self.lock()?.sim.gel().surface_profile();
+        let profile = cheerios::compute::surface_profile(self.lock()?.sim.gel());
         let x = f64_array(py, profile.iter().map(|p| p.x));
         let xi = f64_array(py, profile.iter().map(|p| p.xi));
         PyTuple::new(py, [x, xi])
@@ -502,31 +500,31 @@ impl PySimulation {
 
     /// Cylinder centres now, (M, 2), in id order.
     fn cylinder_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let [pos, ..] = states_arrays(py, &self.lock()?.sim.current_states());
+        let [pos, ..] = states_arrays(py, &self.lock()?.sim.cylinder_states());
         Ok(pos)
     }
 
     /// Cylinder centre velocities now, (M, 2).
     fn cylinder_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let [_, vel, ..] = states_arrays(py, &self.lock()?.sim.current_states());
+        let [_, vel, ..] = states_arrays(py, &self.lock()?.sim.cylinder_states());
         Ok(vel)
     }
 
     /// Cylinder rotation angles now, (M,).
     fn cylinder_angles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let [_, _, angle, _] = states_arrays(py, &self.lock()?.sim.current_states());
+        let [_, _, angle, _] = states_arrays(py, &self.lock()?.sim.cylinder_states());
         Ok(angle)
     }
 
     /// Cylinder angular velocities now, (M,).
     fn cylinder_omegas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let [.., omega] = states_arrays(py, &self.lock()?.sim.current_states());
+        let [.., omega] = states_arrays(py, &self.lock()?.sim.cylinder_states());
         Ok(omega)
     }
 
     /// Every cylinder's state now: ``{"positions", "velocities", "angles", "omegas"}``.
     fn cylinder_states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let [pos, vel, angle, omega] = states_arrays(py, &self.lock()?.sim.current_states());
+        let [pos, vel, angle, omega] = states_arrays(py, &self.lock()?.sim.cylinder_states());
         let d = PyDict::new(py);
         d.set_item("positions", pos)?;
         d.set_item("velocities", vel)?;
@@ -553,17 +551,17 @@ impl PySimulation {
     /// ``run`` at the final positions (cylinders.csv's fx_gel, fy_gel), after ``step`` at the
     /// positions one step back; (0, 2) before the first step.
     fn gel_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(xy_array(py, self.lock()?.sim.gel_forces_on_cylinders().iter().map(|v| [v.x, v.y])))
+        Ok(xy_array(py, self.lock()?.sim.records().iter().map(|r| [r.gel_force.x, r.gel_force.y])))
     }
 
     /// The friction force on each cylinder at the last force evaluation, (M, 2).
     fn friction_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(xy_array(py, self.lock()?.sim.friction_forces().iter().map(|v| [v.x, v.y])))
+        Ok(xy_array(py, self.lock()?.sim.records().iter().map(|r| [r.friction.force.x, r.friction.force.y])))
     }
 
     /// Whether static friction holds each cylinder, (M,) bool.
     fn held<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
-        Ok(PyArray1::from_slice(py, self.lock()?.sim.held()))
+        Ok(PyArray1::from_vec(py, self.lock()?.sim.records().iter().map(|r| r.held()).collect()))
     }
 
     /// Cluster label of each cylinder now (0, 1, ... from the left), int64.
@@ -581,13 +579,13 @@ impl PySimulation {
     /// last across the seam).
     fn gaps<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let inner = self.lock()?;
-        Ok(f64_array(py, gaps_of(&inner.sim, &inner.sim.current_states())))
+        Ok(f64_array(py, gaps_of(&inner.sim, &inner.sim.cylinder_states())))
     }
 
     /// The energy of each force term at the last evaluation, by name (``bond``, ``coupling``,
     /// ...).
     fn energies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        energies_dict(py, &self.lock()?.sim)
+        energies_dict(py, self.lock()?.sim.energies())
     }
 
     /// The beads' kinetic energy (with the stored half-step velocities).
@@ -647,9 +645,10 @@ pub struct PyObservation {
 }
 
 impl PyObservation {
-    fn new(py: Python<'_>, sim: &Simulation, obs: &Observation) -> PyResult<PyObservation> {
-        let [positions, velocities, angles, omegas] = states_arrays(py, obs.states);
-        let profile = sim.gel().surface_profile();
+    fn new(py: Python<'_>, obs: &Observation) -> PyResult<PyObservation> {
+        let states: Vec<CylinderState> = obs.records.iter().map(|r| r.state).collect();
+        let [positions, velocities, angles, omegas] = states_arrays(py, &states);
+        let profile = obs.surface;
         Ok(PyObservation {
             time: obs.time,
             step: obs.step,
@@ -657,17 +656,22 @@ impl PyObservation {
             velocities: velocities.unbind(),
             angles: angles.unbind(),
             omegas: omegas.unbind(),
-            gel_forces: xy_array(py, obs.gel_force.iter().map(|v| [v.x, v.y])).into_any().unbind(),
-            friction_forces: xy_array(py, sim.friction_forces().iter().map(|v| [v.x, v.y]))
+            gel_forces: xy_array(py, obs.records.iter().map(|r| [r.gel_force.x, r.gel_force.y]))
                 .into_any()
                 .unbind(),
+            friction_forces: xy_array(
+                py,
+                obs.records.iter().map(|r| [r.friction.force.x, r.friction.force.y]),
+            )
+            .into_any()
+            .unbind(),
             clusters: int_array(py, obs.clusters.iter().copied()).into_any().unbind(),
             cluster_count: obs.cluster_count,
             gaps: f64_array(py, obs.gaps.iter().copied()).into_any().unbind(),
             outcome: obs.outcome.to_string(),
             surface_x: f64_array(py, profile.iter().map(|p| p.x)).into_any().unbind(),
             surface_xi: f64_array(py, profile.iter().map(|p| p.xi)).into_any().unbind(),
-            energies: energies_dict(py, sim)?.into_any().unbind(),
+            energies: energies_dict(py, obs.energies)?.into_any().unbind(),
         })
     }
 }

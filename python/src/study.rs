@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use cheerios::lone::analyze_run;
+use cheerios::analysis::lone::analyze_run;
 use cheerios::plot::figures;
 use cheerios::sweep::{self, Axis};
 use cheerios::InputError;

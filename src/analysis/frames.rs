@@ -5,8 +5,8 @@ use std::fs::File;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
-use super::AnalysisError;
-use crate::output::format::FrameHeader;
+use super::error::AnalysisError;
+use crate::io::format::FrameHeader;
 
 /// One frame: beads (x, y, dy) and cylinders (x, y, radius, sigma).
 #[derive(Debug, Clone, Default)]

@@ -1,7 +1,7 @@
 //! The lone-cylinder reference of a many-cylinder run: the profile of the same cylinder alone
 //! on the same gel. It supplies Lc, A and the lone settling depth that Figs. 2C and 2D scale
 //! by. The analysis only reads it: a single-cylinder run is its own reference; for a
-//! many-cylinder run the caller passes one in (`crate::lone` makes it).
+//! many-cylinder run the caller passes one in (`crate::analysis::lone` makes it).
 
 use serde::Serialize;
 

@@ -10,16 +10,16 @@
 
 use serde::Deserialize;
 
-use crate::output::format::Summary;
-use crate::output::RunFolder;
+use crate::io::format::Summary;
+use crate::io::RunFolder;
 use std::collections::BTreeMap;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
-use super::AnalysisError;
+use super::error::AnalysisError;
 use crate::scenario::Scenario;
 
-pub use crate::output::format::{CylinderRow, SurfaceRow};
+pub use crate::io::format::{CylinderRow, SurfaceRow};
 
 /// The cylinders at one output time, in id order.
 #[derive(Debug, Clone)]

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use super::{BAD_INPUT, FAILED};
+use cheerios::analysis::lone::analyze_run;
 use cheerios::analysis::Analysis;
-use cheerios::lone::analyze_run;
 use cheerios::plot::figures;
 
 pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> ExitCode {

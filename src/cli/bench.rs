@@ -185,7 +185,7 @@ fn measure(scenario: &Scenario, threads: &[usize], round: f64) -> Result<Vec<Row
 
 fn step(v: &mut Variant, times: &mut StageTimes) -> Result<(), String> {
     let sim = &mut v.sim;
-    v.pool.install(|| sim.step_timed(times)).map_err(|e| e.to_string())
+    v.pool.install(|| sim.step_with(Some(times))).map_err(|e| e.to_string())
 }
 
 fn add(total: &mut StageTimes, t: &StageTimes) {

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use super::{ScenarioArgs, BAD_INPUT, FAILED};
-use cheerios::output::RunFolder;
-use cheerios::relax::output::write_relaxed;
-use cheerios::relax::{relax, RelaxOptions};
+use cheerios::io::RunFolder;
+use cheerios::ops::relax_into;
+use cheerios::relax::RelaxOptions;
 use cheerios::scenario::default_run_dir;
 use cheerios::Scenario;
 
@@ -15,8 +15,8 @@ pub fn relax_command(
     args: &ScenarioArgs,
     out: Option<PathBuf>,
     force: bool,
-    tolerance: f64,
-    max_steps: u64,
+    tolerance: Option<f64>,
+    max_steps: Option<u64>,
     quiet: bool,
 ) -> ExitCode {
     let loaded = Scenario::load(&args.file, &args.set).and_then(|s| args.simulation(&s).map(|sim| (s, sim)));
@@ -27,10 +27,13 @@ pub fn relax_command(
             return ExitCode::from(BAD_INPUT);
         }
     };
-    if !(tolerance.is_finite() && tolerance > 0.0) {
-        eprintln!("error: --tolerance must be a positive number, got {tolerance}");
-        return ExitCode::from(BAD_INPUT);
-    }
+    let options = match RelaxOptions::given(tolerance, max_steps) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: --tolerance: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
     let dir = out.unwrap_or_else(|| default_run_dir(&format!("{}-relaxed", s.name)));
     let folder = match RunFolder::create(&dir, force) {
         Ok(f) => f,
@@ -39,17 +42,13 @@ pub fn relax_command(
             return ExitCode::from(BAD_INPUT);
         }
     };
-    let report = match relax(&mut sim, RelaxOptions { force_tolerance: tolerance, max_steps }) {
+    let report = match relax_into(&s, &mut sim, options, Some(&folder)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: relaxation failed: {e}");
             return ExitCode::from(FAILED);
         }
     };
-    if let Err(e) = write_relaxed(&s, &sim, &folder, &report) {
-        eprintln!("error: cannot write {}: {e}", folder.dir.display());
-        return ExitCode::from(FAILED);
-    }
     if !quiet {
         println!("cheerios {} · {} (FIRE relaxation)", cheerios::VERSION, s.name);
         println!(
@@ -57,7 +56,7 @@ pub fn relax_command(
             if report.converged { "converged" } else { "NOT converged" },
             report.steps,
             report.residual_force,
-            tolerance,
+            options.force_tolerance,
             report.energy
         );
         println!("  wall {:.2} s; output {}", report.wall_seconds, folder.dir.display());
@@ -65,7 +64,10 @@ pub fn relax_command(
     if report.converged {
         ExitCode::SUCCESS
     } else {
-        eprintln!("error: not converged after {max_steps} steps (raise --max-steps or --tolerance)");
+        eprintln!(
+            "error: not converged after {} steps (raise --max-steps or --tolerance)",
+            options.max_steps
+        );
         ExitCode::from(FAILED)
     }
 }

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use super::{ScenarioArgs, BAD_INPUT};
-use cheerios::output::{RunControl, RunFolder};
+use cheerios::io::RunFolder;
+use cheerios::ops::{self, RunControl};
 use cheerios::scenario::default_run_dir;
 use cheerios::{InputError, RunError, RunReport, Scenario, Simulation};
 
@@ -78,9 +79,9 @@ pub fn run_in(
         bar.set_message(format!("t = {:.1}  {:.0} steps/s", sim.time(), sim.step_count() as f64 / wall));
     };
     let result = if resumed {
-        folder.continue_run(s, sim, control, &mut [], &mut progress)
+        ops::continue_run(folder, s, sim, control, &mut [], &mut progress)
     } else {
-        folder.execute_controlled(s, sim, control, &mut [], &mut progress)
+        ops::execute(folder, s, sim, control, &mut [], &mut progress)
     };
     bar.finish_and_clear();
     match result {

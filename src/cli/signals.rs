@@ -5,7 +5,7 @@
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use cheerios::output::StopFlag;
+use cheerios::io::StopFlag;
 use signal_hook::consts::{SIGINT, SIGTERM};
 
 /// Installs the handlers and returns the flag they raise. Failing to install them (which does

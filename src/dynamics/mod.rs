@@ -1,33 +1,39 @@
-//! The cylinders: rigid bodies in Rapier (`rigid`) and the friction the gel exerts on them
+//! The cylinders: rigid bodies in Rapier (`rigid`: their state, `RigidBodies`, and what steps
+//! it, `RigidPipeline`), their parameters (`params`), and the friction the gel exerts on them
 //! (`friction`, one model per file behind one trait). Friction is the engine's one "fix": it
 //! acts on a cylinder's velocity after the force field, through `apply_friction`.
 
 pub mod friction;
+mod params;
 mod rigid;
 
-pub use rigid::{Cylinder, CylinderState, RigidSetup, RigidSnapshot, RigidWorld};
+pub use params::{ContactModel, ContactParams, CylinderParams};
+pub use rigid::{Cylinder, CylinderState, RigidBodies, RigidPipeline, RigidSetup};
 
 use rapier2d_f64::math::Vector;
 
-use friction::{FrictionInput, FrictionModel, FrictionOutput};
+use friction::{FrictionInput, FrictionMemory, FrictionModel, FrictionOutput};
 
 /// The friction stage of cylinder `i`, shared by the step and the tests: the model's force
 /// for this step, its stick state applied (the x velocity zeroed), and the cylinder's user
 /// force set to `other + friction` (`other`: the force field's total on it). Reactions on
 /// beads, if the model has any, are left in `reactions` for the caller to apply.
+#[allow(clippy::too_many_arguments)] // the stage's inputs, each from another part of the state
 pub fn apply_friction(
-    world: &mut RigidWorld,
+    pipeline: &mut RigidPipeline,
+    bodies: &mut RigidBodies,
     i: usize,
-    model: &mut dyn FrictionModel,
+    model: &dyn FrictionModel,
+    memory: &mut FrictionMemory,
     input: &FrictionInput,
     other: Vector,
     reactions: &mut Vec<(u32, Vector)>,
 ) -> FrictionOutput {
     reactions.clear();
-    let out = model.apply(input, reactions);
+    let out = model.apply(input, memory, reactions);
     if out.stick {
-        world.stop_x(i);
+        bodies.stop_x(i);
     }
-    world.set_force(i, other + out.force, out.torque);
+    pipeline.set_force(bodies, i, other + out.force, out.torque);
     out
 }

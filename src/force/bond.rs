@@ -3,10 +3,14 @@
 
 use rapier2d_f64::math::Vector;
 
+pub use super::law::rest_length;
+
+use super::law::bond_energy;
+use super::stability::{band_edge_rate, power_iteration_rate, BondList, POWER_ITERATIONS, POWER_MARGIN};
 use super::GelForce;
+use crate::gel::lattice::Lattice;
 use crate::gel::Gel;
 use crate::geometry::separation;
-use crate::integrate::{band_edge_rate, power_iteration_rate, BondList, POWER_ITERATIONS, POWER_MARGIN};
 
 /// The bonds of the network, eq. 5 (a `GelForce`), cut into blocks for the parallel kernel.
 pub struct BondTerm {
@@ -35,39 +39,6 @@ pub struct BondTerm {
 /// than it saves there).
 const MIN_BLOCK: usize = 4096;
 pub(crate) const PARALLEL_MIN_BONDS: usize = 100_000;
-
-/// Energy and dU/dr of one bond at length r.
-#[inline(always)]
-pub(crate) fn bond_energy(k: f64, rest: f64, l6: f64, r: f64) -> (f64, f64) {
-    let inv_r2 = 1.0 / (r * r);
-    let s6 = l6 * inv_r2 * inv_r2 * inv_r2;
-    let stretch = r - rest;
-    (0.5 * k * stretch * stretch - s6, k * stretch + 6.0 * s6 / r)
-}
-
-/// The stable zero-force length r0 of a bond (root of U'(r) = 0 with U'' > 0), if it has one:
-/// about `rest - 6 / (K L)` for stiff bonds; too soft a bond collapses under the r^-6 term.
-pub fn rest_length(k: f64, rest: f64, lj_length: f64) -> Option<f64> {
-    let l6 = lj_length.powi(6);
-    let du = |r: f64| bond_energy(k, rest, l6, r).1;
-    let d2u = |r: f64| k - 42.0 * l6 / r.powi(8);
-    // U' is convex for r > 0 with its minimum at r* where U'' = 0; the stable root lies in (r*, rest].
-    let r_star = (42.0 * l6 / k).powf(1.0 / 8.0);
-    if r_star >= rest || du(r_star) >= 0.0 {
-        return None;
-    }
-    let (mut lo, mut hi) = (r_star, rest);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if du(mid) < 0.0 {
-            lo = mid
-        } else {
-            hi = mid
-        }
-    }
-    let r0 = 0.5 * (lo + hi);
-    (d2u(r0) > 0.0).then_some(r0)
-}
 
 impl BondTerm {
     /// Sorts the bonds by first bead and cuts them into blocks (see `MIN_BLOCK`).
@@ -160,6 +131,35 @@ impl BondTerm {
     }
 }
 
+impl BondTerm {
+    /// Power iteration on this network's mass-weighted Hessian at the gel's positions
+    /// (`stability::power_iteration_rate`): converges from below.
+    pub(crate) fn power_iteration_rate(&self, gel: &Gel, iterations: usize) -> f64 {
+        let pos: Vec<Vector> = gel.positions().collect();
+        power_iteration_rate(gel, &self.pairs, self.linear_stiffness(&pos), iterations)
+    }
+}
+
+/// The bond network's share of omega_max^2 for a just-built lattice: its band edge, or (an
+/// irregular network) power iteration with a 5 % margin on the bond term built from it.
+pub(crate) fn lattice_bond_rate(gel: &Gel, lattice: Lattice, stiffness: f64, bond_length: f64) -> f64 {
+    let scale = &lattice.bond_scale;
+    let list = BondList {
+        pairs: &lattice.bonds,
+        rest: &|i| scale[i] * bond_length,
+        stiffness,
+        lj_length: bond_length,
+        period: lattice.info.period,
+    };
+    if let Some(rate) = band_edge_rate(gel, &list) {
+        return rate;
+    }
+    let rest = lattice.bond_scale.iter().map(|s| s * bond_length).collect();
+    let n = lattice.pos.len();
+    let bonds = BondTerm::new(lattice.bonds, rest, stiffness, bond_length, lattice.info.period, n);
+    bonds.power_iteration_rate(gel, POWER_ITERATIONS) * POWER_MARGIN
+}
+
 impl GelForce for BondTerm {
     fn name(&self) -> &'static str {
         "bond"
@@ -171,10 +171,10 @@ impl GelForce for BondTerm {
 
     /// The lattice's band edge when the network is an undeformed lattice (a bound, one pass over
     /// the bonds); otherwise power iteration on the network's mass-weighted Hessian, which
-    /// converges from below, so a 5 % margin is added (`integrate::stability`).
+    /// converges from below, so a 5 % margin is added (`force::stability`).
     fn max_mode_rate(&self, gel: &Gel) -> f64 {
         band_edge_rate(gel, &self.list(&|i| self.rest[i]))
-            .unwrap_or_else(|| power_iteration_rate(gel, self, POWER_ITERATIONS) * POWER_MARGIN)
+            .unwrap_or_else(|| self.power_iteration_rate(gel, POWER_ITERATIONS) * POWER_MARGIN)
     }
 }
 

@@ -18,16 +18,33 @@ use rapier2d_f64::math::Vector;
 use serde::Serialize;
 
 use super::bond::BondTerm;
-use super::cohesion::CohesionTerm;
 use super::coupling::{Contact, Coupling};
 use super::soft_contact::SoftContact;
+use super::terms::{GelTerms, TermBuild};
 use super::{Body, CylinderForce, GelForce};
 use crate::gel::lattice::Lattice;
 use crate::gel::store::BeadStore;
 use crate::gel::Gel;
 use crate::integrate::{leapfrog_step, ArrayBeads};
 use crate::kernel::{BondParams, KernelError, KernelOptions, LatticeKernel, Leapfrog, StepReport};
-use crate::pipeline::params::{ContactModel, ContactParams, GelParams};
+
+/// What the force field is built from: the bond law, the beads' mass and damping, the optional
+/// gel terms, and the soft cylinder-cylinder pair if cylinders touch by it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldParams {
+    /// Spring constant K of every bond.
+    pub stiffness: f64,
+    /// L of the bond energy: spring rest length and the r^-6 scale.
+    pub bond_length: f64,
+    /// Mass of a bead.
+    pub bead_mass: f64,
+    /// Viscous damping b of every bead.
+    pub damping: f64,
+    /// The optional gel terms (cohesion, gravity: `force::terms`).
+    pub terms: GelTerms,
+    /// Cutoff factor (of the summed radii) of the soft (2R/r)^12 cylinder pair, if it is on.
+    pub soft_contact_cutoff: Option<f64>,
+}
 
 /// What the field is evaluated for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -42,6 +59,9 @@ pub enum Mode {
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Energies {
     entries: Vec<(&'static str, f64)>,
+    /// The names of the terms among beads (`gel`), as they were set.
+    #[serde(skip)]
+    gel_terms: Vec<&'static str>,
 }
 
 impl Energies {
@@ -60,9 +80,17 @@ impl Energies {
         self.entries.iter().map(|e| e.1).sum()
     }
 
-    /// The sum of the gel terms' energies (bonds, cohesion, gravity).
+    /// The sum of the gel terms' energies (bonds, cohesion, gravity: every term among beads).
     pub fn gel(&self) -> f64 {
-        self.entries.iter().filter(|(n, _)| GEL_TERMS.contains(n)).map(|e| e.1).sum()
+        self.entries.iter().filter(|(n, _)| self.gel_terms.contains(n)).map(|e| e.1).sum()
+    }
+
+    /// Sets the energy of a term among beads.
+    fn set_gel(&mut self, name: &'static str, energy: f64) {
+        if !self.gel_terms.contains(&name) {
+            self.gel_terms.push(name);
+        }
+        self.set(name, energy);
     }
 
     fn set(&mut self, name: &'static str, energy: f64) {
@@ -72,8 +100,6 @@ impl Energies {
         }
     }
 }
-
-const GEL_TERMS: [&str; 3] = ["bond", "cohesion", "gel gravity"];
 
 /// The forces the field puts on each cylinder.
 #[derive(Debug, Clone, Default)]
@@ -137,8 +163,10 @@ pub struct ForceField {
     /// The bonds, swept with the leap-frog (or the generic path).
     bonds: Bonds,
     leapfrog: Leapfrog,
-    /// Uniform force on every bead (gel gravity; zero without it).
+    /// Uniform force on every bead (gel gravity; zero without it): the sum of `uniform`.
     body: Vector,
+    /// The terms that are uniform forces, with their energies' names and their force per bead.
+    uniform: Vec<(&'static str, Vector)>,
     /// Gel terms other than the bonds (cohesion): generic, on the positions gathered into
     /// `scratch_pos`, their forces summed in `scratch_force` and added to the accumulator.
     gel_terms: Vec<Box<dyn GelForce>>,
@@ -156,9 +184,8 @@ impl ForceField {
     /// `options`, or the generic path: `path`), cohesion and gel gravity if they are on, the coupling, and soft
     /// contact with `contact = "soft"`.
     pub fn new(
-        gel: &GelParams,
+        gel: &FieldParams,
         lattice: &Lattice,
-        contact: &ContactParams,
         beads: &Gel,
         dt: f64,
         options: KernelOptions,
@@ -193,21 +220,21 @@ impl ForceField {
                 Bonds::Generic(Box::new(GenericBonds { term, beads }))
             }
         };
-        let mut gel_terms: Vec<Box<dyn GelForce>> = Vec::new();
-        if let Some(rc) = gel.cohesion_cutoff {
-            gel_terms.push(Box::new(CohesionTerm::new(gel.bond_length, rc, &lattice.bonds, beads.period())));
-        }
+        let at = TermBuild { lattice, bond_length: gel.bond_length, bead_mass: gel.bead_mass };
+        let gel_terms = gel.terms.build(&at);
+        let uniform = gel.terms.uniform_forces(gel.bead_mass);
+        // The sum of the uniform forces, starting from the first (so a lone zero gravity gives
+        // the bits it always gave).
+        let body = uniform.iter().map(|&(_, f)| f).reduce(|a, b| a + b).unwrap_or(Vector::ZERO);
         let mut cylinder_terms: Vec<Box<dyn CylinderForce>> = Vec::new();
-        if contact.model == ContactModel::Soft {
-            cylinder_terms.push(Box::new(SoftContact {
-                cutoff_factor: contact.soft_cutoff_factor,
-                period: beads.period(),
-            }));
+        if let Some(cutoff_factor) = gel.soft_contact_cutoff {
+            cylinder_terms.push(Box::new(SoftContact { cutoff_factor, period: beads.period() }));
         }
         Ok(ForceField {
             bonds,
             leapfrog: Leapfrog::new(gel.bead_mass, gel.damping, dt),
-            body: Vector::new(0.0, -gel.bead_mass * gel.gravity),
+            body,
+            uniform,
             gel_terms,
             scratch_pos: Vec::new(),
             scratch_force: Vec::new(),
@@ -241,7 +268,7 @@ impl ForceField {
                 if !e.is_finite() && broken.is_none() {
                     broken = Some(NonFinite { term: term.name(), energy: e });
                 }
-                self.energies.set(term.name(), e);
+                self.energies.set_gel(term.name(), e);
             }
             gel.store.add_forces(&self.scratch_force);
         }
@@ -280,9 +307,11 @@ impl ForceField {
                     e
                 }
             };
-            self.energies.set("bond", bonds);
-            if self.body != Vector::ZERO {
-                self.energies.set("gel gravity", -gel.positions().map(|p| self.body.dot(p)).sum::<f64>());
+            self.energies.set_gel("bond", bonds);
+            for &(name, f) in &self.uniform {
+                if f != Vector::ZERO {
+                    self.energies.set_gel(name, -gel.positions().map(|p| f.dot(p)).sum::<f64>());
+                }
             }
             self.energies.set("weight", bodies.iter().map(|b| b.weight * b.pos.y).sum());
             if broken.is_none() && !bonds.is_finite() {
@@ -307,7 +336,7 @@ impl ForceField {
         };
         self.coupling.note_displacement(report.max_displacement);
         if let Some(e) = report.energy {
-            self.energies.set("bond", e);
+            self.energies.set_gel("bond", e);
         }
         report
     }
@@ -337,14 +366,6 @@ impl ForceField {
         }
     }
 
-    /// Which path the bonds take.
-    pub fn bond_path(&self) -> BondPath {
-        match self.bonds {
-            Bonds::Structured(_) => BondPath::Structured,
-            Bonds::Generic(_) => BondPath::Generic,
-        }
-    }
-
     /// The energies of the last evaluation of each term (the bonds' at the last step that
     /// asked for it, or the last minimisation).
     pub fn energies(&self) -> &Energies {
@@ -357,7 +378,7 @@ impl ForceField {
         &self.coupling.contacts
     }
 
-    /// The sum of every term's bound on omega_max^2 (`integrate::stability`), with the
+    /// The sum of every term's bound on omega_max^2 (`force::stability`), with the
     /// cylinders loaded on the gel; `bond_part` is the lattice's bond network's share (the
     /// structured kernel holds no bond list to estimate it from).
     pub fn max_mode_rate(&self, gel: &Gel, bond_part: f64, bodies: &[Body]) -> f64 {

@@ -2,25 +2,31 @@
 //! energy, so every term can be checked against a finite-difference gradient of that energy,
 //! and each reports its stiffness, so the time-step bound covers every term.
 //!
-//! - `bond`: the network's springs with the paper's -(L/r)^6 term (eq. 5);
-//! - `cohesion`: optional -(L/r)^6 between non-bonded beads;
-//! - `gravity`: optional gravity on the beads;
+//! - `law`: the bond law of eq. 5, U(r) = K/2 (r - l)^2 - (L/r)^6, as plain functions;
+//! - `bond`: the network's springs with that law (the generic path's bond list);
+//! - `terms`: the optional gel terms as plug-ins, one file each: `cohesion` (-(L/r)^6 between
+//!   non-bonded beads) and `gravity` (gravity on the beads);
 //! - `coupling`: the (sigma/r)^12 gel-cylinder repulsion (eqs. 5-6), equal and opposite;
 //! - `soft_contact`: the paper's (2R/r)^12 cylinder-cylinder pair, for `contact = "soft"`;
+//! - `stability`: the time-step bound (the lattice's band edge, power iteration);
 //! - `field`: `ForceField`, every term of a simulation built from its parameters in one place
 //!   and evaluated in one call, by the dynamics and by the minimiser alike.
 //!
-//! Adding a term: a type implementing `GelForce` (among beads) or `CylinderForce` (among
-//! cylinders, or on them from outside), and one line in `ForceField::new`.
+//! Adding a gel term: one file in `src/force/terms/` (its `[gel]` keys with their defaults,
+//! checks and memory estimate: `terms::GelTermSettings`; its `GelForce`, or a uniform force)
+//! and one line in `gel_terms!` (`src/force/terms.rs`).
 
 pub mod bond;
-pub mod cohesion;
 pub mod coupling;
 pub mod field;
-pub mod gravity;
+mod law;
 pub mod soft_contact;
+pub mod stability;
+pub mod terms;
 
-pub use field::{BondPath, CylinderForces, Energies, ForceField, Mode};
+pub use terms::{cohesion, gravity};
+
+pub use field::{BondPath, CylinderForces, Energies, FieldParams, ForceField, Mode};
 
 use rapier2d_f64::math::Vector;
 

@@ -4,7 +4,29 @@
 use rapier2d_f64::math::Vector;
 use serde::{Deserialize, Serialize};
 
-use super::{LatticeKind, Walls};
+/// The lattice the beads sit on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LatticeKind {
+    /// Six nearest neighbours.
+    Triangular,
+    /// Four nearest neighbours and the two diagonals of each cell.
+    Square,
+}
+
+/// The side walls (the bottom row is always pinned).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Walls {
+    /// The first and last bead of every row are fixed.
+    Pinned,
+    /// They keep their x; y is free.
+    Roller,
+    /// Nothing holds them.
+    Free,
+    /// Periodic in x (the period is a whole number of spacings).
+    Periodic,
+}
 
 /// What the builder made, echoed into `summary.json` so a run's geometry is on record.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -22,7 +22,7 @@
 use rapier2d_f64::math::Vector;
 
 use super::lattice::{Lattice, LatticeRow};
-use crate::integrate::ArrayBeads;
+use super::ArrayBeads;
 
 /// f64 lanes of the widest vector the kernel uses (AVX-512): rows are aligned to this.
 pub const LANES: usize = 8;
@@ -40,6 +40,22 @@ struct Line([f64; LANES]);
 pub(crate) struct Aligned {
     lines: Vec<Line>,
     len: usize,
+}
+
+/// As a plain sequence of its f64 (the alignment is the allocation's, restored on reading).
+impl serde::Serialize for Aligned {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.as_slice())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Aligned {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let values = Vec::<f64>::deserialize(d)?;
+        let mut a = Aligned::zeros(values.len());
+        a.as_mut_slice().copy_from_slice(&values);
+        Ok(a)
+    }
 }
 
 impl Aligned {
@@ -68,7 +84,7 @@ impl Aligned {
 
 /// Where one row of beads lives: ids `first_id .. first_id + len` in slots `slot .. slot + len`
 /// (`slot` a multiple of `LANES`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct RowSlots {
     /// Id of the row's first bead.
     pub first_id: usize,
@@ -98,8 +114,9 @@ pub fn row_slots(rows: &[LatticeRow]) -> Vec<RowSlots> {
         .collect()
 }
 
-/// The beads of a lattice gel in structure-of-arrays form (see the module docs).
-#[derive(Clone)]
+/// The beads of a lattice gel in structure-of-arrays form (see the module docs). A checkpoint
+/// holds it whole, padding and ghosts included, so a restored store is the same bits.
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub struct BeadStore {
     pub(crate) x: Aligned,
     pub(crate) y: Aligned,
@@ -123,57 +140,25 @@ pub struct BeadStore {
     period: Option<f64>,
 }
 
-/// The arrays of a store that change as the gel moves (checkpoints), every slot with its
-/// padding and ghosts copied as is, so a restored store is the same bits: positions,
-/// velocities, the force accumulator (zero between steps) and the unloaded reference. The
-/// mobility factors and the layout come from the lattice and are rebuilt from the scenario.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct BeadArrays {
-    /// Beads in the store (a check against the rebuilt lattice).
-    pub beads: usize,
-    /// x, y, vx, vy, fx, fy, rx, ry, each over every slot.
-    pub arrays: Vec<Vec<f64>>,
-}
-
 impl BeadStore {
-    fn moving(&self) -> [&Aligned; 8] {
-        [&self.x, &self.y, &self.vx, &self.vy, &self.fx, &self.fy, &self.rx, &self.ry]
-    }
-
-    /// The arrays that change (see `BeadArrays`), copied.
-    pub fn arrays(&self) -> BeadArrays {
-        BeadArrays {
-            beads: self.beads,
-            arrays: self.moving().iter().map(|a| a.as_slice().to_vec()).collect(),
-        }
-    }
-
-    /// Replaces the arrays that change by `saved` (from a store of the same lattice).
-    pub fn restore_arrays(&mut self, saved: &BeadArrays) -> Result<(), String> {
-        let slots = self.x.as_slice().len();
-        if saved.beads != self.beads
-            || saved.arrays.len() != 8
-            || saved.arrays.iter().any(|a| a.len() != slots)
+    /// Whether `other` (from a checkpoint) is a store of the same lattice: the same beads in
+    /// the same slots, held by the same walls; `Err` says what differs.
+    pub fn check_layout(&self, other: &BeadStore) -> Result<(), String> {
+        let same_mobility =
+            self.mx.as_slice() == other.mx.as_slice() && self.my.as_slice() == other.my.as_slice();
+        if self.beads != other.beads
+            || self.rows != other.rows
+            || self.period != other.period
+            || !same_mobility
         {
             return Err(format!(
-                "the checkpoint holds {} beads in {} slots, the scenario's gel {} beads in {slots}",
-                saved.beads,
-                saved.arrays.first().map_or(0, Vec::len),
-                self.beads
+                "the checkpoint holds a gel of {} beads in {} rows, the scenario's gel {} beads in {} rows{}",
+                other.beads,
+                other.rows.len(),
+                self.beads,
+                self.rows.len(),
+                if same_mobility { "" } else { " (or other walls)" }
             ));
-        }
-        let targets = [
-            &mut self.x,
-            &mut self.y,
-            &mut self.vx,
-            &mut self.vy,
-            &mut self.fx,
-            &mut self.fy,
-            &mut self.rx,
-            &mut self.ry,
-        ];
-        for (t, a) in targets.into_iter().zip(&saved.arrays) {
-            t.as_mut_slice().copy_from_slice(a);
         }
         Ok(())
     }
@@ -484,7 +469,7 @@ impl BeadStore {
 mod tests {
     use super::*;
     use crate::gel::lattice::build;
-    use crate::scenario::{LatticeKind, Walls};
+    use crate::gel::{LatticeKind, Walls};
 
     #[test]
     fn ids_and_slots_round_trip_and_rows_are_aligned() {

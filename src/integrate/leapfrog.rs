@@ -10,49 +10,7 @@
 
 use rapier2d_f64::math::Vector;
 
-use crate::gel::lattice::Lattice;
-
-/// Beads as plain arrays in id order: the generic path.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ArrayBeads {
-    /// Positions.
-    pub pos: Vec<Vector>,
-    /// Leap-frog velocities (after a step, v(n + 1/2)).
-    pub vel: Vec<Vector>,
-    /// Forces of this step.
-    pub force: Vec<Vector>,
-    /// Mobility per component (1 free, 0 held).
-    pub mobility: Vec<Vector>,
-    /// Mass of a bead.
-    pub mass: f64,
-    /// Damping b.
-    pub damping: f64,
-}
-
-impl ArrayBeads {
-    /// A lattice's beads at rest.
-    pub fn from_lattice(l: &Lattice, mass: f64, damping: f64) -> Self {
-        let n = l.pos.len();
-        Self {
-            pos: l.pos.clone(),
-            vel: vec![Vector::ZERO; n],
-            force: vec![Vector::ZERO; n],
-            mobility: l.mobility.clone(),
-            mass,
-            damping,
-        }
-    }
-
-    /// Number of beads.
-    pub fn len(&self) -> usize {
-        self.pos.len()
-    }
-
-    /// Whether there is no bead.
-    pub fn is_empty(&self) -> bool {
-        self.pos.is_empty()
-    }
-}
+use crate::gel::ArrayBeads;
 
 /// Moves the beads one step; returns the largest displacement of the step and its bead (the
 /// first one, in index order, so the answer does not depend on threads).

@@ -306,12 +306,6 @@ impl LatticeKernel {
         self.simd
     }
 
-    /// Switches to another SIMD path (an error if the CPU lacks it).
-    pub fn set_simd(&mut self, path: SimdPath) -> Result<(), KernelError> {
-        self.simd = SimdPath::resolve(Some(path))?;
-        Ok(())
-    }
-
     /// Threads in use (at most one per row).
     pub fn threads(&self) -> usize {
         self.bands.len()

@@ -17,7 +17,7 @@ use std::f64::consts::SQRT_2;
 use super::KernelError;
 use crate::gel::lattice::Lattice;
 use crate::gel::store::{row_slots, LANES};
-use crate::scenario::LatticeKind;
+use crate::gel::LatticeKind;
 
 /// Bonds from a row to the row above (at most three: the square lattice).
 pub(crate) const MAX_UP: usize = 3;

@@ -3,29 +3,21 @@
 //! gel, place the cylinders. A step called before the one it needs runs that one first.
 
 use rapier2d_f64::math::Vector;
-use serde::{Deserialize, Serialize};
 
 use super::params::SimulationParams;
-use super::Simulation;
+use super::simulation::Simulation;
+use super::state::{Clock, Relaxation, State};
+use super::stepper::{Stepper, StepperParts};
 use crate::compute::OutcomeTracker;
-use crate::dynamics::{RigidSetup, RigidWorld};
+use crate::dynamics::friction::FrictionMemory;
+use crate::dynamics::{RigidPipeline, RigidSetup};
+use crate::force::bond::lattice_bond_rate;
 use crate::force::bond::rest_length;
+use crate::force::stability::time_step_bound;
 use crate::force::{Body, BondPath, CylinderForces, ForceField, Mode};
 use crate::gel::lattice::{self, Lattice};
 use crate::gel::Gel;
-use crate::integrate::{lattice_bond_rate, time_step_bound};
 use crate::kernel::{KernelOptions, SimdPath};
-
-/// What the gel-only relaxation before loading did.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Relaxation {
-    /// Leap-frog steps taken (0 for a stress-free lattice).
-    pub steps: u64,
-    /// Largest force on a mobile bead at the end.
-    pub residual_force: f64,
-    /// Whether the residual fell below `relax_tolerance` before `relax_max_steps`.
-    pub converged: bool,
-}
 
 /// Why a simulation cannot be built from its parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -78,6 +70,13 @@ pub enum BuildError {
         /// omega_max^2.
         rate: f64,
     },
+}
+
+impl Simulation {
+    /// Builds the simulation in the builder's four steps.
+    pub fn new(params: SimulationParams) -> Result<Simulation, BuildError> {
+        SimulationBuilder::new(params).build()
+    }
 }
 
 /// A simulation under construction.
@@ -157,9 +156,8 @@ impl SimulationBuilder {
         let built = lattice::build(g.lattice, spacing, g.width, g.depth, g.walls);
         let gel = Gel::from_lattice(&built, g.bead_mass, g.damping);
         let field = ForceField::new(
-            g,
+            &g.field(&self.params.contact),
             &built,
-            &self.params.contact,
             &gel,
             self.params.dt,
             self.kernel_options(),
@@ -258,45 +256,41 @@ impl SimulationBuilder {
         b.lattice = None;
         let top = gel.surface.iter().map(|&i| gel.position(i).y).fold(f64::NEG_INFINITY, f64::max);
         let hold = p.release_time > 0.0;
-        let rigid = RigidWorld::new(RigidSetup {
+        let setup = RigidSetup {
             cylinders: &p.cylinders,
             contact: &p.contact,
             surface_y: top,
             dt: p.dt,
             hold_x: hold,
             period: gel.period,
-        });
-        let n = p.cylinders.len();
-        let states = rigid.states();
-        Ok(Simulation {
+        };
+        let rigid = RigidPipeline::new(&setup);
+        let bodies = rigid.bodies(&setup);
+        let stepper = Stepper::new(StepperParts {
             field: b.field.take().expect("built"),
             friction: p.cylinders.iter().map(|c| c.friction.build()).collect(),
-            bodies: Vec::with_capacity(n),
-            forces: CylinderForces::default(),
-            friction_force: vec![Vector::ZERO; n],
-            friction_torque: vec![0.0; n],
-            friction_power: vec![0.0; n],
-            held: vec![false; n],
-            static_use: vec![None; n],
-            contact_radius: vec![None; n],
-            states,
-            reactions: Vec::new(),
-            time: 0.0,
-            step: 0,
             dt: p.dt,
             dt_bound: b.dt_bound.expect("checked"),
-            relaxation: b.relaxation.expect("relaxed"),
-            released: !hold,
             release_time: p.release_time,
             cluster_gap: p.cluster_gap,
-            outcome: OutcomeTracker::new(p.rest_speed),
-            gel_speed: f64::INFINITY,
-            track_energy: false,
             gel_span: gel.span(),
-            run_origin: None,
-            gel,
             rigid,
-        })
+        });
+        let state = State {
+            clock: Clock { step: 0, dt: p.dt, run_origin: None },
+            released: !hold,
+            outcome: OutcomeTracker::new(p.rest_speed),
+            friction: vec![FrictionMemory::default(); p.cylinders.len()],
+            gel_speed: f64::INFINITY,
+            relaxation: b.relaxation.expect("relaxed"),
+            bodies,
+            gel,
+        };
+        let mut sim = Simulation { state, stepper };
+        for (i, r) in sim.stepper.records.iter_mut().enumerate() {
+            r.state = sim.state.bodies.state(i);
+        }
+        Ok(sim)
     }
 
     /// Takes the gel-only relaxation as already done (`relaxation` its record): resuming from

@@ -1,8 +1,13 @@
-//! The engine's parameters: plain data, owned by the engine, with nothing of the input format
-//! in them. `scenario::params` makes them from a scenario (the one place that does); the Rust
-//! API may also build them directly.
+//! The simulation's parameters: plain data with nothing of the input format in them, each part
+//! the type of the module that consumes it (the force field's `force::FieldParams`, the
+//! cylinders' `dynamics::{CylinderParams, ContactParams}`) gathered with what the pipeline
+//! itself consumes (the lattice to build, the gel-only relaxation, the clock, the outcome's
+//! thresholds). `scenario::params` makes them from a scenario (the one place that does); the
+//! Rust API may also build them directly.
 
-use crate::dynamics::friction::Friction;
+use crate::dynamics::{ContactParams, CylinderParams};
+use crate::force::terms::GelTerms;
+use crate::force::FieldParams;
 use crate::gel::{LatticeKind, Walls};
 
 /// Everything a `Simulation` is built from.
@@ -45,58 +50,27 @@ pub struct GelParams {
     pub damping: f64,
     /// Mass of a bead.
     pub bead_mass: f64,
-    /// Cutoff of the non-bonded -(L/r)^6 cohesion (length units), if it is on.
-    pub cohesion_cutoff: Option<f64>,
-    /// Gravity on beads (0 for none).
-    pub gravity: f64,
+    /// The optional gel terms (cohesion, gravity: `force::terms`).
+    pub terms: GelTerms,
     /// The gel-only relaxation before loading stops below this largest force...
     pub relax_tolerance: f64,
     /// ...or after this many steps.
     pub relax_max_steps: u64,
 }
 
-/// One cylinder.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CylinderParams {
-    /// Centre x at the start.
-    pub x: f64,
-    /// Centre height above the relaxed surface at the start.
-    pub height: f64,
-    /// Radius R.
-    pub radius: f64,
-    /// Weight (force, applied as gravity in Rapier).
-    pub weight: f64,
-    /// Inertial mass.
-    pub mass: f64,
-    /// Gel-cylinder length scale sigma of the (sigma/r)^12 wall (length units).
-    pub sigma: f64,
-    /// Cutoff of that wall (length units; the energy is shifted to 0 there).
-    pub cutoff: f64,
-    /// Friction between this cylinder and the gel.
-    pub friction: Friction,
-}
-
-/// Cylinder-cylinder contact.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactParams {
-    /// Rapier's contacts or the soft pair.
-    pub model: ContactModel,
-    /// Coulomb coefficient of Rapier's contacts.
-    pub friction: f64,
-    /// Cutoff of the soft pair, in units of the summed radii.
-    pub soft_cutoff_factor: f64,
-    /// Rapier's substeps per step.
-    pub solver_iterations: usize,
-}
-
-/// How cylinders touch each other.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ContactModel {
-    /// Rapier's contact pipeline (no overlap, restitution 0, Coulomb friction).
-    Rapier,
-    /// The paper's pair energy (2R/r)^12 between cylinder centres.
-    Soft,
+impl GelParams {
+    /// The force field's parameters: this gel's bond law, beads and terms, and the soft
+    /// cylinder-cylinder pair when `contact` asks for it.
+    pub fn field(&self, contact: &ContactParams) -> FieldParams {
+        FieldParams {
+            stiffness: self.stiffness,
+            bond_length: self.bond_length,
+            bead_mass: self.bead_mass,
+            damping: self.damping,
+            terms: self.terms.clone(),
+            soft_contact_cutoff: contact.soft_cutoff(),
+        }
+    }
 }
 
 /// How long a run goes, when it stops early, and when observers see it.

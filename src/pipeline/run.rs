@@ -5,22 +5,32 @@ use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 use super::params::{RunPlan, StopWhen};
-use super::Simulation;
+use super::record::StepRecord;
+use super::simulation::Simulation;
+use super::state::State;
 use crate::compute::prediction::{predict_contacts, ContactPrediction, LoneLaw, OpenPair};
-use crate::compute::{neighbour_gaps, neighbour_pairs, Outcome, OutcomeInput};
-use crate::dynamics::CylinderState;
+use crate::compute::{neighbour_gaps, neighbour_pairs, surface_profile, Outcome, OutcomeInput, SurfacePoint};
+use crate::dynamics::Cylinder;
 use crate::error::RunError;
+use crate::force::Energies;
 
-/// The state at one output time, with forces evaluated at the same positions.
+/// The state at one output time, with forces evaluated at the same positions: everything a
+/// writer needs, so that none reaches into the simulation.
 pub struct Observation<'a> {
     /// Simulated time.
     pub time: f64,
     /// Steps taken since the simulation was built.
     pub step: u64,
-    /// Each cylinder's state, in id order.
-    pub states: &'a [CylinderState],
-    /// The gel's force on each cylinder.
-    pub gel_force: &'a [Vector],
+    /// The whole state (the beads, Rapier's bodies).
+    pub state: &'a State,
+    /// The cylinders' static properties, in id order.
+    pub cylinders: &'a [Cylinder],
+    /// Each cylinder's record of this step: its state, the forces on it by term, friction.
+    pub records: &'a [StepRecord],
+    /// The surface profile xi(x) of the top row, in order of x.
+    pub surface: &'a [SurfacePoint],
+    /// The energy of each force term at this step's evaluation (`Simulation::energies`).
+    pub energies: &'a Energies,
     /// Cluster label of each cylinder (0, 1, ... from the left).
     pub clusters: &'a [usize],
     /// Number of clusters.
@@ -38,14 +48,15 @@ pub struct Observation<'a> {
 /// A hook called at every output interval (and frame); the run's writers are observers too.
 pub trait Observer {
     /// Called at each output interval and frame time, with the state at that time.
-    fn observe(&mut self, sim: &Simulation, obs: &Observation) -> Result<(), RunError>;
+    fn observe(&mut self, obs: &Observation) -> Result<(), RunError>;
     /// Called once after the last observation.
-    fn finish(&mut self, _sim: &Simulation, _report: &RunReport) -> Result<(), RunError> {
+    fn finish(&mut self, _report: &RunReport) -> Result<(), RunError> {
         Ok(())
     }
-    /// Called after every step (keep it cheap); an error stops the run there. For observers
-    /// that must react between output times: the Python front checks Ctrl-C here.
-    fn after_step(&mut self, _sim: &Simulation) -> Result<(), RunError> {
+    /// Called after every step, with the state between two steps (keep it cheap); an error
+    /// stops the run there. For observers that must react between output times: the Python
+    /// front checks Ctrl-C here, the checkpointer writes the state.
+    fn after_step(&mut self, _state: &State) -> Result<(), RunError> {
         Ok(())
     }
 }
@@ -113,9 +124,10 @@ impl Simulation {
         progress: &mut dyn FnMut(&Simulation),
     ) -> Result<RunReport, RunError> {
         // A simulation restored from a checkpoint taken inside a run continues that run.
-        let first_step = *self.run_origin.get_or_insert(self.step);
+        let clock = &mut self.state.clock;
+        let first_step = *clock.run_origin.get_or_insert(clock.step);
         let result = self.run_from(first_step, plan, observers, progress);
-        self.run_origin = None;
+        self.state.clock.run_origin = None;
         result
     }
 
@@ -127,77 +139,79 @@ impl Simulation {
         progress: &mut dyn FnMut(&Simulation),
     ) -> Result<RunReport, RunError> {
         let started = Instant::now();
-        let every = |interval: f64| ((interval / self.dt).round() as u64).max(1);
+        let dt = self.dt();
+        let every = |interval: f64| ((interval / dt).round() as u64).max(1);
         let output_every = every(plan.output_interval);
-        let frame_every = every(plan.frame_interval.unwrap_or(plan.output_interval));
-        let last_step = first_step + (plan.duration / self.dt).round() as u64;
-        let frames = plan.frame_interval.is_some();
-        let stop_when = plan.stop_when;
-        let mut outcome;
-        let stop = loop {
+        let frame_every = plan.frame_interval.map(every);
+        let last_step = first_step + (plan.duration / dt).round() as u64;
+        let (stop, outcome) = loop {
             self.compute_forces()?;
-            outcome = self.update_outcome();
-            let stop = match (stop_when, outcome) {
-                (StopWhen::Coalesced | StopWhen::Decided, Outcome::Complete) if self.rigid.len() > 1 => {
-                    Some(StopReason::Coalesced)
-                }
-                (StopWhen::Decided, Outcome::Arrested) => Some(StopReason::Arrested),
-                _ if self.step >= last_step => Some(StopReason::Duration),
-                _ => None,
-            };
-            let is_output = self.step % output_every == 0 || stop.is_some();
-            let is_frame = frames && (self.step % frame_every == 0 || stop.is_some());
+            let outcome = self.update_outcome();
+            let stop = self.stop_reason(plan.stop_when, outcome, last_step);
+            let step = self.step_count();
+            let is_output = step % output_every == 0 || stop.is_some();
+            let is_frame = frame_every.is_some_and(|f| step % f == 0 || stop.is_some());
             if is_output || is_frame {
                 self.notify(observers, outcome, is_output, is_frame)?;
             }
             if is_output {
-                crate::compute::sanity::check(
-                    &self.gel,
-                    self.rigid.cylinders(),
-                    &self.states,
-                    self.step,
-                    self.time,
-                )?;
+                let states: Vec<_> = self.records().iter().map(|r| r.state).collect();
+                crate::compute::sanity::check(self.gel(), self.cylinders(), &states, step, self.time())?;
             }
             if let Some(reason) = stop {
-                break reason;
+                break (reason, outcome);
             }
             self.advance()?;
             for o in observers.iter_mut() {
-                o.after_step(self)?;
+                o.after_step(&self.state)?;
             }
-            if self.step % 200 == 0 {
+            if self.step_count() % 200 == 0 {
                 progress(self);
             }
         };
         progress(self);
-        let wall = started.elapsed().as_secs_f64();
-        let steps = self.step - first_step;
-        let states = self.rigid.states();
-        let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
-        let clusters = self.clusters();
-        let report = RunReport {
-            outcome,
-            stopped_because: stop,
-            outcome_time: self.outcome.decided_at,
-            steps,
-            simulated_time: self.time,
-            wall_seconds: wall,
-            steps_per_second: steps as f64 / wall.max(1e-9),
-            bead_steps_per_second: steps as f64 * self.gel.len() as f64 / wall.max(1e-9),
-            cluster_count: clusters.iter().max().map_or(0, |m| m + 1),
-            clusters,
-            final_gaps: neighbour_gaps(&pos, &self.radii(), self.gel.period),
-            final_x: pos.iter().map(|p| p.x).collect(),
-            static_friction_use: (outcome == Outcome::Arrested)
-                .then(|| self.static_use.iter().flatten().copied().fold(0.0, f64::max)),
-            lone_law: None,
-            predicted_contacts: Vec::new(),
-        };
+        let report =
+            self.report(outcome, stop, self.step_count() - first_step, started.elapsed().as_secs_f64());
         for o in observers.iter_mut() {
-            o.finish(self, &report)?;
+            o.finish(&report)?;
         }
         Ok(report)
+    }
+
+    /// Why the run stops at this step, if it does.
+    fn stop_reason(&self, stop_when: StopWhen, outcome: Outcome, last_step: u64) -> Option<StopReason> {
+        match (stop_when, outcome) {
+            (StopWhen::Coalesced | StopWhen::Decided, Outcome::Complete) if self.cylinder_count() > 1 => {
+                Some(StopReason::Coalesced)
+            }
+            (StopWhen::Decided, Outcome::Arrested) => Some(StopReason::Arrested),
+            _ if self.step_count() >= last_step => Some(StopReason::Duration),
+            _ => None,
+        }
+    }
+
+    /// The report of a run that took `steps` steps in `wall` seconds and stopped now.
+    fn report(&self, outcome: Outcome, stop: StopReason, steps: u64, wall: f64) -> RunReport {
+        let pos: Vec<Vector> = self.cylinder_states().iter().map(|s| s.pos).collect();
+        let clusters = self.clusters();
+        RunReport {
+            outcome,
+            stopped_because: stop,
+            outcome_time: self.state.outcome.decided_at,
+            steps,
+            simulated_time: self.time(),
+            wall_seconds: wall,
+            steps_per_second: steps as f64 / wall.max(1e-9),
+            bead_steps_per_second: steps as f64 * self.gel().len() as f64 / wall.max(1e-9),
+            cluster_count: clusters.iter().max().map_or(0, |m| m + 1),
+            clusters,
+            final_gaps: neighbour_gaps(&pos, &self.radii(), self.gel().period()),
+            final_x: pos.iter().map(|p| p.x).collect(),
+            static_friction_use: (outcome == Outcome::Arrested)
+                .then(|| self.records().iter().filter_map(StepRecord::static_use).fold(0.0, f64::max)),
+            lone_law: None,
+            predicted_contacts: Vec::new(),
+        }
     }
 
     fn notify(
@@ -207,14 +221,20 @@ impl Simulation {
         is_output: bool,
         is_frame: bool,
     ) -> Result<(), RunError> {
-        let clusters = self.clusters_of(&self.states);
-        let pos: Vec<Vector> = self.states.iter().map(|s| s.pos).collect();
-        let gaps = neighbour_gaps(&pos, &self.radii(), self.gel.period);
+        let records = self.records();
+        let states: Vec<_> = records.iter().map(|r| r.state).collect();
+        let clusters = self.clusters_of(&states);
+        let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
+        let gaps = neighbour_gaps(&pos, &self.radii(), self.gel().period());
+        let surface = surface_profile(self.gel());
         let obs = Observation {
-            time: self.time,
-            step: self.step,
-            states: &self.states,
-            gel_force: &self.forces.gel,
+            time: self.time(),
+            step: self.step_count(),
+            state: &self.state,
+            cylinders: self.cylinders(),
+            records,
+            surface: &surface,
+            energies: self.energies(),
             cluster_count: clusters.iter().max().map_or(0, |m| m + 1),
             clusters: &clusters,
             gaps: &gaps,
@@ -223,7 +243,7 @@ impl Simulation {
             is_frame,
         };
         for o in observers.iter_mut() {
-            o.observe(self, &obs)?;
+            o.observe(&obs)?;
         }
         Ok(())
     }
@@ -232,12 +252,12 @@ impl Simulation {
     /// lone profile `law` and each cylinder's drift law (`compute::prediction`); `Err` says why
     /// there is no lone profile, and each pair then carries that as its note.
     pub fn predict_contacts(&self, law: Result<&LoneLaw, &str>) -> Vec<ContactPrediction> {
-        let states = self.rigid.states();
-        let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
-        let cyl = &self.rigid.cylinders;
-        let open: Vec<OpenPair> = neighbour_pairs(&pos, &self.radii(), self.gel.period)
+        let pos: Vec<Vector> = self.cylinder_states().iter().map(|s| s.pos).collect();
+        let cyl = self.cylinders();
+        let cluster_gap = self.cluster_gap();
+        let open: Vec<OpenPair> = neighbour_pairs(&pos, &self.radii(), self.gel().period())
             .into_iter()
-            .filter(|&(_, gap)| gap >= self.cluster_gap)
+            .filter(|&(_, gap)| gap >= cluster_gap)
             .map(|(pair, gap)| OpenPair {
                 pair,
                 gap,
@@ -246,7 +266,7 @@ impl Simulation {
             })
             .collect();
         let drift = |p: &OpenPair, k: usize, force: f64| {
-            let model = &self.friction[p.pair[k]];
+            let model = &self.stepper.friction[p.pair[k]];
             model.drift_speed(force, p.weights[k]).ok_or_else(|| {
                 format!(
                     "the {} friction model has no drift law (a cylinder sticks or accelerates)",
@@ -255,7 +275,7 @@ impl Simulation {
             })
         };
         match law {
-            Ok(law) => predict_contacts(&open, law, self.cluster_gap, self.time, &drift),
+            Ok(law) => predict_contacts(&open, law, cluster_gap, self.time(), &drift),
             Err(why) => open
                 .iter()
                 .map(|p| ContactPrediction {
@@ -271,14 +291,17 @@ impl Simulation {
 
     /// Updates the outcome tracker with the state at the current step.
     fn update_outcome(&mut self) -> Outcome {
+        let records = &self.stepper.records;
+        let states: Vec<_> = records.iter().map(|r| r.state).collect();
         let input = OutcomeInput {
-            clusters: self.clusters_of(&self.states).iter().max().map_or(0, |m| m + 1),
-            all_held: self.held.iter().all(|&h| h),
-            friction_loaded: self.held.iter().zip(&self.friction_force).any(|(&h, f)| h && f.x != 0.0),
-            gel_speed: self.gel_speed,
-            cylinder_speed: self.states.iter().map(|s| s.vel.length()).fold(0.0, f64::max),
-            released: self.released(),
+            clusters: self.clusters_of(&states).iter().max().map_or(0, |m| m + 1),
+            all_held: records.iter().all(StepRecord::held),
+            friction_loaded: records.iter().any(|r| r.held() && r.friction.force.x != 0.0),
+            gel_speed: self.state.gel_speed,
+            cylinder_speed: states.iter().map(|s| s.vel.length()).fold(0.0, f64::max),
+            released: self.state.released,
         };
-        self.outcome.update(self.time, &input)
+        let time = self.time();
+        self.state.outcome.update(time, &input)
     }
 }

@@ -2,8 +2,8 @@
 //! minimisation over every bead position and every cylinder position, with each cylinder's
 //! weight as a dead load, far faster than waiting for damped dynamics to settle.
 //!
-//! - `fire`: the minimiser on flat degrees of freedom;
-//! - `output`: the relaxed state written as a one-frame run folder (the files of `run`).
+//! - `fire`: the minimiser on flat degrees of freedom. Writing a relaxed state as a one-frame
+//!   run folder is an operation (`ops::write_relaxed`).
 //!
 //! The energy minimised is U_gel + U_coupling + U_contact + sum_i W_i y_i; forces come from
 //! the simulation's force field in its minimisation mode (`force::Mode`): the same terms as the
@@ -16,13 +16,11 @@
 //! line of centres (the contact is a constraint, not an energy).
 
 pub mod fire;
-pub mod output;
 
 use rapier2d_f64::math::Vector;
 use serde::Serialize;
 
 use crate::error::RunError;
-use crate::force::Mode;
 use crate::Simulation;
 use fire::{Fire, FireParams};
 
@@ -36,8 +34,22 @@ pub struct RelaxOptions {
 }
 
 impl Default for RelaxOptions {
+    /// The one place these defaults live: the command line and Python pass `None` for them.
     fn default() -> Self {
         Self { force_tolerance: 1e-7, max_steps: 500_000 }
+    }
+}
+
+impl RelaxOptions {
+    /// The options a front was given, each `None` at its default; `Err` says why a value is
+    /// refused.
+    pub fn given(force_tolerance: Option<f64>, max_steps: Option<u64>) -> Result<Self, String> {
+        let d = Self::default();
+        let force_tolerance = force_tolerance.unwrap_or(d.force_tolerance);
+        if !(force_tolerance.is_finite() && force_tolerance > 0.0) {
+            return Err(format!("the tolerance must be a positive number, got {force_tolerance}"));
+        }
+        Ok(Self { force_tolerance, max_steps: max_steps.unwrap_or(d.max_steps) })
     }
 }
 
@@ -72,7 +84,7 @@ pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, Ru
         x[2 * i + 1] = p.y;
     }
     for i in 0..nc {
-        let s = sim.cylinder_state(i);
+        let s = sim.state().bodies().state(i);
         x[2 * (nb + i)] = s.pos.x;
         x[2 * (nb + i) + 1] = s.pos.y;
         mass[2 * (nb + i)] = sim.cylinders()[i].mass;
@@ -119,30 +131,22 @@ pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, Ru
 /// Puts the flat positions into the gel and the Rapier bodies, all at rest.
 fn load(sim: &mut Simulation, x: &[f64]) {
     let nb = sim.gel().len();
-    let (gel, rigid) = sim.parts_mut();
-    gel.store.set_positions_from(&x[..2 * nb]);
-    gel.store.zero_velocities();
-    for i in 0..rigid.len() {
-        let mut s = rigid.state(i);
-        s.pos = Vector::new(x[2 * (nb + i)], x[2 * (nb + i) + 1]);
-        s.vel = Vector::ZERO;
-        s.omega = 0.0;
-        rigid.set_state(i, s);
-    }
+    let centres: Vec<Vector> = x[2 * nb..].chunks_exact(2).map(|c| Vector::new(c[0], c[1])).collect();
+    sim.place(&x[..2 * nb], &centres);
 }
 
 /// Free forces (masked by mobility) into `f`, from the force field in its minimisation mode
 /// (the dynamics' own terms, each cylinder's weight as a dead load); returns the total energy.
 fn forces(sim: &mut Simulation, f: &mut [f64]) -> Result<f64, RunError> {
-    sim.field_forces(Mode::Minimisation)?;
+    sim.minimisation_forces()?;
     let nb = sim.gel().len();
     for (i, (force, m)) in sim.bead_forces().iter().zip(sim.gel().mobilities()).enumerate() {
         f[2 * i] = force.x * m.x;
         f[2 * i + 1] = force.y * m.y;
     }
-    for (i, total) in sim.field_cylinder_forces().total.iter().enumerate() {
-        f[2 * (nb + i)] = total.x;
-        f[2 * (nb + i) + 1] = total.y;
+    for (i, record) in sim.records().iter().enumerate() {
+        f[2 * (nb + i)] = record.field_force.x;
+        f[2 * (nb + i) + 1] = record.field_force.y;
     }
     Ok(sim.energies().total())
 }

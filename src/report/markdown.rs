@@ -432,7 +432,7 @@ fn arrest_paragraph(o: &mut String, r: &Reproduction) {
          summary.json gives each open pair's predicted time to contact instead of a verdict \
          (docs/model.md, \"Outcome\"; docs/friction.md maps where static friction arrests a pair).\n",
         if same { "share the gel and the friction" } else { "do NOT share the gel and the friction" },
-        f.model().unwrap_or("?"),
+        f.model().name(),
         f.number("mu_static").map_or("?".into(), |v| v.to_string()),
         f.number("mu_kinetic").map_or("?".into(), |v| v.to_string()),
         ended(c),

@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::analysis::Analysis;
-use crate::output::RunFolder;
+use crate::io::RunFolder;
 use crate::plot::figures::draw_for_run;
 use crate::Scenario;
 use studies::Reproduction;
@@ -89,10 +89,11 @@ pub fn run_study(
     let dir = opts.out.join("runs").join(name);
     let folder = RunFolder::create(&dir, true)?;
     let started = Instant::now();
-    let run = folder.execute(&scenario, &mut sim, &mut |_| {}).map_err(|e| {
-        format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
-    })?;
-    let analysis = crate::lone::analyze_run(&dir, None).map_err(|e| e.to_string())?;
+    let run = crate::ops::execute(&folder, &scenario, &mut sim, &Default::default(), &mut [], &mut |_| {})
+        .map_err(|e| {
+            format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
+        })?;
+    let analysis = crate::analysis::lone::analyze_run(&dir, None).map_err(|e| e.to_string())?;
     let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
     let analysis_path = dir.join("analysis.json");
     std::fs::write(&analysis_path, json + "\n").map_err(|e| format!("{}: {e}", analysis_path.display()))?;

@@ -10,9 +10,9 @@ use super::sensitivity::{sensitivity, SensitivityRow};
 use super::{run_study, ReproduceOptions, Study, ARRESTED, COMPLETE, FIVE, PAIR, SINGLE};
 use crate::analysis::run_data::{RunData, SurfaceRow};
 use crate::compute::surface_profile;
-use crate::output::RunFolder;
+use crate::io::RunFolder;
+use crate::ops::write_relaxed;
 use crate::plot::movie::{render_gif, MovieOptions};
-use crate::relax::output::write_relaxed;
 use crate::relax::{relax, RelaxOptions};
 
 /// The dynamics counts as having reached FIRE's minimum once its profile is within this
@@ -139,7 +139,7 @@ fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, St
     let report = relax(&mut sim, options).map_err(|e| e.to_string())?;
     let folder = RunFolder::create(&opts.out.join("runs").join("single-relaxed"), true)?;
     write_relaxed(&single.scenario, &sim, &folder, &report).map_err(|e| e.to_string())?;
-    let relaxed = crate::lone::analyze_run(&folder.dir, None).map_err(|e| e.to_string())?;
+    let relaxed = crate::analysis::lone::analyze_run(&folder.dir, None).map_err(|e| e.to_string())?;
     let dynamics = RunData::read(&single.dir).map_err(|e| e.to_string())?;
     let fire_xi = surface_profile(sim.gel());
     let scale = fire_xi.iter().map(|p| p.xi.abs()).fold(0.0, f64::max);
@@ -166,7 +166,7 @@ fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, St
         dynamics_steps: single.steps,
         dynamics_wall: single.run_wall_seconds,
         dynamics_steps_to_match: steps_to_match,
-        dynamics_output_steps: (single.scenario.output.interval() / dt).round() as u64,
+        dynamics_output_steps: (single.scenario.output.interval / dt).round() as u64,
         match_tolerance: MATCH_TOLERANCE,
         max_rel_diff: rel_diff(&dynamics.final_surface),
         lc_fire: q.fit.decay_length,

@@ -10,6 +10,7 @@
 use super::{Scenario, Walls};
 use crate::error::Problem;
 use crate::force::bond::rest_length;
+use crate::force::terms::TermContext;
 use crate::gel::LatticeKind;
 use crate::util::number;
 
@@ -24,10 +25,6 @@ pub const MAX_CYLINDERS: usize = 10_000;
 /// Most beads in a gel (from `gel.width`, `gel.depth` and the lattice spacing, computed
 /// before the lattice is built): 16 Mi, sixteen times the largest gel the benchmarks run.
 pub const MAX_BEADS: u64 = 1 << 24;
-
-/// Largest `gel.cohesion_cutoff`, in bond lengths L: the -(L/r)^6 cohesion at 10 L is 1e-6
-/// of its value at L, and each bead's neighbour list grows as the cutoff squared.
-pub const MAX_COHESION_CUTOFF: f64 = 10.0;
 
 /// Most Rapier solver iterations per step (`run.solver_iterations`; Rapier's default is 4).
 pub const MAX_SOLVER_ITERATIONS: usize = 1000;
@@ -49,10 +46,6 @@ pub const MAX_NAME_BYTES: usize = 128;
 /// the padded bead store, the structured kernel's topology check), as measured by the
 /// counting allocator of `tests/fuzz_input.rs` (197 on a 9.5k-bead gel), rounded up.
 pub const BYTES_PER_BEAD: u64 = 256;
-
-/// Heap bytes per cohesion pair (its bead pair and the neighbour list's bookkeeping); a bead
-/// has about pi (cutoff / spacing)^2 / 2 pairs (`tests/fuzz_input.rs` measures it).
-pub const BYTES_PER_COHESION_PAIR: u64 = 16;
 
 /// Heap bytes per cylinder (a Rapier body and collider, its friction model and per-step state).
 pub const BYTES_PER_CYLINDER: u64 = 4096;
@@ -104,18 +97,14 @@ pub fn bead_count(s: &Scenario) -> f64 {
     (rows / 2.0).ceil() * even + (rows / 2.0).floor() * odd
 }
 
-/// Cohesion pairs per bead at the scenario's cutoff (0 without cohesion).
-fn cohesion_pairs_per_bead(s: &Scenario) -> f64 {
-    if !s.gel.cohesion {
-        return 0.0;
-    }
+/// What the gel terms' checks and memory estimates need of the scenario.
+pub(crate) fn term_context(s: &Scenario) -> TermContext {
     let a = spacing(s);
     let area_per_bead = match s.gel.lattice {
         LatticeKind::Triangular => a * a * 3f64.sqrt() / 2.0,
         LatticeKind::Square => a * a,
     };
-    let cutoff = s.gel.cohesion_cutoff * s.gel.bond_length;
-    0.5 * std::f64::consts::PI * cutoff * cutoff / area_per_bead
+    TermContext { bond_length: s.gel.bond_length, area_per_bead }
 }
 
 /// The heap a simulation of this scenario needs at its peak, in bytes (an estimate from the
@@ -123,8 +112,8 @@ fn cohesion_pairs_per_bead(s: &Scenario) -> f64 {
 pub fn memory_estimate(s: &Scenario) -> f64 {
     let beads = bead_count(s);
     let cylinders = cylinder_count(s) as f64;
-    beads * (BYTES_PER_BEAD as f64 + cohesion_pairs_per_bead(s) * BYTES_PER_COHESION_PAIR as f64)
-        + cylinders * BYTES_PER_CYLINDER as f64
+    let (terms, _) = s.gel.terms.memory_per_bead(&term_context(s));
+    beads * (BYTES_PER_BEAD as f64 + terms) + cylinders * BYTES_PER_CYLINDER as f64
 }
 
 /// Cylinders the scenario asks for (the list's length, or `count`).
@@ -171,14 +160,9 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
         );
     }
     let g = &s.gel;
-    if g.cohesion_cutoff.is_finite() && g.cohesion_cutoff > MAX_COHESION_CUTOFF {
-        fail(
-            "gel.cohesion_cutoff",
-            format!(
-                "must be at most {MAX_COHESION_CUTOFF} (bond lengths), got {}",
-                number(g.cohesion_cutoff)
-            ),
-        );
+    // The gel terms' own checks (their sizes among them: the cohesion cutoff).
+    for p in g.terms.check(&term_context(s)) {
+        fail(&format!("gel.{}", p.key), p.message);
     }
     if s.run.solver_iterations > MAX_SOLVER_ITERATIONS {
         fail(
@@ -222,11 +206,9 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     if let Some(available) = available_memory() {
         let need = memory_estimate(s);
         if need > available as f64 {
-            let field = if s.gel.cohesion && cohesion_pairs_per_bead(s) > 20.0 {
-                "gel.cohesion_cutoff"
-            } else {
-                "gel.width"
-            };
+            // Blame the term that needs more memory per bead than the gel itself, if one does.
+            let (terms, key) = s.gel.terms.memory_per_bead(&term_context(s));
+            let field = if terms > BYTES_PER_BEAD as f64 { format!("gel.{key}") } else { "gel.width".into() };
             out.push(Problem {
                 field: field.into(),
                 message: format!(

@@ -2,34 +2,22 @@
 //! become messages that name the scenario's fields.
 
 use super::{Scenario, Walls};
-use crate::dynamics::friction::FrictionContext;
+use crate::dynamics::{ContactParams, CylinderParams};
 use crate::error::{InputError, Problem};
-use crate::pipeline::params::{ContactParams, CylinderParams, GelParams, RunPlan, SimulationParams};
+use crate::pipeline::params::{GelParams, RunPlan, SimulationParams};
 use crate::pipeline::{BuildError, Simulation, SimulationBuilder};
 
 impl Scenario {
-    /// The engine's parameters. The scenario should be validated (`Scenario::load` does it);
-    /// a friction table that does not resolve is refused with its field named.
+    /// The engine's parameters, converted once from the typed scenario. It must be valid
+    /// (`Scenario::load` validates it; after changing one in code, call `validate`).
     pub fn simulation_params(&self) -> Result<SimulationParams, InputError> {
         let g = &self.gel;
         let c = &self.cylinders;
-        let mut problems = Vec::new();
         let cylinders = self
             .cylinder_specs()
             .into_iter()
-            .enumerate()
-            .map(|(i, s)| {
-                let ctx = FrictionContext { mass: s.mass, radius: s.radius, sigma: s.sigma, dt: self.run.dt };
-                let friction = s.friction.resolve(&ctx).unwrap_or_else(|keys| {
-                    let table = self.friction_table_name(i);
-                    for k in keys {
-                        let p = Problem { field: format!("{table}.{}", k.key), message: k.message };
-                        if !problems.contains(&p) {
-                            problems.push(p);
-                        }
-                    }
-                    Default::default()
-                });
+            .map(|s| {
+                let friction = s.friction.friction();
                 CylinderParams {
                     x: s.x,
                     height: s.height,
@@ -42,9 +30,6 @@ impl Scenario {
                 }
             })
             .collect();
-        if !problems.is_empty() {
-            return Err(InputError::Invalid { path: self.origin.clone(), problems });
-        }
         Ok(SimulationParams {
             gel: GelParams {
                 lattice: g.lattice,
@@ -56,8 +41,7 @@ impl Scenario {
                 prestressed: g.prestressed,
                 damping: g.damping,
                 bead_mass: g.bead_mass,
-                cohesion_cutoff: g.cohesion.then_some(g.cohesion_cutoff * g.bond_length),
-                gravity: g.gravity,
+                terms: g.terms.clone(),
                 relax_tolerance: g.relax_tolerance,
                 relax_max_steps: g.relax_max_steps,
             },
@@ -80,7 +64,7 @@ impl Scenario {
         RunPlan {
             duration: self.run.duration,
             stop_when: self.run.stop_when,
-            output_interval: self.output.interval(),
+            output_interval: self.output.interval,
             frame_interval: self.frame_interval(),
         }
     }
@@ -117,14 +101,6 @@ impl Scenario {
         InputError::Invalid {
             path: self.origin.clone(),
             problems: vec![Problem { field: field.into(), message: e.to_string() }],
-        }
-    }
-
-    /// The name of the friction table cylinder i reads (its own, or `[friction]`).
-    fn friction_table_name(&self, i: usize) -> String {
-        match self.cylinders.list.get(i) {
-            Some(e) if e.friction.is_some() => format!("cylinders.list[{i}].friction"),
-            _ => "friction".into(),
         }
     }
 

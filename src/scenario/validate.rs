@@ -4,7 +4,7 @@
 //! `SimulationBuilder`; `Scenario::simulation` names the field of its errors.
 
 use super::{ContactModel, CylinderSpec, Scenario, Walls};
-use crate::dynamics::friction::FrictionContext;
+use crate::dynamics::friction::{FrictionContext, KeyProblem};
 use crate::error::Problem;
 use crate::util::number;
 
@@ -54,8 +54,6 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     c.positive("gel.bond_length", g.bond_length);
     c.non_negative("gel.damping", g.damping);
     c.positive("gel.bead_mass", g.bead_mass);
-    c.at_least("gel.cohesion_cutoff", g.cohesion_cutoff, 1.0, "in units of L, beyond the bond");
-    c.finite("gel.gravity", g.gravity);
     if s.run.solver_iterations == 0 {
         c.fail("run.solver_iterations", "must be >= 1, got 0".into());
     }
@@ -121,7 +119,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     c.positive("run.rest_speed", r.rest_speed);
     check_friction(s, &mut c);
     if r.dt > 0.0 {
-        c.at_least("output.interval", s.output.interval(), r.dt, "at least one step");
+        c.at_least("output.interval", s.output.interval, r.dt, "at least one step");
         for (key, message) in s.output.problems(r.dt) {
             c.fail(&format!("output.{key}"), message);
         }
@@ -278,38 +276,34 @@ fn for_each_overlap(
 }
 
 /// The `[friction]` table, then each cylinder's own table (named by its list entry), each
-/// resolved against that cylinder's mass, inertia and the time step: every model's keys are
+/// checked against that cylinder's mass, inertia and the time step: every model's keys are
 /// range-checked, the selected model's stability too.
 fn check_friction(s: &Scenario, c: &mut Checker) {
-    let specs = s.cylinder_specs();
     let cy = &s.cylinders;
-    let mut report = |table: &str, spec: &CylinderSpec| {
-        let ctx = FrictionContext { mass: spec.mass, radius: spec.radius, sigma: spec.sigma, dt: s.run.dt };
-        if let Err(keys) = spec.friction.resolve(&ctx) {
-            for k in keys {
-                let field = format!("{table}.{}", k.key);
-                if !c.0.iter().any(|p| p.field == field) {
-                    c.fail(&field, k.message);
-                }
+    let mut report = |table: &str, problems: Vec<KeyProblem>| {
+        for k in problems {
+            let field = format!("{table}.{}", k.key);
+            if !c.0.iter().any(|p| p.field == field) {
+                c.fail(&field, k.message);
             }
         }
     };
+    let ctx = |mass: f64, radius: f64| FrictionContext {
+        mass,
+        radius,
+        sigma: cy.sigma_factor * radius,
+        dt: s.run.dt,
+    };
     // [friction] itself, against the default cylinder (every cylinder reads it unless it has
     // its own table).
-    let base = CylinderSpec {
-        x: 0.0,
-        height: 0.0,
-        radius: cy.radius,
-        weight: 0.0,
-        mass: cy.mass,
-        sigma: cy.sigma_factor * cy.radius,
-        cutoff: 0.0,
-        friction: s.friction.clone(),
-    };
-    report("friction", &base);
+    report("friction", s.friction.check(&ctx(cy.mass, cy.radius)));
     for (i, e) in cy.list.iter().enumerate() {
-        if e.friction.is_some() {
-            report(&format!("cylinders.list[{i}].friction"), &specs[i]);
+        let Some(patch) = &e.friction else { continue };
+        let table = format!("cylinders.list[{i}].friction");
+        let ctx = ctx(e.mass.unwrap_or(cy.mass), e.radius.unwrap_or(cy.radius));
+        match s.friction.with(patch) {
+            Ok(own) => report(&table, own.check(&ctx)),
+            Err(k) => report(&table, vec![k]),
         }
     }
 }

@@ -303,7 +303,8 @@ pub fn write_csv(path: &Path, axes: &[Axis], rows: &[Row]) -> Result<(), String>
         w.write_record(&record).map_err(err)?;
     }
     let bytes = w.into_inner().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    crate::util::write_atomic(path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    crate::io::atomic::write_bytes_atomically(path, &bytes)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 /// How many rows have each outcome (failed runs count as `failed`).

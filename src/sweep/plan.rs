@@ -18,7 +18,8 @@ use std::path::{Path, PathBuf};
 
 use super::{check_axes, combination_at, folder_name, Axis, Point, SweepError};
 use crate::error::InputError;
-use crate::util::{write_atomic, Fnv64};
+use crate::io::atomic::write_bytes_atomically as write_atomic;
+use crate::util::Fnv64;
 use crate::Scenario;
 
 /// Version of the plan's layout (a plan of another layout is refused, not misread).

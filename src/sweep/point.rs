@@ -13,9 +13,11 @@ use std::path::{Path, PathBuf};
 
 use super::lock::{self, Acquired, Holder};
 use super::{planned_steps, Monitor, Point};
-use crate::output::checkpoint::{has_checkpoint, resume_run, RunControl, CHECKPOINT_FILE};
-use crate::output::RunFolder;
-use crate::util::{sync_dir, write_atomic, Fnv64};
+use crate::io::atomic::write_bytes_atomically as write_atomic;
+use crate::io::checkpoint::{has_checkpoint, CHECKPOINT_FILE};
+use crate::io::RunFolder;
+use crate::ops::{resume_run, RunControl};
+use crate::util::{sync_dir, Fnv64};
 use crate::RunError;
 use crate::Simulation;
 
@@ -256,7 +258,8 @@ fn run_into(p: &Point, work: &Path, monitor: &dyn Monitor) {
         reported = sim.step_count();
     };
     // A failed run writes its own summary.json (status "failed", the error).
-    let _ = folder.execute(&p.scenario, &mut sim, &mut progress);
+    let _ =
+        crate::ops::execute(&folder, &p.scenario, &mut sim, &RunControl::default(), &mut [], &mut progress);
     monitor.steps(planned_steps(p).saturating_sub(reported));
 }
 

@@ -125,7 +125,7 @@ pub fn write_scripts(
         );
     let scripts = Scripts { array: dir.join("sweep.sbatch"), collect: dir.join("collect.sbatch") };
     for (path, text) in [(&scripts.array, array), (&scripts.collect, collect)] {
-        crate::util::write_atomic(path, text.as_bytes()).map_err(|e| io(path, e))?;
+        crate::io::atomic::write_bytes_atomically(path, text.as_bytes()).map_err(|e| io(path, e))?;
     }
     Ok(scripts)
 }

@@ -36,11 +36,11 @@ pub struct Recorder {
 }
 
 impl Observer for Recorder {
-    fn observe(&mut self, _sim: &Simulation, obs: &Observation) -> Result<(), RunError> {
+    fn observe(&mut self, obs: &Observation) -> Result<(), RunError> {
         if obs.is_output {
             self.t.push(obs.time);
-            self.x.push(obs.states.iter().map(|s| s.pos.x).collect());
-            self.y.push(obs.states.iter().map(|s| s.pos.y).collect());
+            self.x.push(obs.records.iter().map(|r| r.state.pos.x).collect());
+            self.y.push(obs.records.iter().map(|r| r.state.pos.y).collect());
             self.gaps.push(obs.gaps.to_vec());
             self.clusters.push(obs.cluster_count);
         }

@@ -8,10 +8,8 @@ use serde::{Deserialize, Serialize};
 use crate::plugin::PluginParams;
 
 use super::stick_slip::{check_coefficients, stick_slip};
-use super::{
-    check, normal_damping, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams,
-    KeyProblem,
-};
+use super::{FrictionMemory, check, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams, KeyProblem};
+use super::model::normal_damping;
 
 /// `model = "coulomb"`: static and kinetic friction along the tangent, viscous normal damping.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,11 +29,10 @@ impl Default for Coulomb {
     }
 }
 
-impl PluginParams for Coulomb {
-    const KEYS: &'static [&'static str] = &["zeta", "mu_static", "mu_kinetic"];
-}
+impl PluginParams for Coulomb {}
 
 impl FrictionParams for Coulomb {
+    const NAME: &'static str = "coulomb";
     fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
         check_coefficients(self.mu_static, self.mu_kinetic, out);
         check::non_negative("zeta", self.zeta, out);
@@ -51,10 +48,10 @@ impl FrictionParams for Coulomb {
 
 impl FrictionModel for Coulomb {
     fn name(&self) -> &'static str {
-        "coulomb"
+        Self::NAME
     }
 
-    fn apply(&mut self, input: &FrictionInput, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
+    fn apply(&self, input: &FrictionInput, _: &mut FrictionMemory, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
         let kinetic = self.mu_kinetic * input.normal_load();
         let t = stick_slip(input, self.mu_static, |_| kinetic);
         FrictionOutput {

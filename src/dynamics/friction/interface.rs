@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::plugin::PluginParams;
 
-use super::{
+use super::{FrictionMemory, 
     check, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams, KeyProblem,
 };
 
@@ -36,11 +36,12 @@ impl Default for Interface {
     }
 }
 
-impl PluginParams for Interface {
-    const KEYS: &'static [&'static str] = &["gamma"];
-}
+impl PluginParams for Interface {}
 
 impl FrictionParams for Interface {
+    const NAME: &'static str = "interface";
+    const EXERTS_TORQUE: bool = true;
+
     fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
         check::non_negative("gamma", self.gamma, out);
         if selected {
@@ -58,10 +59,10 @@ impl FrictionParams for Interface {
 
 impl FrictionModel for Interface {
     fn name(&self) -> &'static str {
-        "interface"
+        Self::NAME
     }
 
-    fn apply(&mut self, input: &FrictionInput, bead_reactions: &mut Vec<(u32, Vector)>) -> FrictionOutput {
+    fn apply(&self, input: &FrictionInput, _: &mut FrictionMemory, bead_reactions: &mut Vec<(u32, Vector)>) -> FrictionOutput {
         let load: f64 = input.contacts.iter().map(|c| c.force_on_cylinder.length()).sum();
         let mut out = FrictionOutput::default();
         if load <= 0.0 || self.gamma == 0.0 {
@@ -79,9 +80,5 @@ impl FrictionModel for Interface {
             bead_reactions.push((c.bead, -f));
         }
         out
-    }
-
-    fn exerts_torque(&self) -> bool {
-        true
     }
 }

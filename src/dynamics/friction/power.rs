@@ -11,10 +11,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::plugin::PluginParams;
 
-use super::{
-    check, normal_damping, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams,
-    KeyProblem,
-};
+use super::{FrictionMemory, check, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams, KeyProblem};
+use super::model::normal_damping;
 
 /// `model = "power"`: a power-law drag along the tangent, viscous normal damping.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -35,11 +33,10 @@ impl Default for Power {
     }
 }
 
-impl PluginParams for Power {
-    const KEYS: &'static [&'static str] = &["zeta", "power_coefficient", "exponent"];
-}
+impl PluginParams for Power {}
 
 impl FrictionParams for Power {
+    const NAME: &'static str = "power";
     fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
         check::non_negative("power_coefficient", self.coefficient, out);
         check::non_negative("exponent", self.exponent, out);
@@ -56,10 +53,10 @@ impl FrictionParams for Power {
 
 impl FrictionModel for Power {
     fn name(&self) -> &'static str {
-        "power"
+        Self::NAME
     }
 
-    fn apply(&mut self, input: &FrictionInput, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
+    fn apply(&self, input: &FrictionInput, _: &mut FrictionMemory, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
         let v = input.state.vel.x;
         let speed = v.abs();
         let law = if speed > 0.0 { self.coefficient * speed.powf(self.exponent) } else { 0.0 };

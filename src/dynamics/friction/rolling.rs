@@ -3,7 +3,7 @@
 
 use rapier2d_f64::math::Vector;
 
-use super::{FrictionInput, FrictionModel, FrictionOutput};
+use super::{FrictionInput, FrictionMemory, FrictionModel, FrictionOutput};
 
 /// Rolling resistance on top of another model: its output, with the torque -coefficient omega
 /// added.
@@ -19,8 +19,13 @@ impl FrictionModel for Rolling {
         self.inner.name()
     }
 
-    fn apply(&mut self, input: &FrictionInput, bead_reactions: &mut Vec<(u32, Vector)>) -> FrictionOutput {
-        let mut out = self.inner.apply(input, bead_reactions);
+    fn apply(
+        &self,
+        input: &FrictionInput,
+        memory: &mut FrictionMemory,
+        bead_reactions: &mut Vec<(u32, Vector)>,
+    ) -> FrictionOutput {
+        let mut out = self.inner.apply(input, memory, bead_reactions);
         out.torque -= self.coefficient * input.state.omega;
         out
     }
@@ -29,9 +34,5 @@ impl FrictionModel for Rolling {
     /// drift law of the model it wraps.
     fn drift_speed(&self, force: f64, load: f64) -> Option<f64> {
         self.inner.drift_speed(force, load)
-    }
-
-    fn exerts_torque(&self) -> bool {
-        true
     }
 }

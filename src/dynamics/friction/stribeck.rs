@@ -14,10 +14,8 @@ use serde::{Deserialize, Serialize};
 use crate::plugin::PluginParams;
 
 use super::stick_slip::{check_coefficients, stick_slip};
-use super::{
-    check, normal_damping, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams,
-    KeyProblem,
-};
+use super::{FrictionMemory, check, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams, KeyProblem};
+use super::model::normal_damping;
 
 /// `model = "stribeck"`: Coulomb friction falling from static to kinetic with speed, plus zeta v.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -40,11 +38,10 @@ impl Default for Stribeck {
     }
 }
 
-impl PluginParams for Stribeck {
-    const KEYS: &'static [&'static str] = &["zeta", "mu_static", "mu_kinetic", "stribeck_speed"];
-}
+impl PluginParams for Stribeck {}
 
 impl FrictionParams for Stribeck {
+    const NAME: &'static str = "stribeck";
     fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
         check_coefficients(self.mu_static, self.mu_kinetic, out);
         check::non_negative("zeta", self.zeta, out);
@@ -67,10 +64,10 @@ pub fn stribeck_force(mu_static: f64, mu_kinetic: f64, v_s: f64, zeta: f64, load
 
 impl FrictionModel for Stribeck {
     fn name(&self) -> &'static str {
-        "stribeck"
+        Self::NAME
     }
 
-    fn apply(&mut self, input: &FrictionInput, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
+    fn apply(&self, input: &FrictionInput, _: &mut FrictionMemory, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
         let load = input.normal_load();
         let curve = |v| stribeck_force(self.mu_static, self.mu_kinetic, self.speed, self.zeta, load, v);
         let t = stick_slip(input, self.mu_static, curve);

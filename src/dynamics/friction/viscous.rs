@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::plugin::PluginParams;
 
-use super::{
+use super::{FrictionMemory, 
     check, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams, KeyProblem,
 };
 
@@ -28,11 +28,10 @@ impl Default for Viscous {
     }
 }
 
-impl PluginParams for Viscous {
-    const KEYS: &'static [&'static str] = &["zeta"];
-}
+impl PluginParams for Viscous {}
 
 impl FrictionParams for Viscous {
+    const NAME: &'static str = "viscous";
     fn check(&self, ctx: &FrictionContext, selected: bool, out: &mut Vec<KeyProblem>) {
         check::non_negative("zeta", self.zeta, out);
         if selected {
@@ -47,10 +46,10 @@ impl FrictionParams for Viscous {
 
 impl FrictionModel for Viscous {
     fn name(&self) -> &'static str {
-        "viscous"
+        Self::NAME
     }
 
-    fn apply(&mut self, input: &FrictionInput, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
+    fn apply(&self, input: &FrictionInput, _: &mut FrictionMemory, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
         FrictionOutput { force: -self.zeta * input.state.vel, ..Default::default() }
     }
 

@@ -7,10 +7,9 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::{WriterContext, WriterParams};
-use crate::compute::surface_profile;
 use crate::error::RunError;
-use crate::output::format::SurfaceRow;
-use crate::pipeline::{Observation, Observer, Simulation};
+use crate::io::format::SurfaceRow;
+use crate::pipeline::{Observation, Observer};
 use crate::plugin::PluginParams;
 
 /// `surface.csv` has no settings: it is always written.
@@ -18,9 +17,7 @@ use crate::plugin::PluginParams;
 #[serde(deny_unknown_fields)]
 pub struct SurfaceRows {}
 
-impl PluginParams for SurfaceRows {
-    const KEYS: &'static [&'static str] = &[];
-}
+impl PluginParams for SurfaceRows {}
 
 impl WriterParams for SurfaceRows {
     const FILE: &'static str = "surface.csv";
@@ -57,12 +54,12 @@ impl SurfaceCsv {
 }
 
 impl Observer for SurfaceCsv {
-    fn observe(&mut self, sim: &Simulation, obs: &Observation) -> Result<(), RunError> {
+    fn observe(&mut self, obs: &Observation) -> Result<(), RunError> {
         if !obs.is_output {
             return Ok(());
         }
         let named = super::write_error(&self.path);
-        for p in surface_profile(sim.gel()) {
+        for p in obs.surface {
             let row = SurfaceRow { t: obs.time, x: p.x, y: p.y, xi: p.xi };
             self.out.write_record(row.record()).map_err(&named)?;
         }

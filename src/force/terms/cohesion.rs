@@ -1,13 +1,74 @@
 //! Cohesion between non-bonded beads (the surface-tension term T of eq. 1, an option of
-//! docs/model.md):
-//! U(r) = -(L/r)^6 + (L/rc)^6 for r < rc, found through a Verlet list with a skin.
+//! docs/model.md, off by default): U(r) = -(L/r)^6 + (L/rc)^6 for r < rc, found through a
+//! Verlet list with a skin. Its `[gel]` keys are `cohesion` and `cohesion_cutoff`.
 
 use rapier2d_f64::math::Vector;
+use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 
-use super::GelForce;
+use super::settings::{GelTermSettings, TermBuild, TermContext};
+use crate::force::GelForce;
 use crate::gel::Gel;
 use crate::geometry::{separation, CellGrid};
+use crate::plugin::{KeyProblem, PluginParams};
+use crate::util::number;
+
+/// Largest `gel.cohesion_cutoff`, in bond lengths L: the -(L/r)^6 cohesion at 10 L is 1e-6
+/// of its value at L, and each bead's neighbour list grows as the cutoff squared.
+pub const MAX_COHESION_CUTOFF: f64 = 10.0;
+
+/// Heap bytes per cohesion pair (its bead pair and the neighbour list's bookkeeping); a bead
+/// has about pi (cutoff / spacing)^2 / 2 pairs (`tests/fuzz_input.rs` measures it).
+pub const BYTES_PER_COHESION_PAIR: f64 = 16.0;
+
+/// The `[gel]` keys of the cohesion term.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Cohesion {
+    /// Non-bonded cohesion -(L/r)^6 (the surface-tension term T of eq. 1).
+    pub cohesion: bool,
+    /// Cohesion cutoff, in units of L.
+    pub cohesion_cutoff: f64,
+}
+
+impl Default for Cohesion {
+    fn default() -> Self {
+        Self { cohesion: false, cohesion_cutoff: 2.5 }
+    }
+}
+
+impl PluginParams for Cohesion {}
+
+impl GelTermSettings for Cohesion {
+    fn check(&self, _ctx: &TermContext, out: &mut Vec<KeyProblem>) {
+        let rc = self.cohesion_cutoff;
+        let bad = |message: String| KeyProblem { key: "cohesion_cutoff".into(), message };
+        if !rc.is_finite() {
+            out.push(bad(format!("must be a finite number, got {}", number(rc))));
+        } else if rc < 1.0 {
+            out.push(bad(format!("must be >= 1 (in units of L, beyond the bond), got {}", number(rc))));
+        } else if rc > MAX_COHESION_CUTOFF {
+            out.push(bad(format!("must be at most {MAX_COHESION_CUTOFF} (bond lengths), got {}", number(rc))));
+        }
+    }
+
+    fn memory_per_bead(&self, ctx: &TermContext) -> (f64, &'static str) {
+        if !self.cohesion {
+            return (0.0, "cohesion_cutoff");
+        }
+        let cutoff = self.cohesion_cutoff * ctx.bond_length;
+        let pairs = 0.5 * std::f64::consts::PI * cutoff * cutoff / ctx.area_per_bead;
+        (pairs * BYTES_PER_COHESION_PAIR, "cohesion_cutoff")
+    }
+
+    fn build(&self, at: &TermBuild) -> Option<Box<dyn GelForce>> {
+        let l = at.bond_length;
+        self.cohesion.then(|| {
+            Box::new(CohesionTerm::new(l, self.cohesion_cutoff * l, &at.lattice.bonds, at.lattice.info.period))
+                as Box<dyn GelForce>
+        })
+    }
+}
 
 /// The non-bonded -(L/r)^6 cohesion, shifted to 0 at its cutoff (a `GelForce`).
 pub struct CohesionTerm {

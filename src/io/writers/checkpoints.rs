@@ -1,4 +1,4 @@
-//! `checkpoint.bin`: the run's whole state between two steps (`output::checkpoint`), written
+//! `checkpoint.bin`: the run's whole state between two steps (`io::checkpoint`), written
 //! every `checkpoint_interval` of simulated time (off by default), every
 //! `checkpoint_wall_seconds` of wall-clock time (300 by default, so a long run never loses
 //! more than a few minutes), and when a signal stops the run. `RunFolder` removes it once a
@@ -12,8 +12,8 @@ use serde::{Deserialize, Serialize};
 
 use super::{WriterContext, WriterParams};
 use crate::error::RunError;
-use crate::output::checkpoint::{write_checkpoint, StopFlag};
-use crate::pipeline::{Observation, Observer, Simulation};
+use crate::io::checkpoint::{write_checkpoint, StopFlag};
+use crate::pipeline::{Observation, Observer, State};
 use crate::plugin::PluginParams;
 
 /// The checkpoint settings (keys of `[output]`).
@@ -34,9 +34,7 @@ impl Default for Checkpoints {
     }
 }
 
-impl PluginParams for Checkpoints {
-    const KEYS: &'static [&'static str] = &["checkpoint_interval", "checkpoint_wall_seconds"];
-}
+impl PluginParams for Checkpoints {}
 
 impl WriterParams for Checkpoints {
     const FILE: &'static str = "checkpoint.bin";
@@ -67,6 +65,7 @@ impl WriterParams for Checkpoints {
             wall: (self.checkpoint_wall_seconds > 0.0).then(|| Duration::from_secs_f64(self.checkpoint_wall_seconds)),
             last: Instant::now(),
             stop: ctx.stop.clone(),
+            outputs: ctx.outputs.to_vec(),
             scenario_toml,
         }))
     }
@@ -79,29 +78,30 @@ pub struct Checkpointer {
     wall: Option<Duration>,
     last: Instant,
     stop: Option<StopFlag>,
+    outputs: Vec<&'static str>,
     scenario_toml: String,
 }
 
 impl Observer for Checkpointer {
-    fn observe(&mut self, _sim: &Simulation, _obs: &Observation) -> Result<(), RunError> {
+    fn observe(&mut self, _obs: &Observation) -> Result<(), RunError> {
         Ok(())
     }
 
-    fn after_step(&mut self, sim: &Simulation) -> Result<(), RunError> {
+    fn after_step(&mut self, state: &State) -> Result<(), RunError> {
         let signal = self.stop.as_ref().and_then(StopFlag::requested);
-        let every = |interval: f64| ((interval / sim.dt()).round() as u64).max(1);
+        let every = |interval: f64| ((interval / state.clock().dt).round() as u64).max(1);
         let due = signal.is_some()
-            || self.interval.is_some_and(|i| sim.step_count() % every(i) == 0)
+            || self.interval.is_some_and(|i| state.step() % every(i) == 0)
             || self.wall.is_some_and(|w| self.last.elapsed() >= w);
         if due {
-            write_checkpoint(&self.dir, sim, &self.scenario_toml)?;
+            write_checkpoint(&self.dir, state, &self.scenario_toml, &self.outputs)?;
             self.last = Instant::now();
         }
         match signal {
             Some(signal) => Err(RunError::Interrupted {
                 signal,
-                step: sim.step_count(),
-                time: sim.time(),
+                step: state.step(),
+                time: state.time(),
                 checkpoint: self.dir.join(Checkpoints::FILE),
             }),
             None => Ok(()),

@@ -20,8 +20,7 @@ use std::f64::consts::TAU;
 
 use rapier2d_f64::math::Vector;
 
-use crate::force::bond::{bond_energy, BondTerm};
-use crate::gel::lattice::Lattice;
+use super::law::bond_energy;
 use crate::gel::Gel;
 use crate::geometry::separation;
 use crate::util::SplitMix64;
@@ -43,26 +42,6 @@ pub(crate) struct BondList<'a> {
     pub lj_length: f64,
     /// Period in x, with periodic walls.
     pub period: Option<f64>,
-}
-
-/// The bond network's share of omega_max^2 for a just-built lattice: its band edge, or (an
-/// irregular network) power iteration with a 5 % margin on the bond term built from it.
-pub(crate) fn lattice_bond_rate(gel: &Gel, lattice: Lattice, stiffness: f64, bond_length: f64) -> f64 {
-    let scale = &lattice.bond_scale;
-    let list = BondList {
-        pairs: &lattice.bonds,
-        rest: &|i| scale[i] * bond_length,
-        stiffness,
-        lj_length: bond_length,
-        period: lattice.info.period,
-    };
-    if let Some(rate) = band_edge_rate(gel, &list) {
-        return rate;
-    }
-    let rest = lattice.bond_scale.iter().map(|s| s * bond_length).collect();
-    let n = lattice.pos.len();
-    let bonds = BondTerm::new(lattice.bonds, rest, stiffness, bond_length, lattice.info.period, n);
-    power_iteration_rate(gel, &bonds, POWER_ITERATIONS) * POWER_MARGIN
 }
 
 /// Power iteration's steps and the margin over its estimate (it converges from below).
@@ -171,10 +150,13 @@ pub(crate) fn band_edge_rate(gel: &Gel, bonds: &BondList) -> Option<f64> {
 /// them (and the result is multiplied back), so that a huge K (1e160) does not overflow the
 /// vector norms to infinity and report a rate of 0; a block that is not finite gives an
 /// infinite rate, which the time-step check refuses.
-pub(crate) fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usize) -> f64 {
-    let pos: Vec<Vector> = gel.positions().collect();
+pub(crate) fn power_iteration_rate(
+    gel: &Gel,
+    pairs: &[[u32; 2]],
+    mut blocks: Vec<(f64, f64, Vector)>,
+    iterations: usize,
+) -> f64 {
     let mobility: Vec<Vector> = gel.mobilities().collect();
-    let mut blocks = bonds.linear_stiffness(&pos);
     let scale = blocks.iter().map(|&(k, t, _)| k.abs().max(t.abs())).fold(0.0, f64::max);
     if !scale.is_finite()
         || blocks.iter().any(|&(k, t, u)| !(k.is_finite() && t.is_finite() && u.is_finite()))
@@ -201,7 +183,7 @@ pub(crate) fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usiz
         }
         v.iter_mut().for_each(|x| *x /= norm);
         hv.iter_mut().for_each(|x| *x = Vector::ZERO);
-        for (&[a, b], &(k, t, u)) in bonds.pairs.iter().zip(&blocks) {
+        for (&[a, b], &(k, t, u)) in pairs.iter().zip(&blocks) {
             let (a, b) = (a as usize, b as usize);
             let d = v[a] - v[b];
             // (k u u^T + t (I - u u^T)) d
@@ -222,6 +204,7 @@ pub(crate) fn power_iteration_rate(gel: &Gel, bonds: &BondTerm, iterations: usiz
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::force::bond::BondTerm;
     use crate::gel::lattice;
     use crate::gel::{LatticeKind, Walls};
 
@@ -235,7 +218,7 @@ mod tests {
         let l = lattice::build(LatticeKind::Triangular, r0, 40.0, 20.0, Walls::Periodic);
         let bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, l.info.period, l.pos.len());
         let gel = Gel::from_lattice(&l, 1.0, 10.0);
-        let rate = power_iteration_rate(&gel, &bonds, 400);
+        let rate = bonds.power_iteration_rate(&gel, 400);
         let exact = 6.0 * (k - 42.0 / r0.powi(8)); // along-bond curvature at r0 (tension 0)
         assert!(rate <= exact * 1.0001, "rate {rate} above the analytic band edge {exact}");
         assert!(rate > 0.95 * exact, "rate {rate} far below the band edge {exact}");
@@ -261,7 +244,7 @@ mod tests {
                 let gel = Gel::from_lattice(&l, 1.0, 10.0);
                 let edge = band_edge_rate(&gel, &bonds.list(&|i| bonds.rest[i]))
                     .unwrap_or_else(|| panic!("{kind:?} {walls:?}: a built lattice is a Bravais lattice"));
-                let power = power_iteration_rate(&gel, &bonds, 2000);
+                let power = bonds.power_iteration_rate(&gel, 2000);
                 assert!(
                     power <= edge,
                     "{kind:?} {walls:?}: power iteration {power} above the band edge {edge}"
@@ -293,7 +276,7 @@ mod tests {
         let gel = Gel::from_lattice(&l, 1.0, 10.0);
         let rate = |k: f64| {
             let bonds = BondTerm::new(l.bonds.clone(), l.bond_scale.clone(), k, 1.0, None, l.pos.len());
-            power_iteration_rate(&gel, &bonds, 200)
+            bonds.power_iteration_rate(&gel, 200)
         };
         let (small, huge) = (rate(1000.0), rate(1e160));
         assert!(huge.is_finite() && huge > 0.0, "rate at K = 1e160 is {huge}");

@@ -2,12 +2,28 @@
 //! `scenario.toml`, `cylinders.csv`, `surface.csv`, `frames.xyz` when asked for, and
 //! `summary.json`, which also records the FIRE report under `relax`.
 
-use super::RelaxReport;
-use crate::compute::{neighbour_gaps, Outcome};
+use super::run::dumps;
+use crate::compute::{neighbour_gaps, surface_profile, Outcome};
 use crate::error::RunError;
-use crate::output::{RunFolder, Summary};
-use crate::pipeline::{Observation, RunReport, StopReason};
-use crate::{Scenario, Simulation};
+use crate::io::{RunFolder, Summary};
+use crate::pipeline::{Observation, RunReport, Simulation, StopReason};
+use crate::relax::{relax, RelaxOptions, RelaxReport};
+use crate::scenario::Scenario;
+
+/// Relaxes `sim` (built from `scenario`) by FIRE and, with a `folder`, writes it as a one-frame
+/// run folder: `cheerios relax` and Python's `Simulation.relax` both run this.
+pub fn relax_into(
+    scenario: &Scenario,
+    sim: &mut Simulation,
+    options: RelaxOptions,
+    folder: Option<&RunFolder>,
+) -> Result<RelaxReport, RunError> {
+    let report = relax(sim, options)?;
+    if let Some(folder) = folder {
+        write_relaxed(scenario, sim, folder, &report)?;
+    }
+    Ok(report)
+}
 
 /// Writes the folder from the relaxed simulation of `scenario` (call right after `relax`).
 pub fn write_relaxed(
@@ -16,9 +32,9 @@ pub fn write_relaxed(
     folder: &RunFolder,
     relax: &RelaxReport,
 ) -> Result<(), RunError> {
-    folder.write_scenario(scenario)?;
-    let mut dumps = folder.dumps(scenario, sim, false, None)?;
-    let states: Vec<_> = (0..sim.cylinder_count()).map(|i| sim.cylinder_state(i)).collect();
+    folder.write_scenario(&scenario.resolved().to_toml())?;
+    let mut dumps = dumps(folder, scenario, sim, false, None)?;
+    let states = sim.cylinder_states();
     let clusters = sim.clusters();
     let pos: Vec<_> = states.iter().map(|s| s.pos).collect();
     let gaps = neighbour_gaps(&pos, &sim.radii(), sim.gel().period());
@@ -29,8 +45,11 @@ pub fn write_relaxed(
     let obs = Observation {
         time: sim.time(),
         step: sim.step_count(),
-        states: &states,
-        gel_force: sim.gel_forces_on_cylinders(),
+        state: sim.state(),
+        cylinders: sim.cylinders(),
+        records: sim.records(),
+        surface: &surface_profile(sim.gel()),
+        energies: sim.energies(),
         clusters: &clusters,
         cluster_count,
         gaps: &gaps,
@@ -56,9 +75,9 @@ pub fn write_relaxed(
         predicted_contacts: Vec::new(),
     };
     for d in dumps.iter_mut() {
-        d.observe(sim, &obs)?;
-        d.finish(sim, &report)?;
+        d.observe(&obs)?;
+        d.finish(&report)?;
     }
-    let summary = Summary { relax: Some(relax.clone()), ..Summary::new(scenario, sim, &Ok(report)) };
+    let summary = Summary { relax: Some(relax.clone()), ..Summary::new(&scenario.name, sim, &Ok(report)) };
     folder.write_summary(&summary)
 }

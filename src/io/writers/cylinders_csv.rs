@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 
 use super::{WriterContext, WriterParams};
 use crate::error::RunError;
-use crate::output::format::CylinderRow;
-use crate::pipeline::{Observation, Observer, Simulation};
+use crate::io::format::CylinderRow;
+use crate::pipeline::{Observation, Observer};
 use crate::plugin::PluginParams;
 
 /// `cylinders.csv` has no settings: it is always written.
@@ -17,9 +17,7 @@ use crate::plugin::PluginParams;
 #[serde(deny_unknown_fields)]
 pub struct CylinderRows {}
 
-impl PluginParams for CylinderRows {
-    const KEYS: &'static [&'static str] = &[];
-}
+impl PluginParams for CylinderRows {}
 
 impl WriterParams for CylinderRows {
     const FILE: &'static str = "cylinders.csv";
@@ -59,14 +57,13 @@ impl CylindersCsv {
 }
 
 impl Observer for CylindersCsv {
-    fn observe(&mut self, sim: &Simulation, obs: &Observation) -> Result<(), RunError> {
+    fn observe(&mut self, obs: &Observation) -> Result<(), RunError> {
         if !obs.is_output {
             return Ok(());
         }
         let named = super::write_error(&self.path);
-        for (i, s) in obs.states.iter().enumerate() {
-            let f = obs.gel_force[i];
-            let fr = sim.friction_forces()[i];
+        for (i, r) in obs.records.iter().enumerate() {
+            let (s, f, fr) = (r.state, r.gel_force, r.friction.force);
             let row = CylinderRow {
                 t: obs.time,
                 id: i,
@@ -81,7 +78,7 @@ impl Observer for CylindersCsv {
                 fx_friction: fr.x,
                 fy_friction: fr.y,
                 cluster: obs.clusters[i],
-                slip_ratio: sim.slip_ratio(i),
+                slip_ratio: r.slip_ratio(),
             };
             self.out.write_record(row.record()).map_err(&named)?;
         }

@@ -52,6 +52,11 @@ pub fn write_atomically_io(
     written
 }
 
+/// Writes `bytes` to `path` atomically, with the plain I/O error (sweep plans and records).
+pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomically_io(path, |out| out.write_all(bytes))
+}
+
 /// `write_atomically` for a whole text.
 pub fn write_text_atomically(path: &Path, text: &str) -> Result<(), RunError> {
     write_atomically(path, |out| out.write_all(text.as_bytes()))

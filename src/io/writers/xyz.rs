@@ -10,8 +10,8 @@ use serde::{Deserialize, Serialize};
 
 use super::{WriterContext, WriterParams};
 use crate::error::RunError;
-use crate::output::format::FrameHeader;
-use crate::pipeline::{Observation, Observer, Simulation};
+use crate::io::format::FrameHeader;
+use crate::pipeline::{Observation, Observer};
 use crate::plugin::PluginParams;
 
 /// The settings of `frames.xyz` (keys of `[output]`).
@@ -25,9 +25,7 @@ pub struct Frames {
     pub frame_interval: Option<f64>,
 }
 
-impl PluginParams for Frames {
-    const KEYS: &'static [&'static str] = &["frames", "frame_interval"];
-}
+impl PluginParams for Frames {}
 
 impl WriterParams for Frames {
     const FILE: &'static str = "frames.xyz";
@@ -75,18 +73,18 @@ impl ExtendedXyz {
 }
 
 impl Observer for ExtendedXyz {
-    fn observe(&mut self, sim: &Simulation, obs: &Observation) -> Result<(), RunError> {
+    fn observe(&mut self, obs: &Observation) -> Result<(), RunError> {
         if !obs.is_frame {
             return Ok(());
         }
-        self.write_frame(sim, obs).map_err(|e| RunError::Write { file: self.path.clone(), message: e.to_string() })
+        self.write_frame(obs).map_err(|e| RunError::Write { file: self.path.clone(), message: e.to_string() })
     }
 }
 
 impl ExtendedXyz {
-    fn write_frame(&mut self, sim: &Simulation, obs: &Observation) -> std::io::Result<()> {
-        let gel = sim.gel();
-        let n = gel.len() + obs.states.len();
+    fn write_frame(&mut self, obs: &Observation) -> std::io::Result<()> {
+        let gel = obs.state.gel();
+        let n = gel.len() + obs.records.len();
         let bead_radius = 0.5 * gel.lattice().spacing;
         let header = FrameHeader { cell: self.cell, time: obs.time, step: obs.step, periodic: gel.period().is_some() };
         let o = &mut self.out;
@@ -95,8 +93,8 @@ impl ExtendedXyz {
         for (p, r) in gel.positions().zip(gel.reference_positions()) {
             writeln!(o, "B {} {} 0 {bead_radius} {} 0", p.x, p.y, p.y - r.y)?;
         }
-        for (s, c) in obs.states.iter().zip(sim.cylinders()) {
-            writeln!(o, "C {} {} 0 {} 0 {}", s.pos.x, s.pos.y, c.radius, c.sigma)?;
+        for (r, c) in obs.records.iter().zip(obs.cylinders) {
+            writeln!(o, "C {} {} 0 {} 0 {}", r.state.pos.x, r.state.pos.y, c.radius, c.sigma)?;
         }
         o.flush()
     }

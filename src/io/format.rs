@@ -3,11 +3,11 @@
 //!
 //! | file | type | written by | read by |
 //! |---|---|---|---|
-//! | `cylinders.csv` | `CylinderRow`, one per cylinder per output interval | `dump::CylindersCsv` | `analysis::run_data` |
-//! | `surface.csv` | `SurfaceRow`, one per top-row bead per output interval | `dump::SurfaceCsv` | `analysis::run_data` |
+//! | `cylinders.csv` | `CylinderRow`, one per cylinder per output interval | `writers::CylindersCsv` | `analysis::run_data` |
+//! | `surface.csv` | `SurfaceRow`, one per top-row bead per output interval | `writers::SurfaceCsv` | `analysis::run_data` |
 //! | `summary.json` | `Summary` (the `RunReport` flattened into it) | `RunFolder` | `analysis`, `sweep` |
-//! | `frames.xyz` | `FrameHeader`, the comment line of each frame | `dump::ExtendedXyz` | `analysis::frames` |
-//! | `checkpoint.bin` | `Checkpoint` (binary, `output::checkpoint`) | `dump::Checkpointer` | `cheerios resume` |
+//! | `frames.xyz` | `FrameHeader`, the comment line of each frame | `writers::ExtendedXyz` | `analysis::frames` |
+//! | `checkpoint.bin` | `Checkpoint` (binary, `io::checkpoint`) | `writers::Checkpointer` | `cheerios resume` |
 //!
 //! CSV numbers are written by `number` (the shortest text that reads back as the same f64), so
 //! a row read back is the row written, bit for bit (the round-trip tests below).
@@ -15,7 +15,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::gel::LatticeInfo;
-use crate::pipeline::{EngineState, Relaxation, RunReport};
+use crate::pipeline::{Relaxation, RunReport, State};
 
 /// Shortest text that reads back as the same f64 (Rust's formatting round-trips); exponent
 /// notation for very small or large magnitudes keeps the columns short.
@@ -267,8 +267,8 @@ pub struct Checkpoint {
     pub scenario_toml: String,
     /// Each output file's length (a resume truncates each file to it).
     pub files: Vec<FileLength>,
-    /// The engine's state.
-    pub engine: EngineState,
+    /// The simulation's state (`pipeline::State`, whole).
+    pub state: State,
 }
 
 #[cfg(test)]

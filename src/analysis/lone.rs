@@ -11,6 +11,7 @@ use crate::analysis::reference::{LoneReference, LONE_SETTLE_TIME};
 use crate::analysis::run_data::RunData;
 use crate::analysis::{analyze, own_profile, Analysis, AnalysisError};
 use crate::compute::prediction::LoneLaw;
+use crate::compute::surface_profile;
 use crate::scenario::{Scenario, StopWhen};
 use crate::Simulation;
 
@@ -31,13 +32,13 @@ pub fn lone_scenario(s: &Scenario) -> Result<Scenario, String> {
 /// The analysis disk of cylinder i of a simulation, where it is now.
 pub(crate) fn disk_of(sim: &Simulation, i: usize) -> Disk {
     let c = &sim.cylinders()[i];
-    let s = sim.cylinder_state(i);
+    let s = sim.state().bodies().state(i);
     Disk { x: s.pos.x, y: s.pos.y, radius: c.radius, sigma: c.sigma, cutoff: c.cutoff, weight: c.weight }
 }
 
 /// Profile analysis of cylinder 0 of a simulation of `s` in its current state.
 pub(crate) fn profile_of(sim: &Simulation, s: &Scenario) -> Result<ProfileAnalysis, String> {
-    analyse_profile(&sim.gel().surface_profile(), &disk_of(sim, 0), s.gel.width, s.periodic())
+    analyse_profile(&surface_profile(sim.gel()), &disk_of(sim, 0), s.gel.width, s.periodic())
 }
 
 /// Settles the lone cylinder of `s` with the run's own damped dynamics and analyses its profile.
@@ -49,7 +50,7 @@ pub fn simulate(s: &Scenario) -> Result<LoneReference, String> {
     Ok(LoneReference {
         source: "lone-cylinder simulation".into(),
         profile,
-        centre_y: sim.cylinder_state(0).pos.y,
+        centre_y: sim.state().bodies().state(0).pos.y,
     })
 }
 

@@ -1,0 +1,197 @@
+//! `Gel`: the particle system. It owns the beads' arrays (`store::BeadStore`) with the lattice's
+//! surface, mass, damping and geometry; `BeadView` is how force terms and friction models read
+//! beads by id, from the gel or from plain arrays.
+
+use rapier2d_f64::math::Vector;
+
+use super::lattice::{self, LatticeInfo};
+use super::store;
+
+/// Beads by id, as force terms and friction models read them: the gel's store, or plain
+/// arrays (tests, the generic path).
+pub trait BeadView {
+    /// Number of beads.
+    fn bead_count(&self) -> usize;
+    /// Position of bead `id`.
+    fn bead_position(&self, id: usize) -> Vector;
+    /// Velocity of bead `id` (zero where there is none).
+    fn bead_velocity(&self, id: usize) -> Vector;
+    /// Every position in id order (a copy).
+    fn collect_positions(&self) -> Vec<Vector> {
+        (0..self.bead_count()).map(|i| self.bead_position(i)).collect()
+    }
+}
+
+impl BeadView for store::BeadStore {
+    fn bead_count(&self) -> usize {
+        self.len()
+    }
+    fn bead_position(&self, id: usize) -> Vector {
+        self.position(id)
+    }
+    fn bead_velocity(&self, id: usize) -> Vector {
+        self.velocity(id)
+    }
+    fn collect_positions(&self) -> Vec<Vector> {
+        self.positions().collect()
+    }
+}
+
+/// Positions alone (velocities zero).
+impl BeadView for Vec<Vector> {
+    fn bead_count(&self) -> usize {
+        self.len()
+    }
+    fn bead_position(&self, id: usize) -> Vector {
+        self[id]
+    }
+    fn bead_velocity(&self, _id: usize) -> Vector {
+        Vector::ZERO
+    }
+    fn collect_positions(&self) -> Vec<Vector> {
+        self.to_vec()
+    }
+}
+
+/// Positions and velocities as two arrays.
+impl BeadView for (&[Vector], &[Vector]) {
+    fn bead_count(&self) -> usize {
+        self.0.len()
+    }
+    fn bead_position(&self, id: usize) -> Vector {
+        self.0[id]
+    }
+    fn bead_velocity(&self, id: usize) -> Vector {
+        self.1[id]
+    }
+}
+
+/// The gel's beads. Storage is the engine's own (`store::BeadStore`, padded structure of
+/// arrays); read it through the accessors. Bead ids are the lattice's row-major order, bottom
+/// row first. Part of the simulation's state: a checkpoint holds it whole.
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+pub struct Gel {
+    pub(crate) store: store::BeadStore,
+    /// Top-row bead ids, in order of x.
+    pub(crate) surface: Vec<usize>,
+    pub(crate) mass: f64,
+    pub(crate) damping: f64,
+    pub(crate) period: Option<f64>,
+    pub(crate) lattice: LatticeInfo,
+}
+
+impl Gel {
+    /// The beads of a built lattice, at rest, with their mass and damping.
+    pub fn from_lattice(l: &lattice::Lattice, mass: f64, damping: f64) -> Gel {
+        Gel {
+            store: store::BeadStore::from_lattice(l),
+            surface: l.surface.clone(),
+            mass,
+            damping,
+            period: l.info.period,
+            lattice: l.info.clone(),
+        }
+    }
+
+    /// Number of beads.
+    pub fn len(&self) -> usize {
+        self.store.len()
+    }
+
+    /// Whether the gel has no beads.
+    pub fn is_empty(&self) -> bool {
+        self.store.is_empty()
+    }
+
+    /// Position of bead `i`.
+    pub fn position(&self, i: usize) -> Vector {
+        self.store.position(i)
+    }
+
+    /// Velocity of bead `i` (the leap-frog's half-step velocity v(n - 1/2)).
+    pub fn velocity(&self, i: usize) -> Vector {
+        self.store.velocity(i)
+    }
+
+    /// Position of bead `i` in the unloaded, relaxed gel.
+    pub fn reference_position(&self, i: usize) -> Vector {
+        self.store.reference(i)
+    }
+
+    /// Every bead's position, in id order.
+    pub fn positions(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.store.positions()
+    }
+
+    /// Every bead's velocity, in id order.
+    pub fn velocities(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.store.velocities()
+    }
+
+    /// Every bead's unloaded position, in id order.
+    pub fn reference_positions(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.store.references()
+    }
+
+    /// Every bead's mobility per component (1 free, 0 held by a wall or the dish), in id order.
+    pub fn mobilities(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.store.mobilities()
+    }
+
+    /// The top-row (free-surface) bead ids, in order of x.
+    pub fn surface(&self) -> &[usize] {
+        &self.surface
+    }
+
+    /// Mass of a bead.
+    pub fn bead_mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// Viscous damping b of every bead.
+    pub fn damping(&self) -> f64 {
+        self.damping
+    }
+
+    /// The period in x, with periodic walls.
+    pub fn period(&self) -> Option<f64> {
+        self.period
+    }
+
+    /// The lattice as built.
+    pub fn lattice(&self) -> &LatticeInfo {
+        &self.lattice
+    }
+
+    /// x range of the unloaded gel's beads (a cylinder centre outside it has left a
+    /// non-periodic gel).
+    pub fn span(&self) -> (f64, f64) {
+        let fold = |(lo, hi): (f64, f64), p: Vector| (lo.min(p.x), hi.max(p.x));
+        self.reference_positions().fold((f64::INFINITY, f64::NEG_INFINITY), fold)
+    }
+
+    /// Whether `other` (from a checkpoint) is a gel of the same lattice, beads and walls.
+    pub fn check_layout(&self, other: &Gel) -> Result<(), String> {
+        self.store.check_layout(&other.store)?;
+        if self.surface != other.surface
+            || self.mass.to_bits() != other.mass.to_bits()
+            || self.damping.to_bits() != other.damping.to_bits()
+        {
+            return Err(
+                "the checkpoint's gel has other surface beads, bead mass or damping than the scenario's"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+
+    /// Kinetic energy with the stored (half-step) velocities.
+    pub fn kinetic_energy(&self) -> f64 {
+        0.5 * self.mass * self.velocities().map(|v| v.length_squared()).sum::<f64>()
+    }
+
+    /// Memory the beads take, per bead (the store with its padding).
+    pub fn bytes_per_bead(&self) -> f64 {
+        self.store.bytes_per_bead()
+    }
+}

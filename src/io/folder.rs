@@ -1,0 +1,146 @@
+//! `RunFolder`: the folder itself: creating (or replacing) it, `scenario.toml` and
+//! `summary.json`, written whole and atomically.
+
+use std::path::{Path, PathBuf};
+
+use super::atomic::write_text_atomically;
+use super::checkpoint::CHECKPOINT_FILE;
+use super::format::{CylinderSummary, RunStatus, Summary};
+use crate::error::RunError;
+use crate::pipeline::{RunReport, Simulation};
+
+/// The resolved scenario's file name in a run folder.
+pub const SCENARIO_FILE: &str = "scenario.toml";
+
+/// A run folder being written.
+pub struct RunFolder {
+    /// Its path.
+    pub dir: PathBuf,
+}
+
+impl RunFolder {
+    /// Creates `dir`; an existing folder is refused unless `force`, and then emptied whole
+    /// (the old run's analysis, figures and checkpoint go too: nothing of it may pass for
+    /// the new run's). Only a folder that looks like a run folder (it holds `scenario.toml`
+    /// or `summary.json`, or only files a run writes) or an empty one is emptied: `--force`
+    /// never wipes another folder.
+    pub fn create(dir: &Path, force: bool) -> Result<RunFolder, String> {
+        if dir.exists() {
+            if !force {
+                return Err(format!(
+                    "output folder {} exists; choose another --out or pass --force to replace it",
+                    dir.display()
+                ));
+            }
+            if !dir.is_dir() {
+                return Err(format!("{} exists and is not a folder; choose another --out", dir.display()));
+            }
+            let entries: Vec<PathBuf> = std::fs::read_dir(dir)
+                .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .collect();
+            // A folder killed before its scenario.toml was renamed into place holds only
+            // run-folder files (or their temporary copies): that is a run folder too.
+            let own_file = |p: &PathBuf| {
+                let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                super::writers::ALL_FILES.contains(&name.as_str())
+                    || (name.starts_with('.') && name.ends_with(".tmp"))
+            };
+            let run_folder = ["scenario.toml", "summary.json"].iter().any(|n| dir.join(n).is_file())
+                || entries.iter().all(own_file);
+            if !entries.is_empty() && !run_folder {
+                return Err(format!(
+                    "{} exists and is not a run folder (no scenario.toml or summary.json): --force replaces \
+                     run folders only; choose another --out",
+                    dir.display()
+                ));
+            }
+            for p in entries {
+                let removed = if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) };
+                removed.map_err(|e| format!("cannot replace {}: {e}", p.display()))?;
+            }
+        }
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        Ok(RunFolder { dir: dir.to_path_buf() })
+    }
+
+    /// Writes `scenario.toml` (atomically): `resolved`, the resolved scenario's TOML, with a
+    /// header naming the version.
+    pub fn write_scenario(&self, resolved: &str) -> Result<(), RunError> {
+        let header = format!(
+            "# Resolved scenario written by cheerios {}: every default filled in, cylinders listed\n\
+             # one by one. `cheerios run` on this file reproduces the run. Units: the paper's\n\
+             # dimensionless units (README, \"Units\").\n",
+            crate::VERSION
+        );
+        write_text_atomically(&self.dir.join(SCENARIO_FILE), &(header + resolved))
+    }
+
+    /// Removes `checkpoint.bin` (a finished run needs it no more); none is no error.
+    pub fn remove_checkpoint(&self) -> Result<(), RunError> {
+        let path = self.dir.join(CHECKPOINT_FILE);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(RunError::Write { file: path, message: format!("cannot remove: {e}") })
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Writes `summary.json` (atomically: to a temporary file, fsync, rename).
+    pub fn write_summary(&self, summary: &Summary) -> Result<(), RunError> {
+        let text = serde_json::to_string_pretty(summary).expect("a summary serialises");
+        write_text_atomically(&self.dir.join("summary.json"), &(text + "\n"))
+    }
+
+    /// Reads this folder's `summary.json`, typed (None when there is none: a run killed
+    /// before writing it); `Err` names the file and what is wrong with it.
+    pub fn read_summary(dir: &Path) -> Result<Option<Summary>, String> {
+        let path = dir.join("summary.json");
+        match std::fs::read_to_string(&path) {
+            Ok(text) => serde_json::from_str(&text)
+                .map(Some)
+                .map_err(|e| format!("{}: not a cheerios summary: {e}", path.display())),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(e) => Err(format!("{}: cannot read: {e}", path.display())),
+        }
+    }
+}
+
+impl Summary {
+    /// The summary of `sim`, run from the scenario called `name`, with the run's result.
+    pub fn new(name: &str, sim: &Simulation, result: &Result<RunReport, RunError>) -> Summary {
+        Summary {
+            cheerios_version: crate::VERSION.to_string(),
+            scenario: name.to_string(),
+            status: match result {
+                Ok(_) => RunStatus::Finished,
+                Err(RunError::Interrupted { .. }) => RunStatus::Interrupted,
+                Err(_) => RunStatus::Failed,
+            },
+            error: result.as_ref().err().map(|e| e.to_string()),
+            interrupted_at_step: match result {
+                Err(RunError::Interrupted { step, .. }) => Some(*step),
+                _ => None,
+            },
+            report: result.as_ref().ok().cloned(),
+            lattice: sim.gel().lattice().clone(),
+            gel_relaxation: sim.relaxation(),
+            dt: sim.dt(),
+            dt_stability_bound: sim.dt_bound(),
+            cylinders: sim
+                .cylinders()
+                .iter()
+                .enumerate()
+                .map(|(id, c)| CylinderSummary {
+                    id,
+                    radius: c.radius,
+                    sigma: c.sigma,
+                    weight: c.weight,
+                    mass: c.mass,
+                })
+                .collect(),
+            relax: None,
+        }
+    }
+}

@@ -1,0 +1,67 @@
+//! What every writer shares: the settings trait its file implements (`WriterParams`), what it
+//! is made with (`WriterContext`), and how it opens its file and names its write errors.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use crate::error::RunError;
+use crate::io::checkpoint::StopFlag;
+use crate::pipeline::Observer;
+use crate::plugin::PluginParams;
+
+/// Creates a new file, refusing to replace one (run folders are never silently overwritten);
+/// or, resuming (`append`), opens the existing one to write on at its end. Errors name the file.
+pub(crate) fn create(path: &Path, append: bool) -> Result<BufWriter<File>, RunError> {
+    let file = if append {
+        std::fs::OpenOptions::new().append(true).open(path)
+    } else {
+        std::fs::OpenOptions::new().write(true).create_new(true).open(path)
+    };
+    let file = file.map_err(|e| RunError::Write { file: path.to_path_buf(), message: e.to_string() })?;
+    Ok(BufWriter::new(file))
+}
+
+/// A write error of the file at `path`, named (`RunError::Write`).
+pub(crate) fn write_error(path: &Path) -> impl Fn(csv::Error) -> RunError + '_ {
+    move |e| RunError::Write { file: path.to_path_buf(), message: e.to_string() }
+}
+
+/// What a writer is made with.
+pub struct WriterContext<'a> {
+    /// The run folder.
+    pub dir: &'a Path,
+    /// The simulation box for formats that record one: the gel's width (or period), and its
+    /// depth plus room for the cylinders above it.
+    pub cell: [f64; 2],
+    /// Resuming from a checkpoint: write on at the end of the existing files (truncated to the
+    /// checkpoint), without headers.
+    pub append: bool,
+    /// The stop flag the checkpointer watches (a signal, the Python front).
+    pub stop: Option<StopFlag>,
+    /// The files this run's writers write (the checkpointer records their lengths); the
+    /// registry fills it in.
+    pub outputs: &'a [&'static str],
+}
+
+/// A writer's settings, defined in the writer's own file.
+pub trait WriterParams: PluginParams {
+    /// The file it writes in the run folder.
+    const FILE: &'static str;
+    /// Whether these settings turn it on.
+    fn enabled(&self) -> bool;
+    /// The interval of the frames it writes, if it writes frames (it is then called at frame
+    /// times; rows are written at the output interval).
+    fn frame_interval(&self, _output_interval: f64) -> Option<f64> {
+        None
+    }
+    /// The settings with every default that depends on the output interval written out (a
+    /// resolved scenario records them).
+    fn resolved(&self, _output_interval: f64) -> Self {
+        self.clone()
+    }
+    /// Range checks; `dt` is the time step.
+    fn check(&self, _dt: f64, _out: &mut Vec<(&'static str, String)>) {}
+    /// The writer, on a new file.
+    fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError>;
+}

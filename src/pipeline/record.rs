@@ -1,0 +1,129 @@
+//! What one step records: a `StepRecord` per cylinder (its state, the forces on it by term,
+//! its friction), which the run loop's outcome, the observers and the fronts read; and the
+//! wall time of each stage (`StageTimes`), when a step is timed.
+
+use std::time::{Duration, Instant};
+
+use rapier2d_f64::math::Vector;
+
+use crate::dynamics::friction::FrictionOutput;
+use crate::dynamics::CylinderState;
+
+/// One cylinder in one step: everything the step computed for it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepRecord {
+    /// Its state at the start of the step (the positions every force of the step comes from).
+    pub state: CylinderState,
+    /// The gel's push on it (the coupling).
+    pub gel_force: Vector,
+    /// The cylinder-side terms (soft contact).
+    pub term_force: Vector,
+    /// Everything the force field applies to it (`gel_force + term_force`; minus the weight
+    /// in a minimisation).
+    pub field_force: Vector,
+    /// Friction: force, torque, stick state and the static limit.
+    pub friction: FrictionOutput,
+    /// The power of friction on it, bead reactions included (<= 0).
+    pub friction_power: f64,
+    /// Load-weighted distance from its centre to the beads it touches (the rolling radius),
+    /// if it touches any.
+    pub contact_radius: Option<f64>,
+}
+
+impl StepRecord {
+    /// Whether static friction holds it (`FrictionOutput::held`).
+    pub fn held(&self) -> bool {
+        self.friction.held
+    }
+
+    /// The fraction of static friction it uses, when held.
+    pub fn static_use(&self) -> Option<f64> {
+        self.friction.static_use()
+    }
+
+    /// Slip ratio: (v_x + omega r_c) / v_x, r_c its contact radius; 0 when it rolls without
+    /// slipping, 1 when it slides without turning. None at rest or off the gel.
+    pub fn slip_ratio(&self) -> Option<f64> {
+        let s = self.state;
+        let r = self.contact_radius?;
+        (s.vel.x.abs() > 1e-12).then(|| (s.vel.x + s.omega * r) / s.vel.x)
+    }
+}
+
+/// The stages of a step, in order (docs/architecture.md, "One step").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Every force term but the bonds (coupling, cohesion, cylinder terms).
+    Field,
+    /// The friction models.
+    Friction,
+    /// Rapier's step.
+    Rigid,
+    /// The bonds and the beads' leap-frog (the gel kernel).
+    Gel,
+    /// The finiteness checks after the step.
+    Checks,
+}
+
+/// Wall time spent in each stage of the step, summed over `steps` steps (the benchmark's
+/// breakdown: `Simulation::step_with`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StageTimes {
+    /// `Stage::Field`.
+    pub field: Duration,
+    /// `Stage::Friction`.
+    pub friction: Duration,
+    /// `Stage::Rigid`.
+    pub rigid: Duration,
+    /// `Stage::Gel`.
+    pub gel: Duration,
+    /// `Stage::Checks`.
+    pub checks: Duration,
+    /// Steps timed.
+    pub steps: u64,
+}
+
+impl StageTimes {
+    /// Every stage's time.
+    pub fn total(&self) -> Duration {
+        self.field + self.friction + self.rigid + self.gel + self.checks
+    }
+
+    fn add(&mut self, stage: Stage, d: Duration) {
+        *match stage {
+            Stage::Field => &mut self.field,
+            Stage::Friction => &mut self.friction,
+            Stage::Rigid => &mut self.rigid,
+            Stage::Gel => &mut self.gel,
+            Stage::Checks => &mut self.checks,
+        } += d;
+    }
+}
+
+/// Times the stages of a step into a `StageTimes` if there is one, and costs nothing (no clock
+/// read) if there is none.
+pub(crate) struct Stopwatch<'a> {
+    times: Option<(&'a mut StageTimes, Instant)>,
+}
+
+impl<'a> Stopwatch<'a> {
+    pub(crate) fn new(times: Option<&'a mut StageTimes>) -> Self {
+        Self { times: times.map(|t| (t, Instant::now())) }
+    }
+
+    /// The stage that just ended.
+    pub(crate) fn lap(&mut self, stage: Stage) {
+        if let Some((times, since)) = &mut self.times {
+            let now = Instant::now();
+            times.add(stage, now - *since);
+            *since = now;
+        }
+    }
+
+    /// One more step timed.
+    pub(crate) fn count_step(&mut self) {
+        if let Some((times, _)) = &mut self.times {
+            times.steps += 1;
+        }
+    }
+}
