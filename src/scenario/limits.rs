@@ -210,7 +210,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
             let (terms, key) = s.gel.terms.memory_per_bead(&term_context(s));
             let field = if terms > BYTES_PER_BEAD as f64 { format!("gel.{key}") } else { "gel.width".into() };
             out.push(Problem {
-                field: field.into(),
+                field,
                 message: format!(
                     "this scenario needs about {} of memory ({:.3e} beads, {} cylinders), more than the \
                      {} this machine has available",
