@@ -35,6 +35,7 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use super::params::Threading;
 use super::plan::RowPlan;
 
 /// How long a waiting thread spins before it starts yielding its core, and until when it
@@ -43,16 +44,6 @@ use super::plan::RowPlan;
 /// nothing has come for 0.3 ms.
 const SPIN: Duration = Duration::from_micros(2);
 const YIELD: Duration = Duration::from_micros(300);
-
-/// How the bands of a multi-threaded sweep are run (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Threading {
-    /// Persistent workers meeting at a spin-wait barrier (the default: cheaper per step).
-    #[default]
-    SpinBarrier,
-    /// rayon's scope per phase (kept for the measurement).
-    Rayon,
-}
 
 /// Consecutive row ranges, one per band, as equal as whole rows allow (lattice rows hold
 /// nearly equal bead counts); never more bands than rows.

@@ -14,7 +14,7 @@
 
 use std::f64::consts::SQRT_2;
 
-use super::KernelError;
+use super::params::KernelError;
 use crate::gel::lattice::Lattice;
 use crate::gel::store::{row_slots, LANES};
 use crate::gel::LatticeKind;

@@ -11,7 +11,7 @@
 
 use rapier2d_f64::math::Vector;
 
-use super::BondParams;
+use super::params::BondParams;
 use crate::gel::lattice::Lattice;
 
 use crate::geometry::separation;

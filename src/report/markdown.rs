@@ -5,13 +5,13 @@
 
 use std::fmt::Write;
 
-use super::compare::{
-    comparisons, Comparison, PaperGel, FIG2_GEL, FIG3_GEL, LC_EXPERIMENT_MM, LC_FIG2B, LC_FIG3,
-    MU_EXPERIMENT_PA, TAU_FIG2C,
+use super::compare::{comparisons, Comparison};
+use super::paper::{
+    PaperGel, FIG2_GEL, FIG3_GEL, LC_EXPERIMENT_MM, LC_FIG2B, LC_FIG3, MU_EXPERIMENT_PA, TAU_FIG2C,
 };
 use super::sensitivity::{findings, SensitivityFindings, SensitivityRow};
 use super::studies::Reproduction;
-use super::Study;
+use super::study::Study;
 use crate::analysis::profile::ProfileAnalysis;
 use crate::Scenario;
 

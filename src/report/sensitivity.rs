@@ -5,8 +5,8 @@
 
 use serde::Serialize;
 
-use super::compare::LC_FIG2B;
-use super::{run_study, ReproduceOptions, Study, PAIR, SINGLE};
+use super::paper::LC_FIG2B;
+use super::study::{run_study, ReproduceOptions, Study, PAIR, SINGLE};
 use crate::analysis::coalescence::frame_gap;
 use crate::analysis::disks;
 use crate::analysis::run_data::RunData;

@@ -7,7 +7,7 @@ use serde::Serialize;
 use std::time::Instant;
 
 use super::sensitivity::{sensitivity, SensitivityRow};
-use super::{run_study, ReproduceOptions, Study, ARRESTED, COMPLETE, FIVE, PAIR, SINGLE};
+use super::study::{run_study, ReproduceOptions, Study, ARRESTED, COMPLETE, FIVE, PAIR, SINGLE};
 use crate::analysis::run_data::{RunData, SurfaceRow};
 use crate::compute::surface_profile;
 use crate::io::RunFolder;

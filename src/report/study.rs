@@ -1,0 +1,109 @@
+//! One study: a bundled scenario run in-process into a run folder of its own, analysed, and
+//! its figures drawn; the scenarios `reproduce` runs.
+
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use crate::analysis::Analysis;
+use crate::io::RunFolder;
+use crate::plot::figures::draw_for_run;
+use crate::Scenario;
+
+/// Fig. 2B (the sensitivity study varies it and `PAIR`).
+pub const SINGLE: &str = "single.toml";
+/// Figs. 2C-2D and Movie 4.
+pub const PAIR: &str = "pair.toml";
+/// Fig. 3.
+pub const FIVE: &str = "five.toml";
+/// Movie 6.
+pub const COMPLETE: &str = "complete.toml";
+/// Movie 5.
+pub const ARRESTED: &str = "arrested.toml";
+/// The bundled scenarios `reproduce` runs.
+pub const SCENARIOS: [&str; 5] = [SINGLE, PAIR, FIVE, COMPLETE, ARRESTED];
+
+/// Where and how `reproduce` runs.
+pub struct ReproduceOptions {
+    /// The report folder.
+    pub out: PathBuf,
+    /// Reduced version: sensitivity pairs at gap 4 instead of 10.
+    pub quick: bool,
+    /// The scenarios folder (it must hold `SCENARIOS`).
+    pub scenarios: PathBuf,
+}
+
+/// One run and its analysis.
+#[derive(Debug, Clone, Serialize)]
+pub struct Study {
+    /// The study's name (its folder under `runs/`).
+    pub name: String,
+    /// Its run folder.
+    pub dir: PathBuf,
+    /// The scenario as run (file plus overrides, every default filled in).
+    pub scenario: Scenario,
+    /// Lattice spacing of the gel as built (r0 by default, L when pre-stressed).
+    pub spacing: f64,
+    /// Steps of gel-only relaxation before loading (0 for a stress-free lattice).
+    pub relaxation_steps: u64,
+    /// Steps of the run itself.
+    pub steps: u64,
+    /// The run folder's analysis.
+    pub analysis: Analysis,
+    /// Wall time of the run loop (RunReport), in seconds.
+    pub run_wall_seconds: f64,
+    /// Wall time of the whole study (run, files, analysis, figures), in seconds.
+    pub wall_seconds: f64,
+    /// Figures copied into the report's figures/ folder (paths relative to the report).
+    pub figures: Vec<String>,
+}
+
+/// Loads `file` from the scenarios folder with `sets` applied, runs it in-process into
+/// `runs/NAME/` (the run folder of `cheerios run`), analyses it (writing `analysis.json`
+/// there as `cheerios analyze` does) and, with `figures`, draws and copies its figures.
+pub fn run_study(
+    opts: &ReproduceOptions,
+    name: &str,
+    file: &str,
+    sets: &[String],
+    figures: bool,
+) -> Result<Study, String> {
+    let path = opts.scenarios.join(file);
+    let scenario = Scenario::load(&path, sets).map_err(|e| e.to_string())?;
+    let mut sim = scenario.simulation().map_err(|e| e.to_string())?;
+    let dir = opts.out.join("runs").join(name);
+    let folder = RunFolder::create(&dir, true)?;
+    let started = Instant::now();
+    let run = crate::ops::execute(&folder, &scenario, &mut sim, &Default::default(), &mut [], &mut |_| {})
+        .map_err(|e| {
+            format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
+        })?;
+    let analysis = crate::analysis::lone::analyze_run(&dir, None).map_err(|e| e.to_string())?;
+    let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
+    let analysis_path = dir.join("analysis.json");
+    std::fs::write(&analysis_path, json + "\n").map_err(|e| format!("{}: {e}", analysis_path.display()))?;
+    let mut copied = Vec::new();
+    if figures {
+        std::fs::create_dir_all(opts.out.join("figures")).map_err(|e| e.to_string())?;
+        for f in draw_for_run(&analysis, &dir)? {
+            if f.extension().is_some_and(|e| e == "png") {
+                let rel = format!("figures/{name}-{}", f.file_name().unwrap().to_string_lossy());
+                std::fs::copy(&f, opts.out.join(&rel)).map_err(|e| format!("{}: {e}", f.display()))?;
+                copied.push(rel);
+            }
+        }
+    }
+    let wall_seconds = started.elapsed().as_secs_f64();
+    Ok(Study {
+        name: name.into(),
+        dir,
+        scenario: scenario.resolved(),
+        spacing: sim.gel().lattice().spacing,
+        relaxation_steps: sim.relaxation().steps,
+        steps: run.steps,
+        analysis,
+        run_wall_seconds: run.wall_seconds,
+        wall_seconds,
+        figures: copied,
+    })
+}
