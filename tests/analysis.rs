@@ -60,11 +60,13 @@ fn fit_recovers_lc_and_a_from_a_noisy_exponential() {
     assert!(mean.abs() < 4.0 * se_lc / (trials as f64).sqrt(), "mean Lc error {mean} (se {se_lc})");
 }
 
-/// What single.toml's profile gives on the default gel (docs/analysis.md, "Uncertainty of Lc"):
+/// Regression pins, blessed from this program's own output (not independent values): what
+/// single.toml's profile gives on the default gel (docs/analysis.md, "Uncertainty of Lc"):
 /// Lc = 10.097 ± 0.046 (standard error), 10.05-10.35 over the alternative windows; A = 0.02283
-/// ± 0.00011, 0.0220-0.0229 over the windows; R^2 = 0.99941.
-const LC_DEFAULT: f64 = 10.097;
-const A_DEFAULT: f64 = 0.02283;
+/// ± 0.00011, 0.0220-0.0229 over the windows; R^2 = 0.99941. The independent checks of the
+/// same physics are the FIRE minimum (below) and the LAMMPS trajectory (tests/reference.rs).
+const PINNED_LC_SINGLE: f64 = 10.097;
+const PINNED_A_SINGLE: f64 = 0.02283;
 
 /// single.toml on the default gel, settled by damped dynamics (100 time units) and relaxed by
 /// FIRE: two solvers of one energy, so the fits agree within 3 standard errors of the
@@ -116,9 +118,15 @@ fn single_cylinder_profile_dynamics_against_fire_and_its_uncertainty() {
     let [lo, hi] = w.decay_length_range;
     assert!(lo <= lc && lc <= hi);
     assert!((hi - lo) / lc < 0.06, "window spread {lo}-{hi} of Lc = {lc}");
-    assert!((lc - LC_DEFAULT).abs() < 0.03 * LC_DEFAULT, "Lc = {lc}, expected {LC_DEFAULT} within 3 %");
+    assert!(
+        (lc - PINNED_LC_SINGLE).abs() < 0.03 * PINNED_LC_SINGLE,
+        "Lc = {lc}, expected {PINNED_LC_SINGLE} within 3 %"
+    );
     let amp = p.fit.amplitude;
-    assert!((amp - A_DEFAULT).abs() < 0.04 * A_DEFAULT, "A = {amp}, expected {A_DEFAULT} within 4 %");
+    assert!(
+        (amp - PINNED_A_SINGLE).abs() < 0.04 * PINNED_A_SINGLE,
+        "A = {amp}, expected {PINNED_A_SINGLE} within 4 %"
+    );
     // The alternative windows: start 1, 2, 3 beads out (one spacing each), end at 0.4 and 0.6
     // of the wall distance (50 here).
     let starts: Vec<f64> = w.variants[..3].iter().map(|v| v.window[0] - p.window[0]).collect();

@@ -40,7 +40,13 @@ fn one_and_two_threads_give_identical_bits() {
 #[test]
 fn every_simd_path_gives_the_scalar_bits() {
     let scalar = bits_after(100, |b| b.threads(2).simd(SimdPath::Scalar));
-    for path in SimdPath::ALL.into_iter().filter(|p| p.is_available() && *p != SimdPath::Scalar) {
+    let others: Vec<SimdPath> =
+        common::simd_paths_to_compare().into_iter().filter(|p| *p != SimdPath::Scalar).collect();
+    assert!(
+        !others.is_empty() || !cfg!(target_arch = "x86_64"),
+        "no SIMD path to compare with the scalar one"
+    );
+    for path in others {
         let other = bits_after(100, |b| b.threads(2).simd(path));
         assert_eq!(differing(&scalar, &other), 0, "the {path} path differs from the scalar path");
     }

@@ -87,7 +87,22 @@ fn pair_coalesces_with_a_monotonically_shrinking_gap() {
     }
     let min_gap = gaps.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(min_gap > -1e-3, "overlap {min_gap}");
-    assert!(gaps[landed] > 9.0, "they should start ~10 apart, gap {}", gaps[landed]);
+    // They start exactly 10 apart and the pull (~1e-3 per cylinder at this gap) moves them by
+    // well under 0.03 while they land (measured 7.5e-3 by t = 5).
+    assert!(gaps[landed] < 10.0 && gaps[landed] > 9.97, "they should start 10 apart, gap {}", gaps[landed]);
+    // The run stops at the first output time at which the pair is one cluster, so the gap just
+    // before is still open and the last one closed.
+    let n = gaps.len();
+    assert!(
+        gaps[n - 1] < s.cluster_gap() && gaps[n - 2] >= s.cluster_gap(),
+        "stopped at the wrong time: {:?}",
+        &gaps[n - 2..]
+    );
+    // Regression pin (not an independent value): the contact time README.md states,
+    // pair.contact_time, itself checked against a fresh run by tests/docs_numbers.rs; the
+    // independent check of the dynamics is tests/reference.rs against LAMMPS.
+    let pinned = 2185.0;
+    assert!((report.simulated_time / pinned - 1.0).abs() < 0.01, "contact at t = {}", report.simulated_time);
 }
 
 /// `cylinders.release_time` holds x exactly while the cylinders settle, then lets them go.
@@ -113,7 +128,7 @@ fn held_cylinders_keep_x_until_release() {
 /// potential + kinetic) is a Lyapunov function: it may only fall. A sign error in the force
 /// exchange between the gel and Rapier would make it rise. Checked every 0.1 time units while
 /// two cylinders land and start to attract; the tolerance is the O(dt^2) discretisation error
-/// of the energy (~1e-9 of the energy released).
+/// of the energy (none is seen: see the assertion).
 #[test]
 fn damped_total_energy_never_rises() {
     let s = scenario("[gel]\nwidth = 50.0\ndepth = 15.0\n[cylinders]\ncount = 2\ngap = 4.0\n");
@@ -139,7 +154,9 @@ fn damped_total_energy_never_rises() {
     let released = series[0] - series.last().unwrap();
     assert!(released > 1.0, "the cylinders should land and release energy, released {released}");
     let worst_rise = series.windows(2).map(|w| w[1] - w[0]).fold(f64::NEG_INFINITY, f64::max);
-    assert!(worst_rise < 1e-6 * released, "energy rose by {worst_rise} (released {released})");
+    // Measured: it falls in every 0.1-unit interval, by at least 1.2e-5 (3e-7 of the energy
+    // released); rounding of energies of size ~1e2 is ~1e-14. So any rise at all is a defect.
+    assert!(worst_rise < 0.0, "energy rose by {worst_rise} (released {released})");
 }
 
 /// Periodic walls: two cylinders facing each other across the seam attract through it, meet
@@ -176,6 +193,15 @@ fn prestressed_gel_is_relaxed_before_loading_and_is_the_reference() {
     assert_eq!(sim.gel().lattice().spacing, 1.0);
     let mid = sim.gel().surface()[sim.gel().surface().len() / 2];
     let sag = sim.gel().lattice().top_y - sim.gel().reference_position(mid).y;
+    // Analytic sag: the side walls hold every row at the spacing L, so only the slanted bonds
+    // relax, each to its rest length r0 of the bond law, and each of the rows above the pinned
+    // one drops from L sqrt(3)/2 to sqrt(r0^2 - L^2/4). What this neglects (the rows next to
+    // the walls, the second-neighbour r^-6 pull) is below 1 % of it (measured 0.4 %).
+    let (l, r0) = (1.0, cheerios::force::bond::rest_length(s.gel.stiffness, 1.0, 1.0).unwrap());
+    let row = l * 3f64.sqrt() / 2.0;
+    let rows = (sim.gel().lattice().top_y / row).round();
+    let predicted = rows * (row - (r0 * r0 - l * l / 4.0).sqrt());
+    assert!((sag / predicted - 1.0).abs() < 0.01, "sag {sag}, analytic {predicted}");
     assert!(sag > 0.03, "the pre-stressed surface should sag more than a dent (~0.028), sagged {sag}");
     assert!(
         sim.gel().positions().zip(sim.gel().reference_positions()).all(|(p, r)| p == r),

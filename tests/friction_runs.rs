@@ -31,10 +31,14 @@ fn friction_power_is_never_positive_over_a_run() {
         ("interface", &["friction.rolling=2"]),
     ];
     for (model, set) in cases {
-        let mut sim = with_model(model, set).simulation().unwrap();
+        // dt = 0.005, half the default: see the energy balance below.
+        let mut set: Vec<&str> = set.to_vec();
+        set.push("run.dt=0.005");
+        let mut sim = with_model(model, &set).simulation().unwrap();
         let mut dissipated = 0.0;
-        for _ in 0..4000 {
-            sim.compute_forces().unwrap();
+        sim.compute_forces().unwrap();
+        let start = total_energy(&sim);
+        for _ in 0..8000 {
             for (i, p) in sim.records().iter().map(|r| r.friction_power).enumerate() {
                 // Each power is a sum of terms that are each <= 0 (a force against a velocity,
                 // or -gamma w s^2 for a bead pair) evaluated in f64: only rounding of the
@@ -43,10 +47,44 @@ fn friction_power_is_never_positive_over_a_run() {
                 dissipated -= p * sim.dt();
             }
             sim.advance().unwrap();
+            sim.compute_forces().unwrap();
         }
-        // The check must have something to bite on: friction did remove energy.
-        assert!(dissipated > 1e-6, "{model} {set:?}: dissipated only {dissipated}");
+        // Energy balance: what friction removed is part of what the system lost (the rest
+        // went into the beads' own damping), so dissipated <= released; a friction power
+        // reported with a wrong factor, or that is not the work of the applied force, breaks
+        // it. The landing cylinders carry nearly all the released energy and friction acts
+        // on them, so it must also be the main sink: more than half.
+        // The balance needs dt below the default: the explicit gel-Rapier coupling gains
+        // energy at the impact of a lightly damped landing, an error of first order in dt
+        // (viscous, zeta = 1: friction removes 41.33 of the 37.17 released at dt = 0.01,
+        // 36.39 at 0.005, 34.36 at 0.0025; with the default zeta = 10, 36.88 of 37.16 at
+        // 0.01). docs/validation.md, "Energy balance at impact".
+        let released = start - total_energy(&sim);
+        assert!(released > 1.0, "{model}: the cylinders should land and release energy, released {released}");
+        assert!(
+            dissipated <= released,
+            "{model} {set:?}: friction dissipated {dissipated}, more than the {released} released"
+        );
+        assert!(
+            dissipated > 0.5 * released,
+            "{model} {set:?}: friction dissipated only {dissipated} of {released}"
+        );
     }
+}
+
+/// Bonds, coupling, gel kinetic energy, and each cylinder's weight potential and kinetic energy
+/// (translation, and rotation of a uniform disk, I = m R^2 / 2, as Rapier's ball collider has).
+fn total_energy(sim: &Simulation) -> f64 {
+    let cylinders: f64 = (0..sim.cylinder_count())
+        .map(|i| {
+            let st = sim.state().bodies().state(i);
+            let c = &sim.cylinders()[i];
+            c.weight * st.pos.y
+                + 0.5 * c.mass * st.vel.length_squared()
+                + 0.25 * c.mass * c.radius * c.radius * st.omega * st.omega
+        })
+        .sum();
+    sim.energies().gel() + sim.energies().get("coupling") + sim.gel().kinetic_energy() + cylinders
 }
 
 #[test]

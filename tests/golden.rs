@@ -1,4 +1,6 @@
-//! Golden trajectory: short runs of `pair.toml` and `five.toml` must write, byte for byte, the
+//! Golden trajectory, a regression pin (blessed from this program's own output, so it catches
+//! any change, not an error; the independent checks are tests/reference.rs against LAMMPS and
+//! the analytic and conservation tests): short runs of `pair.toml` and `five.toml` must write, byte for byte, the
 //! run folders whose digest is committed in `tests/golden/digest.txt`. Any change to the physics
 //! (or to how results are written) changes it; an intended one is recorded by blessing:
 //!

@@ -4,6 +4,8 @@
 //! every SIMD path and thread count; its forces are minus the gradient of its energy; the
 //! step reports the fastest bead (and NaN) correctly.
 
+mod common;
+
 use cheerios::force::bond::{rest_length, BondTerm};
 use cheerios::force::GelForce;
 use cheerios::gel::lattice::{self, Lattice};
@@ -87,16 +89,7 @@ fn first_difference(a: &[[u64; 2]], b: &[[u64; 2]]) -> Option<usize> {
 }
 
 fn available_paths() -> Vec<SimdPath> {
-    SimdPath::ALL
-        .into_iter()
-        .filter(|p| {
-            let ok = p.is_available();
-            if !ok {
-                println!("note: this CPU lacks {p}; its path is not tested here");
-            }
-            ok
-        })
-        .collect()
+    common::simd_paths_to_compare()
 }
 
 /// Widths from narrower than one vector (3-7 beads per row) to several vectors, odd and even

@@ -79,7 +79,9 @@ fn relaxed_run_folder_reads_back() {
         serde_json::from_str(&std::fs::read_to_string(folder.dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["relax"]["converged"], true);
     let a = analyze_run(&folder.dir, None).unwrap();
-    assert!(a.reference.profile.fit.r_squared > 0.99);
+    // As tests/analysis.rs demands of the dynamics: the FIRE profile is exponential over the
+    // window to 1 - R^2 < 1e-3 (the two solvers minimise one energy).
+    assert!(1.0 - a.reference.profile.fit.r_squared < 1e-3, "R^2 = {}", a.reference.profile.fit.r_squared);
     // The CLI writes the same kind of folder.
     let out = dir.path().join("cli");
     let (code, _, err) = common::cheerios(&[

@@ -105,3 +105,32 @@ pub fn png_size(path: &Path) -> (u32, u32) {
     let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
     (be(16), be(20))
 }
+
+/// The SIMD paths a bit-for-bit test compares: every path this CPU has. A test that silently
+/// compared nothing on a machine without them would pass for a broken path, so the paths this
+/// machine kind must have fail the test when missing: AVX2 on every x86-64 machine (all the
+/// machines this project runs on have it), and whatever `CHEERIOS_EXPECT_SIMD` lists
+/// (comma-separated, e.g. `avx512`, set where the CPU is known to have it).
+pub fn simd_paths_to_compare() -> Vec<cheerios::kernel::SimdPath> {
+    use cheerios::kernel::SimdPath;
+    let mut expected: Vec<SimdPath> = Vec::new();
+    if cfg!(target_arch = "x86_64") {
+        expected.push(SimdPath::Avx2);
+    }
+    if let Ok(list) = std::env::var("CHEERIOS_EXPECT_SIMD") {
+        for name in list.split(',').filter(|s| !s.trim().is_empty()) {
+            expected.push(name.parse().unwrap_or_else(|e| panic!("CHEERIOS_EXPECT_SIMD: {e}")));
+        }
+    }
+    for p in &expected {
+        assert!(
+            p.is_available(),
+            "this machine lacks the {p} path the test must compare (see simd_paths_to_compare)"
+        );
+    }
+    let paths: Vec<SimdPath> = SimdPath::ALL.into_iter().filter(|p| p.is_available()).collect();
+    for p in SimdPath::ALL.into_iter().filter(|p| !p.is_available()) {
+        println!("note: this CPU lacks {p}; its path is not compared here");
+    }
+    paths
+}
