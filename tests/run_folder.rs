@@ -138,3 +138,32 @@ fn a_frame_cut_short_is_dropped_with_a_note() {
         assert!(dropped.is_some_and(|d| d.contains("last frame is incomplete")));
     }
 }
+
+/// The trajectory estimate `run` warns with is the size of the file it writes: within 10 %
+/// (the per-line constant is an average over the digits of the floats; the frame headers are
+/// not counted), and over the warning size only for a trajectory that is.
+#[test]
+fn the_trajectory_estimate_is_the_written_size() {
+    let sets =
+        ["run.duration=20", "run.stop_when=\"never\"", "output.frames=true", "output.frame_interval=5"];
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("frames");
+    run_into(&scenario_path("pair.toml"), &run, &sets);
+    let owned: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let s = cheerios::Scenario::load(&scenario_path("pair.toml"), &owned).unwrap();
+    let e = s.trajectory_estimate().expect("frames are on");
+    assert_eq!(e.frames, 5.0);
+    let written = std::fs::metadata(run.join("frames.xyz")).unwrap().len() as f64;
+    assert!((e.bytes / written - 1.0).abs() < 0.1, "estimated {} B, wrote {written} B", e.bytes);
+    assert!(s.trajectory_warning().is_none(), "{written} B is no reason to warn");
+    // The same gel every 0.01 for its default 3000: ~300k frames, some 200 GB.
+    let big = cheerios::Scenario::load(
+        &scenario_path("pair.toml"),
+        &["output.frames=true".into(), "output.frame_interval=0.01".into()],
+    )
+    .unwrap();
+    let warning = big.trajectory_warning().expect("a 200 GB trajectory warns");
+    assert!(warning.contains("output.frame_interval="), "{warning}");
+    let none = cheerios::Scenario::load(&scenario_path("pair.toml"), &[]).unwrap();
+    assert!(none.trajectory_estimate().is_none(), "no frames, no estimate");
+}

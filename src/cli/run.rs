@@ -46,6 +46,9 @@ pub fn run_command(args: &ScenarioArgs, out: Option<PathBuf>, force: bool, quiet
             return ExitCode::from(BAD_INPUT);
         }
     };
+    if let Some(warning) = s.trajectory_warning() {
+        eprintln!("{warning}");
+    }
     let control = RunControl { stop: Some(super::signals::install()), threads: None };
     run_in(&s, &mut sim, &folder, &control, false, quiet)
 }
@@ -167,7 +170,8 @@ fn print_summary(s: &Scenario, sim: &Simulation, r: &RunReport, folder: &RunFold
     } else {
         println!(
             "  cheerios render {dir}     a snapshot of the gel: needs frames, so run again with \
-             --set output.frames=true"
+             --set output.frames=true --set output.frame_interval={}",
+            s.run.duration / 100.0
         );
     }
 }

@@ -4,6 +4,7 @@
 //! scenario reference documents the same values, and every run echoes the resolved scenario
 //! (all defaults filled in, cylinders listed one by one) into its output folder.
 
+mod estimate;
 pub mod limits;
 mod load;
 mod overrides;
@@ -15,6 +16,7 @@ mod validate;
 pub use crate::dynamics::ContactModel;
 pub use crate::gel::{LatticeKind, Walls};
 pub use crate::pipeline::StopWhen;
+pub use estimate::{TrajectoryEstimate, LARGE_TRAJECTORY_BYTES, XYZ_BYTES_PER_PARTICLE};
 pub use load::default_run_dir;
 pub use overrides::apply_override;
 pub use schema::{CylinderEntry, CylinderSpec, CylindersConfig, GelConfig, RunConfig, Scenario};
