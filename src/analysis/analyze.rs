@@ -102,73 +102,12 @@ pub fn analyze(dir: &Path, lone: Option<&LoneReference>) -> Result<Analysis, Ana
     let s = &data.scenario;
     let disks = disks(&data);
     let n = disks.len();
-    let lone = match (n, lone) {
-        (1, _) => own_profile(&data, "this run")?,
-        (_, Some(lone)) => lone.clone(),
-        (_, None) => {
-            return Err(AnalysisError::new(
-                dir,
-                &format!("{n} cylinders: the analysis needs the lone-cylinder reference of this gel"),
-            ))
-        }
-    };
-    let top_y =
-        data.summary.as_ref().map(|s| s.lattice.top_y).unwrap_or_else(|| {
-            data.final_surface.iter().map(|r| r.y - r.xi).fold(f64::NEG_INFINITY, f64::max)
-        });
-    let surface = surface_points(&data);
-    let settling = disks
-        .iter()
-        .enumerate()
-        .map(|(id, d)| CylinderDepth {
-            id,
-            x: d.x,
-            y: d.y,
-            settling_depth: settling_depth(&surface, d.x),
-            centre_height: d.y - top_y,
-        })
-        .collect();
+    let lone = lone_for(&data, n, lone)?;
+    let settling = settling_of(&data, &disks);
     // What reading dropped (a torn row, an incomplete last interval) comes first.
     let mut notes = data.warnings.clone();
-    let fit = &lone.profile.fit;
-    let (coalescence, depth_vs_gap) = if n == 2 {
-        let radius = [disks[0].radius, disks[1].radius];
-        let variants: Vec<(f64, f64)> = lone
-            .profile
-            .window_sensitivity
-            .variants
-            .iter()
-            .map(|v| (v.fit.decay_length, v.fit.amplitude))
-            .collect();
-        let law = coalescence_law(&LawInput {
-            frames: &data.cylinders,
-            radius,
-            weight: 0.5 * (disks[0].weight + disks[1].weight),
-            zeta: s.friction.number("zeta").unwrap_or(f64::NAN),
-            decay_length: fit.decay_length,
-            amplitude: fit.amplitude,
-            window_variants: &variants,
-            cluster_gap: s.cluster_gap(),
-            period: data.period(),
-        });
-        let depth = depth_vs_gap(&DepthInput {
-            frames: &data.cylinders,
-            radius,
-            lone_depth: lone.profile.settling_depth,
-            lone_centre_y: lone.centre_y,
-            decay_length: fit.decay_length,
-            amplitude: fit.amplitude,
-            period: data.period(),
-        });
-        if let Some(model) = Some(s.friction.model().name()).filter(|&m| m != "viscous") {
-            notes.push(format!(
-                "the predicted Fig. 2D slope assumes viscous friction (drift F / zeta); this run uses {model}"
-            ));
-        }
-        (keep(law, "coalescence law", &mut notes), keep(depth, "depth against gap", &mut notes))
-    } else {
-        (None, None)
-    };
+    let (coalescence, depth_vs_gap) =
+        if n == 2 { pair_measures(&data, &disks, &lone, &mut notes) } else { (None, None) };
     let radii: Vec<f64> = disks.iter().map(|d| d.radius).collect();
     let clusters = (n >= 2).then(|| cluster_history(&data.cylinders, &radii));
     let summary = data.summary.as_ref();
@@ -186,6 +125,85 @@ pub fn analyze(dir: &Path, lone: Option<&LoneReference>) -> Result<Analysis, Ana
         clusters,
         notes,
     })
+}
+
+/// The lone reference of a run with `n` cylinders: its own profile for one cylinder, else
+/// `lone`, which a many-cylinder run cannot do without.
+fn lone_for(data: &RunData, n: usize, lone: Option<&LoneReference>) -> Result<LoneReference, AnalysisError> {
+    match (n, lone) {
+        (1, _) => own_profile(data, "this run"),
+        (_, Some(lone)) => Ok(lone.clone()),
+        (_, None) => Err(AnalysisError::new(
+            &data.dir,
+            &format!("{n} cylinders: the analysis needs the lone-cylinder reference of this gel"),
+        )),
+    }
+}
+
+/// Each cylinder's settling depth and centre height at the last output time.
+fn settling_of(data: &RunData, disks: &[Disk]) -> Vec<CylinderDepth> {
+    let top_y =
+        data.summary.as_ref().map(|s| s.lattice.top_y).unwrap_or_else(|| {
+            data.final_surface.iter().map(|r| r.y - r.xi).fold(f64::NEG_INFINITY, f64::max)
+        });
+    let surface = surface_points(data);
+    disks
+        .iter()
+        .enumerate()
+        .map(|(id, d)| CylinderDepth {
+            id,
+            x: d.x,
+            y: d.y,
+            settling_depth: settling_depth(&surface, d.x),
+            centre_height: d.y - top_y,
+        })
+        .collect()
+}
+
+/// Two cylinders: the coalescence law and the depth against gap, each `None` with a note
+/// when it cannot be computed.
+fn pair_measures(
+    data: &RunData,
+    disks: &[Disk],
+    lone: &LoneReference,
+    notes: &mut Vec<String>,
+) -> (Option<CoalescenceLaw>, Option<DepthVsGap>) {
+    let s = &data.scenario;
+    let fit = &lone.profile.fit;
+    let radius = [disks[0].radius, disks[1].radius];
+    let variants: Vec<(f64, f64)> = lone
+        .profile
+        .window_sensitivity
+        .variants
+        .iter()
+        .map(|v| (v.fit.decay_length, v.fit.amplitude))
+        .collect();
+    let law = coalescence_law(&LawInput {
+        frames: &data.cylinders,
+        radius,
+        weight: 0.5 * (disks[0].weight + disks[1].weight),
+        zeta: s.friction.number("zeta").unwrap_or(f64::NAN),
+        decay_length: fit.decay_length,
+        amplitude: fit.amplitude,
+        window_variants: &variants,
+        cluster_gap: s.cluster_gap(),
+        period: data.period(),
+    });
+    let depth = depth_vs_gap(&DepthInput {
+        frames: &data.cylinders,
+        radius,
+        lone_depth: lone.profile.settling_depth,
+        lone_centre_y: lone.centre_y,
+        decay_length: fit.decay_length,
+        amplitude: fit.amplitude,
+        period: data.period(),
+    });
+    if let Some(model) = Some(s.friction.model().name()).filter(|&m| m != "viscous") {
+        notes.push(format!(
+            "the predicted Fig. 2D slope assumes viscous friction (drift F / zeta); this run uses {model}"
+        ));
+    }
+    (keep(law, "coalescence law", notes), keep(depth, "depth against gap", notes))
 }
 
 fn keep<T>(r: Result<T, String>, what: &str, notes: &mut Vec<String>) -> Option<T> {

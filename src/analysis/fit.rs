@@ -110,25 +110,53 @@ pub fn fit_exponential(d: &[f64], xi: &[f64]) -> Option<ExpFit> {
     if n < 3 || xi.len() != n {
         return None;
     }
-    let (mut amp, mut lc) = initial_guess(d, xi)?;
-    let cost = |amp: f64, lc: f64| -> f64 {
-        d.iter().zip(xi).map(|(&d, &x)| (x + amp * (-d / lc).exp()).powi(2)).sum()
+    let (amp, lc) = initial_guess(d, xi)?;
+    let (amp, lc, iterations) = levenberg_marquardt(d, xi, amp, lc);
+    // Covariance s^2 (J^T J)^-1 at the fitted parameters.
+    let (jtj, _) = normal_equations(d, xi, amp, lc);
+    let model = |d: f64| -amp * (-d / lc).exp();
+    let s2 = residual_variance(xi, |i| model(d[i]));
+    let cov = jtj.try_inverse().map(|m| m * s2).unwrap_or_else(|| Matrix2::repeat(f64::NAN));
+    let fit = ExpFit {
+        amplitude: amp,
+        decay_length: lc,
+        amplitude_se: cov[(0, 0)].sqrt(),
+        decay_length_se: cov[(1, 1)].sqrt(),
+        r_squared: r_squared(xi, |i| model(d[i])),
+        points: n,
+        iterations,
     };
-    let mut c = cost(amp, lc);
+    (amp.is_finite() && lc.is_finite()).then_some(fit)
+}
+
+/// Sum of squared residuals `xi + A e^(-d/Lc)`.
+fn exp_cost(d: &[f64], xi: &[f64], amp: f64, lc: f64) -> f64 {
+    d.iter().zip(xi).map(|(&d, &x)| (x + amp * (-d / lc).exp()).powi(2)).sum()
+}
+
+/// `J^T J` and `J^T r` of the residual r = xi + A e^(-d/Lc), Jacobian columns dr/dA, dr/dLc.
+fn normal_equations(d: &[f64], xi: &[f64], amp: f64, lc: f64) -> (Matrix2<f64>, Vector2<f64>) {
+    let mut jtj = Matrix2::zeros();
+    let mut jtr = Vector2::zeros();
+    for (&d, &x) in d.iter().zip(xi) {
+        let e = (-d / lc).exp();
+        let r = x + amp * e;
+        let j = Vector2::new(e, amp * e * d / (lc * lc));
+        jtj += j * j.transpose();
+        jtr += j * r;
+    }
+    (jtj, jtr)
+}
+
+/// Levenberg-Marquardt on (A, Lc) from a starting guess: the fitted (A, Lc) and the
+/// iterations taken (at most 200).
+fn levenberg_marquardt(d: &[f64], xi: &[f64], mut amp: f64, mut lc: f64) -> (f64, f64, usize) {
+    let mut c = exp_cost(d, xi, amp, lc);
     let mut lambda = 1e-3;
     let mut iterations = 0;
     for _ in 0..200 {
         iterations += 1;
-        // Residual r = xi + A e^(-d/Lc); Jacobian columns dr/dA, dr/dLc.
-        let mut jtj = Matrix2::zeros();
-        let mut jtr = Vector2::zeros();
-        for (&d, &x) in d.iter().zip(xi) {
-            let e = (-d / lc).exp();
-            let r = x + amp * e;
-            let j = Vector2::new(e, amp * e * d / (lc * lc));
-            jtj += j * j.transpose();
-            jtr += j * r;
-        }
+        let (jtj, jtr) = normal_equations(d, xi, amp, lc);
         let mut improved = false;
         while lambda < 1e12 {
             let mut m = jtj;
@@ -139,7 +167,7 @@ pub fn fit_exponential(d: &[f64], xi: &[f64]) -> Option<ExpFit> {
                 continue;
             };
             let (a2, l2) = (amp + step[0], lc + step[1]);
-            let c2 = if l2 > 0.0 { cost(a2, l2) } else { f64::INFINITY };
+            let c2 = if l2 > 0.0 { exp_cost(d, xi, a2, l2) } else { f64::INFINITY };
             if c2 < c {
                 let converged = (c - c2) <= 1e-15 * c.max(1e-300) || step.norm() < 1e-12 * (amp.abs() + lc);
                 amp = a2;
@@ -155,26 +183,7 @@ pub fn fit_exponential(d: &[f64], xi: &[f64]) -> Option<ExpFit> {
             break;
         }
     }
-    // Covariance s^2 (J^T J)^-1 at the fitted parameters.
-    let mut jtj = Matrix2::zeros();
-    for &d in d {
-        let e = (-d / lc).exp();
-        let j = Vector2::new(e, amp * e * d / (lc * lc));
-        jtj += j * j.transpose();
-    }
-    let model = |d: f64| -amp * (-d / lc).exp();
-    let s2 = residual_variance(xi, |i| model(d[i]));
-    let cov = jtj.try_inverse().map(|m| m * s2).unwrap_or_else(|| Matrix2::repeat(f64::NAN));
-    let fit = ExpFit {
-        amplitude: amp,
-        decay_length: lc,
-        amplitude_se: cov[(0, 0)].sqrt(),
-        decay_length_se: cov[(1, 1)].sqrt(),
-        r_squared: r_squared(xi, |i| model(d[i])),
-        points: n,
-        iterations,
-    };
-    (amp.is_finite() && lc.is_finite()).then_some(fit)
+    (amp, lc, iterations)
 }
 
 /// ln(-xi) = ln A - d / Lc on the points with xi < 0 (the far field may cross zero).

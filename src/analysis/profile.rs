@@ -116,6 +116,34 @@ pub fn analyse_profile(
     if surface.len() < 5 {
         return Err(format!("only {} surface beads", surface.len()));
     }
+    let (contact_zone, contact) = contact_zone(surface, disk)?;
+    let d_min = window_start(surface, disk, &contact, contact_zone.half_width);
+    let wall = if periodic { 0.5 * width } else { disk.x.min(width - disk.x) };
+    let d_max = END_FRACTION * wall;
+    if !(d_min.is_finite() && d_max > d_min) {
+        return Err(format!(
+            "the fit window is empty: the contact zone reaches d = {d_min:.2}, half the distance to the \
+             nearest wall is {d_max:.2}"
+        ));
+    }
+    let fit = fit_window(surface, disk.x, d_min, 0, d_max)
+        .ok_or_else(|| format!("the fit failed on the window {d_min:.2} <= d <= {d_max:.2}"))?
+        .0;
+    Ok(ProfileAnalysis {
+        cylinder_x: disk.x,
+        contact_zone,
+        window: [d_min, d_max],
+        fit,
+        window_sensitivity: window_sensitivity(surface, disk.x, d_min, wall, &fit),
+        local_decay_length: local_decay_profile(surface, disk.x),
+        settling_depth: settling_depth(surface, disk.x),
+        points: surface.iter().map(|p| (p.x - disk.x, p.xi)).collect(),
+    })
+}
+
+/// The contact zone of `disk` and which beads are in it; an error when no bead feels the
+/// cylinder at all.
+fn contact_zone(surface: &[SurfacePoint], disk: &Disk) -> Result<(ContactZone, Vec<bool>), String> {
     let force: Vec<f64> = surface
         .iter()
         .map(|p| {
@@ -141,62 +169,59 @@ pub fn analyse_profile(
         .filter(|(_, &c)| c)
         .map(|(p, _)| (p.x - disk.x).abs())
         .fold(0.0, f64::max);
-    // The first bead outside the zone on each side; the window starts at the farther one.
+    let beads = contact.iter().filter(|&&c| c).count();
+    Ok((ContactZone { beads, half_width, max_bead_force: max_force }, contact))
+}
+
+/// The start of the default fit window: the first bead outside the contact zone on each
+/// side, the farther of the two.
+fn window_start(surface: &[SurfacePoint], disk: &Disk, contact: &[bool], half_width: f64) -> f64 {
     let first_outside = |right: bool| {
         surface
             .iter()
-            .zip(&contact)
+            .zip(contact)
             .filter(|(p, &c)| !c && ((p.x > disk.x) == right) && (p.x - disk.x).abs() > half_width)
             .map(|(p, _)| (p.x - disk.x).abs())
             .fold(f64::INFINITY, f64::min)
     };
-    let d_min = first_outside(true).max(first_outside(false));
-    let wall = if periodic { 0.5 * width } else { disk.x.min(width - disk.x) };
-    let d_max = END_FRACTION * wall;
-    if !(d_min.is_finite() && d_max > d_min) {
-        return Err(format!(
-            "the fit window is empty: the contact zone reaches d = {d_min:.2}, half the distance to the \
-             nearest wall is {d_max:.2}"
-        ));
-    }
-    let fit = fit_window(surface, disk.x, d_min, 0, d_max)
-        .ok_or_else(|| format!("the fit failed on the window {d_min:.2} <= d <= {d_max:.2}"))?;
+    first_outside(true).max(first_outside(false))
+}
+
+/// The fit over every alternative window (`START_SHIFTS`, then `END_FRACTIONS` of the wall
+/// distance `wall`) and the spread of Lc and A over them and the default window's `fit`.
+fn window_sensitivity(
+    surface: &[SurfacePoint],
+    xc: f64,
+    d_min: f64,
+    wall: f64,
+    fit: &ExpFit,
+) -> WindowSensitivity {
     let mut variants = Vec::new();
     let shifted = START_SHIFTS.iter().map(|&k| (k, END_FRACTION));
     for (k, f) in shifted.chain(END_FRACTIONS.iter().map(|&f| (0, f))) {
-        if let Some(v) = fit_window(surface, disk.x, d_min, k, f * wall) {
+        if let Some(v) = fit_window(surface, xc, d_min, k, f * wall) {
             variants.push(WindowVariant { start_shift: k, end_fraction: f, window: v.1, fit: v.0 });
         }
     }
     let range = |g: fn(&ExpFit) -> f64| {
-        variants.iter().map(|v| g(&v.fit)).fold([g(&fit.0), g(&fit.0)], |[lo, hi], x| [lo.min(x), hi.max(x)])
+        variants.iter().map(|v| g(&v.fit)).fold([g(fit), g(fit)], |[lo, hi], x| [lo.min(x), hi.max(x)])
     };
-    let window_sensitivity = WindowSensitivity {
+    WindowSensitivity {
         decay_length_range: range(|f| f.decay_length),
         amplitude_range: range(|f| f.amplitude),
         variants,
-    };
-    let fit = fit.0;
+    }
+}
+
+/// The local decay length along both sides of the profile around `xc`, sorted by d.
+fn local_decay_profile(surface: &[SurfacePoint], xc: f64) -> Vec<(f64, f64)> {
     let mut local = Vec::new();
     for right in [true, false] {
-        let (sd, sxi): (Vec<f64>, Vec<f64>) = sorted_side(surface, disk.x, right).into_iter().unzip();
+        let (sd, sxi): (Vec<f64>, Vec<f64>) = sorted_side(surface, xc, right).into_iter().unzip();
         local.extend(local_decay_length(&sd, &sxi));
     }
     local.sort_by(|a, b| a.0.total_cmp(&b.0));
-    Ok(ProfileAnalysis {
-        cylinder_x: disk.x,
-        contact_zone: ContactZone {
-            beads: contact.iter().filter(|&&c| c).count(),
-            half_width,
-            max_bead_force: max_force,
-        },
-        window: [d_min, d_max],
-        fit,
-        window_sensitivity,
-        local_decay_length: local,
-        settling_depth: settling_depth(surface, disk.x),
-        points: surface.iter().map(|p| (p.x - disk.x, p.xi)).collect(),
-    })
+    local
 }
 
 /// The fit over d_min <= d <= d_max with the first `skip` beads of each side dropped (each
