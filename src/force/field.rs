@@ -141,6 +141,47 @@ enum Bonds {
     Generic(Box<GenericBonds>),
 }
 
+impl Bonds {
+    /// The lattice's bonds on `path`; with no path asked, the structured kernel where it
+    /// covers the lattice, else the bond list.
+    fn new(
+        gel: &FieldParams,
+        lattice: &Lattice,
+        options: KernelOptions,
+        path: Option<BondPath>,
+    ) -> Result<Bonds, KernelError> {
+        let params =
+            BondParams { stiffness: gel.stiffness, bond_length: gel.bond_length, lj_length: gel.bond_length };
+        let structured = match path {
+            Some(BondPath::Generic) => None,
+            Some(BondPath::Structured) => Some(LatticeKernel::new(lattice, params, options)?),
+            // A lattice the sweep does not cover runs on the bond list; a SIMD path the CPU
+            // lacks is still an error.
+            None => match LatticeKernel::new(lattice, params, options) {
+                Ok(kernel) => Some(kernel),
+                Err(KernelError::Unsupported(_)) => None,
+                Err(e) => return Err(e),
+            },
+        };
+        Ok(match structured {
+            Some(kernel) => Bonds::Structured(kernel),
+            None => {
+                let rest = lattice.bond_scale.iter().map(|s| s * gel.bond_length).collect();
+                let term = BondTerm::new(
+                    lattice.bonds.clone(),
+                    rest,
+                    gel.stiffness,
+                    gel.bond_length,
+                    lattice.info.period,
+                    lattice.pos.len(),
+                );
+                let beads = ArrayBeads::from_lattice(lattice, gel.bead_mass, gel.damping);
+                Bonds::Generic(Box::new(GenericBonds { term, beads }))
+            }
+        })
+    }
+}
+
 /// The generic path's state: the bond list and the beads mirrored in id order.
 struct GenericBonds {
     term: BondTerm,
@@ -191,35 +232,7 @@ impl ForceField {
         options: KernelOptions,
         path: Option<BondPath>,
     ) -> Result<ForceField, KernelError> {
-        let params =
-            BondParams { stiffness: gel.stiffness, bond_length: gel.bond_length, lj_length: gel.bond_length };
-        let structured = match path {
-            Some(BondPath::Generic) => None,
-            Some(BondPath::Structured) => Some(LatticeKernel::new(lattice, params, options)?),
-            // A lattice the sweep does not cover runs on the bond list; a SIMD path the CPU
-            // lacks is still an error.
-            None => match LatticeKernel::new(lattice, params, options) {
-                Ok(kernel) => Some(kernel),
-                Err(KernelError::Unsupported(_)) => None,
-                Err(e) => return Err(e),
-            },
-        };
-        let bonds = match structured {
-            Some(kernel) => Bonds::Structured(kernel),
-            None => {
-                let rest = lattice.bond_scale.iter().map(|s| s * gel.bond_length).collect();
-                let term = BondTerm::new(
-                    lattice.bonds.clone(),
-                    rest,
-                    gel.stiffness,
-                    gel.bond_length,
-                    lattice.info.period,
-                    lattice.pos.len(),
-                );
-                let beads = ArrayBeads::from_lattice(lattice, gel.bead_mass, gel.damping);
-                Bonds::Generic(Box::new(GenericBonds { term, beads }))
-            }
-        };
+        let bonds = Bonds::new(gel, lattice, options, path)?;
         let at = TermBuild { lattice, bond_length: gel.bond_length, bead_mass: gel.bead_mass };
         let gel_terms = gel.terms.build(&at);
         let uniform = gel.terms.uniform_forces(gel.bead_mass);
@@ -257,6 +270,24 @@ impl ForceField {
         out: &mut CylinderForces,
         mode: Mode,
     ) -> Result<(), NonFinite> {
+        let mut broken = self.gel_term_forces(gel);
+        let coupling = self.cylinder_forces(gel, bodies, out, mode);
+        if broken.is_none() && !coupling.is_finite() {
+            broken = Some(NonFinite { term: "gel-cylinder coupling", energy: coupling });
+        }
+        if mode == Mode::Minimisation {
+            let bonds = self.minimisation_terms(gel, bodies);
+            if broken.is_none() && !bonds.is_finite() {
+                broken = Some(NonFinite { term: "bond", energy: bonds });
+            }
+        }
+        broken.map_or(Ok(()), Err)
+    }
+
+    /// The gel terms other than the bonds (cohesion) into the beads' accumulator; the first
+    /// whose energy is not finite.
+    #[inline]
+    fn gel_term_forces(&mut self, gel: &mut Gel) -> Option<NonFinite> {
         let mut broken = None;
         if !self.gel_terms.is_empty() {
             self.scratch_pos.clear();
@@ -272,6 +303,19 @@ impl ForceField {
             }
             gel.store.add_forces(&self.scratch_force);
         }
+        broken
+    }
+
+    /// The coupling (on the beads' accumulator and into `out.gel`), the cylinder-side terms
+    /// (into `out.terms`) and their sum for `mode` (into `out.total`); the coupling energy.
+    #[inline]
+    fn cylinder_forces(
+        &mut self,
+        gel: &mut Gel,
+        bodies: &[Body],
+        out: &mut CylinderForces,
+        mode: Mode,
+    ) -> f64 {
         let n = bodies.len();
         for v in [&mut out.gel, &mut out.terms, &mut out.total] {
             v.clear();
@@ -282,9 +326,6 @@ impl ForceField {
             gel.store.add_force(c.bead as usize, -c.force_on_cylinder);
         }
         self.energies.set("coupling", coupling);
-        if broken.is_none() && !coupling.is_finite() {
-            broken = Some(NonFinite { term: "gel-cylinder coupling", energy: coupling });
-        }
         for term in &mut self.cylinder_terms {
             let e = term.accumulate(bodies, &mut out.terms);
             self.energies.set(term.name(), e);
@@ -295,30 +336,29 @@ impl ForceField {
                 Mode::Minimisation => out.gel[i] + out.terms[i] - Vector::new(0.0, body.weight),
             };
         }
-        if mode == Mode::Minimisation {
-            self.bead_forces.resize(gel.len(), Vector::ZERO);
-            let bonds = match &mut self.bonds {
-                Bonds::Structured(kernel) => {
-                    kernel.evaluate(&mut gel.store, self.body, &mut self.bead_forces)
-                }
-                Bonds::Generic(g) => {
-                    let e = g.forces(&mut gel.store, self.body);
-                    self.bead_forces.copy_from_slice(&g.beads.force);
-                    e
-                }
-            };
-            self.energies.set_gel("bond", bonds);
-            for &(name, f) in &self.uniform {
-                if f != Vector::ZERO {
-                    self.energies.set_gel(name, -gel.positions().map(|p| f.dot(p)).sum::<f64>());
-                }
+        coupling
+    }
+
+    /// Minimisation only: the bonds into `bead_forces` (every bead's total force), the
+    /// energies of the uniform forces and of the weights as dead loads; the bond energy.
+    fn minimisation_terms(&mut self, gel: &mut Gel, bodies: &[Body]) -> f64 {
+        self.bead_forces.resize(gel.len(), Vector::ZERO);
+        let bonds = match &mut self.bonds {
+            Bonds::Structured(kernel) => kernel.evaluate(&mut gel.store, self.body, &mut self.bead_forces),
+            Bonds::Generic(g) => {
+                let e = g.forces(&mut gel.store, self.body);
+                self.bead_forces.copy_from_slice(&g.beads.force);
+                e
             }
-            self.energies.set("weight", bodies.iter().map(|b| b.weight * b.pos.y).sum());
-            if broken.is_none() && !bonds.is_finite() {
-                broken = Some(NonFinite { term: "bond", energy: bonds });
+        };
+        self.energies.set_gel("bond", bonds);
+        for &(name, f) in &self.uniform {
+            if f != Vector::ZERO {
+                self.energies.set_gel(name, -gel.positions().map(|p| f.dot(p)).sum::<f64>());
             }
         }
-        broken.map_or(Ok(()), Err)
+        self.energies.set("weight", bodies.iter().map(|b| b.weight * b.pos.y).sum());
+        bonds
     }
 
     /// The bonds and the leap-frog, in one sweep: the bonds' forces at x(n), plus the forces

@@ -77,6 +77,15 @@ pub(crate) fn band_edge_rate(gel: &Gel, bonds: &BondList) -> Option<f64> {
     if bonds.pairs.is_empty() || scale.is_nan() || scale <= 0.0 {
         return None;
     }
+    let stencil = stencil_of(gel, bonds, scale)?;
+    let steps = lattice_steps(&stencil, scale)?;
+    Some(dynamical_matrix_maximum(&stencil, &steps) / gel.mass * (1.0 + SAMPLING_MARGIN))
+}
+
+/// The stencil bonds of which every bond is a translate (`scale` the largest rest length);
+/// `None` if two translates differ in rest length, there are more than `MAX_STENCIL` of them,
+/// or one's along-bond stiffness is negative.
+fn stencil_of(gel: &Gel, bonds: &BondList, scale: f64) -> Option<Vec<StencilBond>> {
     let same = |a: Vector, b: Vector| (a - b).length() <= 1e-9 * scale;
     let l6 = bonds.lj_length.powi(6);
     let mut stencil: Vec<StencilBond> = Vec::new();
@@ -103,23 +112,33 @@ pub(crate) fn band_edge_rate(gel: &Gel, bonds: &BondList) -> Option<f64> {
         }
         stencil.push(StencilBond { d, rest, along, across });
     }
-    // Two primitive vectors: the shortest bond and the shortest one not parallel to it; every
-    // stencil bond must be an integer combination of them (a Bravais lattice).
-    let mut by_length = stencil.clone();
+    Some(stencil)
+}
+
+/// Each stencil bond as integer steps (n1, n2) along two primitive vectors: the shortest
+/// bond and the shortest one not parallel to it. `None` unless every stencil bond is an
+/// integer combination of them (a Bravais lattice).
+fn lattice_steps(stencil: &[StencilBond], scale: f64) -> Option<Vec<(f64, f64)>> {
+    let mut by_length = stencil.to_vec();
     by_length.sort_by(|p, q| p.d.length().total_cmp(&q.d.length()));
     let a1 = by_length[0].d;
     let a2 = by_length.iter().map(|c| c.d).find(|d| a1.perp_dot(*d).abs() > 1e-6 * scale * scale)?;
     let det = a1.perp_dot(a2);
     let mut steps: Vec<(f64, f64)> = Vec::with_capacity(stencil.len());
-    for c in &stencil {
+    for c in stencil {
         let (n1, n2) = (c.d.perp_dot(a2) / det, a1.perp_dot(c.d) / det);
         if (n1 - n1.round()).abs() > 1e-6 || (n2 - n2.round()).abs() > 1e-6 {
             return None;
         }
         steps.push((n1.round(), n2.round()));
     }
-    // D(q) = (1/m) sum over stencil bonds of 2 (1 - cos(q . d)) P_d (each bond is the pair of
-    // neighbours +d and -d); q . d = n1 theta1 + n2 theta2 with theta_i = q . a_i on the torus.
+    Some(steps)
+}
+
+/// The largest eigenvalue of m D(q) over the sampled phases: D(q) = (1/m) sum over stencil
+/// bonds of 2 (1 - cos(q . d)) P_d (each bond is the pair of neighbours +d and -d);
+/// q . d = n1 theta1 + n2 theta2 with theta_i = q . a_i on the torus.
+fn dynamical_matrix_maximum(stencil: &[StencilBond], steps: &[(f64, f64)]) -> f64 {
     let blocks: Vec<[f64; 3]> = stencil
         .iter()
         .map(|c| {
@@ -142,7 +161,7 @@ pub(crate) fn band_edge_rate(gel: &Gel, bonds: &BondList) -> Option<f64> {
             best = best.max(mean + (half * half + m[1] * m[1]).sqrt());
         }
     }
-    Some(best / gel.mass * (1.0 + SAMPLING_MARGIN))
+    best
 }
 
 /// Estimated omega_max^2 of the bond network. Power iteration converges from below; the

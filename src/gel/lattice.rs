@@ -118,8 +118,27 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
         layout.push(LatticeRow { first, len: pos.len() - first, shifted: shift != 0.0 });
     }
 
-    let mut mobility = vec![Vector::ONE; pos.len()];
-    for (j, row) in row_of.iter().enumerate() {
+    let mobility = mobilities(pos.len(), &row_of, walls);
+    let (bonds, bond_scale) = topology(&pos, &row_of, kind, a, period);
+    let surface: Vec<usize> =
+        row_of.last().map(|r| r.iter().map(|&i| i as usize).collect()).unwrap_or_default();
+    let info = LatticeInfo {
+        kind,
+        spacing: a,
+        rows,
+        beads: pos.len(),
+        bonds: bonds.len(),
+        top_y: (rows - 1) as f64 * row_pitch,
+        period,
+    };
+    Lattice { pos, mobility, bonds, bond_scale, surface, rows: layout, info }
+}
+
+/// Per-component mobility of `beads` beads laid out in `rows`: the bottom row pinned, each
+/// other row's end beads held per `walls`, every other bead free.
+fn mobilities(beads: usize, rows: &[Vec<u32>], walls: Walls) -> Vec<Vector> {
+    let mut mobility = vec![Vector::ONE; beads];
+    for (j, row) in rows.iter().enumerate() {
         if j == 0 {
             row.iter().for_each(|&i| mobility[i as usize] = Vector::ZERO);
             continue;
@@ -134,20 +153,7 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
             mobility[last as usize] = m;
         }
     }
-
-    let (bonds, bond_scale) = topology(&pos, &row_of, kind, a, period);
-    let surface: Vec<usize> =
-        row_of.last().map(|r| r.iter().map(|&i| i as usize).collect()).unwrap_or_default();
-    let info = LatticeInfo {
-        kind,
-        spacing: a,
-        rows,
-        beads: pos.len(),
-        bonds: bonds.len(),
-        top_y: (rows - 1) as f64 * row_pitch,
-        period,
-    };
-    Lattice { pos, mobility, bonds, bond_scale, surface, rows: layout, info }
+    mobility
 }
 
 /// Nearest-neighbour bonds (and the square lattice's diagonals), found between adjacent rows

@@ -15,7 +15,7 @@
 use std::f64::consts::SQRT_2;
 
 use super::params::KernelError;
-use crate::gel::lattice::Lattice;
+use crate::gel::lattice::{Lattice, LatticeRow};
 use crate::gel::store::{row_slots, LANES};
 use crate::gel::LatticeKind;
 
@@ -58,7 +58,6 @@ pub(crate) struct Plan {
 
 impl Plan {
     pub(crate) fn new(l: &Lattice) -> Result<Plan, KernelError> {
-        let unsupported = |why: String| Err(KernelError::Unsupported(why));
         let slots = row_slots(&l.rows);
         let periodic = l.info.period.is_some();
         let (up_types, up_scale) = match l.info.kind {
@@ -67,46 +66,18 @@ impl Plan {
         };
         if periodic {
             if let Some(r) = l.rows.iter().find(|r| r.len < 3) {
-                return unsupported(format!(
+                return Err(KernelError::Unsupported(format!(
                     "a periodic row of {} beads (a bead would be bonded to its own image)",
                     r.len
-                ));
+                )));
             }
         }
         let mut rows = Vec::with_capacity(l.rows.len());
         for (j, (r, s)) in l.rows.iter().zip(&slots).enumerate() {
             let up = match (l.rows.get(j + 1), slots.get(j + 1)) {
                 (Some(above), Some(above_slots)) => {
-                    let offset = match (l.info.kind, r.shifted, above.shifted) {
-                        (LatticeKind::Triangular, false, true) => [-1, 0, 0],
-                        (LatticeKind::Triangular, true, false) => [0, 1, 0],
-                        (LatticeKind::Square, false, false) => [-1, 0, 1],
-                        _ => {
-                            return unsupported(format!(
-                                "rows {j} and {} are not stacked as a lattice",
-                                j + 1
-                            ))
-                        }
-                    };
-                    if periodic && above.len != r.len {
-                        return unsupported(format!("periodic rows {j} and {} differ in length", j + 1));
-                    }
-                    // The gather of row j + 1 reads this row's up-type buffers at columns
-                    // k - c for its columns k; only -1 ..= len are kept valid (`sweep`).
-                    if offset.iter().take(up_types).any(|&c| above.len as isize - 1 - c > r.len as isize) {
-                        return unsupported(format!("row {} is too long for the row below it", j + 1));
-                    }
-                    let mut range = [(0, 0); MAX_UP];
-                    for (u, &c) in offset.iter().take(up_types).enumerate() {
-                        range[u] = if periodic {
-                            (0, r.len)
-                        } else {
-                            let lo = (-c).max(0) as usize;
-                            let hi = (above.len as isize - c).clamp(0, r.len as isize) as usize;
-                            (lo, hi.max(lo))
-                        };
-                    }
-                    Some(UpPlan { slot: above_slots.slot, offset, range })
+                    let stack = Stack { kind: l.info.kind, up_types, periodic };
+                    Some(stack.up_plan(j, r, above, above_slots.slot)?)
                 }
                 _ => None,
             };
@@ -119,15 +90,7 @@ impl Plan {
                 up,
             });
         }
-        // The sweep masks only a row's first and last block: every block between must hold
-        // every bond in every lane.
-        for (j, row) in rows.iter().enumerate().filter(|(_, r)| r.blocks > 2) {
-            let inner = (LANES, (row.blocks - 1) * LANES);
-            let mut ranges = row.up.iter().flat_map(|u| u.range.iter().take(up_types).copied());
-            if row.right < inner.1 || ranges.any(|(lo, hi)| lo > inner.0 || hi < inner.1) {
-                return unsupported(format!("row {j} lacks bonds in its interior"));
-            }
-        }
+        check_interiors(&rows, up_types)?;
         let max_stride = slots.iter().map(|s| s.stride()).max().unwrap_or(LANES);
         let plan = Plan { rows, up_types, up_scale, periodic, max_stride };
         plan.check_bonds(l)?;
@@ -220,4 +183,64 @@ impl Plan {
         }
         Ok(())
     }
+}
+
+/// What the bonds between two rows depend on besides the rows themselves.
+struct Stack {
+    kind: LatticeKind,
+    up_types: usize,
+    periodic: bool,
+}
+
+impl Stack {
+    /// The bonds from row `j` (`r`) to the row above it (`above`, from slot `slot`): each up
+    /// type's column offset and the columns that have it. Refused unless the two rows are
+    /// stacked as the lattice's rows are.
+    fn up_plan(
+        &self,
+        j: usize,
+        r: &LatticeRow,
+        above: &LatticeRow,
+        slot: usize,
+    ) -> Result<UpPlan, KernelError> {
+        let unsupported = |why: String| Err(KernelError::Unsupported(why));
+        let offset = match (self.kind, r.shifted, above.shifted) {
+            (LatticeKind::Triangular, false, true) => [-1, 0, 0],
+            (LatticeKind::Triangular, true, false) => [0, 1, 0],
+            (LatticeKind::Square, false, false) => [-1, 0, 1],
+            _ => return unsupported(format!("rows {j} and {} are not stacked as a lattice", j + 1)),
+        };
+        if self.periodic && above.len != r.len {
+            return unsupported(format!("periodic rows {j} and {} differ in length", j + 1));
+        }
+        // The gather of row j + 1 reads this row's up-type buffers at columns
+        // k - c for its columns k; only -1 ..= len are kept valid (`sweep`).
+        if offset.iter().take(self.up_types).any(|&c| above.len as isize - 1 - c > r.len as isize) {
+            return unsupported(format!("row {} is too long for the row below it", j + 1));
+        }
+        let mut range = [(0, 0); MAX_UP];
+        for (u, &c) in offset.iter().take(self.up_types).enumerate() {
+            range[u] = if self.periodic {
+                (0, r.len)
+            } else {
+                let lo = (-c).max(0) as usize;
+                let hi = (above.len as isize - c).clamp(0, r.len as isize) as usize;
+                (lo, hi.max(lo))
+            };
+        }
+        Ok(UpPlan { slot, offset, range })
+    }
+}
+
+/// The sweep masks only a row's first and last block: every block between must hold
+/// every bond in every lane.
+fn check_interiors(rows: &[RowPlan], up_types: usize) -> Result<(), KernelError> {
+    for (j, row) in rows.iter().enumerate().filter(|(_, r)| r.blocks > 2) {
+        let inner = (LANES, (row.blocks - 1) * LANES);
+        let mut ranges = row.up.iter().flat_map(|u| u.range.iter().take(up_types).copied());
+        if row.right < inner.1 || ranges.any(|(lo, hi)| lo > inner.0 || hi < inner.1) {
+            return Err(KernelError::Unsupported(format!("row {j} lacks bonds in its interior")));
+        }
+    }
+    Ok(())
 }

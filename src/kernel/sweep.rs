@@ -475,6 +475,7 @@ unsafe fn finalize_row<V: Lanes, const U: usize, const STEP: bool>(
 
 /// One block's gather and update. `LATE`: the block comes after blocks of higher columns
 /// (block 0 of a periodic row), so it wins ties in the per-lane fastest bead.
+// Long: the hot loop, one SIMD block's fused bond gather and leap-frog update in one pass.
 #[inline(always)]
 unsafe fn finalize_block<V: Lanes, const U: usize, const STEP: bool, const EDGE: bool, const LATE: bool>(
     row: &RowPlan,
