@@ -283,11 +283,7 @@ fn draw(path: &Path, rows: &[Row]) -> Result<(), String> {
     let root = BitMapBackend::new(path, FIGURE_SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
     let rate = |r: &Row| r.bead_steps(r.step);
-    let (xs, ys): (Vec<f64>, Vec<f64>) = rows.iter().map(|r| (r.beads as f64, rate(r))).unzip();
-    let (x0, x1) =
-        (xs.iter().cloned().fold(f64::MAX, f64::min) / 1.5, xs.iter().cloned().fold(0.0, f64::max) * 1.5);
-    let (y0, y1) =
-        (ys.iter().cloned().fold(f64::MAX, f64::min) / 2.0, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
+    let ((x0, x1), (y0, y1)) = log_axes(rows);
     let mut chart = ChartBuilder::on(&root)
         .caption("Whole coupled step: bead-steps per second", (FONT, 28))
         .margin(20)
@@ -316,15 +312,10 @@ fn draw(path: &Path, rows: &[Row]) -> Result<(), String> {
             .filter(|r| (r.baseline, r.threads) == (baseline, threads))
             .map(|r| (r.beads as f64, rate(r)))
             .collect();
-        let name = format!(
-            "{}, {threads} thread{}",
-            if baseline { "generic (baseline)" } else { "structured" },
-            if threads == 1 { "" } else { "s" }
-        );
         chart
             .draw_series(LineSeries::new(points.clone(), colour.stroke_width(3)))
             .map_err(e)?
-            .label(name)
+            .label(series_name(baseline, threads))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3)));
         chart.draw_series(points.iter().map(|&p| Circle::new(p, 5, colour.filled()))).map_err(e)?;
     }
@@ -337,4 +328,21 @@ fn draw(path: &Path, rows: &[Row]) -> Result<(), String> {
         .draw()
         .map_err(e)?;
     root.present().map_err(|e| e.to_string())
+}
+
+/// The log axes' (x, y) ranges: bead counts widened 1.5 times and rates 2 times each way.
+fn log_axes(rows: &[Row]) -> ((f64, f64), (f64, f64)) {
+    let (xs, ys): (Vec<f64>, Vec<f64>) = rows.iter().map(|r| (r.beads as f64, r.bead_steps(r.step))).unzip();
+    let x = (xs.iter().cloned().fold(f64::MAX, f64::min) / 1.5, xs.iter().cloned().fold(0.0, f64::max) * 1.5);
+    let y = (ys.iter().cloned().fold(f64::MAX, f64::min) / 2.0, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
+    (x, y)
+}
+
+/// The legend name of one series of the bench figure.
+fn series_name(baseline: bool, threads: usize) -> String {
+    format!(
+        "{}, {threads} thread{}",
+        if baseline { "generic (baseline)" } else { "structured" },
+        if threads == 1 { "" } else { "s" }
+    )
 }

@@ -1,6 +1,7 @@
 //! Fig. 2D: the linearised coalescence law `exp(l_inf/Lc) - exp(l/Lc)` against t, with its
 //! least-squares line over the fit window and the slope the lone-cylinder profile predicts.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -43,38 +44,41 @@ impl Figure for CoalescenceFigure<'_> {
             .map_err(err)?
             .label(format!("two-cylinder run, Lc = {:.2}, l_inf = {:.2}", l.decay_length, l.l_inf))
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, blue.filled()));
-        let [w0, w1] = l.window;
-        let red = RGBColor(214, 39, 40);
-        let f = l.fit;
-        chart
-            .draw_series(LineSeries::new(
-                [(w0, f.slope * w0 + f.intercept), (w1, f.slope * w1 + f.intercept)],
-                red.stroke_width(3),
-            ))
-            .map_err(err)?
-            .label(format!(
-                "least squares: slope {:.3e} ± {:.1e}, R^2 = {:.4}",
-                f.slope, f.slope_se, f.r_squared
-            ))
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], red.stroke_width(3)));
-        let green = RGBColor(44, 160, 44);
-        let y_start = f.slope * w0 + f.intercept;
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(w0, y_start), (w1, y_start + l.predicted_slope * (w1 - w0))],
-                12,
-                8,
-                green.stroke_width(3),
-            ))
-            .map_err(err)?
-            .label(format!(
-                "predicted 2WA exp(-2R/Lc)/(zeta Lc^2) = {:.3e}; ratio {:.3} ({:.3}-{:.3} over Lc windows)",
-                l.predicted_slope,
-                l.slope_ratio,
-                l.slope_ratio_window_range[0],
-                l.slope_ratio_window_range[1]
-            ))
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], green.stroke_width(3)));
+        fit_lines(&mut chart, l)?;
         legend(&mut chart, SeriesLabelPosition::UpperLeft)
     }
+}
+
+/// The least-squares line over the fit window and, from its start, the predicted slope.
+fn fit_lines<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    l: &CoalescenceLaw,
+) -> DrawResult {
+    let [w0, w1] = l.window;
+    let red = RGBColor(214, 39, 40);
+    let f = l.fit;
+    chart
+        .draw_series(LineSeries::new(
+            [(w0, f.slope * w0 + f.intercept), (w1, f.slope * w1 + f.intercept)],
+            red.stroke_width(3),
+        ))
+        .map_err(err)?
+        .label(format!("least squares: slope {:.3e} ± {:.1e}, R^2 = {:.4}", f.slope, f.slope_se, f.r_squared))
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], red.stroke_width(3)));
+    let green = RGBColor(44, 160, 44);
+    let y_start = f.slope * w0 + f.intercept;
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(w0, y_start), (w1, y_start + l.predicted_slope * (w1 - w0))],
+            12,
+            8,
+            green.stroke_width(3),
+        ))
+        .map_err(err)?
+        .label(format!(
+            "predicted 2WA exp(-2R/Lc)/(zeta Lc^2) = {:.3e}; ratio {:.3} ({:.3}-{:.3} over Lc windows)",
+            l.predicted_slope, l.slope_ratio, l.slope_ratio_window_range[0], l.slope_ratio_window_range[1]
+        ))
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], green.stroke_width(3)));
+    Ok(())
 }

@@ -1,6 +1,7 @@
 //! Fig. 2B: the surface profile around one cylinder with its exponential fit and fit window,
 //! and beside it the local decay length along d.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -17,13 +18,25 @@ pub struct ProfileFigure<'a> {
 
 impl Figure for ProfileFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
-        let p = self.profile;
-        let fit = p.fit;
-        let spread = p.window_sensitivity.decay_length_range;
         let (left, right) = root.split_horizontally((root.dim_in_pixel().0 as f64 * 0.62) as u32);
+        self.draw_profile(&left)?;
+        self.draw_local(&right)
+    }
+}
+
+/// A chart in bead units on both axes.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+const BLUE: RGBColor = RGBColor(31, 119, 180);
+const RED: RGBColor = RGBColor(214, 39, 40);
+
+impl ProfileFigure<'_> {
+    /// Left: the top-row beads, the fit window shaded, and the fitted exponential.
+    fn draw_profile<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult {
+        let p = self.profile;
         let (x0, x1) = bounds(p.points.iter().map(|q| q.0));
         let (y0, y1) = bounds(p.points.iter().map(|q| q.1));
-        let mut chart = ChartBuilder::on(&left)
+        let mut chart = ChartBuilder::on(area)
             .caption(&self.title, caption())
             .margin(20)
             .x_label_area_size(70)
@@ -55,28 +68,37 @@ impl Figure for ProfileFigure<'_> {
             .map_err(err)?
             .label(format!("fit window {d0:.1} <= |d| <= {d1:.1}"))
             .legend(move |(x, y)| Rectangle::new([(x, y - 8), (x + 20, y + 8)], shade));
-        let blue = RGBColor(31, 119, 180);
         chart
-            .draw_series(p.points.iter().map(|&(x, y)| Circle::new((x, y), 4, blue.filled())))
+            .draw_series(p.points.iter().map(|&(x, y)| Circle::new((x, y), 4, BLUE.filled())))
             .map_err(err)?
             .label("top-row beads (simulation)")
-            .legend(move |(x, y)| Circle::new((x + 10, y), 5, blue.filled()));
-        let red = RGBColor(214, 39, 40);
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, BLUE.filled()));
+        self.fit_curves(&mut chart)?;
+        legend(&mut chart, SeriesLabelPosition::LowerRight)
+    }
+
+    /// The fitted exponential over the window on both sides, and the legend entry of A and
+    /// of Lc's spread over the other windows.
+    fn fit_curves<'a, DB: DrawingBackend + 'a>(&self, chart: &mut Chart<'a, DB>) -> DrawResult {
+        let p = self.profile;
+        let fit = p.fit;
+        let spread = p.window_sensitivity.decay_length_range;
+        let [d0, d1] = p.window;
         for side in [1.0, -1.0] {
             let curve = (0..=200).map(|k| {
                 let d = d0 + (d1 - d0) * k as f64 / 200.0;
                 (side * d, fit.eval(d))
             });
-            let s = chart.draw_series(LineSeries::new(curve, red.stroke_width(3))).map_err(err)?;
+            let s = chart.draw_series(LineSeries::new(curve, RED.stroke_width(3))).map_err(err)?;
             if side > 0.0 {
                 s.label(format!(
                     "fit -A exp(-|d|/Lc): Lc = {:.2} ± {:.2}, R^2 = {:.4}",
                     fit.decay_length, fit.decay_length_se, fit.r_squared
                 ))
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], red.stroke_width(3)));
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], RED.stroke_width(3)));
             }
         }
-        let band = red.mix(0.15).filled();
+        let band = RED.mix(0.15).filled();
         chart
             .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
             .map_err(err)?
@@ -85,9 +107,16 @@ impl Figure for ProfileFigure<'_> {
                 fit.amplitude, fit.amplitude_se, spread[0], spread[1]
             ))
             .legend(move |(x, y)| Rectangle::new([(x, y - 8), (x + 20, y + 8)], band));
-        legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+        Ok(())
+    }
 
-        // Right: local decay length -xi / xi' against d.
+    /// Right: local decay length -xi / xi' against d, with the fitted Lc and its spread.
+    fn draw_local<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult {
+        let p = self.profile;
+        let fit = p.fit;
+        let spread = p.window_sensitivity.decay_length_range;
+        let [d0, d1] = p.window;
+        let band = RED.mix(0.15).filled();
         let local: Vec<(f64, f64)> = p
             .local_decay_length
             .iter()
@@ -96,7 +125,7 @@ impl Figure for ProfileFigure<'_> {
             .collect();
         let (l0, l1) = bounds(local.iter().map(|q| q.1).chain([fit.decay_length]));
         let dmax = p.points.iter().map(|q| q.0.abs()).fold(0.0, f64::max);
-        let mut chart = ChartBuilder::on(&right)
+        let mut chart = ChartBuilder::on(area)
             .caption("local decay length", caption())
             .margin(20)
             .x_label_area_size(70)
@@ -115,10 +144,10 @@ impl Figure for ProfileFigure<'_> {
             .draw()
             .map_err(err)?;
         chart
-            .draw_series(local.iter().map(|&(d, l)| Circle::new((d, l), 3, blue.filled())))
+            .draw_series(local.iter().map(|&(d, l)| Circle::new((d, l), 3, BLUE.filled())))
             .map_err(err)?
             .label("local, both sides")
-            .legend(move |(x, y)| Circle::new((x + 10, y), 5, blue.filled()));
+            .legend(move |(x, y)| Circle::new((x + 10, y), 5, BLUE.filled()));
         chart
             .draw_series(std::iter::once(Rectangle::new([(d0, spread[0]), (d1, spread[1])], band)))
             .map_err(err)?
@@ -127,11 +156,11 @@ impl Figure for ProfileFigure<'_> {
         chart
             .draw_series(LineSeries::new(
                 [(d0, fit.decay_length), (d1, fit.decay_length)],
-                red.stroke_width(3),
+                RED.stroke_width(3),
             ))
             .map_err(err)?
             .label("fitted Lc over the window")
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], red.stroke_width(3)));
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], RED.stroke_width(3)));
         legend(&mut chart, SeriesLabelPosition::LowerLeft)
     }
 }

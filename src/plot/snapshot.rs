@@ -2,6 +2,7 @@
 //! at their radius R with the gel's exclusion envelope (the nearest bead's distance, about
 //! 1.8 R with sigma = 2R) dashed around them, a scale bar and the time.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -99,52 +100,71 @@ impl Figure for Snapshot<'_> {
             )
             .map_err(err)?;
         for &(cx, cy, r, _) in &f.cylinders {
-            // The envelope: the nearest bead centre, drawn as a dashed circle.
-            let envelope = f
-                .beads
-                .iter()
-                .map(|b| ((b.0 - cx).powi(2) + (b.1 - cy).powi(2)).sqrt())
-                .fold(f64::INFINITY, f64::min);
-            let ring = |radius: f64| {
-                (0..=120).map(move |k| {
-                    let a = std::f64::consts::TAU * k as f64 / 120.0;
-                    (cx + radius * a.cos(), cy + radius * a.sin())
-                })
-            };
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    ring(r).collect::<Vec<_>>(),
-                    RGBColor(120, 120, 120).filled(),
-                )))
-                .map_err(err)?;
-            chart.draw_series(LineSeries::new(ring(r), BLACK.stroke_width(2))).map_err(err)?;
-            if envelope.is_finite() {
-                chart
-                    .draw_series(DashedLineSeries::new(ring(envelope), 6, 5, BLACK.stroke_width(2)))
-                    .map_err(err)?;
-            }
+            draw_cylinder(&mut chart, f, (cx, cy), r)?;
         }
-        // Scale bar and key in the strip below the gel (the region starts 6 units below y = 0).
-        let (x0, y1) = (self.x_range.0 + 2.0, self.y_range.0 + 2.5);
-        chart
-            .draw_series(LineSeries::new([(x0, y1), (x0 + 10.0, y1)], BLACK.stroke_width(4)))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                "10 bead units",
-                (x0 + 11.0, y1 + 0.8),
-                (FONT, 22).into_font(),
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                "solid: radius R;  dashed: exclusion envelope (nearest bead)",
-                (x0 + 0.35 * (self.x_range.1 - self.x_range.0), y1 + 0.8),
-                (FONT, 22).into_font(),
-            )))
-            .map_err(err)?;
+        scale_key(&mut chart, self.x_range, self.y_range)?;
         colour_bar(&bar, h, self.dy_scale)
     }
+}
+
+/// The chart of a snapshot: bead units in x and y.
+type GelChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// One cylinder of radius `r` centred at `c`: filled and outlined at R, and its exclusion
+/// envelope (the nearest bead centre of `f`) as a dashed circle.
+fn draw_cylinder<'a, DB: DrawingBackend + 'a>(
+    chart: &mut GelChart<'a, DB>,
+    f: &Frame,
+    (cx, cy): (f64, f64),
+    r: f64,
+) -> DrawResult {
+    let envelope = f
+        .beads
+        .iter()
+        .map(|b| ((b.0 - cx).powi(2) + (b.1 - cy).powi(2)).sqrt())
+        .fold(f64::INFINITY, f64::min);
+    let ring = |radius: f64| {
+        (0..=120).map(move |k| {
+            let a = std::f64::consts::TAU * k as f64 / 120.0;
+            (cx + radius * a.cos(), cy + radius * a.sin())
+        })
+    };
+    chart
+        .draw_series(std::iter::once(Polygon::new(
+            ring(r).collect::<Vec<_>>(),
+            RGBColor(120, 120, 120).filled(),
+        )))
+        .map_err(err)?;
+    chart.draw_series(LineSeries::new(ring(r), BLACK.stroke_width(2))).map_err(err)?;
+    if envelope.is_finite() {
+        chart.draw_series(DashedLineSeries::new(ring(envelope), 6, 5, BLACK.stroke_width(2))).map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Scale bar and key in the strip below the gel (the region starts 6 units below y = 0).
+fn scale_key<'a, DB: DrawingBackend + 'a>(
+    chart: &mut GelChart<'a, DB>,
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+) -> DrawResult {
+    let (x0, y1) = (x_range.0 + 2.0, y_range.0 + 2.5);
+    chart.draw_series(LineSeries::new([(x0, y1), (x0 + 10.0, y1)], BLACK.stroke_width(4))).map_err(err)?;
+    chart
+        .draw_series(std::iter::once(Text::new(
+            "10 bead units",
+            (x0 + 11.0, y1 + 0.8),
+            (FONT, 22).into_font(),
+        )))
+        .map_err(err)?;
+    chart
+        .draw_series(std::iter::once(Text::new(
+            "solid: radius R;  dashed: exclusion envelope (nearest bead)",
+            (x0 + 0.35 * (x_range.1 - x_range.0), y1 + 0.8),
+            (FONT, 22).into_font(),
+        )))
+        .map_err(err)?;
+    Ok(())
 }
 
 fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: u32, scale: f64) -> DrawResult {
