@@ -125,8 +125,6 @@ pub fn report(r: &Reproduction) -> String {
 
 fn paper_table(o: &mut String, r: &Reproduction, cmp: &super::compare::Comparisons) {
     let single = &r.single.analysis.reference.profile;
-    let five_ref = &r.five.analysis.reference.profile;
-    let law = r.pair.analysis.coalescence.as_ref();
     let _ = writeln!(o, "## The paper against this model\n");
     let _ = writeln!(o, "| quantity | paper | this model | run |\n|---|---|---|---|");
     let _ = writeln!(
@@ -157,6 +155,13 @@ fn paper_table(o: &mut String, r: &Reproduction, cmp: &super::compare::Compariso
         o,
         "| tau of the Fig. 2C fit | {TAU_FIG2C} | no counterpart (the paper does not define tau; our Fig. 2C has no free parameter) | pair.toml |"
     );
+    coalescence_rows(o, r, cmp);
+    cluster_rows(o, r, cmp);
+}
+
+/// The rows of the Fig. 2D law, when the pair run has one.
+fn coalescence_rows(o: &mut String, r: &Reproduction, cmp: &super::compare::Comparisons) {
+    let law = r.pair.analysis.coalescence.as_ref();
     if let (Some(l), Some(c)) = (law, &cmp.slope_ratio) {
         let _ = writeln!(
             o,
@@ -180,6 +185,11 @@ fn paper_table(o: &mut String, r: &Reproduction, cmp: &super::compare::Compariso
             opt(l.contact_time, 0)
         );
     }
+}
+
+/// The rows of the five-cylinder gel, the two clustering runs and the experiment.
+fn cluster_rows(o: &mut String, r: &Reproduction, cmp: &super::compare::Comparisons) {
+    let five_ref = &r.five.analysis.reference.profile;
     let _ = writeln!(
         o,
         "| Lc, five-cylinder gel (this run: {}), Fig. 3 | {LC_FIG3} ({}) | {}; R^2 = {:.4}: {} | five.toml (lone reference) |",
@@ -235,11 +245,22 @@ fn disagreements(
     cmp: &super::compare::Comparisons,
     found: &SensitivityFindings,
 ) {
-    let single = &r.single.analysis.reference.profile;
-    let five_ref = &r.five.analysis.reference.profile;
     let _ = writeln!(o, "## Where the model and the paper disagree\n");
+    lc_paragraph(o, r, cmp, found);
+    gels_paragraph(o, r, cmp);
+    fig2c_paragraph(o, r);
+    fig2d_paragraph(o, r, cmp);
+    arrest_paragraph(o, r);
+}
 
-    // Lc of Fig. 2B and what sets it in this model.
+/// Lc of Fig. 2B and what sets it in this model.
+fn lc_paragraph(
+    o: &mut String,
+    r: &Reproduction,
+    cmp: &super::compare::Comparisons,
+    found: &SensitivityFindings,
+) {
+    let single = &r.single.analysis.reference.profile;
     let mut lc = format!(
         "**Lc, Fig. 2B: {}.** The paper's lattice, spacing, walls and cutoff are unstated. In this \
          model Lc = {:.2} ± {:.2} on this gel, the dent under a lone cylinder is {:.4} deep, {:.1} % of the \
@@ -261,6 +282,13 @@ fn disagreements(
         );
     }
     lc.push('.');
+    what_moves_lc(&mut lc, found);
+    let _ = writeln!(o, "{lc} It is a result, not a target: nothing here is tuned to it.\n");
+}
+
+/// The sentences of the Lc paragraph read off the sensitivity rows: what moves Lc most, Lc
+/// against the depth H, and the H the paper's Lc would need.
+fn what_moves_lc(lc: &mut String, found: &SensitivityFindings) {
     if let Some(top) = found.lc_changes.first() {
         let _ = write!(
             lc,
@@ -295,9 +323,12 @@ fn disagreements(
             " The paper's {LC_FIG2B} would correspond to H of roughly {h:.0} in this model ({how})."
         );
     }
-    let _ = writeln!(o, "{lc} It is a result, not a target: nothing here is tuned to it.\n");
+}
 
-    // The two gels.
+/// Lc on the two gels of the paper, against the paper and against each other.
+fn gels_paragraph(o: &mut String, r: &Reproduction, cmp: &super::compare::Comparisons) {
+    let single = &r.single.analysis.reference.profile;
+    let five_ref = &r.five.analysis.reference.profile;
     let between = &cmp.lc_between_gels;
     let mut gels = format!(
         "**Lc on the Fig. 3 gel ({}) is {:.2} ± {:.2} against the paper's {LC_FIG3}: {}**, and on the \
@@ -333,6 +364,13 @@ fn disagreements(
         (false, false) => "This model meets neither value.",
     };
     let _ = write!(gels, " {meets}");
+    paper_gap_sentence(&mut gels, r, between);
+    let _ = writeln!(o, "{gels}\n");
+}
+
+/// When the paper's two Lc differ by more than this model's two gels can: that, and why one
+/// geometry cannot give both if the gels differ only in K and rho.
+fn paper_gap_sentence(gels: &mut String, r: &Reproduction, between: &Comparison) {
     let paper_gap = 100.0 * (LC_FIG3 / LC_FIG2B - 1.0);
     if between.agrees && paper_gap.abs() > between.tolerance_percent {
         let _ = write!(
@@ -350,9 +388,10 @@ fn disagreements(
         }
         gels.push('.');
     }
-    let _ = writeln!(o, "{gels}\n");
+}
 
-    // Fig. 2C.
+/// Fig. 2C: the measured ordinate against the superposition of two lone profiles.
+fn fig2c_paragraph(o: &mut String, r: &Reproduction) {
     let shape = match fig2c_excess(&r.pair) {
         Some((lo, hi)) if lo >= 0.0 => {
             format!("lies above the superposition by up to {hi:.1} % of its plateau")
@@ -374,8 +413,10 @@ fn disagreements(
          {shape}. (The superposition leaves out how each cylinder changes the other's dent; this run does \
          not separate the causes of the difference.)\n"
     );
+}
 
-    // Fig. 2D.
+/// Fig. 2D: the measured slope against the predicted one.
+fn fig2d_paragraph(o: &mut String, r: &Reproduction, cmp: &super::compare::Comparisons) {
     if let (Some(l), Some(c)) = (r.pair.analysis.coalescence.as_ref(), &cmp.slope_ratio) {
         let [lo, hi] = l.slope_ratio_window_range;
         let _ = writeln!(
@@ -393,8 +434,6 @@ fn disagreements(
             if lo <= 1.0 && hi >= 1.0 { ", a range that holds 1" } else { ", a range that does not hold 1" }
         );
     }
-
-    arrest_paragraph(o, r);
 }
 
 /// The arrest: what complete.toml and arrested.toml share, how each ended, and what holds the
@@ -511,42 +550,53 @@ fn sensitivity_table(o: &mut String, r: &Reproduction, found: &SensitivityFindin
     );
     let _ = writeln!(o, "| parameter | value | Lc | window spread of Lc | R^2 | settling depth | coalescence time (gap {gap}) |\n|---|---|---|---|---|---|---|");
     for row in rows {
-        let rel = |v: f64, b: f64| {
-            if std::ptr::eq(row, base) {
-                String::new()
-            } else {
-                let p = 100.0 * (v / b - 1.0);
-                if p.abs() < 0.5 {
-                    " (±0 %)".to_string()
-                } else {
-                    format!(" ({p:+.0} %)")
-                }
-            }
-        };
-        let t_rel = match (row.coalescence_time, base.coalescence_time) {
-            (Some(t), Some(tb)) => rel(t, tb),
-            _ => String::new(),
-        };
-        let _ = writeln!(
-            o,
-            "| {} | {} | {:.2} ± {:.2}{} | {:.2}-{:.2} | {:.4} | {:.4}{} | {}{} |",
-            row.parameter,
-            row.value,
-            row.lc,
-            row.lc_se,
-            rel(row.lc, base.lc),
-            row.lc_window_range[0],
-            row.lc_window_range[1],
-            row.r_squared,
-            row.settling_depth,
-            rel(row.settling_depth, base.settling_depth),
-            row.coalescence_time.map_or_else(
-                || format!("no contact by t = {:.0} (gap {:.1} then)", row.final_time, row.final_gap),
-                |t| format!("{t:.0}")
-            ),
-            t_rel
-        );
+        sensitivity_row(o, row, base);
     }
+    unfinished_note(o, rows);
+    what_sets_lc(o, found);
+}
+
+/// One row of the sensitivity table, its changes relative to `base` (the defaults' row).
+fn sensitivity_row(o: &mut String, row: &SensitivityRow, base: &SensitivityRow) {
+    let rel = |v: f64, b: f64| {
+        if std::ptr::eq(row, base) {
+            String::new()
+        } else {
+            let p = 100.0 * (v / b - 1.0);
+            if p.abs() < 0.5 {
+                " (±0 %)".to_string()
+            } else {
+                format!(" ({p:+.0} %)")
+            }
+        }
+    };
+    let t_rel = match (row.coalescence_time, base.coalescence_time) {
+        (Some(t), Some(tb)) => rel(t, tb),
+        _ => String::new(),
+    };
+    let _ = writeln!(
+        o,
+        "| {} | {} | {:.2} ± {:.2}{} | {:.2}-{:.2} | {:.4} | {:.4}{} | {}{} |",
+        row.parameter,
+        row.value,
+        row.lc,
+        row.lc_se,
+        rel(row.lc, base.lc),
+        row.lc_window_range[0],
+        row.lc_window_range[1],
+        row.r_squared,
+        row.settling_depth,
+        rel(row.settling_depth, base.settling_depth),
+        row.coalescence_time.map_or_else(
+            || format!("no contact by t = {:.0} (gap {:.1} then)", row.final_time, row.final_gap),
+            |t| format!("{t:.0}")
+        ),
+        t_rel
+    );
+}
+
+/// Why a row may lack a coalescence time, with the pre-stressed lattices named.
+fn unfinished_note(o: &mut String, rows: &[SensitivityRow]) {
     let stressed: Vec<String> = rows
         .iter()
         .filter(|row| row.relaxation_steps > 0)
@@ -562,6 +612,10 @@ fn sensitivity_table(o: &mut String, r: &Reproduction, found: &SensitivityFindin
             if stressed.is_empty() { "none".to_string() } else { stressed.join(", ") }
         );
     }
+}
+
+/// "What sets Lc in this model", read off the sensitivity findings.
+fn what_sets_lc(o: &mut String, found: &SensitivityFindings) {
     let mut what = String::from("\n**What sets Lc in this model.**");
     if let Some(top) = found.lc_changes.first() {
         let _ = write!(
