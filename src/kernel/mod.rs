@@ -3,6 +3,7 @@
 //! lanes chosen at run time and on bands of rows per thread, with outputs that are
 //! byte-identical whatever the path and the thread count.
 //!
+//! - `params`: the parameter and option types every file below uses (the lowest file);
 //! - `plan`: the implicit topology (half stencil per row), checked against `lattice::build`;
 //! - `lanes`: eight f64 lanes, the unit the sweep is written in; `scalar`, `avx2`, `avx512`
 //!   implement it;
