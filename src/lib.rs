@@ -55,3 +55,8 @@ pub use scenario::Scenario;
 
 /// The program version stamped into every run folder.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The build identity of the numerics (`build.rs`: a digest of the numerics modules' source,
+/// the compiler, the target and its CPU features, the optimisation settings); a checkpoint
+/// records it and `resume` refuses one written by another build.
+pub const NUMERICS: &str = env!("CHEERIOS_NUMERICS");

@@ -55,6 +55,11 @@ impl Fnv64 {
         }
     }
 
+    /// The digest as a number.
+    pub fn value(&self) -> u64 {
+        self.0
+    }
+
     /// The digest as 16 hex digits.
     pub fn hex(&self) -> String {
         format!("{:016x}", self.0)

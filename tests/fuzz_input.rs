@@ -462,7 +462,8 @@ fn oversized_and_binary_files_are_refused_by_size_or_encoding() {
     for dev in ["/dev/zero", "/dev/urandom"] {
         let (r, heap) = peak_growth(|| Scenario::load(Path::new(dev), &[]));
         let message = r.expect_err(dev).to_string();
-        assert!(message.contains("larger than 1048576 bytes"), "{message}");
+        // Devices are refused before any byte is read (`io::read`: only regular files).
+        assert!(message.contains("not a regular file") && message.contains(dev), "{message}");
         assert!(heap < 4 << 20, "{dev}: {heap} bytes");
     }
     let dir = tempfile::tempdir().unwrap();
@@ -609,7 +610,8 @@ fn binary_exit_codes_of_the_corpus() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     std::fs::write(dir.path().join("old.gif"), b"keep me").unwrap();
-    let o = cheerios(&["render", "f", "--gif", "old.gif", "--quiet"], dir.path());
+    // A path with a folder in it (`./`) is taken as given (a bare name goes into the run folder).
+    let o = cheerios(&["render", "f", "--gif", "./old.gif", "--quiet"], dir.path());
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert_eq!(std::fs::read(dir.path().join("old.gif")).unwrap(), b"keep me");
     let o = cheerios(&["render", "f", "--gif", "no/such/dir/m.gif", "--quiet"], dir.path());

@@ -115,6 +115,8 @@ fn stopped_and_resumed_runs_match_the_uninterrupted_run_bit_for_bit() {
         let summary = RunFolder::read_summary(&cut).unwrap().expect("an interrupted run writes its summary");
         assert_eq!(summary.status, RunStatus::Interrupted);
         assert!(has_checkpoint(&cut));
+        // The folder's writer lets go of its lock (`io::lock`): a resume is a second writer.
+        drop(folder);
         // Resume and stop again at the later steps, then run to the end.
         for &at in &stops[1..] {
             let flag = StopFlag::new();

@@ -33,7 +33,7 @@ pub struct FrameReader {
 impl FrameReader {
     /// Opens `path`; the error says how to have frames written when it is missing.
     pub fn open(path: &Path) -> Result<Self, AnalysisError> {
-        let file = File::open(path).map_err(|e| {
+        let file = crate::io::read::open_regular(path, crate::io::read::OUTPUT_CAP).map_err(|e| {
             AnalysisError::new(path, &format!("cannot read ({e}); run with output.frames = true to write it"))
         })?;
         Ok(Self { path: path.to_path_buf(), lines: BufReader::new(file), line_no: 0, dropped: None })

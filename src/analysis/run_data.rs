@@ -119,7 +119,7 @@ fn read_csv<T: for<'de> Deserialize<'de>>(
     warnings: &mut Vec<String>,
 ) -> Result<Vec<T>, AnalysisError> {
     let cannot = |e: std::io::Error| AnalysisError::new(path, &format!("cannot read: {e}"));
-    let mut file = std::fs::File::open(path).map_err(cannot)?;
+    let mut file = crate::io::read::open_regular(path, crate::io::read::OUTPUT_CAP).map_err(cannot)?;
     let whole = whole_lines_length(&mut file).map_err(cannot)?;
     if whole < file.metadata().map_err(cannot)?.len() {
         warnings.push(format!("{}: torn last row (no end of line) dropped", path.display()));

@@ -1,6 +1,7 @@
 //! `cheerios render RUN_DIR --gif movie.gif`: an animated movie of a run from its frames.xyz,
-//! with a progress bar; without --gif, a snapshot of the last frame (snapshot.png/.svg in the
-//! run folder, redrawn each time). An existing --gif file is kept unless --force.
+//! with a progress bar (a bare file name is written into the run folder, a path with a folder
+//! where it says); without --gif, a snapshot of the last frame (snapshot.png/.svg in the run
+//! folder, redrawn each time). An existing --gif file is kept unless --force.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -10,6 +11,9 @@ use super::{BAD_INPUT, FAILED};
 use cheerios::plot::figures::snapshot_of_last_frame;
 use cheerios::plot::movie::{render_gif, MovieOptions};
 
+/// Fewest frames of a movie: one frame is a still (the snapshot is that).
+pub const MIN_FRAMES: usize = 2;
+
 pub fn render_command(
     dir: &Path,
     gif: Option<PathBuf>,
@@ -17,6 +21,10 @@ pub fn render_command(
     force: bool,
     quiet: bool,
 ) -> ExitCode {
+    if gif.is_some() && max_frames < MIN_FRAMES {
+        eprintln!("error: --max-frames must be at least {MIN_FRAMES} (a movie has two frames or more), got {max_frames}");
+        return ExitCode::from(BAD_INPUT);
+    }
     let xyz = dir.join("frames.xyz");
     if !xyz.is_file() {
         eprintln!(
@@ -35,10 +43,28 @@ pub fn render_command(
             Err(e) => fail(&e),
         };
     };
+    let gif = gif_path(dir, &gif);
     if let Err(e) = claim(&gif, force) {
         eprintln!("error: {e}");
         return ExitCode::from(if e.contains("--force") { BAD_INPUT } else { FAILED });
     }
+    movie(&xyz, &gif, &name, max_frames, quiet)
+}
+
+/// Where `--gif` writes: a bare file name (`movie.gif`) goes into the run folder, beside the
+/// run it shows; a path with a folder in it (`./movie.gif`, `out/movie.gif`, `/tmp/m.gif`) is
+/// taken as given, relative to the current directory (README, "render").
+fn gif_path(dir: &Path, gif: &Path) -> PathBuf {
+    let bare = gif.parent().is_none_or(|p| p.as_os_str().is_empty()) && !gif.starts_with(".");
+    if bare {
+        dir.join(gif)
+    } else {
+        gif.to_path_buf()
+    }
+}
+
+/// Draws the movie into `gif` (claimed) with a progress bar; a failed movie is removed.
+fn movie(xyz: &Path, gif: &Path, name: &str, max_frames: usize, quiet: bool) -> ExitCode {
     let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(0) };
     bar.set_style(
         ProgressStyle::with_template(
@@ -47,7 +73,7 @@ pub fn render_command(
         .expect("a valid template"),
     );
     let opts = MovieOptions { max_frames, ..MovieOptions::default() };
-    let result = render_gif(&xyz, &gif, &name, &opts, &mut |done, total| {
+    let result = render_gif(xyz, gif, name, &opts, &mut |done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     });
@@ -62,7 +88,7 @@ pub fn render_command(
         Err(e) => {
             // A half-written movie is no movie: it goes, and the message says so.
             // Only a regular file is removed (never a device such as /dev/full).
-            let removed = gif.metadata().is_ok_and(|m| m.is_file()) && std::fs::remove_file(&gif).is_ok();
+            let removed = gif.metadata().is_ok_and(|m| m.is_file()) && std::fs::remove_file(gif).is_ok();
             fail(&format!(
                 "{}{}",
                 sentence(&e),

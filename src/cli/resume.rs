@@ -9,7 +9,7 @@ use cheerios::ops::{self, RunControl};
 
 pub fn resume_command(dir: &Path, quiet: bool) -> ExitCode {
     let control = RunControl { stop: Some(super::signals::install()), threads: None };
-    let (scenario, mut sim) = match ops::prepare_resume(dir, &control) {
+    let (scenario, mut sim, folder) = match ops::prepare_resume(dir, &control) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("error: {e}");
@@ -19,6 +19,5 @@ pub fn resume_command(dir: &Path, quiet: bool) -> ExitCode {
     if !quiet {
         eprintln!("resuming {} at step {} (t = {})", dir.display(), sim.step_count(), sim.time());
     }
-    let folder = cheerios::io::RunFolder { dir: dir.to_path_buf() };
     super::run::run_in(&scenario, &mut sim, &folder, &control, true, quiet)
 }

@@ -1,10 +1,13 @@
 //! Ctrl-C and SIGTERM for the commands that run: the first one raises the run's stop flag
 //! (the run finishes its step, writes a checkpoint and an `interrupted` summary, and exits
-//! 130 or 143); a second one exits at once with the same status.
+//! 130 or 143); a second one exits at once with the same status, unless a checkpoint is being
+//! written: then the write ends first (its rename is what keeps the folder resumable) and the
+//! run stops right after it, as asked by the first signal.
 
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
+use cheerios::io::checkpoint::writing;
 use cheerios::io::StopFlag;
 use signal_hook::consts::{SIGINT, SIGTERM};
 
@@ -14,10 +17,16 @@ pub fn install() -> StopFlag {
     let stop = StopFlag::new();
     let asked = Arc::new(AtomicBool::new(false));
     for signal in [SIGINT, SIGTERM] {
-        // Order matters: the conditional exit sees `asked` as the previous signal left it.
-        let installed = signal_hook::flag::register_conditional_shutdown(signal, 128 + signal, asked.clone())
-            .and_then(|_| signal_hook::flag::register(signal, asked.clone()))
-            .and_then(|_| signal_hook::flag::register_usize(signal, stop.0.clone(), signal as usize));
+        let (asked, flag) = (asked.clone(), stop.0.clone());
+        let handler = move || {
+            // Async-signal-safe: atomics and _exit only.
+            if asked.swap(true, Ordering::SeqCst) && !writing() {
+                signal_hook::low_level::exit(128 + signal);
+            }
+            flag.store(signal as usize, Ordering::SeqCst);
+        };
+        // SAFETY: the handler only touches atomics and calls `_exit`, both async-signal-safe.
+        let installed = unsafe { signal_hook::low_level::register(signal, handler) };
         if let Err(e) = installed {
             eprintln!(
                 "warning: cannot handle signal {signal} ({e}): it will stop the run without a checkpoint"

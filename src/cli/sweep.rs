@@ -10,9 +10,9 @@ use std::time::Instant;
 
 use super::{BAD_INPUT, FAILED};
 use cheerios::sweep::collect::{collect, Collected};
-use cheerios::sweep::plan::{plan, Plan, Written};
+use cheerios::sweep::plan::{plan, Plan, Planned, Written};
 use cheerios::sweep::point::{run_point, Done, State};
-use cheerios::sweep::{self, slurm, Axis, Holder, Monitor, Row, SweepError};
+use cheerios::sweep::{self, slurm, Axis, Holder, Monitor, Point, Row, SweepError};
 
 /// Exit code of `--collect` (and of an in-process sweep) while some points have no result:
 /// a dependent job or a shell loop can wait on it.
@@ -146,26 +146,7 @@ pub fn sweep_command(args: &SweepArgs) -> ExitCode {
         Err(e) => return fail(e),
     };
     if args.plan {
-        let what = match written {
-            Written::New => "planned".to_string(),
-            Written::Unchanged => "already planned (unchanged)".to_string(),
-            Written::Replaced(n) => {
-                format!("planned, replacing a different sweep ({n} point folders removed)")
-            }
-        };
-        println!(
-            "{} points {what} in {} (settings digest {})",
-            planned.plan.points,
-            out.display(),
-            planned.plan.digest
-        );
-        println!(
-            "  run them with `cheerios sweep --point K {}` (K = 0..{}), then `cheerios sweep --collect {}`",
-            out.display(),
-            planned.plan.points - 1,
-            out.display()
-        );
-        return ExitCode::SUCCESS;
+        return report_plan(&planned, &written, &out);
     }
     if let Written::Replaced(n) = written {
         eprintln!(
@@ -173,7 +154,33 @@ pub fn sweep_command(args: &SweepArgs) -> ExitCode {
             out.display()
         );
     }
-    let points = planned.points;
+    run_in_process(args, &name, &axes, planned.points, &out)
+}
+
+/// What `--plan` wrote, and how to run it.
+fn report_plan(planned: &Planned, written: &Written, out: &Path) -> ExitCode {
+    let what = match written {
+        Written::New => "planned".to_string(),
+        Written::Unchanged => "already planned (unchanged)".to_string(),
+        Written::Replaced(n) => format!("planned, replacing a different sweep ({n} point folders removed)"),
+    };
+    println!(
+        "{} points {what} in {} (settings digest {})",
+        planned.plan.points,
+        out.display(),
+        planned.plan.digest
+    );
+    println!(
+        "  run them with `cheerios sweep --point K {}` (K = 0..{}), then `cheerios sweep --collect {}`",
+        out.display(),
+        planned.plan.points - 1,
+        out.display()
+    );
+    ExitCode::SUCCESS
+}
+
+/// Runs the planned `points` on this machine with a progress bar, collects them and reports.
+fn run_in_process(args: &SweepArgs, name: &str, axes: &[Axis], points: Vec<Point>, out: &Path) -> ExitCode {
     let pending: u64 = points.iter().filter(|p| !sweep::is_done(p)).map(sweep::planned_steps).sum();
     let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(pending) };
     bar.set_style(
@@ -193,7 +200,7 @@ pub fn sweep_command(args: &SweepArgs) -> ExitCode {
             return ExitCode::from(FAILED);
         }
     };
-    let collected = match collect(&out) {
+    let collected = match collect(out) {
         Ok(c) => c,
         Err(e) => return fail(e),
     };

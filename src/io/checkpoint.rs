@@ -7,18 +7,112 @@
 //! the state and runs on, so every output file then holds the bytes of the uninterrupted run.
 //!
 //! Encoding: postcard (compact, stable, documented wire format; serde). The file starts with
-//! `format::CHECKPOINT_MAGIC` and is written atomically (`atomic`), so a crash while writing
-//! leaves the previous checkpoint.
+//! `format::CHECKPOINT_MAGIC`, ends with a checksum of all before it, and is written
+//! atomically (`atomic`), so a crash while writing leaves the previous checkpoint; a second
+//! signal while one is written waits for its rename (`writing`). A checkpoint also records the
+//! build identity of the numerics (`crate::NUMERICS`), the run it belongs to (a digest of its
+//! scenario) and a digest of each output file's checkpointed part; `read_checkpoint` and
+//! `ops::resume` refuse any mismatch, naming the file and the field.
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use super::atomic::write_atomically;
-use super::format::{Checkpoint, FileLength, CHECKPOINT_MAGIC};
+use super::format::{Checkpoint, FileLength, CHECKPOINT_MAGIC, CHECKSUM_BYTES};
+use super::read::{open_regular, read_bytes, CHECKPOINT_CAP, OUTPUT_CAP};
 use crate::error::RunError;
 use crate::pipeline::State;
+use crate::util::Fnv64;
+
+/// Raised while this process writes a checkpoint: the CLI's second-signal exit waits for it
+/// to clear (an exit between the temporary file and its rename would leave none).
+static WRITING: AtomicBool = AtomicBool::new(false);
+
+/// Whether a checkpoint is being written now (read by signal handlers: an atomic load only).
+pub fn writing() -> bool {
+    WRITING.load(Ordering::SeqCst)
+}
+
+/// Clears `WRITING` when the write ends, however it ends.
+struct Writing;
+
+impl Writing {
+    fn start() -> Writing {
+        WRITING.store(true, Ordering::SeqCst);
+        Writing
+    }
+}
+
+impl Drop for Writing {
+    fn drop(&mut self) {
+        WRITING.store(false, Ordering::SeqCst);
+    }
+}
+
+/// The run identity written into a checkpoint: FNV-1a 64 of the run folder's scenario.toml.
+pub fn run_identity(scenario_toml: &str) -> String {
+    Fnv64::of(scenario_toml.as_bytes())
+}
+
+/// FNV-1a 64 of the first `len` bytes of `path` (16 hex digits); `Err` also when it is shorter.
+pub fn prefix_digest(path: &Path, len: u64) -> std::io::Result<String> {
+    let mut h = Fnv64::default();
+    hash_range(path, 0, len, &mut h)?;
+    Ok(h.hex())
+}
+
+/// Feeds bytes `from..to` of `path` to `h`.
+fn hash_range(path: &Path, from: u64, to: u64, h: &mut Fnv64) -> std::io::Result<()> {
+    use std::io::{Seek, SeekFrom};
+    let mut file = open_regular(path, OUTPUT_CAP)?;
+    file.seek(SeekFrom::Start(from))?;
+    let mut rest = file.take(to - from);
+    let mut buf = vec![0u8; 1 << 16];
+    let mut seen = from;
+    loop {
+        let n = rest.read(&mut buf)?;
+        if n == 0 {
+            break;
+        }
+        h.update(&buf[..n]);
+        seen += n as u64;
+    }
+    if seen < to {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::UnexpectedEof,
+            "shorter than its recorded length",
+        ));
+    }
+    Ok(())
+}
+
+/// The prefix digests of a run's output files, carried from one checkpoint to the next so that
+/// each checkpoint reads only what was appended since the last (the files only grow).
+#[derive(Debug, Default)]
+pub struct PrefixDigests(Vec<(String, u64, Fnv64)>);
+
+impl PrefixDigests {
+    /// The digest of the first `len` bytes of `dir/name`.
+    fn digest(&mut self, dir: &Path, name: &str, len: u64) -> std::io::Result<String> {
+        let path = dir.join(name);
+        let at = match self.0.iter().position(|(n, _, _)| n == name) {
+            Some(i) => i,
+            None => {
+                self.0.push((name.to_string(), 0, Fnv64::default()));
+                self.0.len() - 1
+            }
+        };
+        let (_, done, h) = &mut self.0[at];
+        if *done > len {
+            (*done, *h) = (0, Fnv64::default());
+        }
+        hash_range(&path, *done, len, h)?;
+        *done = len;
+        Ok(h.hex())
+    }
+}
 
 /// The checkpoint's file name in a run folder.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
@@ -54,29 +148,46 @@ pub fn has_checkpoint(dir: &Path) -> bool {
     dir.join(CHECKPOINT_FILE).is_file()
 }
 
-/// Writes `dir/checkpoint.bin` for `state` (between two steps), with the current length of
-/// each of the run's output files `outputs` that exists (the writers flush whole rows at every
-/// output time, so these are whole intervals).
+/// Writes `dir/checkpoint.bin` for `state` (between two steps), with the current length and
+/// prefix digest of each of the run's output files `outputs` that exists (the writers flush
+/// whole rows at every output time, so these are whole intervals).
 pub fn write_checkpoint(
     dir: &Path,
     state: &State,
     scenario_toml: &str,
     outputs: &[&str],
+    digests: &mut PrefixDigests,
 ) -> Result<(), RunError> {
     let mut files = Vec::new();
     for name in outputs.iter().filter(|&&n| n != CHECKPOINT_FILE) {
-        match std::fs::metadata(dir.join(name)) {
-            Ok(m) => files.push(FileLength { file: name.to_string(), bytes: m.len() }),
+        let named = |e: std::io::Error| RunError::Write { file: dir.join(name), message: e.to_string() };
+        match std::fs::symlink_metadata(dir.join(name)) {
+            Ok(m) => {
+                let fnv1a64 = digests.digest(dir, name, m.len()).map_err(named)?;
+                files.push(FileLength { file: name.to_string(), bytes: m.len(), fnv1a64 });
+            }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => return Err(RunError::Write { file: dir.join(name), message: e.to_string() }),
+            Err(e) => return Err(named(e)),
         }
     }
-    let checkpoint = CheckpointRef { cheerios_version: crate::VERSION, scenario_toml, files: &files, state };
-    write_atomically(&dir.join(CHECKPOINT_FILE), |out| {
-        out.write_all(CHECKPOINT_MAGIC)?;
-        postcard::to_io(&checkpoint, &mut *out).map_err(|e| std::io::Error::other(e.to_string()))?;
-        Ok(())
-    })
+    let checkpoint = CheckpointRef {
+        cheerios_version: crate::VERSION,
+        numerics: crate::NUMERICS,
+        run: &run_identity(scenario_toml),
+        scenario_toml,
+        files: &files,
+        state,
+    };
+    let mut bytes = CHECKPOINT_MAGIC.to_vec();
+    postcard::to_io(&checkpoint, &mut bytes).map_err(|e| RunError::Write {
+        file: dir.join(CHECKPOINT_FILE),
+        message: format!("cannot encode the state: {e}"),
+    })?;
+    let mut h = Fnv64::default();
+    h.update(&bytes);
+    bytes.extend_from_slice(&h.value().to_le_bytes());
+    let _writing = Writing::start();
+    write_atomically(&dir.join(CHECKPOINT_FILE), |out| out.write_all(&bytes))
 }
 
 /// `format::Checkpoint` by reference, field for field (the same bytes): writing a checkpoint
@@ -84,16 +195,19 @@ pub fn write_checkpoint(
 #[derive(serde::Serialize)]
 struct CheckpointRef<'a> {
     cheerios_version: &'a str,
+    numerics: &'a str,
+    run: &'a str,
     scenario_toml: &'a str,
     files: &'a [FileLength],
     state: &'a State,
 }
 
-/// Reads `dir/checkpoint.bin`; every failure is a `RunError::Resume` naming the file.
+/// Reads `dir/checkpoint.bin`; every failure is a `RunError::Resume` naming the file and,
+/// for a mismatch, the field that differs.
 pub fn read_checkpoint(dir: &Path) -> Result<Checkpoint, RunError> {
     let path = dir.join(CHECKPOINT_FILE);
     let bad = |message: String| RunError::Resume { path: path.clone(), message };
-    let bytes = std::fs::read(&path).map_err(|e| {
+    let bytes = read_bytes(&path, CHECKPOINT_CAP).map_err(|e| {
         bad(if e.kind() == std::io::ErrorKind::NotFound {
             "no checkpoint: the run wrote none (it finished, or was killed before its first checkpoint; run \
              it again)"
@@ -102,19 +216,55 @@ pub fn read_checkpoint(dir: &Path) -> Result<Checkpoint, RunError> {
             format!("cannot read: {e}")
         })
     })?;
-    let body = bytes
-        .strip_prefix(CHECKPOINT_MAGIC.as_slice())
-        .ok_or_else(|| bad("not a cheerios checkpoint (or one of another format version)".into()))?;
-    let checkpoint: Checkpoint =
-        postcard::from_bytes(body).map_err(|e| bad(format!("damaged ({e}); run again")))?;
-    if checkpoint.cheerios_version != crate::VERSION {
+    if !bytes.starts_with(CHECKPOINT_MAGIC.as_slice()) {
+        return Err(bad("not a cheerios checkpoint (or one of another format version)".into()));
+    }
+    let Some(split) = bytes.len().checked_sub(CHECKSUM_BYTES).filter(|&s| s >= CHECKPOINT_MAGIC.len()) else {
+        return Err(bad("damaged: cut short (no checksum); run again".into()));
+    };
+    let (payload, sum) = bytes.split_at(split);
+    let mut h = Fnv64::default();
+    h.update(payload);
+    let recorded = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
+    if h.value() != recorded {
         return Err(bad(format!(
-            "written by cheerios {}, this is {}: only the same program promises the same bits",
-            checkpoint.cheerios_version,
-            crate::VERSION
+            "damaged: its checksum is {recorded:016x} but its bytes give {}; run again",
+            h.hex()
         )));
     }
+    let checkpoint: Checkpoint = postcard::from_bytes(&payload[CHECKPOINT_MAGIC.len()..])
+        .map_err(|e| bad(format!("damaged ({e}); run again")))?;
+    check_identity(&checkpoint).map_err(bad)?;
     Ok(checkpoint)
+}
+
+/// The version, build and run identities of a decoded checkpoint.
+fn check_identity(c: &Checkpoint) -> Result<(), String> {
+    if c.cheerios_version != crate::VERSION {
+        return Err(format!(
+            "field cheerios_version: written by cheerios {}, this is {}: only the same program promises the \
+             same bits",
+            c.cheerios_version,
+            crate::VERSION
+        ));
+    }
+    if c.numerics != crate::NUMERICS {
+        return Err(format!(
+            "field numerics: written by a build of cheerios {} with other numerics (build identity {}, this \
+             build {}): only the same build promises the same bits; resume with that build, or run again",
+            c.cheerios_version,
+            c.numerics,
+            crate::NUMERICS
+        ));
+    }
+    if c.run != run_identity(&c.scenario_toml) {
+        return Err(format!(
+            "field run: the run identity {} is not its scenario's ({}): damaged",
+            c.run,
+            run_identity(&c.scenario_toml)
+        ));
+    }
+    Ok(())
 }
 
 /// The checkpoint of `dir` (for messages).

@@ -1,21 +1,23 @@
-//! `RunFolder`: the folder itself: creating (or replacing) it, `scenario.toml` and
-//! `summary.json`, written whole and atomically.
+//! `RunFolder`: the folder itself: creating (or replacing) it under its lock (`lock`),
+//! `scenario.toml` and `summary.json`, written whole and atomically.
 
 use std::path::{Path, PathBuf};
 
 use super::atomic::write_text_atomically;
 use super::checkpoint::CHECKPOINT_FILE;
 use super::format::{CylinderSummary, RunStatus, Summary};
+use super::lock::FolderLock;
 use crate::error::RunError;
 use crate::pipeline::{RunReport, Simulation};
 
 /// The resolved scenario's file name in a run folder.
 pub const SCENARIO_FILE: &str = "scenario.toml";
 
-/// A run folder being written.
+/// A run folder being written, locked against other processes while this value lives.
 pub struct RunFolder {
     /// Its path.
     pub dir: PathBuf,
+    _lock: FolderLock,
 }
 
 impl RunFolder {
@@ -27,41 +29,34 @@ impl RunFolder {
     pub fn create(dir: &Path, force: bool) -> Result<RunFolder, String> {
         if dir.exists() {
             if !force {
-                return Err(format!(
-                    "output folder {} exists; choose another --out or pass --force to replace it",
-                    dir.display()
-                ));
+                return Err(exists(dir));
             }
-            if !dir.is_dir() {
-                return Err(format!("{} exists and is not a folder; choose another --out", dir.display()));
-            }
-            let entries: Vec<PathBuf> = std::fs::read_dir(dir)
-                .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .collect();
-            // A folder killed before its scenario.toml was renamed into place holds only
-            // run-folder files (or their temporary copies): that is a run folder too.
-            let own_file = |p: &PathBuf| {
-                let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-                super::writers::ALL_FILES.contains(&name.as_str())
-                    || (name.starts_with('.') && name.ends_with(".tmp"))
-            };
-            let run_folder = ["scenario.toml", "summary.json"].iter().any(|n| dir.join(n).is_file())
-                || entries.iter().all(own_file);
-            if !entries.is_empty() && !run_folder {
-                return Err(format!(
-                    "{} exists and is not a run folder (no scenario.toml or summary.json): --force replaces \
-                     run folders only; choose another --out",
-                    dir.display()
-                ));
-            }
-            for p in entries {
-                let removed = if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) };
+            let entries = replaceable_entries(dir)?;
+            // Locked before anything is removed: a folder another run writes is left alone.
+            let lock = FolderLock::acquire(dir)?;
+            for p in &entries {
+                let removed = if p.is_dir() { std::fs::remove_dir_all(p) } else { std::fs::remove_file(p) };
                 removed.map_err(|e| format!("cannot replace {}: {e}", p.display()))?;
             }
+            return Ok(RunFolder { dir: dir.to_path_buf(), _lock: lock });
         }
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-        Ok(RunFolder { dir: dir.to_path_buf() })
+        let lock = FolderLock::acquire(dir)?;
+        // Another process may have made and filled the folder since we looked.
+        let others = std::fs::read_dir(dir)
+            .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
+            .filter_map(|e| e.ok())
+            .next()
+            .is_some();
+        if others && !force {
+            return Err(exists(dir));
+        }
+        Ok(RunFolder { dir: dir.to_path_buf(), _lock: lock })
+    }
+
+    /// The existing run folder `dir`, locked (resuming it).
+    pub fn open(dir: &Path) -> Result<RunFolder, String> {
+        Ok(RunFolder { dir: dir.to_path_buf(), _lock: FolderLock::acquire(dir)? })
     }
 
     /// Writes `scenario.toml` (atomically): `resolved`, the resolved scenario's TOML, with a
@@ -97,7 +92,7 @@ impl RunFolder {
     /// before writing it); `Err` names the file and what is wrong with it.
     pub fn read_summary(dir: &Path) -> Result<Option<Summary>, String> {
         let path = dir.join("summary.json");
-        match std::fs::read_to_string(&path) {
+        match super::read::read_text(&path, super::read::JSON_CAP) {
             Ok(text) => serde_json::from_str(&text)
                 .map(Some)
                 .map_err(|e| format!("{}: not a cheerios summary: {e}", path.display())),
@@ -105,6 +100,41 @@ impl RunFolder {
             Err(e) => Err(format!("{}: cannot read: {e}", path.display())),
         }
     }
+}
+
+fn exists(dir: &Path) -> String {
+    format!("output folder {} exists; choose another --out or pass --force to replace it", dir.display())
+}
+
+/// The entries of the existing folder `dir` that `--force` removes; `Err` when it is not a
+/// folder or not a run folder. Only a folder that looks like a run folder (it holds
+/// `scenario.toml` or `summary.json`, or only files a run writes) or an empty one is emptied:
+/// `--force` never wipes another folder.
+fn replaceable_entries(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    if !dir.is_dir() {
+        return Err(format!("{} exists and is not a folder; choose another --out", dir.display()));
+    }
+    let entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| format!("cannot read {}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    // A folder killed before its scenario.toml was renamed into place holds only
+    // run-folder files (or their temporary copies): that is a run folder too.
+    let own_file = |p: &PathBuf| {
+        let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        super::writers::ALL_FILES.contains(&name.as_str())
+            || (name.starts_with('.') && name.ends_with(".tmp"))
+    };
+    let run_folder = ["scenario.toml", "summary.json"].iter().any(|n| dir.join(n).is_file())
+        || entries.iter().all(own_file);
+    if !entries.is_empty() && !run_folder {
+        return Err(format!(
+            "{} exists and is not a run folder (no scenario.toml or summary.json): --force replaces \
+             run folders only; choose another --out",
+            dir.display()
+        ));
+    }
+    Ok(entries)
 }
 
 impl Summary {

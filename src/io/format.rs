@@ -244,17 +244,25 @@ pub struct CylinderSummary {
     pub mass: f64,
 }
 
-/// The first bytes of `checkpoint.bin` (the format's name and version; the rest is
-/// `Checkpoint` in postcard's binary encoding).
-pub const CHECKPOINT_MAGIC: &[u8; 16] = b"cheerios-ckpt-01";
+/// The first bytes of `checkpoint.bin` (the format's name and version; then `Checkpoint` in
+/// postcard's binary encoding, then `CHECKSUM_BYTES` of checksum). Version 02 added the
+/// checksum, the build identity, the run identity and the prefix digests.
+pub const CHECKPOINT_MAGIC: &[u8; 16] = b"cheerios-ckpt-02";
 
-/// The length in bytes of one output file when a checkpoint was written.
+/// The checkpoint's last bytes: FNV-1a 64 (`util::Fnv64`) of everything before them, little
+/// endian. It detects accidental damage (a flipped bit, a torn copy), not tampering.
+pub const CHECKSUM_BYTES: usize = 8;
+
+/// One output file when a checkpoint was written: its length, and a digest of those bytes.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct FileLength {
     /// The file's name in the run folder.
     pub file: String,
     /// Its length then.
     pub bytes: u64,
+    /// FNV-1a 64 of its first `bytes` bytes (16 hex digits): a resume refuses a file whose
+    /// checkpointed part was edited, or that belongs to another run.
+    pub fnv1a64: String,
 }
 
 /// `checkpoint.bin`: everything a run needs to continue from a step as if it had never stopped.
@@ -263,9 +271,14 @@ pub struct Checkpoint {
     /// Version of the program that wrote it (a resume refuses another version: the same bits
     /// are only promised by the same program).
     pub cheerios_version: String,
+    /// The build identity of the numerics that wrote it (`crate::NUMERICS`; a resume refuses
+    /// another build of the same version).
+    pub numerics: String,
+    /// The run it belongs to: FNV-1a 64 of `scenario_toml` (16 hex digits).
+    pub run: String,
     /// The run folder's `scenario.toml` as it was (a resume refuses an edited one).
     pub scenario_toml: String,
-    /// Each output file's length (a resume truncates each file to it).
+    /// Each output file's length and digest (a resume checks them, then truncates each file).
     pub files: Vec<FileLength>,
     /// The simulation's state (`pipeline::State`, whole).
     pub state: State,

@@ -1,7 +1,8 @@
 //! The run folder, whole: how it is created and replaced (`folder`), what is written into it
 //! and how (`writers`, LAMMPS's dumps: one file and one registry line per format), the serde
 //! types of every file, shared by writers and readers (`format`), checkpoint files
-//! (`checkpoint`), and crash-safe whole-file writes (`atomic`).
+//! (`checkpoint`), crash-safe whole-file writes (`atomic`), the run folder's lock (`lock`) and
+//! the one bounded reader of every file the program reads (`read`).
 //!
 //! This layer writes and reads files; it runs no simulation and knows no scenario schema
 //! (the resolved scenario reaches it as text). Running into a folder, resuming one and the
@@ -11,6 +12,8 @@ pub mod atomic;
 pub mod checkpoint;
 mod folder;
 pub mod format;
+pub mod lock;
+pub mod read;
 pub mod writers;
 
 pub use checkpoint::{has_checkpoint, StopFlag, CHECKPOINT_FILE};

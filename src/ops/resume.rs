@@ -1,5 +1,6 @@
 //! Resuming a run folder from its checkpoint (`cheerios resume`, a sweep point taken over):
-//! the folder checked against the checkpoint, every output file truncated to its recorded
+//! the folder locked, checked against the checkpoint (its scenario, each file's checkpointed
+//! part), every output file truncated to its recorded
 //! length, the simulation rebuilt from `scenario.toml` (the gel's relaxation skipped: the
 //! checkpoint holds its result) and restored, then run on with the folder's writers.
 
@@ -7,7 +8,10 @@ use std::path::Path;
 
 use super::run::{continue_run, RunControl};
 use crate::error::RunError;
-use crate::io::checkpoint::read_checkpoint;
+use crate::io::checkpoint::{prefix_digest, read_checkpoint, run_identity};
+use crate::io::format::FileLength;
+use crate::io::read::{read_text, TOML_CAP};
+use crate::io::writers::refuse_link;
 use crate::io::{RunFolder, CHECKPOINT_FILE};
 use crate::pipeline::{Observer, RunReport, Simulation};
 use crate::scenario::Scenario;
@@ -23,30 +27,62 @@ pub fn resume_run(
     extra: &mut [&mut dyn Observer],
     progress: &mut dyn FnMut(&Simulation),
 ) -> Result<RunReport, RunError> {
-    let (scenario, mut sim) = prepare_resume(dir, control)?;
-    let folder = RunFolder { dir: dir.to_path_buf() };
+    let (scenario, mut sim, folder) = prepare_resume(dir, control)?;
     continue_run(&folder, &scenario, &mut sim, control, extra, progress)
 }
 
-/// Everything of a resume up to the run: the scenario and the restored simulation, with the
-/// folder's files truncated to the checkpoint.
-pub fn prepare_resume(dir: &Path, control: &RunControl) -> Result<(Scenario, Simulation), RunError> {
+fn resume_error(path: &Path, message: String) -> RunError {
+    RunError::Resume { path: path.to_path_buf(), message }
+}
+
+/// Everything of a resume up to the run: the scenario, the restored simulation and the
+/// folder, locked (a second process is refused), with its files truncated to the checkpoint.
+pub fn prepare_resume(
+    dir: &Path,
+    control: &RunControl,
+) -> Result<(Scenario, Simulation, RunFolder), RunError> {
+    if !dir.join(CHECKPOINT_FILE).exists() {
+        read_checkpoint(dir)?; // its error says there is none
+    }
+    let folder = RunFolder::open(dir).map_err(|m| resume_error(dir, m))?;
     let checkpoint = read_checkpoint(dir)?;
     let scenario_path = dir.join("scenario.toml");
-    let resume_error = |path: &Path, message: String| RunError::Resume { path: path.to_path_buf(), message };
-    let text = std::fs::read_to_string(&scenario_path)
+    let text = read_text(&scenario_path, TOML_CAP)
         .map_err(|e| resume_error(&scenario_path, format!("cannot read: {e}")))?;
     if text != checkpoint.scenario_toml {
         return Err(resume_error(
             &scenario_path,
-            "changed since the checkpoint was written: a resumed run must be the run that stopped (restore \
-             the file, or start a new run)"
-                .into(),
+            format!(
+                "changed since the checkpoint was written (its digest is {}, the checkpoint's run is {}): a \
+                 resumed run must be the run that stopped (restore the file, or start a new run)",
+                run_identity(&text),
+                checkpoint.run
+            ),
         ));
     }
-    // Check every file before changing any.
-    for f in &checkpoint.files {
+    check_files(dir, &checkpoint.files)?;
+    let scenario =
+        Scenario::load(&scenario_path, &[]).map_err(|e| resume_error(&scenario_path, e.to_string()))?;
+    let mut builder = scenario
+        .builder()
+        .map_err(|e| resume_error(&scenario_path, e.to_string()))?
+        .relaxed_before(checkpoint.state.relaxation());
+    if let Some(t) = control.threads {
+        builder = builder.threads(t);
+    }
+    let mut sim =
+        builder.build().map_err(|e| resume_error(&scenario_path, scenario.build_error(e).to_string()))?;
+    sim.restore(checkpoint.state).map_err(|m| resume_error(&dir.join(CHECKPOINT_FILE), m))?;
+    truncate_files(dir, &checkpoint.files)?;
+    Ok((scenario, sim, folder))
+}
+
+/// Every output file the checkpoint records, checked before any is changed: a regular file
+/// (no link), at least as long as recorded, and its recorded part unchanged.
+fn check_files(dir: &Path, files: &[FileLength]) -> Result<(), RunError> {
+    for f in files {
         let path = dir.join(&f.file);
+        refuse_link(&path).map_err(|e| resume_error(&path, e.to_string()))?;
         let len = std::fs::metadata(&path)
             .map_err(|e| {
                 resume_error(&path, format!("missing ({e}); the checkpoint records {} bytes", f.bytes))
@@ -61,33 +97,39 @@ pub fn prepare_resume(dir: &Path, control: &RunControl) -> Result<(Scenario, Sim
                 ),
             ));
         }
+        let now =
+            prefix_digest(&path, f.bytes).map_err(|e| resume_error(&path, format!("cannot read: {e}")))?;
+        if now != f.fnv1a64 {
+            return Err(resume_error(
+                &path,
+                format!(
+                    "its first {} bytes are not the ones the checkpoint recorded (digest {now}, recorded {}): \
+                     the file was edited, or belongs to another run; start a new run",
+                    f.bytes, f.fnv1a64
+                ),
+            ));
+        }
     }
-    let scenario =
-        Scenario::load(&scenario_path, &[]).map_err(|e| resume_error(&scenario_path, e.to_string()))?;
-    let mut builder = scenario
-        .builder()
-        .map_err(|e| resume_error(&scenario_path, e.to_string()))?
-        .relaxed_before(checkpoint.state.relaxation());
-    if let Some(t) = control.threads {
-        builder = builder.threads(t);
-    }
-    let mut sim =
-        builder.build().map_err(|e| resume_error(&scenario_path, scenario.build_error(e).to_string()))?;
-    sim.restore(checkpoint.state).map_err(|m| resume_error(&dir.join(CHECKPOINT_FILE), m))?;
-    for f in &checkpoint.files {
+    Ok(())
+}
+
+/// Cuts each output file back to its recorded length, and removes the temporary files a
+/// killed writer left.
+fn truncate_files(dir: &Path, files: &[FileLength]) -> Result<(), RunError> {
+    for f in files {
         let path = dir.join(&f.file);
         let file = std::fs::OpenOptions::new().write(true).open(&path);
         file.and_then(|file| file.set_len(f.bytes).and_then(|_| file.sync_all()))
             .map_err(|e| RunError::Write { file: path.clone(), message: format!("cannot truncate: {e}") })?;
     }
     // A file being written when the run was killed left its temporary file (named with the
-    // dead process's id: `atomic::temporary_path`); a run folder has one writer, so every
-    // temporary file in it is such a leftover.
+    // dead process's id: `atomic::temporary_path`); a run folder has one writer (its lock's
+    // holder, this process), so every temporary file in it is such a leftover.
     for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
         if name.starts_with('.') && name.ends_with(".tmp") && entry.file_type().is_ok_and(|t| t.is_file()) {
             let _ = std::fs::remove_file(entry.path());
         }
     }
-    Ok((scenario, sim))
+    Ok(())
 }

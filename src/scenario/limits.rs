@@ -33,6 +33,15 @@ pub const MAX_SOLVER_ITERATIONS: usize = 1000;
 /// 1e5-time-unit study at dt = 0.01 is 1e7), so that `dt = 1e-300` is refused, not run for ever.
 pub const MAX_STEPS: f64 = 1e12;
 
+/// Most steps of the gel-only relaxation (`gel.relax_max_steps`; default 200,000): 1e7 is
+/// fifty times the default, so `relax_max_steps = 9223372036854775807` is refused, not run
+/// for ever.
+pub const MAX_RELAX_STEPS: u64 = 10_000_000;
+
+/// Smallest `gel.relax_tolerance` (default 1e-6): forces are sums of terms of order the
+/// stiffness, whose rounding is about 1e-13 of them, so a smaller residual may never come.
+pub const MIN_RELAX_TOLERANCE: f64 = 1e-12;
+
 /// Most points of a sweep grid (`cheerios sweep --grid`).
 pub const MAX_SWEEP_POINTS: usize = 10_000;
 
@@ -144,6 +153,21 @@ pub fn format_bytes(b: f64) -> String {
 pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     let mut out = Vec::new();
     let mut fail = |field: &str, message: String| out.push(Problem { field: field.into(), message });
+    count_problems(s, &mut fail);
+    // The gel terms' own checks (their sizes among them: the cohesion cutoff).
+    for p in s.gel.terms.check(&term_context(s)) {
+        fail(&format!("gel.{}", p.key), p.message);
+    }
+    step_problems(s, &mut fail);
+    bead_problems(s, &mut fail);
+    if out.is_empty() {
+        out.extend(memory_problem(s));
+    }
+    out
+}
+
+/// Cylinders and solver iterations over their limits.
+fn count_problems(s: &Scenario, fail: &mut impl FnMut(&str, String)) {
     let c = &s.cylinders;
     if let Some(n) = c.count {
         if n > MAX_CYLINDERS && c.list.is_empty() {
@@ -159,17 +183,16 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
             format!("has {} entries, more than {MAX_CYLINDERS} (the limit of cylinders)", c.list.len()),
         );
     }
-    let g = &s.gel;
-    // The gel terms' own checks (their sizes among them: the cohesion cutoff).
-    for p in g.terms.check(&term_context(s)) {
-        fail(&format!("gel.{}", p.key), p.message);
-    }
     if s.run.solver_iterations > MAX_SOLVER_ITERATIONS {
         fail(
             "run.solver_iterations",
             format!("must be at most {MAX_SOLVER_ITERATIONS}, got {}", s.run.solver_iterations),
         );
     }
+}
+
+/// Steps of the run and of the gel's relaxation over their limits.
+fn step_problems(s: &Scenario, fail: &mut impl FnMut(&str, String)) {
     let (dt, duration) = (s.run.dt, s.run.duration);
     if dt.is_finite() && duration.is_finite() && dt > 0.0 && duration > 0.0 && duration / dt > MAX_STEPS {
         fail(
@@ -182,6 +205,31 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
             ),
         );
     }
+    let g = &s.gel;
+    if g.relax_max_steps > MAX_RELAX_STEPS {
+        fail(
+            "gel.relax_max_steps",
+            format!(
+                "must be at most {MAX_RELAX_STEPS:e} (the limit of relaxation steps), got {}",
+                g.relax_max_steps
+            ),
+        );
+    }
+    if g.relax_tolerance.is_finite() && g.relax_tolerance > 0.0 && g.relax_tolerance < MIN_RELAX_TOLERANCE {
+        fail(
+            "gel.relax_tolerance",
+            format!(
+                "must be at least {MIN_RELAX_TOLERANCE:e} (below it rounding keeps the residual force from \
+                 reaching it), got {}",
+                number(g.relax_tolerance)
+            ),
+        );
+    }
+}
+
+/// The gel's bead count over its limit, computed without building it.
+fn bead_problems(s: &Scenario, fail: &mut impl FnMut(&str, String)) {
+    let g = &s.gel;
     let sizes = [g.width, g.depth, g.bond_length, g.stiffness];
     if sizes.iter().all(|v| v.is_finite() && *v > 0.0) && g.width >= 4.0 * g.bond_length {
         let beads = bead_count(s);
@@ -192,37 +240,38 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
             fail(
                 field,
                 format!(
-                    "the gel (width {}, depth {}, spacing {a:.4}) would have {beads:.3e} beads, more \
-                     than {MAX_BEADS} (the limit of beads)",
+                    "the gel (width {}, depth {}, spacing {}) would have {beads:.3e} beads, more than \
+                     {MAX_BEADS} (the limit of beads)",
                     number(g.width),
-                    number(g.depth)
+                    number(g.depth),
+                    number(a)
                 ),
             );
         }
     }
-    if !out.is_empty() {
-        return out;
+}
+
+/// More memory needed than this machine has available, if so.
+fn memory_problem(s: &Scenario) -> Option<Problem> {
+    let available = available_memory()?;
+    let need = memory_estimate(s);
+    if need <= available as f64 {
+        return None;
     }
-    if let Some(available) = available_memory() {
-        let need = memory_estimate(s);
-        if need > available as f64 {
-            // Blame the term that needs more memory per bead than the gel itself, if one does.
-            let (terms, key) = s.gel.terms.memory_per_bead(&term_context(s));
-            let field = if terms > BYTES_PER_BEAD as f64 { format!("gel.{key}") } else { "gel.width".into() };
-            out.push(Problem {
-                field,
-                message: format!(
-                    "this scenario needs about {} of memory ({:.3e} beads, {} cylinders), more than the \
-                     {} this machine has available",
-                    format_bytes(need),
-                    bead_count(s),
-                    cylinder_count(s),
-                    format_bytes(available as f64)
-                ),
-            });
-        }
-    }
-    out
+    // Blame the term that needs more memory per bead than the gel itself, if one does.
+    let (terms, key) = s.gel.terms.memory_per_bead(&term_context(s));
+    let field = if terms > BYTES_PER_BEAD as f64 { format!("gel.{key}") } else { "gel.width".into() };
+    Some(Problem {
+        field,
+        message: format!(
+            "this scenario needs about {} of memory ({:.3e} beads, {} cylinders), more than the {} this \
+             machine has available",
+            format_bytes(need),
+            bead_count(s),
+            cylinder_count(s),
+            format_bytes(available as f64)
+        ),
+    })
 }
 
 /// Problems with `name`: it becomes the folder `runs/<name>/`, so it must be one plain path

@@ -74,12 +74,13 @@ impl Scenario {
     }
 }
 
-/// The scenario file's text, read with a cap of `limits::MAX_SCENARIO_BYTES` (so that
-/// `/dev/zero` is refused at once), as UTF-8 with the first bad byte located.
+/// The scenario file's text, read with a cap of `limits::MAX_SCENARIO_BYTES` through the one
+/// bounded reader (`io::read`: a FIFO or `/dev/zero` is refused at once), as UTF-8 with the
+/// first bad byte located.
 fn read_capped(path: &Path) -> Result<String, InputError> {
     use std::io::Read;
     let io = |e: std::io::Error| InputError::Io { path: path.to_path_buf(), message: e.to_string() };
-    let file = std::fs::File::open(path).map_err(io)?;
+    let file = crate::io::read::open_regular(path, limits::MAX_SCENARIO_BYTES).map_err(io)?;
     let mut bytes = Vec::new();
     file.take(limits::MAX_SCENARIO_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
     if bytes.len() as u64 > limits::MAX_SCENARIO_BYTES {

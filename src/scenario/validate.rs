@@ -34,7 +34,7 @@ impl Checker {
     }
     fn at_least(&mut self, field: &str, v: f64, min: f64, why: &str) {
         if self.finite(field, v) && v < min {
-            self.fail(field, format!("must be >= {min} ({why}), got {}", number(v)));
+            self.fail(field, format!("must be >= {} ({why}), got {}", number(min), number(v)));
         }
     }
 }
@@ -49,6 +49,17 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     if let Some(message) = super::limits::name_problem(&s.name) {
         c.fail("name", message);
     }
+    check_gel(s, &mut c);
+    check_cylinders(s, &mut c);
+    if !c.0.is_empty() {
+        return c.0; // geometry below needs sane numbers
+    }
+    check_geometry(s, &mut c);
+    check_run(s, &mut c);
+    c.0
+}
+
+fn check_gel(s: &Scenario, c: &mut Checker) {
     let g = &s.gel;
     c.positive("gel.stiffness", g.stiffness);
     c.positive("gel.bond_length", g.bond_length);
@@ -60,15 +71,17 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     c.positive("gel.relax_tolerance", g.relax_tolerance);
     if g.stiffness > 0.0 && g.bond_length > 0.0 && g.stiffness.is_finite() {
         if g.width.is_finite() && g.width < 4.0 * g.bond_length {
-            c.fail("gel.width", format!("must hold at least 4 bond lengths, got {}", g.width));
+            c.fail("gel.width", format!("must hold at least 4 bond lengths, got {}", number(g.width)));
         }
         if g.depth.is_finite() && g.depth < 2.0 * g.bond_length {
-            c.fail("gel.depth", format!("must hold at least 3 rows of beads, got {}", g.depth));
+            c.fail("gel.depth", format!("must hold at least 3 rows of beads, got {}", number(g.depth)));
         }
     }
     c.positive("gel.width", g.width);
     c.positive("gel.depth", g.depth);
+}
 
+fn check_cylinders(s: &Scenario, c: &mut Checker) {
     let cy = &s.cylinders;
     c.positive("cylinders.radius", cy.radius);
     c.non_negative("cylinders.density", cy.density);
@@ -89,27 +102,20 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     for (i, e) in cy.list.iter().enumerate() {
         let f = |name: &str| format!("cylinders.list[{i}].{name}");
         c.finite(&f("x"), e.x);
-        if let Some(v) = e.radius {
-            c.positive(&f("radius"), v);
-        }
-        if let Some(v) = e.height {
-            c.positive(&f("height"), v);
-        }
-        if let Some(v) = e.density {
-            c.non_negative(&f("density"), v);
-        }
-        if let Some(v) = e.weight {
-            c.non_negative(&f("weight"), v);
-        }
-        if let Some(v) = e.mass {
-            c.positive(&f("mass"), v);
+        let optional = [("radius", e.radius, true), ("height", e.height, true), ("mass", e.mass, true)];
+        for (name, v, strict) in
+            optional.into_iter().chain([("density", e.density, false), ("weight", e.weight, false)])
+        {
+            match v {
+                Some(v) if strict => c.positive(&f(name), v),
+                Some(v) => c.non_negative(&f(name), v),
+                None => {}
+            }
         }
     }
-    if !c.0.is_empty() {
-        return c.0; // geometry below needs sane numbers
-    }
-    check_geometry(s, &mut c);
+}
 
+fn check_run(s: &Scenario, c: &mut Checker) {
     let r = &s.run;
     c.positive("run.dt", r.dt);
     c.positive("run.duration", r.duration);
@@ -117,14 +123,28 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
         c.non_negative("run.cluster_gap", v);
     }
     c.positive("run.rest_speed", r.rest_speed);
-    check_friction(s, &mut c);
+    check_friction(s, c);
     if r.dt > 0.0 {
         c.at_least("output.interval", s.output.interval, r.dt, "at least one step");
+        // An interval past the step limit is no interval (1e300 would write t = 0 and the end
+        // only, silently); one longer than the run is allowed (rows at t = 0 and the end:
+        // short test runs of long-interval scenarios rely on it).
+        let max_interval = super::limits::MAX_STEPS * r.dt;
+        if s.output.interval.is_finite() && s.output.interval > max_interval {
+            c.fail(
+                "output.interval",
+                format!(
+                    "must be at most {} (run.dt times the limit of steps, {:e}), got {}",
+                    number(max_interval),
+                    super::limits::MAX_STEPS,
+                    number(s.output.interval)
+                ),
+            );
+        }
         for (key, message) in s.output.problems(r.dt) {
             c.fail(&format!("output.{key}"), message);
         }
     }
-    c.0
 }
 
 fn check_geometry(s: &Scenario, c: &mut Checker) {

@@ -84,8 +84,10 @@ fn tidy(v: f64) -> String {
 }
 
 /// Checks a grid as a whole: at least one axis, no key twice (the second axis would be run
-/// but every row labelled with the first), at most `MAX_SWEEP_POINTS` points. Returns the
-/// number of points.
+/// but every row labelled with the first), no value twice on an axis (after the rounding of
+/// a range to its printed digits, or as numbers: `6,6.0`; identical points would be run and
+/// counted as separate results), at most `MAX_SWEEP_POINTS` points. Returns the number of
+/// points.
 pub fn check_axes(axes: &[Axis]) -> Result<usize, String> {
     if axes.is_empty() {
         return Err("a sweep needs at least one --grid axis".into());
@@ -96,6 +98,24 @@ pub fn check_axes(axes: &[Axis]) -> Result<usize, String> {
                 "--grid {} is given twice; give one --grid per key, with all its values",
                 a.key
             ));
+        }
+    }
+    for a in axes {
+        let numbers = a.numbers();
+        for i in 0..a.values.len() {
+            let same = |j: usize| match &numbers {
+                Some(n) => n[i] == n[j],
+                None => a.values[i] == a.values[j],
+            };
+            if let Some(j) = (0..i).find(|&j| same(j)) {
+                return Err(format!(
+                    "--grid {}: the value {} is given twice (values {} and {}, as printed); give each value once",
+                    a.key,
+                    a.values[i],
+                    j + 1,
+                    i + 1
+                ));
+            }
         }
     }
     let total = axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.values.len())).unwrap_or(usize::MAX);

@@ -16,9 +16,11 @@
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-use super::{check_axes, combination_at, folder_name, Axis, Point, SweepError};
+use super::grid::{check_axes, combination_at, Axis};
+use super::types::{folder_name, Point, SweepError};
 use crate::error::InputError;
 use crate::io::atomic::write_bytes_atomically as write_atomic;
+use crate::io::read::{read_text, JSON_CAP, MANIFEST_CAP, TOML_CAP};
 use crate::util::Fnv64;
 use crate::Scenario;
 
@@ -93,7 +95,7 @@ fn bad(path: &Path, message: String) -> InputError {
 /// Builds the points of `text` (the file's, then `set`, then each point's values): every
 /// point is validated, so a bad value is refused before anything is written or runs.
 pub fn plan(file: &Path, set: &[String], axes: &[Axis], out: &Path) -> Result<Planned, InputError> {
-    let source = std::fs::read_to_string(file).map_err(|e| bad(file, e.to_string()))?;
+    let source = read_text(file, TOML_CAP).map_err(|e| bad(file, e.to_string()))?;
     let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned());
     let total = check_axes(axes).map_err(InputError::Usage)?;
     let mut plan = Plan {
@@ -114,17 +116,28 @@ pub fn plan(file: &Path, set: &[String], axes: &[Axis], out: &Path) -> Result<Pl
 }
 
 fn settings_digest(axes: &[Axis], points: &[Point]) -> String {
+    let mut h = digest_start(axes);
+    for p in points {
+        digest_point(&mut h, &p.folder(), &p.scenario.resolved().to_toml());
+    }
+    h.hex()
+}
+
+/// The plan digest's start: the format and the axes.
+fn digest_start(axes: &[Axis]) -> Fnv64 {
     let mut h = Fnv64::default();
     h.update(format!("cheerios sweep plan {PLAN_FORMAT}\n").as_bytes());
     for a in axes {
         h.update(format!("{}={}\n", a.key, a.values.join("\u{1f}")).as_bytes());
     }
-    for p in points {
-        h.update(p.folder().as_bytes());
-        h.update(b"\n");
-        h.update(p.scenario.resolved().to_toml().as_bytes());
-    }
-    h.hex()
+    h
+}
+
+/// One point in the plan digest: its folder and its planned (resolved) scenario.
+fn digest_point(h: &mut Fnv64, folder: &str, resolved: &str) {
+    h.update(folder.as_bytes());
+    h.update(b"\n");
+    h.update(resolved.as_bytes());
 }
 
 impl Plan {
@@ -145,7 +158,7 @@ impl Plan {
     /// Reads `DIR/plan.json`.
     pub fn read(dir: &Path) -> Result<Plan, InputError> {
         let path = dir.join("plan.json");
-        let text = std::fs::read_to_string(&path).map_err(|e| {
+        let text = read_text(&path, JSON_CAP).map_err(|e| {
             bad(&path, format!("{e}; is {} a sweep folder planned with --plan?", dir.display()))
         })?;
         let plan: Plan =
@@ -171,11 +184,10 @@ impl Plan {
             )));
         }
         let source_path = dir.join("plan").join("source.toml");
-        let source = std::fs::read_to_string(&source_path).map_err(|e| bad(&source_path, e.to_string()))?;
+        let source = read_text(&source_path, TOML_CAP).map_err(|e| bad(&source_path, e.to_string()))?;
         let p = self.build_point(&source, dir, k)?;
         let planned_path = dir.join("plan").join(format!("{}.toml", p.folder()));
-        let planned =
-            std::fs::read_to_string(&planned_path).map_err(|e| bad(&planned_path, e.to_string()))?;
+        let planned = read_text(&planned_path, TOML_CAP).map_err(|e| bad(&planned_path, e.to_string()))?;
         if planned != p.scenario.resolved().to_toml() {
             return Err(bad(
                 &planned_path,
@@ -199,7 +211,7 @@ impl Plan {
 /// Reads `DIR/manifest.tsv`.
 pub fn read_manifest(dir: &Path, plan: &Plan) -> Result<Vec<Entry>, InputError> {
     let path = dir.join("manifest.tsv");
-    let text = std::fs::read_to_string(&path).map_err(|e| bad(&path, e.to_string()))?;
+    let text = read_text(&path, MANIFEST_CAP).map_err(|e| bad(&path, e.to_string()))?;
     let entries: Vec<Entry> = text
         .lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("point\t"))
@@ -220,7 +232,63 @@ pub fn read_manifest(dir: &Path, plan: &Plan) -> Result<Vec<Entry>, InputError> 
     if entries.len() != plan.points || entries.iter().enumerate().any(|(i, e)| e.index != i) {
         return Err(bad(&path, format!("expected points 0 to {} in order, one a line", plan.points - 1)));
     }
+    check_manifest(dir, plan, &entries)?;
     Ok(entries)
+}
+
+/// The manifest against the plan: each line's values and folder are the plan's (so a folder
+/// is one name inside the sweep folder, never `../elsewhere`), each scenario digest is its
+/// planned scenario's, and the plan's digest is that of its axes and planned scenarios (an
+/// edited value, folder, digest or planned scenario is refused, naming the file and point).
+/// Reads the planned scenarios as text: nothing is parsed.
+fn check_manifest(dir: &Path, plan: &Plan, entries: &[Entry]) -> Result<(), InputError> {
+    let manifest = dir.join("manifest.tsv");
+    let mut h = digest_start(&plan.axes);
+    for e in entries {
+        let values: Vec<String> = combination_at(&plan.axes, e.index)
+            .iter()
+            .zip(&plan.axes)
+            .map(|(&i, a)| a.values[i].clone())
+            .collect();
+        let folder = folder_name(e.index, &plan.axes, &values);
+        if e.values != values || e.folder != folder {
+            return Err(bad(
+                &manifest,
+                format!(
+                    "point {}: the line says folder `{}` with values {:?}, the plan {folder} with {values:?}: \
+                     the manifest was edited; plan again with --force",
+                    e.index, e.folder, e.values
+                ),
+            ));
+        }
+        let planned_path = dir.join("plan").join(format!("{folder}.toml"));
+        let planned = read_text(&planned_path, TOML_CAP).map_err(|e| bad(&planned_path, e.to_string()))?;
+        if Fnv64::of(planned.as_bytes()) != e.scenario_digest {
+            return Err(bad(
+                &manifest,
+                format!(
+                    "point {}: scenario digest {} is not that of its planned scenario {} ({}): edited",
+                    e.index,
+                    e.scenario_digest,
+                    planned_path.display(),
+                    Fnv64::of(planned.as_bytes())
+                ),
+            ));
+        }
+        digest_point(&mut h, &folder, &planned);
+    }
+    if h.hex() != plan.digest {
+        return Err(bad(
+            &dir.join("plan.json"),
+            format!(
+                "field digest: {} is not the digest of the plan's axes and planned scenarios ({}): edited; plan \
+                 again with --force",
+                plan.digest,
+                h.hex()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn manifest_text(plan: &Plan, points: &[Point]) -> String {

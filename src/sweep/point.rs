@@ -12,7 +12,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use super::lock::{self, Acquired, Holder};
-use super::{planned_steps, Monitor, Point};
+use super::types::{planned_steps, read_row_at, Monitor, Point};
 use crate::io::atomic::write_bytes_atomically as write_atomic;
 use crate::io::checkpoint::{has_checkpoint, CHECKPOINT_FILE};
 use crate::io::RunFolder;
@@ -79,7 +79,7 @@ fn work_root(p: &Point) -> PathBuf {
 }
 
 fn digest_file(path: &Path) -> std::io::Result<(u64, String)> {
-    let mut f = std::fs::File::open(path)?;
+    let mut f = crate::io::read::open_regular(path, crate::io::read::OUTPUT_CAP)?;
     let mut h = Fnv64::default();
     let mut buf = vec![0u8; 1 << 16];
     let mut bytes = 0u64;
@@ -98,7 +98,7 @@ pub fn state_of(dir: &Path, scenario_digest: &str) -> State {
     if !dir.exists() {
         return State::Missing;
     }
-    let record: Record = match std::fs::read_to_string(dir.join(RECORD)) {
+    let record: Record = match crate::io::read::read_text(&dir.join(RECORD), crate::io::read::JSON_CAP) {
         Ok(text) => match serde_json::from_str(&text) {
             Ok(r) => r,
             Err(e) => return State::Damaged(format!("{RECORD} is unreadable ({e})")),
@@ -123,7 +123,7 @@ pub fn state_of(dir: &Path, scenario_digest: &str) -> State {
     if record.status == "finished" {
         State::Finished
     } else {
-        let error = super::read_row_at(0, &[], dir).and_then(|r| r.error).unwrap_or_default();
+        let error = read_row_at(0, &[], dir).and_then(|r| r.error).unwrap_or_default();
         State::Failed(error)
     }
 }
@@ -265,7 +265,7 @@ fn run_into(p: &Point, work: &Path, monitor: &dyn Monitor) {
 
 /// Records and fsyncs the result in `work`, then renames it into place (module docs).
 fn finish(p: &Point, work: &Path, root: &Path) -> std::io::Result<State> {
-    let status = super::read_row_at(p.index, &p.values, work).map(|r| r.status).unwrap_or_default();
+    let status = read_row_at(p.index, &p.values, work).map(|r| r.status).unwrap_or_default();
     if status.is_empty() {
         // Not even a failed summary (the folder could not be written): nothing to place.
         let _ = std::fs::remove_dir_all(work);

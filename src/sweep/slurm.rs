@@ -72,30 +72,9 @@ pub fn write_scripts(
     std::fs::create_dir_all(&logs).map_err(|e| io(&logs, e))?;
     let name =
         format!("cheerios-{}", plan.name.replace(|c: char| !c.is_ascii_alphanumeric() && c != '-', "_"));
-    let has = |k: &str| options.iter().any(|(key, _)| key == k);
-    let lines = |defaults: &[(&str, String)]| {
-        let mut t = String::new();
-        for (k, v) in defaults {
-            if !has(k) {
-                t.push_str(&format!("#SBATCH --{k}={v}\n"));
-            }
-        }
-        for (k, v) in options {
-            match v {
-                Some(v) => t.push_str(&format!("#SBATCH --{k}={v}\n")),
-                None => t.push_str(&format!("#SBATCH --{k}\n")),
-            }
-        }
-        t
-    };
+    let lines = |defaults: &[(&str, String)]| sbatch_lines(options, defaults);
     let throttle = throttle.map(|m| format!("%{m}")).unwrap_or_default();
-    let header = |what: &str| {
-        format!(
-            "#!/bin/bash\n# Written by cheerios {} for the sweep in {}: {what} (docs/cluster.md).\n",
-            crate::VERSION,
-            dir.display()
-        )
-    };
+    let header = |what: &str| header(&dir, what);
     let array = header(&format!(
         "task K runs point K of {}; a finished point exits at once, so the array can be resubmitted whole",
         plan.points
@@ -128,6 +107,33 @@ pub fn write_scripts(
         crate::io::atomic::write_bytes_atomically(path, text.as_bytes()).map_err(|e| io(path, e))?;
     }
     Ok(scripts)
+}
+
+/// The `#SBATCH` lines: each default whose key the user's `options` do not set, then the options.
+fn sbatch_lines(options: &[(String, Option<String>)], defaults: &[(&str, String)]) -> String {
+    let has = |k: &str| options.iter().any(|(key, _)| key == k);
+    let mut t = String::new();
+    for (k, v) in defaults {
+        if !has(k) {
+            t.push_str(&format!("#SBATCH --{k}={v}\n"));
+        }
+    }
+    for (k, v) in options {
+        match v {
+            Some(v) => t.push_str(&format!("#SBATCH --{k}={v}\n")),
+            None => t.push_str(&format!("#SBATCH --{k}\n")),
+        }
+    }
+    t
+}
+
+/// A script's first lines: the shell and what wrote it, for what.
+fn header(dir: &Path, what: &str) -> String {
+    format!(
+        "#!/bin/bash\n# Written by cheerios {} for the sweep in {}: {what} (docs/cluster.md).\n",
+        crate::VERSION,
+        dir.display()
+    )
 }
 
 /// Submits the array job, then the collect job after it; returns their job ids.

@@ -26,6 +26,12 @@ impl GelTermSettings for Gravity {
                 key: "gravity".into(),
                 message: format!("must be a finite number, got {}", number(self.gravity)),
             });
+        } else if self.gravity < 0.0 {
+            // Negative gravity pulls the gel up off its base: no physical state to relax to.
+            out.push(KeyProblem {
+                key: "gravity".into(),
+                message: format!("must be >= 0 (it pulls the beads down), got {}", number(self.gravity)),
+            });
         }
     }
 

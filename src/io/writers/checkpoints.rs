@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{WriterContext, WriterParams};
 use crate::error::RunError;
-use crate::io::checkpoint::{write_checkpoint, StopFlag};
+use crate::io::checkpoint::{write_checkpoint, PrefixDigests, StopFlag};
 use crate::pipeline::{Observation, Observer, State};
 use crate::plugin::PluginParams;
 
@@ -27,6 +27,9 @@ pub struct Checkpoints {
     /// Wall-clock seconds between checkpoints; 0 turns them off (a signal still writes one).
     pub checkpoint_wall_seconds: f64,
 }
+
+/// Most wall-clock seconds between checkpoints (a year: a longer interval is no interval).
+pub const MAX_WALL_SECONDS: f64 = 3.2e7;
 
 impl Default for Checkpoints {
     fn default() -> Self {
@@ -50,23 +53,33 @@ impl WriterParams for Checkpoints {
             }
         }
         let w = self.checkpoint_wall_seconds;
-        if !(w.is_finite() && w >= 0.0) {
-            out.push(("checkpoint_wall_seconds", format!("must be a number of seconds >= 0 (0: off), got {w}")));
+        if !(w.is_finite() && (0.0..=MAX_WALL_SECONDS).contains(&w)) {
+            out.push((
+                "checkpoint_wall_seconds",
+                format!(
+                    "must be a number of seconds from 0 (off) to {MAX_WALL_SECONDS:e} (a year), got {}",
+                    crate::util::number(w)
+                ),
+            ));
         }
     }
 
     fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
         let scenario_path = ctx.dir.join("scenario.toml");
-        let scenario_toml = std::fs::read_to_string(&scenario_path)
+        let scenario_toml = crate::io::read::read_text(&scenario_path, crate::io::read::TOML_CAP)
             .map_err(|e| RunError::Write { file: scenario_path, message: e.to_string() })?;
         Ok(Box::new(Checkpointer {
             dir: ctx.dir.to_path_buf(),
             interval: self.checkpoint_interval,
-            wall: (self.checkpoint_wall_seconds > 0.0).then(|| Duration::from_secs_f64(self.checkpoint_wall_seconds)),
+            // Checked to a year (`check`); `try_` so that an unchecked value cannot panic.
+            wall: (self.checkpoint_wall_seconds > 0.0)
+                .then(|| Duration::try_from_secs_f64(self.checkpoint_wall_seconds).ok())
+                .flatten(),
             last: Instant::now(),
             stop: ctx.stop.clone(),
             outputs: ctx.outputs.to_vec(),
             scenario_toml,
+            digests: PrefixDigests::default(),
         }))
     }
 }
@@ -80,6 +93,7 @@ pub struct Checkpointer {
     stop: Option<StopFlag>,
     outputs: Vec<&'static str>,
     scenario_toml: String,
+    digests: PrefixDigests,
 }
 
 impl Observer for Checkpointer {
@@ -94,7 +108,7 @@ impl Observer for Checkpointer {
             || self.interval.is_some_and(|i| state.step() % every(i) == 0)
             || self.wall.is_some_and(|w| self.last.elapsed() >= w);
         if due {
-            write_checkpoint(&self.dir, state, &self.scenario_toml, &self.outputs)?;
+            write_checkpoint(&self.dir, state, &self.scenario_toml, &self.outputs, &mut self.digests)?;
             self.last = Instant::now();
         }
         match signal {

@@ -11,8 +11,13 @@ use crate::pipeline::Observer;
 use crate::plugin::PluginParams;
 
 /// Creates a new file, refusing to replace one (run folders are never silently overwritten);
-/// or, resuming (`append`), opens the existing one to write on at its end. Errors name the file.
+/// or, resuming (`append`), opens the existing one to write on at its end. Neither follows a
+/// symbolic link (`create_new` is O_EXCL, which refuses one; an existing file is looked at
+/// first), so no write leaves the folder through one. Errors name the file.
 pub(crate) fn create(path: &Path, append: bool) -> Result<BufWriter<File>, RunError> {
+    if append {
+        refuse_link(path)?;
+    }
     let file = if append {
         std::fs::OpenOptions::new().append(true).open(path)
     } else {
@@ -20,6 +25,24 @@ pub(crate) fn create(path: &Path, append: bool) -> Result<BufWriter<File>, RunEr
     };
     let file = file.map_err(|e| RunError::Write { file: path.to_path_buf(), message: e.to_string() })?;
     Ok(BufWriter::new(file))
+}
+
+/// `Err` when `path` is a symbolic link (or anything but a regular file): a run folder's
+/// output files are its own, and writing through a link would write outside it.
+pub(crate) fn refuse_link(path: &Path) -> Result<(), RunError> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if !m.is_file() => Err(RunError::Write {
+            file: path.to_path_buf(),
+            message: if m.file_type().is_symlink() {
+                "is a symbolic link: output files are written only as regular files inside the run folder \
+                 (remove the link)"
+                    .into()
+            } else {
+                "is not a regular file (remove it)".into()
+            },
+        }),
+        _ => Ok(()),
+    }
 }
 
 /// A write error of the file at `path`, named (`RunError::Write`).

@@ -1,0 +1,225 @@
+//! Integrity (issue 17): no damaged checkpoint, foreign file, second process, link, special
+//! file or out-of-range number changes a result silently or hangs. Each test runs a tiny gel
+//! (single.toml, 30 x 8, a few hundred steps): seconds.
+
+mod common;
+
+use cheerios::io::checkpoint::read_checkpoint;
+use cheerios::io::{RunFolder, StopFlag, CHECKPOINT_FILE};
+use cheerios::ops::{execute, prepare_resume, RunControl};
+use cheerios::pipeline::State;
+use cheerios::sweep::collect::collect;
+use cheerios::sweep::plan::plan;
+use cheerios::sweep::{check_axes, Axis};
+use cheerios::{Observation, Observer, RunError, Scenario};
+use common::{bundled, scenario_path};
+use std::path::Path;
+
+const TINY: [&str; 4] = ["gel.width=30", "gel.depth=8", "run.duration=3", "output.interval=0.5"];
+
+/// Raises the stop flag at a step (the checkpointer then writes a checkpoint and stops).
+struct StopAt(u64, StopFlag);
+
+impl Observer for StopAt {
+    fn observe(&mut self, _: &Observation) -> Result<(), RunError> {
+        Ok(())
+    }
+    fn after_step(&mut self, state: &State) -> Result<(), RunError> {
+        if state.step() == self.0 {
+            self.1.request(15);
+        }
+        Ok(())
+    }
+}
+
+/// A run of the tiny single-cylinder gel (gap override `extra`), stopped at step 120 with a
+/// checkpoint, in `dir`.
+fn stopped_run(dir: &Path, extra: &[&str]) -> Scenario {
+    let sets: Vec<&str> = TINY.iter().copied().chain(extra.iter().copied()).collect();
+    let s = bundled("single.toml", &sets);
+    let folder = RunFolder::create(dir, false).unwrap();
+    let flag = StopFlag::new();
+    let control = RunControl { stop: Some(flag.clone()), threads: Some(1) };
+    let mut stop = StopAt(120, flag);
+    let r = execute(&folder, &s, &mut s.simulation().unwrap(), &control, &mut [&mut stop], &mut |_| {});
+    assert!(matches!(r, Err(RunError::Interrupted { .. })), "the run stops on the flag");
+    assert!(dir.join(CHECKPOINT_FILE).is_file());
+    s
+}
+
+/// The error of `r`, which must be one.
+fn refused<T, E: ToString>(r: Result<T, E>, what: &str) -> String {
+    match r {
+        Ok(_) => panic!("{what} accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn resume_error(dir: &Path) -> String {
+    match prepare_resume(dir, &RunControl::default()) {
+        Ok(_) => panic!("{}: resumed", dir.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// Every one of 14 single-bit flips spread over checkpoint.bin is refused (before: 11 of 14
+/// resumed with exit 0); the untouched checkpoint still resumes (no false alarm).
+#[test]
+fn flipped_bits_of_a_checkpoint_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let path = dir.join(CHECKPOINT_FILE);
+    let good = std::fs::read(&path).unwrap();
+    for k in 0..14 {
+        let mut bad = good.clone();
+        let at = (k * (good.len() - 1)) / 13;
+        bad[at] ^= 1 << (k % 8);
+        std::fs::write(&path, &bad).unwrap();
+        let e = resume_error(&dir);
+        assert!(e.contains("checkpoint.bin"), "byte {at}: {e}");
+    }
+    std::fs::write(&path, &good).unwrap();
+    assert!(read_checkpoint(&dir).is_ok());
+    prepare_resume(&dir, &RunControl::default()).expect("the untouched checkpoint resumes");
+}
+
+/// A digit edited inside the checkpointed part of cylinders.csv, and another run's checkpoint
+/// and scenario.toml copied in (gap 8 into a gap-6 folder), are refused naming the file.
+#[test]
+fn edited_files_and_foreign_checkpoints_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    stopped_run(&a, &["cylinders.radius=3"]);
+    stopped_run(&b, &["cylinders.radius=2.5"]);
+    let csv = a.join("cylinders.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let line2 = text.find('\n').unwrap() + 1;
+    let digit = line2 + text[line2..].find(|c: char| c.is_ascii_digit() && c != '0').unwrap();
+    let mut edited = text.clone().into_bytes();
+    edited[digit] = if edited[digit] == b'9' { b'8' } else { edited[digit] + 1 };
+    std::fs::write(&csv, &edited).unwrap();
+    let e = resume_error(&a);
+    assert!(e.contains("cylinders.csv") && e.contains("not the ones the checkpoint recorded"), "{e}");
+    std::fs::write(&csv, &text).unwrap();
+    for f in [CHECKPOINT_FILE, "scenario.toml"] {
+        std::fs::copy(b.join(f), a.join(f)).unwrap();
+    }
+    let e = resume_error(&a);
+    assert!(e.contains(".csv"), "{e}");
+}
+
+/// A folder being written (its RunFolder alive) refuses a second writer: `run --force`
+/// (`create`) and `resume` (`prepare_resume`) both name the folder; once it is released,
+/// resume works.
+#[test]
+fn a_folder_in_use_is_refused_to_a_second_writer() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let held = RunFolder::open(&dir).unwrap();
+    let e = RunFolder::create(&dir, true).err().expect("--force into a folder in use");
+    assert!(e.contains("in use") && e.contains(&dir.display().to_string()), "{e}");
+    let e = resume_error(&dir);
+    assert!(e.contains("in use"), "{e}");
+    assert!(dir.join(CHECKPOINT_FILE).is_file(), "the refused --force removed nothing");
+    drop(held);
+    prepare_resume(&dir, &RunControl::default()).expect("resumes once released");
+}
+
+/// An output file replaced by a symbolic link is refused, and the link's target is untouched.
+#[test]
+fn output_files_are_not_written_through_links() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let outside = tmp.path().join("outside.csv");
+    std::fs::copy(dir.join("surface.csv"), &outside).unwrap();
+    let before = std::fs::read(&outside).unwrap();
+    std::fs::remove_file(dir.join("surface.csv")).unwrap();
+    std::os::unix::fs::symlink(&outside, dir.join("surface.csv")).unwrap();
+    let e = resume_error(&dir);
+    assert!(e.contains("surface.csv") && e.contains("symbolic link"), "{e}");
+    assert_eq!(std::fs::read(&outside).unwrap(), before);
+}
+
+/// FIFOs and devices are refused at once, naming the file (before: blocked for ever).
+#[test]
+fn special_files_are_refused_without_reading() {
+    let tmp = tempfile::tempdir().unwrap();
+    let fifo = tmp.path().join("pipe.toml");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let e = refused(Scenario::load(&fifo, &[]), "a FIFO scenario");
+    assert!(e.contains("pipe.toml") && e.contains("not a regular file"), "{e}");
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    std::fs::remove_file(dir.join(CHECKPOINT_FILE)).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", dir.join(CHECKPOINT_FILE)).unwrap();
+    let e = resume_error(&dir);
+    assert!(e.contains("checkpoint.bin") && e.contains("not a regular file"), "{e}");
+    std::fs::remove_file(dir.join("summary.json")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", dir.join("summary.json")).unwrap();
+    let e = RunFolder::read_summary(&dir).unwrap_err();
+    assert!(e.contains("summary.json"), "{e}");
+}
+
+/// The numbers of issue 17 that panicked, hung or misbehaved are refused, naming the field.
+#[test]
+fn out_of_range_numbers_are_refused_naming_the_field() {
+    let cases = [
+        ("output.checkpoint_wall_seconds=1e20", "output.checkpoint_wall_seconds"),
+        ("gel.gravity=-1e6", "gel.gravity"),
+        ("output.interval=1e300", "output.interval"),
+        ("gel.relax_tolerance=1e-300", "gel.relax_tolerance"),
+        ("gel.relax_max_steps=9223372036854775807", "gel.relax_max_steps"),
+    ];
+    for (set, field) in cases {
+        let e = Scenario::load(&scenario_path("single.toml"), &[set.to_string()]).err();
+        let e = e.unwrap_or_else(|| panic!("{set} accepted")).to_string();
+        assert!(e.contains(field), "{set}: {e}");
+    }
+    let (code, _, err) = common::cheerios(&["render", "nowhere", "--gif", "m.gif", "--max-frames", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--max-frames"), "{err}");
+}
+
+/// Sweeps: identical grid values are refused at plan time; an edited manifest value, a
+/// manifest folder outside the sweep folder, and an edited plan digest are refused at collect.
+#[test]
+fn sweep_plans_refuse_duplicates_and_edits() {
+    let axis = Axis::parse("cylinders.gap=10:10.000000000001:0.0000000000001").unwrap();
+    assert!(check_axes(&[axis]).unwrap_err().contains("twice"));
+    assert!(check_axes(&[Axis::parse("cylinders.gap=6,6.0").unwrap()]).is_err());
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("sweep");
+    let set: Vec<String> = TINY.iter().map(|s| s.to_string()).collect();
+    let axes = [Axis::parse("cylinders.radius=2,3").unwrap()];
+    let planned = plan(&scenario_path("single.toml"), &set, &axes, &dir).unwrap();
+    planned.write(&dir, false).unwrap();
+    collect(&dir).expect("the untouched plan collects");
+    let manifest = dir.join("manifest.tsv");
+    let good = std::fs::read_to_string(&manifest).unwrap();
+    let last = good.trim_end().rsplit('\n').next().unwrap().to_string();
+    let fields: Vec<&str> = last.split('\t').collect();
+    let with = |i: usize, v: &str| {
+        let mut f = fields.clone();
+        f[i] = v;
+        f.join("\t")
+    };
+    let outside = format!("../elsewhere/{}", fields[1]);
+    for edited_line in [with(fields.len() - 1, "7"), with(1, &outside)] {
+        assert_ne!(edited_line, last);
+        std::fs::write(&manifest, good.replace(&last, &edited_line)).unwrap();
+        let e = refused(collect(&dir), "an edited manifest");
+        assert!(e.contains("manifest.tsv"), "{e}");
+    }
+    std::fs::write(&manifest, &good).unwrap();
+    let plan_json = dir.join("plan.json");
+    let text = std::fs::read_to_string(&plan_json).unwrap();
+    let digest = planned.plan.digest.clone();
+    let other =
+        if digest.starts_with('0') { digest.replacen('0', "1", 1) } else { format!("0{}", &digest[1..]) };
+    std::fs::write(&plan_json, text.replace(&digest, &other)).unwrap();
+    let e = refused(collect(&dir), "an edited plan digest");
+    assert!(e.contains("plan.json") && e.contains("digest"), "{e}");
+}
