@@ -223,3 +223,58 @@ fn sweep_plans_refuse_duplicates_and_edits() {
     let e = refused(collect(&dir), "an edited plan digest");
     assert!(e.contains("plan.json") && e.contains("digest"), "{e}");
 }
+
+/// SIGTERM to `sweep --point` stops it with a checkpoint and an `interrupted` summary in its
+/// work folder and exit 143 (before: killed, no message, no checkpoint); running the point
+/// again resumes it to the end (all the planned steps, exit 0).
+#[test]
+fn a_terminated_sweep_point_resumes_from_its_checkpoint() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("sweep");
+    let mut set: Vec<String> = TINY[..2].iter().map(|s| s.to_string()).collect();
+    // Long enough (a few seconds) that the signal comes mid-run.
+    set.extend(["run.duration=3000".to_string(), "output.interval=50".to_string()]);
+    let axes = [Axis::parse("cylinders.radius=3").unwrap()];
+    plan(&scenario_path("single.toml"), &set, &axes, &dir).unwrap().write(&dir, false).unwrap();
+    let dir_s = dir.to_str().unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_cheerios"))
+        .args(["sweep", "--point", "0", dir_s])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let partial = dir.join(".work").join("partial");
+    let started = Instant::now();
+    // Wait for the run's first output rows (its work folder holds cylinders.csv), then stop it.
+    let work = loop {
+        let found = std::fs::read_dir(&partial)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .map(|e| e.path())
+            .find(|p| p.join("cylinders.csv").is_file());
+        if let Some(w) = found {
+            break w;
+        }
+        assert!(started.elapsed() < Duration::from_secs(60), "the point never started");
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    std::thread::sleep(Duration::from_millis(200));
+    let pid = child.id().to_string();
+    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(143), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    assert!(work.join(CHECKPOINT_FILE).is_file(), "a checkpoint is kept");
+    let summary = std::fs::read_to_string(work.join("summary.json")).unwrap();
+    assert!(summary.contains("\"interrupted\""), "{summary}");
+    let (code, stdout, err) = common::cheerios(&["sweep", "--point", "0", dir_s]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("finished in"), "{stdout}");
+    let c = collect(&dir).unwrap();
+    assert_eq!(c.rows.len(), 1);
+    assert_eq!(c.rows[0].status, "finished");
+}

@@ -31,7 +31,7 @@ fn sweeps_are_deterministic_and_resume() {
     std::fs::write(&file, SCENARIO).unwrap();
     let (one, two) = (dir.path().join("one"), dir.path().join("two"));
     let (rows, tally) = sweep_into(&file, &one, 1, &[]);
-    assert_eq!(tally, Tally { ran: 4, skipped: 0, failed: 0, busy: 0 });
+    assert_eq!(tally, Tally { ran: 4, ..Tally::default() });
     sweep_into(&file, &two, 2, &[]);
     // Same table and same trajectories, bit for bit, with one job or two.
     assert_eq!(read(&one.join("sweep.csv")), read(&two.join("sweep.csv")));
@@ -62,7 +62,7 @@ fn sweeps_are_deterministic_and_resume() {
     // comes out the same.
     std::fs::remove_file(one.join(&rows[2].folder).join("summary.json")).unwrap();
     let (again, tally) = sweep_into(&file, &one, 2, &[]);
-    assert_eq!(tally, Tally { ran: 1, skipped: 3, failed: 0, busy: 0 });
+    assert_eq!(tally, Tally { ran: 1, skipped: 3, ..Tally::default() });
     assert_eq!(again, rows);
     assert_eq!(read(&one.join("sweep.csv")), read(&two.join("sweep.csv")));
     // A changed scenario is not mistaken for the finished one.

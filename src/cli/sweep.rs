@@ -189,6 +189,7 @@ fn run_in_process(args: &SweepArgs, name: &str, axes: &[Axis], points: Vec<Point
         )
         .expect("a valid template"),
     );
+    sweep::point::stop_with(super::signals::install());
     let started = Instant::now();
     let result = sweep::run(&points, args.jobs, &Bar(bar.clone()));
     bar.finish_and_clear();
@@ -219,6 +220,14 @@ fn run_in_process(args: &SweepArgs, name: &str, axes: &[Axis], points: Vec<Point
     );
     println!("  outcomes   {}", counts.join(", "));
     println!("  wall       {wall:.2} s with --jobs {}", args.jobs);
+    if let Some(signal) = tally.signal {
+        eprintln!(
+            "interrupted by signal {signal}: {} points stopped with a checkpoint (or before they started); run \
+             the same sweep again to resume them",
+            tally.interrupted
+        );
+        return ExitCode::from((128 + signal) as u8);
+    }
     report_and_exit(&collected)
 }
 
@@ -268,6 +277,7 @@ fn point_command(k: &str, dir: &Path) -> ExitCode {
         Ok(p) => p,
         Err(e) => return bad(e.to_string()),
     };
+    sweep::point::stop_with(super::signals::install());
     let started = Instant::now();
     let done = match run_point(&point, &PointNotes) {
         Ok(d) => d,
@@ -284,6 +294,14 @@ fn point_command(k: &str, dir: &Path) -> ExitCode {
             println!("point {k} ({}): left to {who}, which holds its lock", point.folder());
         }
         Done::Ran(State::Finished) => println!("point {k} ({}): finished in {wall:.2} s", point.folder()),
+        Done::Interrupted(signal) => {
+            eprintln!(
+                "point {k} ({}): interrupted by signal {signal}; its checkpoint is kept, and running the point \
+                 again resumes it",
+                point.folder()
+            );
+            return ExitCode::from((128 + signal) as u8);
+        }
         Done::Ran(State::Failed(error)) => {
             eprintln!("error: point {k} ({}) failed: {error}", point.folder());
             return ExitCode::from(FAILED);

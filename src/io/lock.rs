@@ -32,7 +32,17 @@ impl FolderLock {
 #[cfg(cheerios_file_lock)]
 #[allow(clippy::incompatible_msrv)] // built only where File::try_lock is stable (build.rs)
 fn lock(file: &File, dir: &Path) -> Result<(), String> {
-    match file.try_lock() {
+    // A lock is held by an open file, which a child forked by another thread of this process
+    // shares until its exec (a few ms): try for a moment before calling the folder in use.
+    let mut result = file.try_lock();
+    for _ in 0..50 {
+        if !matches!(result, Err(std::fs::TryLockError::WouldBlock)) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        result = file.try_lock();
+    }
+    match result {
         Ok(()) => Ok(()),
         Err(std::fs::TryLockError::WouldBlock) => Err(format!(
             "the run folder {} is in use by another cheerios process (it holds the folder's lock): wait \

@@ -22,8 +22,8 @@ mod types;
 
 pub use grid::{check_axes, combination_at, combinations, Axis, MAX_SWEEP_POINTS};
 pub use lock::{Holder, HEARTBEAT_INTERVAL, STALE_AFTER};
-pub(crate) use types::{read_row, read_row_at};
 pub use types::{planned_steps, Monitor, Point, Row, SweepError, Tally};
+pub(crate) use types::{read_row, read_row_at};
 
 use rayon::prelude::*;
 use std::path::Path;
@@ -79,6 +79,9 @@ pub fn run(points: &[Point], jobs: usize, monitor: &dyn Monitor) -> Result<(Vec<
                     monitor.point_busy(&p.folder(), holder.as_ref());
                     return (None, done);
                 }
+                if let point::Done::Interrupted(_) = &done {
+                    return (None, done);
+                }
                 let row = match &done {
                     point::Done::Ran(point::State::Damaged(why)) => failed_row(p, why.clone()),
                     _ => read_row(p).unwrap_or_else(|| failed_row(p, "no summary.json was written".into())),
@@ -93,6 +96,10 @@ pub fn run(points: &[Point], jobs: usize, monitor: &dyn Monitor) -> Result<(Vec<
         match (done, row.as_ref().map(|r| r.status.as_str())) {
             (point::Done::Kept, _) => tally.skipped += 1,
             (point::Done::Busy(_), _) => tally.busy += 1,
+            (point::Done::Interrupted(s), _) => {
+                tally.interrupted += 1;
+                tally.signal = Some(*s);
+            }
             (_, Some("finished")) => tally.ran += 1,
             _ => tally.failed += 1,
         }

@@ -15,7 +15,7 @@ use super::lock::{self, Acquired, Holder};
 use super::types::{planned_steps, read_row_at, Monitor, Point};
 use crate::io::atomic::write_bytes_atomically as write_atomic;
 use crate::io::checkpoint::{has_checkpoint, CHECKPOINT_FILE};
-use crate::io::RunFolder;
+use crate::io::{RunFolder, StopFlag};
 use crate::ops::{resume_run, RunControl};
 use crate::util::{sync_dir, Fnv64};
 use crate::RunError;
@@ -70,6 +70,29 @@ pub enum Done {
     Busy(Option<Holder>),
     /// Ran; its state now.
     Ran(State),
+    /// A signal (its number) stopped it, or came before it started: its work folder keeps
+    /// the checkpoint and the `interrupted` summary, and the next attempt resumes from it.
+    Interrupted(i32),
+}
+
+/// The stop flag of this process's points (`stop_with`); none: signals are not handled.
+static STOP: std::sync::OnceLock<StopFlag> = std::sync::OnceLock::new();
+
+/// Makes this process's points stop on `flag` (raised by the CLI's SIGINT/SIGTERM handlers):
+/// each running point writes a checkpoint and an `interrupted` summary into its work folder,
+/// so a Slurm preemption loses at most the steps since the signal. The first flag stays.
+pub fn stop_with(flag: StopFlag) {
+    let _ = STOP.set(flag);
+}
+
+/// The signal that asked this process's points to stop, if one did.
+fn stop_requested() -> Option<i32> {
+    STOP.get().and_then(StopFlag::requested)
+}
+
+/// How a point's run is controlled: the process's stop flag, its share of kernel threads.
+fn control() -> RunControl {
+    RunControl { stop: STOP.get().cloned(), threads: Some(kernel_threads()) }
 }
 
 /// Folder of the sweep's machinery: locks, work folders of running attempts, and results
@@ -138,6 +161,9 @@ pub fn run_point(p: &Point, monitor: &dyn Monitor) -> std::io::Result<Done> {
     if state(p) == State::Finished {
         return Ok(Done::Kept);
     }
+    if let Some(signal) = stop_requested() {
+        return Ok(Done::Interrupted(signal));
+    }
     let root = work_root(p);
     let (locks, partial) = (root.join("locks"), root.join("partial"));
     std::fs::create_dir_all(&locks)?;
@@ -167,6 +193,11 @@ pub fn run_point(p: &Point, monitor: &dyn Monitor) -> std::io::Result<Done> {
     if !(has_checkpoint(&work) && resume_into(p, &work, monitor)) {
         run_into(p, &work, monitor);
     }
+    if let Some(signal) = stop_requested().filter(|_| has_checkpoint(&work)) {
+        // Not a result: the work folder stays in `partial/`, resumed by the next attempt.
+        lock.release();
+        return Ok(Done::Interrupted(signal));
+    }
     let state = finish(p, &work, &root);
     lock.release();
     Ok(Done::Ran(state?))
@@ -193,7 +224,7 @@ fn newest_resumable(partial: &Path, folder: &str) -> std::io::Result<Option<Path
 /// Continues the point's run from the checkpoint in `work`; false when it cannot be resumed
 /// (the folder is then cleared for a fresh run).
 fn resume_into(p: &Point, work: &Path, monitor: &dyn Monitor) -> bool {
-    let control = RunControl { stop: None, threads: Some(kernel_threads()) };
+    let control = control();
     let mut reported = None;
     let mut progress = |sim: &Simulation| {
         let from = *reported.get_or_insert(sim.step_count());
@@ -258,8 +289,7 @@ fn run_into(p: &Point, work: &Path, monitor: &dyn Monitor) {
         reported = sim.step_count();
     };
     // A failed run writes its own summary.json (status "failed", the error).
-    let _ =
-        crate::ops::execute(&folder, &p.scenario, &mut sim, &RunControl::default(), &mut [], &mut progress);
+    let _ = crate::ops::execute(&folder, &p.scenario, &mut sim, &control(), &mut [], &mut progress);
     monitor.steps(planned_steps(p).saturating_sub(reported));
 }
 

@@ -90,6 +90,10 @@ pub struct Tally {
     pub failed: usize,
     /// Points left to another live process that holds their lock.
     pub busy: usize,
+    /// Points a signal stopped (or kept from starting); each resumes from its checkpoint.
+    pub interrupted: usize,
+    /// The signal that stopped them.
+    pub signal: Option<i32>,
 }
 
 /// Hooks for a progress display; called from worker threads.
