@@ -278,3 +278,35 @@ fn a_terminated_sweep_point_resumes_from_its_checkpoint() {
     assert_eq!(c.rows.len(), 1);
     assert_eq!(c.rows[0].status, "finished");
 }
+
+/// analysis.json is written atomically (a temporary file renamed into place): whole JSON, no
+/// temporary file left, and an analysis.json that is a link is replaced, its target untouched
+/// (before: written through the link, in place, torn by a full disk).
+#[test]
+fn analysis_json_is_written_whole_and_not_through_links() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    let file = scenario_path("single.toml");
+    let mut args = vec!["run", file.to_str().unwrap()];
+    for s in ["gel.width=30", "gel.depth=8", "run.duration=20", "output.interval=1"] {
+        args.extend(["--set", s]);
+    }
+    args.extend(["--out", dir.to_str().unwrap(), "-q"]);
+    let (code, _, err) = common::cheerios(&args);
+    assert_eq!(code, 0, "{err}");
+    let target = tmp.path().join("elsewhere.json");
+    std::fs::write(&target, "keep me").unwrap();
+    std::os::unix::fs::symlink(&target, dir.join("analysis.json")).unwrap();
+    let (code, _, err) = common::cheerios(&["analyze", dir.to_str().unwrap(), "-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep me");
+    let meta = std::fs::symlink_metadata(dir.join("analysis.json")).unwrap();
+    assert!(meta.is_file(), "analysis.json is a regular file now");
+    let text = std::fs::read_to_string(dir.join("analysis.json")).unwrap();
+    serde_json::from_str::<serde_json::Value>(&text).expect("whole JSON");
+    let leftovers = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"));
+    assert_eq!(leftovers.count(), 0);
+}

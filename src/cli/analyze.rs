@@ -19,7 +19,9 @@ pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> E
     };
     let json = serde_json::to_string_pretty(&a).expect("an analysis serialises");
     let out = dir.join("analysis.json");
-    if let Err(e) = std::fs::write(&out, json + "\n") {
+    // Atomically (temporary file, fsync, rename): a full disk leaves the old analysis.json or
+    // none, never a torn one, and the error is the system's, naming the file.
+    if let Err(e) = cheerios::io::atomic::write_bytes_atomically(&out, (json + "\n").as_bytes()) {
         eprintln!("error: cannot write {}: {e}", out.display());
         return ExitCode::from(FAILED);
     }

@@ -96,7 +96,8 @@ pub fn run_study(
     let analysis = crate::analysis::lone::analyze_run(&dir, None).map_err(|e| e.to_string())?;
     let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
     let analysis_path = dir.join("analysis.json");
-    std::fs::write(&analysis_path, json + "\n").map_err(|e| format!("{}: {e}", analysis_path.display()))?;
+    crate::io::atomic::write_bytes_atomically(&analysis_path, (json + "\n").as_bytes())
+        .map_err(|e| format!("{}: {e}", analysis_path.display()))?;
     let mut copied = Vec::new();
     if figures {
         std::fs::create_dir_all(opts.out.join("figures")).map_err(|e| e.to_string())?;
