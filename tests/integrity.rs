@@ -310,3 +310,55 @@ fn analysis_json_is_written_whole_and_not_through_links() {
         .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"));
     assert_eq!(leftovers.count(), 0);
 }
+
+/// File-mutation fuzz (seeded, so reproducible): 64 random byte changes, truncations and
+/// extensions of checkpoint.bin are all refused (never a panic, never a resume of other
+/// bytes); 24 random truncations of cylinders.csv are refused exactly when they cut into the
+/// checkpointed part (a longer file is cut back to it: the same bytes are resumed).
+#[test]
+fn random_mutations_of_run_folder_files_never_resume_other_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let ckpt = dir.join(CHECKPOINT_FILE);
+    let csv = dir.join("cylinders.csv");
+    let (good, good_csv) = (std::fs::read(&ckpt).unwrap(), std::fs::read(&csv).unwrap());
+    let recorded =
+        read_checkpoint(&dir).unwrap().files.iter().find(|f| f.file == "cylinders.csv").unwrap().bytes;
+    let mut rng = cheerios::util::SplitMix64::new(17);
+    let mut below = |n: usize| (rng.next_u64() % n as u64) as usize;
+    for k in 0..64 {
+        let mut bad = good.clone();
+        match k % 3 {
+            0 => {
+                let at = below(bad.len());
+                bad[at] ^= 1 + below(255) as u8;
+            }
+            1 => bad.truncate(below(bad.len())),
+            _ => bad.extend(std::iter::repeat_n(0u8, 1 + below(64))),
+        }
+        std::fs::write(&ckpt, &bad).unwrap();
+        let e = resume_error(&dir);
+        assert!(e.contains("checkpoint.bin"), "mutation {k}: {e}");
+    }
+    std::fs::write(&ckpt, &good).unwrap();
+    for k in 0..24 {
+        let len = below(good_csv.len() + 1);
+        std::fs::write(&csv, &good_csv[..len]).unwrap();
+        let resumed = prepare_resume(&dir, &RunControl::default()).map(|_| ());
+        assert_eq!(
+            resumed.is_ok(),
+            len as u64 >= recorded,
+            "truncation {k} to {len} of {recorded}: {resumed:?}"
+        );
+        if resumed.is_ok() {
+            assert_eq!(
+                std::fs::read(&csv).unwrap(),
+                good_csv[..recorded as usize],
+                "cut back to the checkpoint"
+            );
+        }
+        std::fs::write(&csv, &good_csv).unwrap();
+        std::fs::write(&ckpt, &good).unwrap();
+    }
+}
