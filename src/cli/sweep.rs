@@ -10,9 +10,9 @@ use std::time::Instant;
 
 use super::{BAD_INPUT, FAILED};
 use cheerios::sweep::collect::{collect, Collected};
-use cheerios::sweep::plan::{plan, Plan, Written};
+use cheerios::sweep::plan::{plan, Plan, Planned, Written};
 use cheerios::sweep::point::{run_point, Done, State};
-use cheerios::sweep::{self, slurm, Axis, Holder, Monitor, Row, SweepError};
+use cheerios::sweep::{self, slurm, Axis, Holder, Monitor, Point, Row, SweepError};
 
 /// Exit code of `--collect` (and of an in-process sweep) while some points have no result:
 /// a dependent job or a shell loop can wait on it.
@@ -146,26 +146,7 @@ pub fn sweep_command(args: &SweepArgs) -> ExitCode {
         Err(e) => return fail(e),
     };
     if args.plan {
-        let what = match written {
-            Written::New => "planned".to_string(),
-            Written::Unchanged => "already planned (unchanged)".to_string(),
-            Written::Replaced(n) => {
-                format!("planned, replacing a different sweep ({n} point folders removed)")
-            }
-        };
-        println!(
-            "{} points {what} in {} (settings digest {})",
-            planned.plan.points,
-            out.display(),
-            planned.plan.digest
-        );
-        println!(
-            "  run them with `cheerios sweep --point K {}` (K = 0..{}), then `cheerios sweep --collect {}`",
-            out.display(),
-            planned.plan.points - 1,
-            out.display()
-        );
-        return ExitCode::SUCCESS;
+        return report_plan(&planned, &written, &out);
     }
     if let Written::Replaced(n) = written {
         eprintln!(
@@ -173,7 +154,33 @@ pub fn sweep_command(args: &SweepArgs) -> ExitCode {
             out.display()
         );
     }
-    let points = planned.points;
+    run_in_process(args, &name, &axes, planned.points, &out)
+}
+
+/// What `--plan` wrote, and how to run it.
+fn report_plan(planned: &Planned, written: &Written, out: &Path) -> ExitCode {
+    let what = match written {
+        Written::New => "planned".to_string(),
+        Written::Unchanged => "already planned (unchanged)".to_string(),
+        Written::Replaced(n) => format!("planned, replacing a different sweep ({n} point folders removed)"),
+    };
+    println!(
+        "{} points {what} in {} (settings digest {})",
+        planned.plan.points,
+        out.display(),
+        planned.plan.digest
+    );
+    println!(
+        "  run them with `cheerios sweep --point K {}` (K = 0..{}), then `cheerios sweep --collect {}`",
+        out.display(),
+        planned.plan.points - 1,
+        out.display()
+    );
+    ExitCode::SUCCESS
+}
+
+/// Runs the planned `points` on this machine with a progress bar, collects them and reports.
+fn run_in_process(args: &SweepArgs, name: &str, axes: &[Axis], points: Vec<Point>, out: &Path) -> ExitCode {
     let pending: u64 = points.iter().filter(|p| !sweep::is_done(p)).map(sweep::planned_steps).sum();
     let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(pending) };
     bar.set_style(
@@ -182,6 +189,7 @@ pub fn sweep_command(args: &SweepArgs) -> ExitCode {
         )
         .expect("a valid template"),
     );
+    sweep::point::stop_with(super::signals::install());
     let started = Instant::now();
     let result = sweep::run(&points, args.jobs, &Bar(bar.clone()));
     bar.finish_and_clear();
@@ -193,7 +201,7 @@ pub fn sweep_command(args: &SweepArgs) -> ExitCode {
             return ExitCode::from(FAILED);
         }
     };
-    let collected = match collect(&out) {
+    let collected = match collect(out) {
         Ok(c) => c,
         Err(e) => return fail(e),
     };
@@ -212,6 +220,14 @@ pub fn sweep_command(args: &SweepArgs) -> ExitCode {
     );
     println!("  outcomes   {}", counts.join(", "));
     println!("  wall       {wall:.2} s with --jobs {}", args.jobs);
+    if let Some(signal) = tally.signal {
+        eprintln!(
+            "interrupted by signal {signal}: {} points stopped with a checkpoint (or before they started); run \
+             the same sweep again to resume them",
+            tally.interrupted
+        );
+        return ExitCode::from((128 + signal) as u8);
+    }
     report_and_exit(&collected)
 }
 
@@ -261,6 +277,7 @@ fn point_command(k: &str, dir: &Path) -> ExitCode {
         Ok(p) => p,
         Err(e) => return bad(e.to_string()),
     };
+    sweep::point::stop_with(super::signals::install());
     let started = Instant::now();
     let done = match run_point(&point, &PointNotes) {
         Ok(d) => d,
@@ -277,6 +294,14 @@ fn point_command(k: &str, dir: &Path) -> ExitCode {
             println!("point {k} ({}): left to {who}, which holds its lock", point.folder());
         }
         Done::Ran(State::Finished) => println!("point {k} ({}): finished in {wall:.2} s", point.folder()),
+        Done::Interrupted(signal) => {
+            eprintln!(
+                "point {k} ({}): interrupted by signal {signal}; its checkpoint is kept, and running the point \
+                 again resumes it",
+                point.folder()
+            );
+            return ExitCode::from((128 + signal) as u8);
+        }
         Done::Ran(State::Failed(error)) => {
             eprintln!("error: point {k} ({}) failed: {error}", point.folder());
             return ExitCode::from(FAILED);

@@ -1,0 +1,364 @@
+//! Integrity (issue 17): no damaged checkpoint, foreign file, second process, link, special
+//! file or out-of-range number changes a result silently or hangs. Each test runs a tiny gel
+//! (single.toml, 30 x 8, a few hundred steps): seconds.
+
+mod common;
+
+use cheerios::io::checkpoint::read_checkpoint;
+use cheerios::io::{RunFolder, StopFlag, CHECKPOINT_FILE};
+use cheerios::ops::{execute, prepare_resume, RunControl};
+use cheerios::pipeline::State;
+use cheerios::sweep::collect::collect;
+use cheerios::sweep::plan::plan;
+use cheerios::sweep::{check_axes, Axis};
+use cheerios::{Observation, Observer, RunError, Scenario};
+use common::{bundled, scenario_path};
+use std::path::Path;
+
+const TINY: [&str; 4] = ["gel.width=30", "gel.depth=8", "run.duration=3", "output.interval=0.5"];
+
+/// Raises the stop flag at a step (the checkpointer then writes a checkpoint and stops).
+struct StopAt(u64, StopFlag);
+
+impl Observer for StopAt {
+    fn observe(&mut self, _: &Observation) -> Result<(), RunError> {
+        Ok(())
+    }
+    fn after_step(&mut self, state: &State) -> Result<(), RunError> {
+        if state.step() == self.0 {
+            self.1.request(15);
+        }
+        Ok(())
+    }
+}
+
+/// A run of the tiny single-cylinder gel (gap override `extra`), stopped at step 120 with a
+/// checkpoint, in `dir`.
+fn stopped_run(dir: &Path, extra: &[&str]) -> Scenario {
+    let sets: Vec<&str> = TINY.iter().copied().chain(extra.iter().copied()).collect();
+    let s = bundled("single.toml", &sets);
+    let folder = RunFolder::create(dir, false).unwrap();
+    let flag = StopFlag::new();
+    let control = RunControl { stop: Some(flag.clone()), threads: Some(1) };
+    let mut stop = StopAt(120, flag);
+    let r = execute(&folder, &s, &mut s.simulation().unwrap(), &control, &mut [&mut stop], &mut |_| {});
+    assert!(matches!(r, Err(RunError::Interrupted { .. })), "the run stops on the flag");
+    assert!(dir.join(CHECKPOINT_FILE).is_file());
+    s
+}
+
+/// The error of `r`, which must be one.
+fn refused<T, E: ToString>(r: Result<T, E>, what: &str) -> String {
+    match r {
+        Ok(_) => panic!("{what} accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn resume_error(dir: &Path) -> String {
+    match prepare_resume(dir, &RunControl::default()) {
+        Ok(_) => panic!("{}: resumed", dir.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// Every one of 14 single-bit flips spread over checkpoint.bin is refused (before: 11 of 14
+/// resumed with exit 0); the untouched checkpoint still resumes (no false alarm).
+#[test]
+fn flipped_bits_of_a_checkpoint_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let path = dir.join(CHECKPOINT_FILE);
+    let good = std::fs::read(&path).unwrap();
+    for k in 0..14 {
+        let mut bad = good.clone();
+        let at = (k * (good.len() - 1)) / 13;
+        bad[at] ^= 1 << (k % 8);
+        std::fs::write(&path, &bad).unwrap();
+        let e = resume_error(&dir);
+        assert!(e.contains("checkpoint.bin"), "byte {at}: {e}");
+    }
+    std::fs::write(&path, &good).unwrap();
+    assert!(read_checkpoint(&dir).is_ok());
+    prepare_resume(&dir, &RunControl::default()).expect("the untouched checkpoint resumes");
+}
+
+/// A digit edited inside the checkpointed part of cylinders.csv, and another run's checkpoint
+/// and scenario.toml copied in (gap 8 into a gap-6 folder), are refused naming the file.
+#[test]
+fn edited_files_and_foreign_checkpoints_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    stopped_run(&a, &["cylinders.radius=3"]);
+    stopped_run(&b, &["cylinders.radius=2.5"]);
+    let csv = a.join("cylinders.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let line2 = text.find('\n').unwrap() + 1;
+    let digit = line2 + text[line2..].find(|c: char| c.is_ascii_digit() && c != '0').unwrap();
+    let mut edited = text.clone().into_bytes();
+    edited[digit] = if edited[digit] == b'9' { b'8' } else { edited[digit] + 1 };
+    std::fs::write(&csv, &edited).unwrap();
+    let e = resume_error(&a);
+    assert!(e.contains("cylinders.csv") && e.contains("not the ones the checkpoint recorded"), "{e}");
+    std::fs::write(&csv, &text).unwrap();
+    for f in [CHECKPOINT_FILE, "scenario.toml"] {
+        std::fs::copy(b.join(f), a.join(f)).unwrap();
+    }
+    let e = resume_error(&a);
+    assert!(e.contains(".csv"), "{e}");
+}
+
+/// A folder being written (its RunFolder alive) refuses a second writer: `run --force`
+/// (`create`) and `resume` (`prepare_resume`) both name the folder; once it is released,
+/// resume works.
+#[test]
+fn a_folder_in_use_is_refused_to_a_second_writer() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let held = RunFolder::open(&dir).unwrap();
+    let e = RunFolder::create(&dir, true).err().expect("--force into a folder in use");
+    assert!(e.contains("in use") && e.contains(&dir.display().to_string()), "{e}");
+    let e = resume_error(&dir);
+    assert!(e.contains("in use"), "{e}");
+    assert!(dir.join(CHECKPOINT_FILE).is_file(), "the refused --force removed nothing");
+    drop(held);
+    prepare_resume(&dir, &RunControl::default()).expect("resumes once released");
+}
+
+/// An output file replaced by a symbolic link is refused, and the link's target is untouched.
+#[test]
+fn output_files_are_not_written_through_links() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let outside = tmp.path().join("outside.csv");
+    std::fs::copy(dir.join("surface.csv"), &outside).unwrap();
+    let before = std::fs::read(&outside).unwrap();
+    std::fs::remove_file(dir.join("surface.csv")).unwrap();
+    std::os::unix::fs::symlink(&outside, dir.join("surface.csv")).unwrap();
+    let e = resume_error(&dir);
+    assert!(e.contains("surface.csv") && e.contains("symbolic link"), "{e}");
+    assert_eq!(std::fs::read(&outside).unwrap(), before);
+}
+
+/// FIFOs and devices are refused at once, naming the file (before: blocked for ever).
+#[test]
+fn special_files_are_refused_without_reading() {
+    let tmp = tempfile::tempdir().unwrap();
+    let fifo = tmp.path().join("pipe.toml");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let e = refused(Scenario::load(&fifo, &[]), "a FIFO scenario");
+    assert!(e.contains("pipe.toml") && e.contains("not a regular file"), "{e}");
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    std::fs::remove_file(dir.join(CHECKPOINT_FILE)).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", dir.join(CHECKPOINT_FILE)).unwrap();
+    let e = resume_error(&dir);
+    assert!(e.contains("checkpoint.bin") && e.contains("not a regular file"), "{e}");
+    std::fs::remove_file(dir.join("summary.json")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", dir.join("summary.json")).unwrap();
+    let e = RunFolder::read_summary(&dir).unwrap_err();
+    assert!(e.contains("summary.json"), "{e}");
+}
+
+/// The numbers of issue 17 that panicked, hung or misbehaved are refused, naming the field.
+#[test]
+fn out_of_range_numbers_are_refused_naming_the_field() {
+    let cases = [
+        ("output.checkpoint_wall_seconds=1e20", "output.checkpoint_wall_seconds"),
+        ("gel.gravity=-1e6", "gel.gravity"),
+        ("output.interval=1e300", "output.interval"),
+        ("gel.relax_tolerance=1e-300", "gel.relax_tolerance"),
+        ("gel.relax_max_steps=9223372036854775807", "gel.relax_max_steps"),
+    ];
+    for (set, field) in cases {
+        let e = Scenario::load(&scenario_path("single.toml"), &[set.to_string()]).err();
+        let e = e.unwrap_or_else(|| panic!("{set} accepted")).to_string();
+        assert!(e.contains(field), "{set}: {e}");
+    }
+    let (code, _, err) = common::cheerios(&["render", "nowhere", "--gif", "m.gif", "--max-frames", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--max-frames"), "{err}");
+}
+
+/// Sweeps: identical grid values are refused at plan time; an edited manifest value, a
+/// manifest folder outside the sweep folder, and an edited plan digest are refused at collect.
+#[test]
+fn sweep_plans_refuse_duplicates_and_edits() {
+    let axis = Axis::parse("cylinders.gap=10:10.000000000001:0.0000000000001").unwrap();
+    assert!(check_axes(&[axis]).unwrap_err().contains("twice"));
+    assert!(check_axes(&[Axis::parse("cylinders.gap=6,6.0").unwrap()]).is_err());
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("sweep");
+    let set: Vec<String> = TINY.iter().map(|s| s.to_string()).collect();
+    let axes = [Axis::parse("cylinders.radius=2,3").unwrap()];
+    let planned = plan(&scenario_path("single.toml"), &set, &axes, &dir).unwrap();
+    planned.write(&dir, false).unwrap();
+    collect(&dir).expect("the untouched plan collects");
+    let manifest = dir.join("manifest.tsv");
+    let good = std::fs::read_to_string(&manifest).unwrap();
+    let last = good.trim_end().rsplit('\n').next().unwrap().to_string();
+    let fields: Vec<&str> = last.split('\t').collect();
+    let with = |i: usize, v: &str| {
+        let mut f = fields.clone();
+        f[i] = v;
+        f.join("\t")
+    };
+    let outside = format!("../elsewhere/{}", fields[1]);
+    for edited_line in [with(fields.len() - 1, "7"), with(1, &outside)] {
+        assert_ne!(edited_line, last);
+        std::fs::write(&manifest, good.replace(&last, &edited_line)).unwrap();
+        let e = refused(collect(&dir), "an edited manifest");
+        assert!(e.contains("manifest.tsv"), "{e}");
+    }
+    std::fs::write(&manifest, &good).unwrap();
+    let plan_json = dir.join("plan.json");
+    let text = std::fs::read_to_string(&plan_json).unwrap();
+    let digest = planned.plan.digest.clone();
+    let other =
+        if digest.starts_with('0') { digest.replacen('0', "1", 1) } else { format!("0{}", &digest[1..]) };
+    std::fs::write(&plan_json, text.replace(&digest, &other)).unwrap();
+    let e = refused(collect(&dir), "an edited plan digest");
+    assert!(e.contains("plan.json") && e.contains("digest"), "{e}");
+}
+
+/// SIGTERM to `sweep --point` stops it with a checkpoint and an `interrupted` summary in its
+/// work folder and exit 143 (before: killed, no message, no checkpoint); running the point
+/// again resumes it to the end (all the planned steps, exit 0).
+#[test]
+fn a_terminated_sweep_point_resumes_from_its_checkpoint() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("sweep");
+    let mut set: Vec<String> = TINY[..2].iter().map(|s| s.to_string()).collect();
+    // Long enough (a few seconds) that the signal comes mid-run.
+    set.extend(["run.duration=3000".to_string(), "output.interval=50".to_string()]);
+    let axes = [Axis::parse("cylinders.radius=3").unwrap()];
+    plan(&scenario_path("single.toml"), &set, &axes, &dir).unwrap().write(&dir, false).unwrap();
+    let dir_s = dir.to_str().unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_cheerios"))
+        .args(["sweep", "--point", "0", dir_s])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let partial = dir.join(".work").join("partial");
+    let started = Instant::now();
+    // Wait for the run's first output rows (its work folder holds cylinders.csv), then stop it.
+    let work = loop {
+        let found = std::fs::read_dir(&partial)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .map(|e| e.path())
+            .find(|p| p.join("cylinders.csv").is_file());
+        if let Some(w) = found {
+            break w;
+        }
+        assert!(started.elapsed() < Duration::from_secs(60), "the point never started");
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    std::thread::sleep(Duration::from_millis(200));
+    let pid = child.id().to_string();
+    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(143), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    assert!(work.join(CHECKPOINT_FILE).is_file(), "a checkpoint is kept");
+    let summary = std::fs::read_to_string(work.join("summary.json")).unwrap();
+    assert!(summary.contains("\"interrupted\""), "{summary}");
+    let (code, stdout, err) = common::cheerios(&["sweep", "--point", "0", dir_s]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("finished in"), "{stdout}");
+    let c = collect(&dir).unwrap();
+    assert_eq!(c.rows.len(), 1);
+    assert_eq!(c.rows[0].status, "finished");
+}
+
+/// analysis.json is written atomically (a temporary file renamed into place): whole JSON, no
+/// temporary file left, and an analysis.json that is a link is replaced, its target untouched
+/// (before: written through the link, in place, torn by a full disk).
+#[test]
+fn analysis_json_is_written_whole_and_not_through_links() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    let file = scenario_path("single.toml");
+    let mut args = vec!["run", file.to_str().unwrap()];
+    for s in ["gel.width=30", "gel.depth=8", "run.duration=20", "output.interval=1"] {
+        args.extend(["--set", s]);
+    }
+    args.extend(["--out", dir.to_str().unwrap(), "-q"]);
+    let (code, _, err) = common::cheerios(&args);
+    assert_eq!(code, 0, "{err}");
+    let target = tmp.path().join("elsewhere.json");
+    std::fs::write(&target, "keep me").unwrap();
+    std::os::unix::fs::symlink(&target, dir.join("analysis.json")).unwrap();
+    let (code, _, err) = common::cheerios(&["analyze", dir.to_str().unwrap(), "-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep me");
+    let meta = std::fs::symlink_metadata(dir.join("analysis.json")).unwrap();
+    assert!(meta.is_file(), "analysis.json is a regular file now");
+    let text = std::fs::read_to_string(dir.join("analysis.json")).unwrap();
+    serde_json::from_str::<serde_json::Value>(&text).expect("whole JSON");
+    let leftovers = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"));
+    assert_eq!(leftovers.count(), 0);
+}
+
+/// File-mutation fuzz (seeded, so reproducible): 64 random byte changes, truncations and
+/// extensions of checkpoint.bin are all refused (never a panic, never a resume of other
+/// bytes); 24 random truncations of cylinders.csv are refused exactly when they cut into the
+/// checkpointed part (a longer file is cut back to it: the same bytes are resumed).
+#[test]
+fn random_mutations_of_run_folder_files_never_resume_other_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let ckpt = dir.join(CHECKPOINT_FILE);
+    let csv = dir.join("cylinders.csv");
+    let (good, good_csv) = (std::fs::read(&ckpt).unwrap(), std::fs::read(&csv).unwrap());
+    let recorded =
+        read_checkpoint(&dir).unwrap().files.iter().find(|f| f.file == "cylinders.csv").unwrap().bytes;
+    let mut rng = cheerios::util::SplitMix64::new(17);
+    let mut below = |n: usize| (rng.next_u64() % n as u64) as usize;
+    for k in 0..64 {
+        let mut bad = good.clone();
+        match k % 3 {
+            0 => {
+                let at = below(bad.len());
+                bad[at] ^= 1 + below(255) as u8;
+            }
+            1 => bad.truncate(below(bad.len())),
+            _ => bad.extend(std::iter::repeat_n(0u8, 1 + below(64))),
+        }
+        std::fs::write(&ckpt, &bad).unwrap();
+        let e = resume_error(&dir);
+        assert!(e.contains("checkpoint.bin"), "mutation {k}: {e}");
+    }
+    std::fs::write(&ckpt, &good).unwrap();
+    for k in 0..24 {
+        let len = below(good_csv.len() + 1);
+        std::fs::write(&csv, &good_csv[..len]).unwrap();
+        let resumed = prepare_resume(&dir, &RunControl::default()).map(|_| ());
+        assert_eq!(
+            resumed.is_ok(),
+            len as u64 >= recorded,
+            "truncation {k} to {len} of {recorded}: {resumed:?}"
+        );
+        if resumed.is_ok() {
+            assert_eq!(
+                std::fs::read(&csv).unwrap(),
+                good_csv[..recorded as usize],
+                "cut back to the checkpoint"
+            );
+        }
+        std::fs::write(&csv, &good_csv).unwrap();
+        std::fs::write(&ckpt, &good).unwrap();
+    }
+}
