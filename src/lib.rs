@@ -23,6 +23,7 @@
 //! - `plot`: figures and movies;
 //! - `report`: `cheerios reproduce`, every simulated result of the paper and REPORT.md;
 //! - `sweep`: parameter sweeps over a grid (parallel, resumable) and their phase diagram;
+//! - `units`: the lattices' elastic constants and the map from physical units to the model's;
 //! - `plugin`: flat TOML tables whose keys plug-ins declare (friction models, writers);
 //! - `geometry`: spatial queries (crate-internal); `error`: the error types; `util`: small
 //!   helpers (the seeded generator).
@@ -47,6 +48,7 @@ pub mod relax;
 pub mod report;
 pub mod scenario;
 pub mod sweep;
+pub mod units;
 pub mod util;
 
 pub use error::{InputError, RunError};

@@ -1,4 +1,4 @@
-//! The `cheerios` command line: `run`, `resume`, `sweep`, `check`, `analyze`, `render`, `relax`, `reproduce`.
+//! The `cheerios` command line: `run`, `resume`, `sweep`, `check`, `analyze`, `render`, `relax`, `reproduce`, `units`.
 
 mod cli;
 
@@ -92,6 +92,8 @@ enum Command {
     },
     /// Time the whole coupled step on gels of several sizes, structured kernel against the generic baseline
     Bench(cli::bench::BenchArgs),
+    /// A physical gel and rods (SI) in the model's units: K, H, R, rho and the scales back
+    Units(cli::units::UnitsArgs),
     /// Draw a run from its frames.xyz: a snapshot of the last frame, or a movie with --gif
     Render {
         /// The run folder (it must hold frames.xyz: run with --set output.frames=true)
@@ -139,5 +141,6 @@ fn main() -> ExitCode {
         Command::Resume { run_dir, quiet } => cli::resume::resume_command(&run_dir, quiet),
         Command::Sweep(args) => cli::sweep::sweep_command(&args),
         Command::Bench(args) => cli::bench::bench_command(&args),
+        Command::Units(args) => cli::units::units_command(&args),
     }
 }

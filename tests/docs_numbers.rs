@@ -200,6 +200,69 @@ fn many(dir: &Path, v: &mut Values) {
     }
 }
 
+/// The worked example of docs/model.md, "Elastic constants and physical units": the paper's
+/// gel (mu = 18 Pa) and 3/16-inch aluminium rods through `cheerios::units::map`, the simulated
+/// Lc of single.toml mapped back to mm, and the thinner gel the map gives for Lc = 2.25 mm, run.
+fn units_example(dir: &Path, v: &mut Values) {
+    use cheerios::gel::LatticeKind;
+    use cheerios::units::{map, stress_free_constants, Anchor, ModelChoice, Physical};
+    let lc = *v.get("single.lc").expect("single.toml runs first");
+    let tri = stress_free_constants(LatticeKind::Triangular, 2000.0, 1.0).unwrap();
+    let sq = stress_free_constants(LatticeKind::Square, 2000.0, 1.0).unwrap();
+    put(v, "units.shear", tri.shear);
+    put(v, "units.bulk", tri.bulk);
+    put(v, "units.uniaxial", tri.uniaxial);
+    put(v, "units.square_shear", sq.shear);
+    put(v, "units.square_shear_diagonal", sq.shear_diagonal);
+    put(v, "units.square_bulk", sq.bulk);
+    put(v, "units.square_prestress", sq.prestress);
+    let radius = 3.0 / 16.0 * 0.0254 / 2.0;
+    let depth = 40.0; // single.toml's gel.depth
+    let paper = Physical {
+        shear_modulus: 18.0,
+        thickness: depth * radius / 3.0,
+        radius,
+        density: 2800.0,
+        gel_density: 1000.0,
+        g: 9.81,
+    };
+    let m = map(&paper, &ModelChoice::default()).unwrap();
+    put(v, "units.length_mm", 1e3 * m.length_scale);
+    put(v, "units.thickness_mm", 1e3 * paper.thickness);
+    put(v, "units.time_s", m.time_scale);
+    put(v, "units.rho", m.rho);
+    put(v, "units.load", m.load_number);
+    put(v, "units.model_load", 0.35 * 9.81 * 3.0 / tri.shear);
+    put(v, "units.elastogravity_mm", 1e3 * m.elastogravity_length);
+    put(v, "units.lc_mm", 1e3 * m.length_to_si(lc));
+    put(v, "units.paper_lc_mm", 1e3 * m.length_to_si(7.23));
+    let soft = map(&paper, &ModelChoice { anchor: Anchor::Rho(0.35), ..Default::default() }).unwrap();
+    put(v, "units.k_for_rho", soft.stiffness);
+    // Lc ~ H: the thickness at which the simulated Lc / H gives the experiment's 2.25 mm, and
+    // that gel run (at the paper's rho: the load barely moves Lc in this linear model); then
+    // the thickness on the straight line Lc(H) through both runs, run too.
+    let run_at = |thickness: f64, name: &str| {
+        let m = map(&Physical { thickness, ..paper }, &ModelChoice::default()).unwrap();
+        let s = load("single.toml", &[&format!("gel.depth={}", m.depth)]);
+        let (_, a) = run_and_analyze(&s, &dir.join(name));
+        (m.clone(), a.reference.profile.fit.decay_length)
+    };
+    let first = 2.25e-3 * depth / lc;
+    let (thin, thin_lc) = run_at(first, "units-thin");
+    put(v, "units.thin_thickness_mm", 1e3 * first);
+    put(v, "units.thin_depth", thin.depth);
+    put(v, "units.thin_lc", thin_lc);
+    put(v, "units.thin_lc_mm", 1e3 * thin.length_to_si(thin_lc));
+    let slope = (lc - thin_lc) / (depth - thin.depth);
+    let target = 2.25e-3 / m.length_scale;
+    let depth2 = thin.depth + (target - thin_lc) / slope;
+    let (fit, fit_lc) = run_at(depth2 * m.length_scale, "units-fit");
+    put(v, "units.fit_thickness_mm", 1e3 * depth2 * m.length_scale);
+    put(v, "units.fit_depth", fit.depth);
+    put(v, "units.fit_lc", fit_lc);
+    put(v, "units.fit_lc_mm", 1e3 * fit.length_to_si(fit_lc));
+}
+
 /// Gels other than the default: the pre-stressed sag, the periodic period, FIRE on a periodic
 /// gel, and the far field of a 300-wide gel.
 fn other_gels(dir: &Path, v: &mut Values) {
@@ -282,6 +345,7 @@ fn documented_numbers_match_fresh_runs() {
         scope.spawn(|| {
             let mut v = Values::new();
             single(dir.path(), &mut v);
+            units_example(dir.path(), &mut v);
             other_gels(dir.path(), &mut v);
             pair(dir.path(), &mut v);
             many(dir.path(), &mut v);

@@ -9,6 +9,7 @@ pub mod resume;
 pub mod run;
 pub mod signals;
 pub mod sweep;
+pub mod units;
 
 use std::path::PathBuf;
 

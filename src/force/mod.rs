@@ -26,6 +26,8 @@ pub mod terms;
 
 pub use terms::{cohesion, gravity};
 
+pub(crate) use law::{bond_curvature, bond_energy};
+
 pub use field::{BondPath, CylinderForces, Energies, FieldParams, ForceField, Mode};
 
 use rapier2d_f64::math::Vector;
