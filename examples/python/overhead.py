@@ -2,13 +2,14 @@
 through Python (`cheerios.run`, the same library call writing the same run folder, and
 `Simulation.run` in memory, with and without an observer), alternated on the same machine.
 
-    python examples/python/overhead.py [REPEATS] [CLI]   # CLI: default target/release/cheerios
+    python examples/python/overhead.py [REPEATS] [CLI]   # CLI: default $CARGO_TARGET_DIR/release/cheerios
 
 Prints each run's wall time (the whole process for the CLI, the whole call for Python, both
 including the build of the gel and the lone-cylinder prediction where the folder has one) and
 the ratio of medians.
 """
 
+import os
 import statistics
 import subprocess
 import sys
@@ -21,7 +22,9 @@ import cheerios
 ROOT = Path(__file__).resolve().parents[2]
 PAIR = ROOT / "scenarios" / "pair.toml"
 repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 3
-cli = sys.argv[2] if len(sys.argv) > 2 else str(ROOT / "target" / "release" / "cheerios")
+# Where cargo put the binary: CARGO_TARGET_DIR if set (relative to the checkout, as cargo reads it).
+target = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
+cli = sys.argv[2] if len(sys.argv) > 2 else str(target / "release" / "cheerios")
 
 walls: dict[str, list[float]] = {"cli": [], "python run folder": [], "python in memory": [], "python in memory + observer": []}
 with tempfile.TemporaryDirectory() as tmp:

@@ -15,6 +15,8 @@ the same engine as the ``cheerios`` command line, the same run folders, byte for
   coalescence law, the cluster history) as a dict.
 - ``sweep(scenario, grid)``: ``cheerios sweep`` (one run folder per point, in parallel),
   sweep.csv as a DataFrame.
+- ``units(shear_modulus, thickness, radius, density)``: a physical gel and rods (SI) in the
+  model's units (K, H, R, rho) and the scales that map its outputs back, as a dict.
 
 See docs/python.md in the repository.
 """
@@ -22,7 +24,7 @@ See docs/python.md in the repository.
 from __future__ import annotations
 
 from ._errors import AnalysisError, RunError, ScenarioError
-from ._native import Observation, Scenario, Simulation, __version__
+from ._native import Observation, Scenario, Simulation, __version__, units
 from .runs import Analysis, Run, analyze, read_run, run, sweep
 
 __all__ = [
@@ -38,5 +40,6 @@ __all__ = [
     "read_run",
     "analyze",
     "sweep",
+    "units",
     "__version__",
 ]

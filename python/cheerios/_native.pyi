@@ -8,7 +8,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["__version__", "Scenario", "Simulation", "Observation", "analyze", "sweep_grid", "parse_grid"]
+__all__ = ["__version__", "Scenario", "Simulation", "Observation", "analyze", "sweep_grid", "parse_grid", "units"]
 __version__: str
 
 _Path = Union[str, "os.PathLike[str]"]
@@ -225,3 +225,18 @@ def sweep_grid(scenario: Scenario, grid: Sequence[str], jobs: int = 1, out: Opti
 
 def parse_grid(grid: Sequence[str]) -> List[Tuple[str, List[str]]]:
     """``["KEY=START:STOP:STEP", "KEY=V1,V2"]`` into ``[(key, [values])]``."""
+
+def units(
+    shear_modulus: float,
+    thickness: float,
+    radius: float,
+    density: float,
+    *,
+    gel_density: float = 1000.0,
+    g: float = 9.81,
+    stiffness: Optional[float] = None,
+    rho: Optional[float] = None,
+    model_radius: float = 3.0,
+    lattice: str = "triangular",
+) -> Dict[str, Any]:
+    """A physical gel and rods (SI) in the model's units, and the scales back, as a dict."""

@@ -6,8 +6,11 @@ reads files back with pandas and shapes arguments.
 
 from __future__ import annotations
 
+import html
 import json
 import os
+import sys
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
@@ -80,6 +83,44 @@ class Analysis(dict):
         """The Fig. 2D coalescence law of a two-cylinder run, or None."""
         return self.get("coalescence")
 
+    def headline(self) -> Dict[str, Any]:
+        """The numbers most asked for, flat: run, cylinders, outcome, final time, Lc and A
+        with their standard errors, R^2, the fit window, the coalescence slope ratio."""
+        fit = self.get("reference", {}).get("profile", {}).get("fit", {})
+        window = self.get("reference", {}).get("profile", {}).get("window")
+        law = self.get("coalescence") or {}
+        return {
+            "run": self.get("run"),
+            "cylinders": self.get("cylinders"),
+            "outcome": self.get("outcome"),
+            "final_time": self.get("final_time"),
+            "lc": fit.get("decay_length"),
+            "lc_se": fit.get("decay_length_se"),
+            "amplitude": fit.get("amplitude"),
+            "amplitude_se": fit.get("amplitude_se"),
+            "r_squared": fit.get("r_squared"),
+            "window": window,
+            "slope_ratio": law.get("slope_ratio"),
+        }
+
+    def to_pandas(self) -> pd.DataFrame:
+        """``headline()`` as a one-row DataFrame (``pd.concat`` them across runs)."""
+        return pd.DataFrame([self.headline()])
+
+    def __repr__(self) -> str:
+        # The whole dict runs to hundreds of thousands of characters (the profile, the series).
+        h = self.headline()
+        parts = [f"run={h['run']!r}", f"cylinders={h['cylinders']}", f"outcome={h['outcome']!r}"]
+        if h["lc"] is not None:
+            parts.append(f"Lc={_num(h['lc'])} ± {_num(h['lc_se'])}")
+            parts.append(f"A={_num(h['amplitude'])} ± {_num(h['amplitude_se'])}")
+        if h["slope_ratio"] is not None:
+            parts.append(f"slope_ratio={_num(h['slope_ratio'])}")
+        return f"Analysis({', '.join(parts)}; keys: {', '.join(self.keys())})"
+
+    def _repr_html_(self) -> str:
+        return _html_table("Analysis", self.headline())
+
 
 def analyze(run_dir: PathLike, reference: Optional[PathLike] = None, write: bool = False) -> Analysis:
     """Measures a run folder as ``cheerios analyze RUN_DIR [--reference DIR]`` does.
@@ -93,7 +134,57 @@ def analyze(run_dir: PathLike, reference: Optional[PathLike] = None, write: bool
     return Analysis(_native.analyze(os.fspath(run_dir), ref, write))
 
 
-@dataclass
+def _num(v: Any) -> str:
+    return "None" if v is None else f"{v:.4g}"
+
+
+def _html_table(title: str, rows: Mapping[str, Any]) -> str:
+    """A two-column HTML table for Jupyter."""
+    body = "".join(
+        f"<tr><th style='text-align:left'>{html.escape(str(k))}</th><td>{html.escape(_num(v) if isinstance(v, float) else str(v))}</td></tr>"
+        for k, v in rows.items()
+    )
+    return f"<table><caption>{html.escape(title)}</caption>{body}</table>"
+
+
+class _Progress:
+    """Simulated time against the run's duration: a tqdm bar when tqdm is importable, else a
+    line on stderr rewritten at most once a second; nothing when disabled."""
+
+    def __init__(self, duration: float, desc: str, enabled: bool) -> None:
+        self.duration, self.desc, self.bar, self.plain = duration, desc, None, False
+        self.start = self.shown = time.monotonic()
+        if not enabled or not duration > 0:
+            return
+        try:
+            from tqdm.auto import tqdm  # type: ignore[import-untyped]
+
+            self.bar = tqdm(total=duration, desc=desc, unit="t", unit_scale=True)
+        except ImportError:
+            self.plain = True
+
+    def update(self, t: float) -> None:
+        if self.bar is not None:
+            self.bar.update(min(t, self.duration) - self.bar.n)
+        elif self.plain and time.monotonic() - self.shown >= 1.0:
+            self.shown = time.monotonic()
+            self._line(t)
+
+    def _line(self, t: float, end: str = "") -> None:
+        elapsed = time.monotonic() - self.start
+        frac = min(max(t / self.duration, 0.0), 1.0)
+        eta = f", ETA {elapsed * (1 - frac) / frac:.0f} s" if 0 < frac < 1 else ""
+        sys.stderr.write(f"\r{self.desc}: t = {t:g} / {self.duration:g} ({100 * frac:.0f} %), {elapsed:.0f} s{eta}{end}")
+        sys.stderr.flush()
+
+    def close(self, t: Optional[float]) -> None:
+        if self.bar is not None:
+            self.bar.close()
+        elif self.plain and t is not None:
+            self._line(t, "\n")
+
+
+@dataclass(repr=False)
 class Run:
     """A run folder read back: ``cylinders.csv`` and ``surface.csv`` as DataFrames,
     ``summary.json`` as a dict, ``scenario.toml`` as a ``Scenario`` (None for files that are
@@ -128,6 +219,31 @@ class Run:
         """``analyze(self.dir, reference, write)``."""
         return analyze(self.dir, reference, write)
 
+    def headline(self) -> Dict[str, Any]:
+        """dir, scenario, status, outcome, simulated time, steps, cylinders, outputs and whether
+        frames.xyz exists (from summary.json and cylinders.csv)."""
+        summary = self.summary or {}
+        return {
+            "dir": str(self.dir),
+            "scenario": summary.get("scenario"),
+            "status": summary.get("status"),
+            "outcome": summary.get("outcome"),
+            "simulated_time": summary.get("simulated_time"),
+            "steps": summary.get("steps"),
+            "cylinders": int(self.cylinders["id"].nunique()) if "id" in self.cylinders else None,
+            "outputs": int(self.cylinders["t"].nunique()) if "t" in self.cylinders else 0,
+            "frames": self.frames is not None,
+        }
+
+    def __repr__(self) -> str:
+        # The dataclass default would print both DataFrames and the whole summary.
+        h = self.headline()
+        shown = ", ".join(f"{k}={v!r}" for k, v in h.items() if k != "dir" and v is not None)
+        return f"Run({h['dir']!r}, {shown})"
+
+    def _repr_html_(self) -> str:
+        return _html_table("Run", self.headline())
+
 
 def read_run(path: PathLike) -> Run:
     """Reads any run folder (from ``cheerios run``, ``sweep``, ``relax`` or ``run``)."""
@@ -153,15 +269,31 @@ def run(
     force: bool = False,
     observer: Optional[Callable[[Observation], Any]] = None,
     set: Optional[Sequence[str]] = None,
+    progress: bool = True,
 ) -> Run:
     """``cheerios run FILE [--out DIR] [--force] [--set ...]`` in one call: builds the
     simulation, writes its run folder (the same bytes as the CLI) and reads it back.
 
     ``scenario`` is a ``Scenario`` or a path; ``out`` defaults to ``runs/<name>/`` (or
     ``runs/<name>-2/``, ...). ``observer(observation)`` is called at every output interval.
+    ``progress`` shows the simulated time at each output (a tqdm bar when tqdm is installed,
+    a line on stderr otherwise); ``progress=False`` is silent.
     """
-    sim = _scenario(scenario, set).simulation()
-    folder = sim.run_folder(None if out is None else os.fspath(out), force=force, observer=observer)
+    s = _scenario(scenario, set)
+    sim = s.simulation()
+    duration = float(s.resolved_dict().get("run", {}).get("duration", 0.0))
+    bar = _Progress(duration, s.name, progress)
+    seen: List[float] = []
+
+    def watch(obs: Observation) -> Any:
+        seen[:] = [obs.time]
+        bar.update(obs.time)
+        return None if observer is None else observer(obs)
+
+    try:
+        folder = sim.run_folder(None if out is None else os.fspath(out), force=force, observer=watch)
+    finally:
+        bar.close(seen[0] if seen else None)
     return read_run(folder)
 
 

@@ -1,5 +1,5 @@
 //! `cheerios._native`: the Python front of cheerios, on the library's public API only (a
-//! scenario, a simulation and its accessors, run folders, the analysis, sweeps). The
+//! scenario, a simulation and its accessors, run folders, the analysis, sweeps, the unit map). The
 //! package `cheerios` (python/cheerios/) re-exports it with thin pure-Python helpers.
 
 mod convert;
@@ -7,6 +7,7 @@ mod errors;
 mod scenario;
 mod simulation;
 mod study;
+mod units;
 
 use pyo3::prelude::*;
 
@@ -19,5 +20,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::analyze, m)?)?;
     m.add_function(wrap_pyfunction!(study::sweep_grid, m)?)?;
     m.add_function(wrap_pyfunction!(study::parse_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(units::units, m)?)?;
     Ok(())
 }

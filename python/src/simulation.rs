@@ -16,14 +16,14 @@ use std::time::{Duration, Instant};
 use cheerios::compute::neighbour_gaps;
 use cheerios::dynamics::CylinderState;
 use cheerios::force::Energies;
-use cheerios::io::RunFolder;
+use cheerios::io::{RunFolder, StopFlag};
 use cheerios::ops::relax_into;
 use cheerios::pipeline::{State, StopWhen};
 use cheerios::relax::RelaxOptions;
 use cheerios::scenario::default_run_dir;
 use cheerios::{Observation, Observer, RunError, RunReport, Simulation};
 use numpy::{PyArray1, PyArray2};
-use pyo3::exceptions::{PyFileExistsError, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyFileExistsError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
@@ -41,11 +41,28 @@ struct Hook<'a> {
     callback: Option<&'a Py<PyAny>>,
     error: Option<PyErr>,
     last_poll: Instant,
+    /// A run into a folder: Ctrl-C raises this (the run stops as the CLI's does, with a
+    /// checkpoint and an `interrupted` summary) instead of failing the run.
+    interrupt: Option<StopFlag>,
 }
 
 impl<'a> Hook<'a> {
-    fn new(callback: Option<&'a Py<PyAny>>) -> Self {
-        Self { callback, error: None, last_poll: Instant::now() }
+    fn new(callback: Option<&'a Py<PyAny>>, interrupt: Option<StopFlag>) -> Self {
+        Self { callback, error: None, last_poll: Instant::now(), interrupt }
+    }
+
+    /// A KeyboardInterrupt with a stop flag raises the flag and is kept for later; anything
+    /// else stops the run.
+    fn fail(&mut self, e: PyErr) -> Result<(), RunError> {
+        let interrupt = Python::attach(|py| e.is_instance_of::<PyKeyboardInterrupt>(py));
+        match (&self.interrupt, interrupt) {
+            (Some(flag), true) => {
+                flag.request(2);
+                self.error.get_or_insert(e);
+                Ok(())
+            }
+            _ => Err(self.stop(e)),
+        }
     }
 
     fn stop(&mut self, e: PyErr) -> RunError {
@@ -68,7 +85,7 @@ impl<'a> Hook<'a> {
             return Ok(());
         }
         self.last_poll = Instant::now();
-        Python::attach(|py| py.check_signals()).map_err(|e| self.stop(e))
+        Python::attach(|py| py.check_signals()).or_else(|e| self.fail(e))
     }
 
     /// The kept exception, or the library's error as `RunError`.
@@ -88,7 +105,7 @@ impl Observer for Hook<'_> {
             py.check_signals()
         });
         self.last_poll = Instant::now();
-        called.map_err(|e| self.stop(e))
+        called.or_else(|e| self.fail(e))
     }
 
     fn after_step(&mut self, _state: &State) -> Result<(), RunError> {
@@ -169,6 +186,7 @@ impl PySimulation {
         &self,
         py: Python<'_>,
         observer: Option<&Py<PyAny>>,
+        interrupt: Option<StopFlag>,
         f: impl FnOnce(&mut Simulation, &mut Hook) -> Result<T, RunError> + Send,
     ) -> PyResult<(T, MutexGuard<'_, Inner>)> {
         if let Some(o) = observer {
@@ -178,11 +196,13 @@ impl PySimulation {
         }
         let mut inner = self.lock()?;
         let sim = &mut inner.sim;
-        let mut hook = Hook::new(observer);
+        let mut hook = Hook::new(observer, interrupt);
         let result = py.detach(|| f(sim, &mut hook));
-        match result {
-            Ok(v) => Ok((v, inner)),
-            Err(e) => Err(hook.into_error(py, &e)),
+        match (result, hook.error.take()) {
+            // Ctrl-C on the last step: the run finished, the KeyboardInterrupt still stands.
+            (Ok(_), Some(e)) => Err(e),
+            (Ok(v), None) => Ok((v, inner)),
+            (Err(e), kept) => Err(Hook { error: kept, ..hook }.into_error(py, &e)),
         }
     }
 }
@@ -246,7 +266,7 @@ impl PySimulation {
     /// simulation stays consistent, at the last whole step).
     #[pyo3(signature = (n = 1))]
     fn step(&self, py: Python<'_>, n: u64) -> PyResult<()> {
-        self.stepping(py, None, |sim, hook| {
+        self.stepping(py, None, None, |sim, hook| {
             for _ in 0..n {
                 sim.step()?;
                 hook.poll()?;
@@ -301,7 +321,7 @@ impl PySimulation {
             }
             plan.output_interval = i;
         }
-        let (report, mut inner) = self.stepping(py, observer.as_ref(), |sim, hook| {
+        let (report, mut inner) = self.stepping(py, observer.as_ref(), None, |sim, hook| {
             sim.run(&plan, &mut [hook as &mut dyn Observer], &mut |_| {})
         })?;
         let out = to_py(py, &report)?;
@@ -314,7 +334,9 @@ impl PySimulation {
     /// ``cylinders.csv``, ``surface.csv`` (and ``frames.xyz``), ``summary.json``. ``out``
     /// defaults to ``runs/<name>/`` (``runs/<name>-2/``, ... when taken); an existing ``out``
     /// is refused (``FileExistsError``) unless ``force``. ``observer`` as in ``run``.
-    /// Returns the folder's path.
+    /// Ctrl-C leaves the folder ``cheerios run`` leaves (``checkpoint.bin`` and an
+    /// ``interrupted`` summary: ``cheerios resume`` continues it) and raises
+    /// ``KeyboardInterrupt``. Returns the folder's path.
     #[pyo3(signature = (out = None, *, force = false, observer = None))]
     fn run_folder(
         &self,
@@ -327,12 +349,16 @@ impl PySimulation {
         self.check_fresh("run_folder")?;
         let dir = out.unwrap_or_else(|| default_run_dir(&scenario.name));
         let folder = create_folder(&dir, force)?;
-        let (report, mut inner) = self.stepping(py, observer.as_ref(), |sim, hook| {
+        // Ctrl-C stops the run as it stops `cheerios run`: a checkpoint and an `interrupted`
+        // summary (`cheerios resume` continues it), then KeyboardInterrupt.
+        let stop = StopFlag::new();
+        let control = cheerios::ops::RunControl { stop: Some(stop.clone()), ..Default::default() };
+        let (report, mut inner) = self.stepping(py, observer.as_ref(), Some(stop), |sim, hook| {
             cheerios::ops::execute(
                 &folder,
                 scenario,
                 sim,
-                &Default::default(),
+                &control,
                 &mut [hook as &mut dyn Observer],
                 &mut |_| {},
             )
@@ -368,7 +394,7 @@ impl PySimulation {
             None
         };
         let (report, mut inner) =
-            self.stepping(py, None, |sim, _| relax_into(scenario, sim, options, folder.as_ref()))?;
+            self.stepping(py, None, None, |sim, _| relax_into(scenario, sim, options, folder.as_ref()))?;
         inner.relaxed = true;
         let out = to_py(py, &report)?;
         if let Some(f) = &folder {

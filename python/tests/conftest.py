@@ -1,7 +1,8 @@
 """Shared fixtures: the repository, its bundled scenarios and the `cheerios` CLI binary.
 
 The CLI is what the Python results are compared with: `CHEERIOS_BIN` if set, else the
-release binary of this checkout (`target/release/cheerios`, built here if missing).
+release binary of this checkout (`$CARGO_TARGET_DIR/release/cheerios`, `target/` when the
+variable is unset; built here if missing).
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ def cli() -> Path:
     env = os.environ.get("CHEERIOS_BIN")
     if env:
         return Path(env)
-    exe = ROOT / "target" / "release" / "cheerios"
+    # Where cargo builds: CARGO_TARGET_DIR if set (relative paths from the checkout).
+    exe = ROOT / (os.environ.get("CARGO_TARGET_DIR") or "target") / "release" / "cheerios"
     if not exe.exists():
         subprocess.run(["cargo", "build", "--release", "--bin", "cheerios"], cwd=ROOT, check=True)
     return exe

@@ -67,8 +67,10 @@ def test_ctrl_c_raises_keyboard_interrupt_within_a_second(how, scenarios, tmp_pa
     if how == "run_folder":
         import json
 
+        # As `cheerios run` leaves it (test_interrupt_folder.py resumes one).
         summary = json.loads((tmp_path / "run" / "summary.json").read_text())
-        assert summary["status"] == "failed" and "KeyboardInterrupt" in summary["error"]
+        assert summary["status"] == "interrupted", summary
+        assert (tmp_path / "run" / "checkpoint.bin").exists()
 
 
 def test_stepping_releases_the_gil_and_locks_the_simulation(scenarios):
