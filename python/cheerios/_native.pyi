@@ -64,6 +64,8 @@ class Scenario:
     def check(self) -> Dict[str, Any]:
         """Builds the lattice and checks the time step (``cheerios check``):
         ``{"beads", "cylinders", "dt", "dt_bound"}``."""
+    def _repr_html_(self) -> str:
+        """Name, description, origin and overrides as an HTML table (Jupyter)."""
     def simulation(self) -> "Simulation":
         """Builds the simulation (GIL released)."""
 

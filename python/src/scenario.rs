@@ -182,6 +182,22 @@ impl PyScenario {
             if self.overrides.is_empty() { String::new() } else { format!(", set={:?}", self.overrides) };
         format!("Scenario({:?}, origin={:?}{set})", self.scenario.name, self.origin.display().to_string())
     }
+
+    /// Jupyter's display: name, description, origin and overrides as a small table.
+    fn _repr_html_(&self) -> String {
+        let escape = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        let rows = [
+            ("name", self.scenario.name.clone()),
+            ("description", self.scenario.description.clone()),
+            ("origin", self.origin.display().to_string()),
+            ("overrides", self.overrides.join(" ")),
+        ];
+        let body: String = rows
+            .iter()
+            .map(|(k, v)| format!("<tr><th style='text-align:left'>{k}</th><td>{}</td></tr>", escape(v)))
+            .collect();
+        format!("<table><caption>Scenario</caption>{body}</table>")
+    }
 }
 
 impl PyScenario {

@@ -83,3 +83,10 @@ def test_run_and_analysis_have_short_reprs(short_run):
     assert "<table>" in a._repr_html_() and "lc" in a._repr_html_()
     df = a.to_pandas()
     assert df.shape[0] == 1 and df.loc[0, "lc"] == a.lc
+
+
+def test_scenario_displays_as_a_small_table():
+    s = cheerios.Scenario.from_dict({**PAIR_SHORT, "description": "a <b> & c"}).with_set(["run.duration=3"])
+    page = s._repr_html_()
+    assert "<td>pair-short</td>" in page and "a &lt;b&gt; &amp; c" in page and "run.duration=3" in page
+    assert len(repr(s)) < 200
