@@ -619,3 +619,20 @@ fn binary_exit_codes_of_the_corpus() {
     assert!(stderr(&o).contains("cannot write no/such/dir/m.gif: No such file"), "{}", stderr(&o));
     assert!(!stderr(&o).contains("Os {"), "{}", stderr(&o));
 }
+
+/// An unknown key is named by its full field, in the file and through `--set`, in every table
+/// (some tables are read whole, so serde's path stops at the table).
+#[test]
+fn unknown_keys_are_named_by_their_full_field() {
+    for (text, set, field) in [
+        ("[gel]\nstifness = 500.0\n", None, "gel.stifness"),
+        ("[cylinders]\ncount = 1\n", Some("gel.stifness=3"), "gel.stifness"),
+        ("[cylinders]\ncount = 1\nradus = 2.0\n", None, "cylinders.radus"),
+        ("[output]\nintervl = 2.0\n", None, "output.intervl"),
+        ("[run]\nduraton = 2.0\n", None, "run.duraton"),
+    ] {
+        let sets: Vec<String> = set.into_iter().map(String::from).collect();
+        let e = Scenario::from_toml_str(text, Path::new("bad.toml"), None, &sets).expect_err("refused");
+        assert_eq!(field_of(&e), field, "{text:?} {set:?}: {e}");
+    }
+}

@@ -577,12 +577,14 @@ impl PySimulation {
     /// ``run`` at the final positions (cylinders.csv's fx_gel, fy_gel), after ``step`` at the
     /// positions one step back; (0, 2) before the first step.
     fn gel_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(xy_array(py, self.lock()?.sim.records().iter().map(|r| [r.gel_force.x, r.gel_force.y])))
+        let sim = &self.lock()?.sim;
+        Ok(xy_array(py, evaluated(sim).iter().map(|r| [r.gel_force.x, r.gel_force.y])))
     }
 
     /// The friction force on each cylinder at the last force evaluation, (M, 2).
     fn friction_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(xy_array(py, self.lock()?.sim.records().iter().map(|r| [r.friction.force.x, r.friction.force.y])))
+        let sim = &self.lock()?.sim;
+        Ok(xy_array(py, evaluated(sim).iter().map(|r| [r.friction.force.x, r.friction.force.y])))
     }
 
     /// Whether static friction holds each cylinder, (M,) bool.
@@ -709,5 +711,15 @@ impl PyObservation {
             "<cheerios.Observation t = {}, step {}, {} cluster(s), {}>",
             self.time, self.step, self.cluster_count, self.outcome
         )
+    }
+}
+
+/// The records of the last force evaluation: none before the first (the arrays are then (0, 2),
+/// as documented), rather than zeros that read as forces.
+fn evaluated(sim: &cheerios::Simulation) -> &[cheerios::pipeline::StepRecord] {
+    if sim.forces_evaluated() {
+        sim.records()
+    } else {
+        &[]
     }
 }

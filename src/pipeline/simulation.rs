@@ -78,8 +78,10 @@ impl Simulation {
         self.state.gel.check_layout(&state.gel)?;
         self.stepper.rigid.check(&state.bodies)?;
         self.state = state;
-        // The beads are where the checkpoint left them: spatial queries start afresh.
+        // The beads are where the checkpoint left them: spatial queries start afresh, and the
+        // records are of another state until the next evaluation.
         self.stepper.field.beads_moved();
+        self.stepper.evaluated = false;
         Ok(())
     }
 
@@ -138,6 +140,12 @@ impl Simulation {
     /// about to be taken): its state then, the forces on it by term, its friction.
     pub fn records(&self) -> &[StepRecord] {
         &self.stepper.records
+    }
+
+    /// Whether `records` come from a force evaluation of this state (none before the first
+    /// step, nor right after `restore`).
+    pub fn forces_evaluated(&self) -> bool {
+        self.stepper.evaluated
     }
 
     /// Every cylinder's state in Rapier now.

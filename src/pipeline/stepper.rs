@@ -38,6 +38,9 @@ pub struct Stepper {
     pub(crate) track_energy: bool,
     /// This step: one record per cylinder.
     pub(crate) records: Vec<StepRecord>,
+    /// Whether `records` hold a force evaluation of the current state (false until the first,
+    /// and after a restore).
+    pub(crate) evaluated: bool,
     /// Scratch: the cylinders as the field sees them, the field's forces on them, their
     /// states read from Rapier, a friction model's bead reactions.
     bodies: Vec<Body>,
@@ -72,6 +75,7 @@ impl Stepper {
             gel_span: p.gel_span,
             track_energy: false,
             records: vec![StepRecord::default(); n],
+            evaluated: false,
             bodies: Vec::with_capacity(n),
             forces: CylinderForces::default(),
             states: Vec::with_capacity(n),
@@ -131,6 +135,7 @@ impl Stepper {
             r.term_force = self.forces.terms[i];
             r.field_force = self.forces.total[i];
         }
+        self.evaluated = true;
         Ok(())
     }
 

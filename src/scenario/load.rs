@@ -26,7 +26,7 @@ impl Scenario {
         let schema_error =
             |e: serde_path_to_error::Error<toml::de::Error>, source: &str| InputError::Schema {
                 path: file.clone(),
-                field: e.path().to_string(),
+                field: field_of(&e.path().to_string(), &e.inner().to_string()),
                 message: format!("{}{source}", e.inner().to_string().trim_end()),
             };
         if text.len() as u64 > limits::MAX_SCENARIO_BYTES {
@@ -122,4 +122,21 @@ pub fn default_run_dir(name: &str) -> PathBuf {
         .map(|k| base.join(format!("{name}-{k}")))
         .find(|p| !p.exists())
         .expect("an unused folder name exists")
+}
+
+/// The field an error names: serde's path, and for an unknown key inside a table read as a
+/// whole (`[gel]` with its terms' keys, `[output]`, `[friction]`) the key itself, which the
+/// path stops short of.
+fn field_of(path: &str, message: &str) -> String {
+    let unknown = message.split("unknown field `").nth(1).and_then(|rest| rest.split('`').next());
+    match unknown {
+        Some(key) if !path.ends_with(key) => {
+            if path.is_empty() || path == "." {
+                key.to_string()
+            } else {
+                format!("{path}.{key}")
+            }
+        }
+        _ => path.to_string(),
+    }
 }
