@@ -102,7 +102,7 @@ fn minimisation_forces_are_minus_the_gradient_of_the_reported_energy() {
             checked += (f.abs() > 1e-2) as usize;
         }
     }
-    for k in 0..bodies.len() {
+    for (k, force) in body_forces.iter().enumerate() {
         for axis in 0..2 {
             let mut b = bodies.clone();
             b[k].pos[axis] += h;
@@ -110,12 +110,12 @@ fn minimisation_forces_are_minus_the_gradient_of_the_reported_energy() {
             b[k].pos[axis] -= 2.0 * h;
             let down = setup.evaluate(&beads, &b).0;
             let fd = -(up - down) / (2.0 * h);
-            let f = body_forces[k][axis];
+            let f = force[axis];
             assert!(close(f, fd), "cylinder {k} axis {axis}: force {f} against -dE/dx {fd}");
         }
         // The coupling and the soft pair both act: the x force is the pair's plus the
         // coupling's, the y force the weight's against the coupling's.
-        assert!(body_forces[k].x.abs() > 1e-3 && body_forces[k].y.abs() > 1e-3, "cylinder {k} feels nothing");
+        assert!(force.x.abs() > 1e-3 && force.y.abs() > 1e-3, "cylinder {k} feels nothing");
     }
     assert!(checked > beads.len() / 2, "only {checked} bead force components were non-trivial");
 }
