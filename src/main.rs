@@ -67,10 +67,10 @@ enum Command {
         #[command(flatten)]
         output: OutputArgs,
         /// Converged when every free force component is below this [default: 1e-7]
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         tolerance: Option<f64>,
         /// ...or after this many FIRE steps [default: 500000]
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         max_steps: Option<u64>,
         #[arg(long, short)]
         quiet: bool,
@@ -102,7 +102,7 @@ enum Command {
         #[arg(long)]
         gif: Option<PathBuf>,
         /// At most this many frames in the movie (evenly spaced)
-        #[arg(long, default_value_t = 200)]
+        #[arg(long, default_value_t = 200, allow_negative_numbers = true)]
         max_frames: usize,
         /// Replace the --gif file if it exists
         #[arg(long)]

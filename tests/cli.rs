@@ -286,3 +286,27 @@ fn cylinder_leaving_the_gel_stops_the_run() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "failed");
 }
+
+/// A negative value of a numeric option is read as that option's value and refused naming the
+/// option (it used to be "unexpected argument '-1'", as if it were a flag).
+#[test]
+fn negative_option_values_are_refused_naming_the_option() {
+    let dir = tempfile::tempdir().unwrap();
+    let (pair, single) = (scenarios().join("pair.toml"), scenarios().join("single.toml"));
+    let (pair, single) = (pair.to_str().unwrap(), single.to_str().unwrap());
+    for (args, option) in [
+        (vec!["relax", single, "--tolerance", "-1"], "--tolerance"),
+        (vec!["relax", single, "--max-steps", "-1"], "--max-steps"),
+        (vec!["run", pair, "--threads", "-1"], "--threads"),
+        (vec!["sweep", pair, "--grid", "cylinders.gap=4,6", "--jobs", "-1"], "--jobs"),
+        (vec!["render", "none", "--max-frames", "-1"], "--max-frames"),
+    ] {
+        let o = cheerios(&args, dir.path());
+        let err = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(option) && err.contains("-1") && !err.contains("unexpected argument"),
+            "{args:?}: {err}"
+        );
+    }
+}

@@ -36,7 +36,7 @@ pub struct SweepArgs {
     pub grid: Vec<String>,
     /// Runs at the same time (one per thread; the results do not depend on it; at most 4 x
     /// the cores)
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub jobs: usize,
     /// Sweep folder (default sweeps/<name>/); the same sweep in it is resumed
     #[arg(long)]
