@@ -7,6 +7,7 @@
 
 mod common;
 
+use cheerios::dynamics::Cylinder;
 use cheerios::force::{Body, CylinderForces, FieldParams, ForceField, Mode};
 use cheerios::gel::lattice::{self, Lattice};
 use cheerios::gel::Gel;
@@ -71,14 +72,7 @@ fn minimisation_forces_are_minus_the_gradient_of_the_reported_energy() {
     let bodies: Vec<Body> = params
         .cylinders
         .iter()
-        .map(|c| Body {
-            pos: Vector::new(c.x, top + 1.02 * c.sigma),
-            radius: c.radius,
-            mass: c.mass,
-            weight: c.weight,
-            sigma: c.sigma,
-            cutoff: c.cutoff,
-        })
+        .map(|c| Cylinder::from(c).body(Vector::new(c.x, top + 1.02 * c.sigma)))
         .collect();
     let (_, bead_forces, body_forces) = setup.evaluate(&beads, &bodies);
 

@@ -15,8 +15,8 @@ pub const CHECKPOINT_CAP: u64 = 8 << 30;
 pub const JSON_CAP: u64 = 64 << 20;
 /// Cap of a sweep's `manifest.tsv` (10,000 points of a few hundred bytes).
 pub const MANIFEST_CAP: u64 = 64 << 20;
-/// Cap of a TOML file written by the program (a run folder's `scenario.toml`, a plan's
-/// `source.toml`), as of a scenario file (`scenario::limits::MAX_SCENARIO_BYTES`).
+/// Cap of a TOML file: a scenario file (`scenario::limits::MAX_SCENARIO_BYTES` is this), a
+/// run folder's `scenario.toml`, a plan's `source.toml`.
 pub const TOML_CAP: u64 = 1 << 20;
 /// Cap of an output CSV or XYZ read back by analysis (streamed, never held whole).
 pub const OUTPUT_CAP: u64 = 1 << 40;

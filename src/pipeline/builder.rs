@@ -10,7 +10,7 @@ use super::state::{Clock, Relaxation, State};
 use super::stepper::{Stepper, StepperParts};
 use crate::compute::OutcomeTracker;
 use crate::dynamics::friction::FrictionMemory;
-use crate::dynamics::{RigidPipeline, RigidSetup};
+use crate::dynamics::{Cylinder, RigidPipeline, RigidSetup};
 use crate::force::bond::lattice_bond_rate;
 use crate::force::bond::rest_length;
 use crate::force::stability::time_step_bound;
@@ -178,19 +178,8 @@ impl SimulationBuilder {
             return Ok(self);
         }
         let gel = self.gel.as_ref().expect("built");
-        let bodies: Vec<Body> = self
-            .params
-            .cylinders
-            .iter()
-            .map(|c| Body {
-                pos: Vector::new(c.x, 0.0),
-                radius: c.radius,
-                mass: c.mass,
-                weight: c.weight,
-                sigma: c.sigma,
-                cutoff: c.cutoff,
-            })
-            .collect();
+        let bodies: Vec<Body> =
+            self.params.cylinders.iter().map(|c| Cylinder::from(c).body(Vector::new(c.x, 0.0))).collect();
         let built = self.lattice.take().expect("built");
         let bond_rate = lattice_bond_rate(gel, built, self.params.gel.stiffness, self.params.gel.bond_length);
         let rate = self.field.as_ref().expect("built").max_mode_rate(gel, bond_rate, &bodies);

@@ -17,7 +17,7 @@ use crate::util::number;
 /// Largest scenario file read, in bytes (1 MiB): a scenario is a few hundred bytes, a list
 /// of 10,000 cylinders about 300 kB; `/dev/zero` or a binary file given by mistake is refused
 /// after reading this much.
-pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
+pub const MAX_SCENARIO_BYTES: u64 = crate::io::read::TOML_CAP;
 
 /// Most cylinders in a scenario (`cylinders.count`, or entries of `[[cylinders.list]]`).
 pub const MAX_CYLINDERS: usize = 10_000;

@@ -78,14 +78,8 @@ impl Scenario {
 /// bounded reader (`io::read`: a FIFO or `/dev/zero` is refused at once), as UTF-8 with the
 /// first bad byte located.
 fn read_capped(path: &Path) -> Result<String, InputError> {
-    use std::io::Read;
     let io = |e: std::io::Error| InputError::Io { path: path.to_path_buf(), message: e.to_string() };
-    let file = crate::io::read::open_regular(path, limits::MAX_SCENARIO_BYTES).map_err(io)?;
-    let mut bytes = Vec::new();
-    file.take(limits::MAX_SCENARIO_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
-    if bytes.len() as u64 > limits::MAX_SCENARIO_BYTES {
-        return Err(too_large(path));
-    }
+    let bytes = crate::io::read::read_bytes(path, limits::MAX_SCENARIO_BYTES).map_err(io)?;
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let before = &e.as_bytes()[..at];
