@@ -1,7 +1,9 @@
 //! The gel-cylinder coupling (paper eqs. 5-6): U(r) = (sigma/r)^12 - (sigma/rc)^12 for r < rc,
 //! r the bead-to-centre distance. The force on each bead is exactly minus its force on the
-//! cylinder. Beads are found through a cell grid with a Verlet skin (built in O(N), rebuilt
-//! only when the skin may be used up; never O(N M)).
+//! cylinder. Each cylinder keeps a Verlet list of the beads near it (within its cutoff plus a
+//! skin, ascending bead id), and a step visits only those; the lists are rebuilt through a cell
+//! grid (O(N), itself rebuilt only when its skin may be used up) once the beads' and the
+//! cylinder's motion since the list's build may have used up the skin. Never O(N M).
 
 use rapier2d_f64::math::Vector;
 
@@ -9,8 +11,12 @@ use super::Body;
 use crate::gel::BeadView;
 use crate::geometry::{separation, CellGrid};
 
-/// Verlet skin of the bead grid (length units).
+/// Verlet skin of the bead grid and of the near lists (length units).
 const SKIN: f64 = 1.0;
+
+/// A near list is rebuilt once the motion since its build reaches this share of the skin:
+/// below the whole skin, so that rounding in the motion bounds can never matter.
+const LIST_USE: f64 = 0.9;
 
 /// A bead within a cylinder's cutoff this step, with the force it exerts on the cylinder.
 #[derive(Debug, Clone, Copy)]
@@ -23,8 +29,8 @@ pub struct Contact {
     pub force_on_cylinder: Vector,
 }
 
-/// The gel-cylinder coupling term, with its bead grid and this step's contacts.
-/// The coupling's state between steps: the bead grid and this step's contacts.
+/// The coupling's state between steps: the bead grid, each cylinder's near list and this
+/// step's contacts.
 #[derive(Default)]
 pub struct Coupling {
     grid: CellGrid,
@@ -34,8 +40,33 @@ pub struct Coupling {
     built_reach: f64,
     built_beads: usize,
     moved: f64,
+    /// One per cylinder, in cylinder order.
+    lists: Vec<NearList>,
     /// This step's contacts, grouped by cylinder in cylinder order.
     pub contacts: Vec<Contact>,
+}
+
+/// The beads that can come within a cylinder's cutoff before the list is rebuilt: every bead
+/// within `cutoff + SKIN` of `centre` when it was built. A bead outside it is still beyond the
+/// cutoff while the beads' motion plus the cylinder's since then stays below `SKIN`.
+#[derive(Debug, Clone, Default)]
+struct NearList {
+    /// Bead ids, ascending: contacts come out in bead order with no sort, so each cylinder's
+    /// force is summed in a fixed order whatever the grid's layout.
+    beads: Vec<u32>,
+    centre: Vector,
+    cutoff: f64,
+    /// A bound on any bead's motion since the build.
+    moved: f64,
+    valid: bool,
+}
+
+impl NearList {
+    fn holds(&self, site: &Body, period: Option<f64>) -> bool {
+        let travel = separation(self.centre, site.pos, period).length();
+        // NaN (a blown-up state) fails the comparison and forces a rebuild.
+        self.valid && self.cutoff == site.cutoff && self.moved + travel < LIST_USE * SKIN
+    }
 }
 
 /// Energy and the magnitude -dU/dr of the shifted r^-12 wall at distance r.
@@ -53,7 +84,7 @@ impl Coupling {
     /// and rebuilt only once some bead may have moved by half of it (queries reach `reach +
     /// SKIN`). Each step's largest displacement bounds every bead's, so their running sum is a
     /// bound on any bead's motion since the build, and no step needs a pass over the beads.
-    fn update_grid(&mut self, beads: &dyn BeadView, reach: f64, period: Option<f64>) {
+    fn update_grid<B: BeadView + ?Sized>(&mut self, beads: &B, reach: f64, period: Option<f64>) {
         let stale = !self.built
             || self.built_beads != beads.bead_count()
             || reach > self.built_reach
@@ -73,19 +104,43 @@ impl Coupling {
     /// A step moved no bead by more than `displacement`.
     pub fn note_displacement(&mut self, displacement: f64) {
         self.moved += displacement;
+        for list in &mut self.lists {
+            list.moved += displacement;
+        }
     }
 
-    /// The beads were moved by hand (set-up, the minimiser): rebuild the grid before next use.
+    /// The beads were moved by hand (set-up, the minimiser): rebuild the grid and the lists
+    /// before next use.
     pub fn invalidate(&mut self) {
         self.built = false;
+        self.lists.clear();
+    }
+
+    /// Rebuilds cylinder `ci`'s near list around `site` from the grid. The grid's cells hold
+    /// the beads where they were at its build, at most `self.moved` from where they are, so a
+    /// query that much wider finds every bead now within `cutoff + SKIN`.
+    fn rebuild_list<B: BeadView + ?Sized>(&mut self, ci: usize, beads: &B, site: &Body, period: Option<f64>) {
+        let reach = site.cutoff + SKIN;
+        let list = &mut self.lists[ci];
+        list.beads.clear();
+        self.grid.for_each_near(site.pos, reach + self.moved, |j| {
+            if separation(site.pos, beads.bead_position(j), period).length() < reach {
+                list.beads.push(j as u32);
+            }
+        });
+        list.beads.sort_unstable();
+        list.centre = site.pos;
+        list.cutoff = site.cutoff;
+        list.moved = 0.0;
+        list.valid = true;
     }
 
     /// The coupling forces at the beads' positions: each bead's force is minus its contact's
     /// `force_on_cylinder` (in `contacts`, for the caller to apply), each cylinder's is added
     /// into `site_force`; returns the coupling energy.
-    pub fn accumulate(
+    pub fn accumulate<B: BeadView + ?Sized>(
         &mut self,
-        beads: &dyn BeadView,
+        beads: &B,
         sites: &[Body],
         site_force: &mut [Vector],
         period: Option<f64>,
@@ -95,26 +150,31 @@ impl Coupling {
         if sites.is_empty() || reach <= 0.0 {
             return 0.0;
         }
-        self.update_grid(beads, reach, period);
+        if self.built_beads != beads.bead_count() || self.lists.len() != sites.len() {
+            self.invalidate();
+            self.lists.resize(sites.len(), NearList::default());
+        }
         let mut energy = 0.0;
         for (ci, site) in sites.iter().enumerate() {
-            let first = self.contacts.len();
+            if !self.lists[ci].holds(site, period) {
+                self.update_grid(beads, reach, period);
+                self.rebuild_list(ci, beads, site, period);
+            }
             let rc2 = site.cutoff * site.cutoff;
-            let contacts = &mut self.contacts;
-            self.grid.for_each_near(site.pos, site.cutoff + SKIN, |j| {
-                let d = separation(site.pos, beads.bead_position(j), period); // centre -> bead
+            let mut total = Vector::ZERO;
+            for &j in &self.lists[ci].beads {
+                let d = separation(site.pos, beads.bead_position(j as usize), period); // centre -> bead
                 let r2 = d.length_squared();
                 if r2 < rc2 {
                     let r = r2.sqrt();
                     let (e, push) = wall_energy(site.sigma, site.cutoff, r);
                     energy += e;
                     let f = d * (push / r); // on the bead, away from the centre
-                    contacts.push(Contact { cylinder: ci as u32, bead: j as u32, force_on_cylinder: -f });
+                    self.contacts.push(Contact { cylinder: ci as u32, bead: j, force_on_cylinder: -f });
+                    total += -f;
                 }
-            });
-            // Sum in a fixed order (bead index) so the result does not depend on the grid layout.
-            self.contacts[first..].sort_unstable_by_key(|c| c.bead);
-            site_force[ci] += self.contacts[first..].iter().map(|c| c.force_on_cylinder).sum::<Vector>();
+            }
+            site_force[ci] += total;
         }
         energy
     }
@@ -137,5 +197,64 @@ impl Coupling {
                 2.0 * curvature * (1.0 / bead_mass).max(1.0 / b.mass)
             })
             .fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::util::SplitMix64;
+
+    /// What the lists must give: every bead within each cutoff, in bead order, by brute force.
+    fn brute_force(beads: &[Vector], sites: &[Body], period: Option<f64>) -> Vec<(u32, u32)> {
+        let mut out = Vec::new();
+        for (ci, s) in sites.iter().enumerate() {
+            for (j, &p) in beads.iter().enumerate() {
+                if separation(s.pos, p, period).length_squared() < s.cutoff * s.cutoff {
+                    out.push((ci as u32, j as u32));
+                }
+            }
+        }
+        out
+    }
+
+    /// Beads jiggle and drift, cylinders travel several skins (and across a periodic seam),
+    /// and at every step the near lists must give exactly the brute-force contacts: a list kept
+    /// one step too long, or a rebuild that misses a bead, shows up as a missing contact.
+    #[test]
+    fn near_lists_match_brute_force_as_everything_moves() {
+        let mut rng = SplitMix64::new(11);
+        for period in [None, Some(40.0)] {
+            let mut beads: Vec<Vector> =
+                (0..1500).map(|_| Vector::new(rng.next_f64() * 40.0, rng.next_f64() * 15.0)).collect();
+            let body = |x: f64, cutoff: f64| Body {
+                pos: Vector::new(x, 14.0),
+                radius: 1.0,
+                mass: 1.0,
+                weight: 1.0,
+                sigma: 0.5 * cutoff,
+                cutoff,
+            };
+            let mut sites = vec![body(5.0, 6.0), body(30.0, 4.0)];
+            let mut coupling = Coupling::default();
+            let mut force = vec![Vector::ZERO; 2];
+            for step in 0..400 {
+                coupling.accumulate(&beads, &sites, &mut force, period);
+                let got: Vec<(u32, u32)> = coupling.contacts.iter().map(|c| (c.cylinder, c.bead)).collect();
+                assert_eq!(got, brute_force(&beads, &sites, period), "step {step}, period {period:?}");
+                // Each bead moves by at most `largest` (the bound the engine reports).
+                let largest = 0.02;
+                for p in &mut beads {
+                    let (a, r) = (rng.next_f64() * std::f64::consts::TAU, largest * rng.next_f64());
+                    *p += Vector::new(a.cos(), a.sin()) * r;
+                }
+                coupling.note_displacement(largest);
+                sites[0].pos.x += 0.05; // 20 units over the run: many rebuilds
+                sites[1].pos.x -= 0.03;
+                if let Some(p) = period {
+                    sites[1].pos.x = sites[1].pos.x.rem_euclid(p);
+                }
+            }
+        }
     }
 }

@@ -48,6 +48,7 @@ pub fn write_relaxed(
         state: sim.state(),
         cylinders: sim.cylinders(),
         records: sim.records(),
+        contact_radii: &sim.contact_radii(),
         surface: &surface_profile(sim.gel()),
         energies: sim.energies(),
         clusters: &clusters,

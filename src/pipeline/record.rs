@@ -25,9 +25,6 @@ pub struct StepRecord {
     pub friction: FrictionOutput,
     /// The power of friction on it, bead reactions included (<= 0).
     pub friction_power: f64,
-    /// Load-weighted distance from its centre to the beads it touches (the rolling radius),
-    /// if it touches any.
-    pub contact_radius: Option<f64>,
 }
 
 impl StepRecord {
@@ -41,11 +38,12 @@ impl StepRecord {
         self.friction.static_use()
     }
 
-    /// Slip ratio: (v_x + omega r_c) / v_x, r_c its contact radius; 0 when it rolls without
-    /// slipping, 1 when it slides without turning. None at rest or off the gel.
-    pub fn slip_ratio(&self) -> Option<f64> {
+    /// Slip ratio: (v_x + omega r_c) / v_x, r_c its contact radius
+    /// (`Simulation::contact_radii`); 0 when it rolls without slipping, 1 when it slides
+    /// without turning. None at rest or off the gel.
+    pub fn slip_ratio(&self, contact_radius: Option<f64>) -> Option<f64> {
         let s = self.state;
-        let r = self.contact_radius?;
+        let r = contact_radius?;
         (s.vel.x.abs() > 1e-12).then(|| (s.vel.x + s.omega * r) / s.vel.x)
     }
 }

@@ -27,6 +27,8 @@ pub struct Observation<'a> {
     pub cylinders: &'a [Cylinder],
     /// Each cylinder's record of this step: its state, the forces on it by term, friction.
     pub records: &'a [StepRecord],
+    /// Each cylinder's contact radius (`Simulation::contact_radii`).
+    pub contact_radii: &'a [Option<f64>],
     /// The surface profile xi(x) of the top row, in order of x.
     pub surface: &'a [SurfacePoint],
     /// The energy of each force term at this step's evaluation (`Simulation::energies`).
@@ -227,12 +229,14 @@ impl Simulation {
         let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
         let gaps = neighbour_gaps(&pos, &self.radii(), self.gel().period());
         let surface = surface_profile(self.gel());
+        let contact_radii = self.contact_radii();
         let obs = Observation {
             time: self.time(),
             step: self.step_count(),
             state: &self.state,
             cylinders: self.cylinders(),
             records,
+            contact_radii: &contact_radii,
             surface: &surface,
             energies: self.energies(),
             cluster_count: clusters.iter().max().map_or(0, |m| m + 1),

@@ -142,6 +142,11 @@ impl Simulation {
         &self.stepper.records
     }
 
+    /// Each cylinder's contact radius at this step's force evaluation (`Stepper::contact_radii`).
+    pub fn contact_radii(&self) -> Vec<Option<f64>> {
+        self.stepper.contact_radii(&self.state)
+    }
+
     /// Whether `records` come from a force evaluation of this state (none before the first
     /// step, nor right after `restore`).
     pub fn forces_evaluated(&self) -> bool {

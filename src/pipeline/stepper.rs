@@ -158,7 +158,6 @@ impl Stepper {
                 dt: self.dt,
             };
             first += count;
-            record.contact_radius = friction::contact_radius(&input);
             let out = apply_friction(
                 &mut self.rigid,
                 &mut state.bodies,
@@ -246,6 +245,24 @@ impl Stepper {
     /// The beads each cylinder touches this step, with their forces on it.
     pub fn contacts(&self) -> &[Contact] {
         self.field.contacts()
+    }
+
+    /// Each cylinder's contact radius this step, in id order: the load-weighted distance from
+    /// its centre to the beads it touches (the radius it rolls on), if it touches any. An
+    /// observable: computed when asked for, from this step's contacts and positions.
+    pub fn contact_radii(&self, state: &State) -> Vec<Option<f64>> {
+        let contacts = self.field.contacts();
+        let mut first = 0;
+        self.records
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let count = contacts[first..].iter().take_while(|c| c.cylinder as usize == i).count();
+                let mine = &contacts[first..first + count];
+                first += count;
+                friction::contact_radius(r.state.pos, mine, &state.gel.store, state.gel.period)
+            })
+            .collect()
     }
 
     /// The energy of each force term at its last evaluation (`ForceField::energies`).

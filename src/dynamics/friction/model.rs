@@ -147,12 +147,18 @@ impl FrictionContext {
 /// Load-weighted mean distance from a cylinder's centre to the beads it touches: the radius
 /// it rolls on (close to sigma = 2R at the default load, not R: the (sigma/r)^12 wall holds
 /// the beads there; 5.96 for R = 3 in docs/friction.md).
-pub(crate) fn contact_radius(input: &FrictionInput) -> Option<f64> {
+/// An observable, computed when asked for (at output times), not every step.
+pub(crate) fn contact_radius(
+    centre: Vector,
+    contacts: &[Contact],
+    beads: &dyn BeadView,
+    period: Option<f64>,
+) -> Option<f64> {
     let (mut load, mut moment) = (0.0, 0.0);
-    for c in input.contacts {
+    for c in contacts {
         let f = c.force_on_cylinder.length();
         load += f;
-        moment += f * input.arm(c.bead).length();
+        moment += f * separation(centre, beads.bead_position(c.bead as usize), period).length();
     }
     (load > 0.0).then(|| moment / load)
 }

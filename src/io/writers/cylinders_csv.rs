@@ -78,7 +78,7 @@ impl Observer for CylindersCsv {
                 fx_friction: fr.x,
                 fy_friction: fr.y,
                 cluster: obs.clusters[i],
-                slip_ratio: r.slip_ratio(),
+                slip_ratio: r.slip_ratio(obs.contact_radii[i]),
             };
             self.out.write_record(row.record()).map_err(&named)?;
         }
