@@ -33,13 +33,22 @@ fn sweeps_are_deterministic_and_resume() {
     let (rows, tally) = sweep_into(&file, &one, 1, &[]);
     assert_eq!(tally, Tally { ran: 4, ..Tally::default() });
     sweep_into(&file, &two, 2, &[]);
-    // Same table and same trajectories, bit for bit, with one job or two.
-    assert_eq!(read(&one.join("sweep.csv")), read(&two.join("sweep.csv")));
-    for r in &rows {
-        assert_eq!(
-            read(&one.join(&r.folder).join("cylinders.csv")),
-            read(&two.join(&r.folder).join("cylinders.csv"))
-        );
+    // One job with two kernel threads per point (`sweep --threads 2`): the other test of this
+    // file runs the CLI in a child process, so the process-wide setting reaches no other run.
+    let three = dir.path().join("three");
+    sweep::point::set_kernel_threads(Some(2));
+    sweep_into(&file, &three, 1, &[]);
+    sweep::point::set_kernel_threads(None);
+    // Same table and same trajectories, bit for bit, with one job or two, one kernel thread
+    // or two.
+    for other in [&two, &three] {
+        assert_eq!(read(&one.join("sweep.csv")), read(&other.join("sweep.csv")));
+        for r in &rows {
+            assert_eq!(
+                read(&one.join(&r.folder).join("cylinders.csv")),
+                read(&other.join(&r.folder).join("cylinders.csv"))
+            );
+        }
     }
     // Grid order, and the physics the grid was chosen for: without static friction the pair
     // coalesces; mu_s N = 0.002 * 31 = 0.06 holds them (the pull is ~0.02 at these gaps).
@@ -95,12 +104,28 @@ fn cli_writes_the_table_and_a_figure_and_refuses_bad_grids() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("complete 1, arrested 1"), "{stdout}");
+    // Without --jobs: a point per core, at most one per point (here 2 points).
+    let auto = dir.path().join("auto");
+    let o = cheerios(&[
+        "sweep",
+        f,
+        "--grid",
+        "friction.mu_static=0,0.002",
+        "-q",
+        "--out",
+        auto.to_str().unwrap(),
+    ]);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains(&format!("with --jobs {}", cores.min(2))), "{stdout}");
+    assert_eq!(read(&auto.join("sweep.csv")), read(&out.join("sweep.csv")).replace("line/", "auto/"));
     let png = std::fs::read(out.join("sweep.png")).unwrap();
     assert!(png.starts_with(b"\x89PNG") && png.len() > 10_000, "not a drawn PNG");
     for (args, field) in [
         (vec!["--grid", "cylinders.gap=9:1:1"], "STOP >= START"),
         (vec!["--grid", "friction.model=viscous,glue"], "friction.model"),
         (vec!["--grid", "cylinders.gap=1,2", "--jobs", "0"], "--jobs"),
+        (vec!["--grid", "cylinders.gap=1,2", "--threads", "0"], "--threads"),
     ] {
         let mut all = vec!["sweep", f];
         all.extend(args);

@@ -17,6 +17,8 @@ use plotters::prelude::*;
 
 use super::{BAD_INPUT, FAILED};
 use cheerios::force::BondPath;
+use cheerios::kernel::divider::bond_pair_seconds;
+use cheerios::kernel::SimdPath;
 use cheerios::pipeline::{Simulation, StageTimes};
 use cheerios::plot::figure::series_colour;
 use cheerios::plot::{init_fonts, FIGURE_SIZE, FONT};
@@ -47,6 +49,10 @@ pub struct BenchArgs {
     /// Folder for bench.md, bench.csv and bench.png
     #[arg(long, default_value = "bench")]
     pub out: PathBuf,
+    /// Measure sweep throughput instead (points per hour of a short `friction-pair.toml` grid
+    /// with --jobs 1 and 2 and kernel threads 1 and 2; into sweep.md)
+    #[arg(long)]
+    pub sweep: bool,
 }
 
 /// One measured variant.
@@ -61,12 +67,35 @@ struct Row {
     gel: Duration,
     /// Each stage's share of the step, over every round.
     times: StageTimes,
+    /// The structured kernel's bond evaluations per step in lanes (None for the baseline).
+    bond_lanes: Option<usize>,
 }
 
 impl Row {
     fn bead_steps(&self, per_step: Duration) -> f64 {
         self.beads as f64 / per_step.as_secs_f64()
     }
+
+    /// The kernel's divider bound in bead-steps/s: every thread's divider busy with nothing
+    /// but the bonds' square roots and divisions (`pair` seconds per lane each).
+    fn divider_bound(&self, pair: f64) -> Option<f64> {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let lanes = self.bond_lanes? as f64;
+        Some(self.threads.min(cores) as f64 * self.beads as f64 / (lanes * pair))
+    }
+
+    /// Wall time per step outside the gel kernel: coupling, friction, Rapier, checks.
+    fn fixed_per_step(&self) -> Duration {
+        let t = &self.times;
+        (t.total() - t.gel) / t.steps.max(1) as u32
+    }
+}
+
+/// The divider's cost on the SIMD path the structured kernel uses: seconds per lane of one
+/// square root and one division (`kernel::divider`).
+struct Divider {
+    path: SimdPath,
+    pair: f64,
 }
 
 /// Runs the benchmark.
@@ -80,7 +109,12 @@ pub fn bench_command(args: &BenchArgs) -> ExitCode {
         );
         return ExitCode::from(BAD_INPUT);
     }
-    match run(args) {
+    let result = if args.sweep {
+        super::bench_sweep::sweep_bench(&args.out).map(|table| print!("{table}"))
+    } else {
+        run(args)
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
@@ -91,6 +125,10 @@ pub fn bench_command(args: &BenchArgs) -> ExitCode {
 
 fn run(args: &BenchArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    let path = SimdPath::resolve(None).map_err(|e| e.to_string())?;
+    let pair =
+        bond_pair_seconds(path, 0.5).ok_or_else(|| format!("the {} path is not available", path.name()))?;
+    let divider = Divider { path, pair };
     let mut rows = Vec::new();
     for &beads in &args.beads {
         let width = (beads as f64 / (0.4 * BEADS_PER_AREA)).sqrt().round();
@@ -99,14 +137,14 @@ fn run(args: &BenchArgs) -> Result<(), String> {
             .map_err(|e| e.to_string())?;
         rows.extend(measure(&scenario, &args.threads, args.round)?);
     }
-    let table = table(&rows);
-    print!("{table}");
+    let table = table(&rows, &divider);
+    print!("{}\n{table}", divider_line(&divider));
     let write = |name: &str, text: &str| {
         let path = args.out.join(name);
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
-    write("bench.md", &format!("{}\n{table}", machine()))?;
-    write("bench.csv", &csv(&rows))?;
+    write("bench.md", &format!("{}{}\n\n{table}", machine(), divider_line(&divider)))?;
+    write("bench.csv", &csv(&rows, &divider))?;
     let png = args.out.join("bench.png");
     draw(&png, &rows).map_err(|e| format!("{}: {e}", png.display()))?;
     println!("wrote {}, bench.csv and bench.png", args.out.join("bench.md").display());
@@ -177,6 +215,7 @@ fn measure(scenario: &Scenario, threads: &[usize], round: f64) -> Result<Vec<Row
                 baseline: v.baseline,
                 step,
                 gel,
+                bond_lanes: v.sim.kernel_divider_load().map(|(_, lanes)| lanes),
                 times: v.times,
             }
         })
@@ -202,18 +241,19 @@ fn baseline_of<'a>(rows: &'a [Row], r: &Row) -> Option<&'a Row> {
     rows.iter().find(|b| b.baseline && b.beads == r.beads && b.threads == r.threads)
 }
 
-fn table(rows: &[Row]) -> String {
+fn table(rows: &[Row], divider: &Divider) -> String {
     let mut out = String::from(
-        "| beads | threads | path | whole step (bead-steps/s) | steps/s | x baseline | gel kernel (bead-steps/s) | x baseline | field | friction | Rapier | gel | checks |\n\
-         |---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| beads | threads | path | whole step (bead-steps/s) | steps/s | x baseline | gel kernel (bead-steps/s) | x baseline | divider bound (bead-steps/s) | kernel / bound | fixed (us/step) | field | friction | Rapier | gel | checks |\n\
+         |---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
         let base = baseline_of(rows, r).expect("every gel has its baseline");
         let t = &r.times;
         let share = |d: Duration| format!("{:.1} %", 100.0 * d.as_secs_f64() / t.total().as_secs_f64());
+        let bound = r.divider_bound(divider.pair);
         let _ = writeln!(
             out,
-            "| {} | {} | {}{} | {:.3e} | {:.0} | {:.2} | {:.3e} | {:.2} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {}{} | {:.3e} | {:.0} | {:.2} | {:.3e} | {:.2} | {} | {} | {:.1} | {} | {} | {} | {} | {} |",
             r.beads,
             r.threads,
             r.path,
@@ -223,6 +263,9 @@ fn table(rows: &[Row]) -> String {
             base.step.as_secs_f64() / r.step.as_secs_f64(),
             r.bead_steps(r.gel),
             base.gel.as_secs_f64() / r.gel.as_secs_f64(),
+            bound.map_or("-".into(), |b| format!("{b:.3e}")),
+            bound.map_or("-".into(), |b| format!("{:.0} %", 100.0 * r.bead_steps(r.gel) / b)),
+            r.fixed_per_step().as_secs_f64() * 1e6,
             share(t.field),
             share(t.friction),
             share(t.rigid),
@@ -233,22 +276,34 @@ fn table(rows: &[Row]) -> String {
     out
 }
 
-fn csv(rows: &[Row]) -> String {
+/// The divider's measured cost, and what the bound assumes.
+fn divider_line(d: &Divider) -> String {
+    format!(
+        "Divider ({} path, one thread): one square root and one division cost {:.3} ns per lane; the bound is \
+         threads x beads / (bond lanes per step x that), every lane of every block counted (padding included).\n",
+        d.path.name(),
+        d.pair * 1e9
+    )
+}
+
+fn csv(rows: &[Row], divider: &Divider) -> String {
     let mut out = String::from(
-        "beads,threads,path,baseline,step_seconds,gel_seconds,field,friction,rigid,gel,checks\n",
+        "beads,threads,path,baseline,step_seconds,gel_seconds,divider_bound,fixed_seconds,field,friction,rigid,gel,checks\n",
     );
     for r in rows {
         let t = &r.times;
         let f = |d: Duration| d.as_secs_f64() / t.total().as_secs_f64();
         let _ = writeln!(
             out,
-            "{},{},{},{},{:e},{:e},{:.4},{:.4},{:.4},{:.4},{:.4}",
+            "{},{},{},{},{:e},{:e},{},{:e},{:.4},{:.4},{:.4},{:.4},{:.4}",
             r.beads,
             r.threads,
             r.path,
             r.baseline,
             r.step.as_secs_f64(),
             r.gel.as_secs_f64(),
+            r.divider_bound(divider.pair).map_or(String::new(), |b| format!("{b:e}")),
+            r.fixed_per_step().as_secs_f64(),
             f(t.field),
             f(t.friction),
             f(t.rigid),

@@ -34,10 +34,14 @@ pub struct SweepArgs {
     /// the first axis varies slowest)
     #[arg(long = "grid", value_name = "KEY=VALUES", required_unless_present_any = ["point", "collect", "slurm"])]
     pub grid: Vec<String>,
-    /// Runs at the same time (one per thread; the results do not depend on it; at most 4 x
-    /// the cores)
-    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
-    pub jobs: usize,
+    /// Runs at the same time (default: one per core, at most one per point; the results do
+    /// not depend on it; at most 4 x the cores)
+    #[arg(long, allow_negative_numbers = true)]
+    pub jobs: Option<usize>,
+    /// Gel kernel threads of each point (default: the cores shared among the jobs, or the
+    /// engine's choice for a point run alone; the results do not depend on it)
+    #[arg(long, allow_negative_numbers = true)]
+    pub threads: Option<usize>,
     /// Sweep folder (default sweeps/<name>/); the same sweep in it is resumed
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -110,6 +114,12 @@ fn bad(message: String) -> ExitCode {
 }
 
 pub fn sweep_command(args: &SweepArgs) -> ExitCode {
+    if let Some(t) = args.threads {
+        if !(1..=256).contains(&t) {
+            return bad(format!("--threads {t}: expected 1 to 256 kernel threads per point"));
+        }
+        sweep::point::set_kernel_threads(Some(t));
+    }
     if let Some(point) = &args.point {
         return point_command(&point[0], Path::new(&point[1]));
     }
@@ -119,7 +129,7 @@ pub fn sweep_command(args: &SweepArgs) -> ExitCode {
     if let Some(dir) = &args.slurm {
         return slurm_command(args, dir);
     }
-    if let Err(e) = sweep::check_jobs(args.jobs) {
+    if let Some(Err(e)) = args.jobs.map(sweep::check_jobs) {
         return bad(e);
     }
     let axes: Vec<Axis> = match args.grid.iter().map(|g| Axis::parse(g)).collect() {
@@ -191,7 +201,8 @@ fn run_in_process(args: &SweepArgs, name: &str, axes: &[Axis], points: Vec<Point
     );
     sweep::point::stop_with(super::signals::install());
     let started = Instant::now();
-    let result = sweep::run(&points, args.jobs, &Bar(bar.clone()));
+    let jobs = args.jobs.unwrap_or_else(|| sweep::auto_jobs(points.len()));
+    let result = sweep::run(&points, jobs, &Bar(bar.clone()));
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     let tally = match result {
@@ -219,7 +230,7 @@ fn run_in_process(args: &SweepArgs, name: &str, axes: &[Axis], points: Vec<Point
         tally.failed
     );
     println!("  outcomes   {}", counts.join(", "));
-    println!("  wall       {wall:.2} s with --jobs {}", args.jobs);
+    println!("  wall       {wall:.2} s with --jobs {jobs}");
     if let Some(signal) = tally.signal {
         eprintln!(
             "interrupted by signal {signal}: {} points stopped with a checkpoint (or before they started); run \

@@ -26,7 +26,7 @@ use crate::gel::lattice::Lattice;
 use crate::gel::store::BeadStore;
 use crate::gel::Gel;
 use crate::integrate::{leapfrog_step, ArrayBeads};
-use crate::kernel::{BondParams, KernelError, KernelOptions, LatticeKernel, Leapfrog, StepReport};
+use crate::kernel::{BondParams, KernelError, KernelOptions, LatticeKernel, Leapfrog, SimdPath, StepReport};
 
 /// What the force field is built from: the bond law, the beads' mass and damping, the optional
 /// gel terms, and the soft cylinder-cylinder pair if cylinders touch by it.
@@ -395,6 +395,15 @@ impl ForceField {
     pub fn set_threads(&mut self, threads: usize) {
         if let Bonds::Structured(kernel) = &mut self.bonds {
             kernel.set_threads(threads);
+        }
+    }
+
+    /// The structured kernel's SIMD path and its bond evaluations per step in lanes (None on
+    /// the generic path): what the divider bound of `cheerios bench` is computed from.
+    pub fn kernel_divider_load(&self) -> Option<(SimdPath, usize)> {
+        match &self.bonds {
+            Bonds::Structured(kernel) => Some((kernel.simd(), kernel.bond_lanes_per_step())),
+            Bonds::Generic(_) => None,
         }
     }
 

@@ -9,6 +9,7 @@
 //!   implement it;
 //! - `sweep`: the fused sweep (each block's bonds, then its gather and leap-frog update);
 //! - `bands`: rows cut into bands, persistent workers, the barrier between phases;
+//! - `divider`: the square root and division throughput that bounds the sweep (for `bench`);
 //! - `reference`: the generic bond-list kernel in the canonical order (the tests' reference).
 //!
 //! # Physics
@@ -69,6 +70,7 @@ mod avx2;
 #[allow(clippy::incompatible_msrv)]
 mod avx512;
 mod bands;
+pub mod divider;
 mod lanes;
 mod params;
 mod plan;
@@ -79,7 +81,8 @@ mod sweep;
 use rapier2d_f64::math::Vector;
 
 pub use params::{
-    BondParams, KernelError, KernelOptions, Leapfrog, SimdPath, StepReport, Threading, SIMD_ENV,
+    auto_threads, BondParams, KernelError, KernelOptions, Leapfrog, SimdPath, StepReport, Threading,
+    SIMD_ENV, TWO_THREADS_FROM,
 };
 
 use crate::gel::lattice::Lattice;
@@ -148,6 +151,18 @@ impl LatticeKernel {
     /// The SIMD path in use.
     pub fn simd(&self) -> SimdPath {
         self.simd
+    }
+
+    /// Bond evaluations per step, counted in lanes: every block of every row computes its
+    /// right bond and each up type on all eight lanes, padding and masked lanes included,
+    /// since they occupy the divider all the same (one square root and one division each).
+    pub fn bond_lanes_per_step(&self) -> usize {
+        let up = self.plan.up_types;
+        self.plan
+            .rows
+            .iter()
+            .map(|r| r.blocks * lanes::LANES * (1 + if r.up.is_some() { up } else { 0 }))
+            .sum()
     }
 
     /// Threads in use (at most one per row).

@@ -143,6 +143,21 @@ pub struct KernelOptions {
     pub threading: Threading,
 }
 
+/// Beads from which two kernel threads beat one (`cheerios bench` on 2-core AMD EPYC (AVX2)
+/// and Intel (AVX-512) machines; docs/performance.md, "Threads"): below it a step is so short
+/// that the barrier and the fixed per-step costs eat what the second band gives.
+pub const TWO_THREADS_FROM: usize = 20_000;
+
+/// The kernel's threads when the caller does not say: every core on a gel of at least
+/// `TWO_THREADS_FROM` beads, one below it. The bits do not depend on it.
+pub fn auto_threads(beads: usize) -> usize {
+    if beads < TWO_THREADS_FROM {
+        1
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    }
+}
+
 impl KernelOptions {
     /// Default options with `threads` threads.
     pub fn threads(threads: usize) -> Self {

@@ -16,7 +16,7 @@ use crate::scenario::Scenario;
 pub struct RunControl {
     /// Raised to stop the run with a checkpoint (none: only the scenario's intervals write one).
     pub stop: Option<StopFlag>,
-    /// Threads of the gel kernel (None: every core; results do not depend on it).
+    /// Threads of the gel kernel (None: `kernel::auto_threads`; results do not depend on it).
     pub threads: Option<usize>,
 }
 

@@ -17,7 +17,7 @@ use crate::force::stability::time_step_bound;
 use crate::force::{Body, BondPath, CylinderForces, ForceField, Mode};
 use crate::gel::lattice::{self, Lattice};
 use crate::gel::Gel;
-use crate::kernel::{KernelOptions, SimdPath};
+use crate::kernel::{auto_threads, KernelOptions, SimdPath};
 
 /// Why a simulation cannot be built from its parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -82,7 +82,8 @@ impl Simulation {
 /// A simulation under construction.
 pub struct SimulationBuilder {
     params: SimulationParams,
-    threads: usize,
+    /// The kernel's threads (None: `kernel::auto_threads` of the gel's size).
+    threads: Option<usize>,
     gel: Option<Gel>,
     field: Option<ForceField>,
     /// The bonds' path (None: the structured kernel where it covers the lattice).
@@ -99,10 +100,9 @@ pub struct SimulationBuilder {
 impl SimulationBuilder {
     /// Starts from the parameters; nothing is built yet.
     pub fn new(params: SimulationParams) -> Self {
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
         Self {
             params,
-            threads,
+            threads: None,
             bond_path: None,
             simd: None,
             gel: None,
@@ -113,12 +113,13 @@ impl SimulationBuilder {
         }
     }
 
-    /// The gel kernel's threads (default: every core). Results do not depend on it; a sweep
-    /// that runs one simulation per core gives each one thread.
+    /// The gel kernel's threads (default: `kernel::auto_threads`, every core on a gel large
+    /// enough for two threads to pay, else one). Results do not depend on it; a sweep that
+    /// runs one simulation per core gives each one thread.
     pub fn threads(mut self, threads: usize) -> Self {
-        self.threads = threads.max(1);
+        self.threads = Some(threads.max(1));
         if let Some(f) = self.field.as_mut() {
-            f.set_threads(self.threads);
+            f.set_threads(threads.max(1));
         }
         self
     }
@@ -138,8 +139,9 @@ impl SimulationBuilder {
         self
     }
 
-    fn kernel_options(&self) -> KernelOptions {
-        KernelOptions { threads: self.threads, simd: self.simd, ..Default::default() }
+    fn kernel_options(&self, beads: usize) -> KernelOptions {
+        let threads = self.threads.unwrap_or_else(|| auto_threads(beads));
+        KernelOptions { threads, simd: self.simd, ..Default::default() }
     }
 
     /// Step 1: the lattice (at the stress-free spacing r0, or at L when pre-stressed), its
@@ -160,7 +162,7 @@ impl SimulationBuilder {
             &built,
             &gel,
             self.params.dt,
-            self.kernel_options(),
+            self.kernel_options(gel.len()),
             self.bond_path,
         )
         .map_err(|e| BuildError::Lattice(e.to_string()))?;

@@ -116,6 +116,12 @@ impl Simulation {
         self.stepper.field.bond_path_name()
     }
 
+    /// The structured kernel's SIMD path and bond evaluations per step, in lanes
+    /// (`ForceField::kernel_divider_load`).
+    pub fn kernel_divider_load(&self) -> Option<(crate::kernel::SimdPath, usize)> {
+        self.stepper.field.kernel_divider_load()
+    }
+
     /// The gel.
     pub fn gel(&self) -> &Gel {
         &self.state.gel

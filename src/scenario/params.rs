@@ -81,7 +81,7 @@ impl Scenario {
         self.simulation_on(None)
     }
 
-    /// `simulation` on `threads` kernel threads (None: every core; the bits do not depend on it).
+    /// `simulation` on `threads` kernel threads (None: `kernel::auto_threads`; the bits do not depend on it).
     pub fn simulation_on(&self, threads: Option<usize>) -> Result<Simulation, InputError> {
         let builder = self.builder()?;
         let builder = match threads {

@@ -32,6 +32,14 @@ use crate::error::InputError;
 
 pub use crate::scenario::limits::{max_jobs, JOBS_PER_CORE};
 
+/// `--jobs` when not given: a point per core (at most one per point). Independent points
+/// scale without a barrier, so this beats kernel threads on every gel `cheerios bench
+/// --sweep` measured (docs/cluster.md, "Throughput").
+pub fn auto_jobs(points: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    cores.min(points).max(1)
+}
+
 /// Checks `--jobs`: at least 1, at most `max_jobs()`.
 pub fn check_jobs(jobs: usize) -> Result<(), String> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());

@@ -92,7 +92,7 @@ fn stop_requested() -> Option<i32> {
 
 /// How a point's run is controlled: the process's stop flag, its share of kernel threads.
 fn control() -> RunControl {
-    RunControl { stop: STOP.get().cloned(), threads: Some(kernel_threads()) }
+    RunControl { stop: STOP.get().cloned(), threads: kernel_threads() }
 }
 
 /// Folder of the sweep's machinery: locks, work folders of running attempts, and results
@@ -244,14 +244,26 @@ fn resume_into(p: &Point, work: &Path, monitor: &dyn Monitor) -> bool {
     }
 }
 
-/// Points run side by side share the cores: each gets its share of kernel threads (one, when
-/// a sweep runs a point per core; spinning bands on a taken core cost far more than they
-/// give); a point run alone (`--point`, a Slurm task) gets them all. Bits do not depend on it.
-fn kernel_threads() -> usize {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    match rayon::current_thread_index() {
-        Some(_) => (cores / rayon::current_num_threads()).max(1),
-        None => cores,
+/// Kernel threads per point asked for by `sweep --threads` (0: not asked).
+static KERNEL_THREADS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// Every point this process runs from now on uses `threads` kernel threads (None: the share
+/// below). `cheerios sweep --threads` and `bench --sweep` set it; the bits do not depend on it.
+pub fn set_kernel_threads(threads: Option<usize>) {
+    KERNEL_THREADS.store(threads.unwrap_or(0), std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Unless `set_kernel_threads` said otherwise, points run side by side share the cores: each
+/// gets its share of kernel threads (one, when a sweep runs a point per core; spinning bands
+/// on a taken core cost far more than they give); a point run alone (`--point`, a Slurm task)
+/// gets the engine's choice for its gel (None: `kernel::auto_threads`).
+fn kernel_threads() -> Option<usize> {
+    match KERNEL_THREADS.load(std::sync::atomic::Ordering::Relaxed) {
+        0 => {
+            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            rayon::current_thread_index().map(|_| (cores / rayon::current_num_threads()).max(1))
+        }
+        t => Some(t),
     }
 }
 
@@ -275,7 +287,7 @@ fn run_into(p: &Point, work: &Path, monitor: &dyn Monitor) {
         let text = serde_json::json!({ "status": "failed", "error": message }).to_string();
         let _ = write_atomic(&work.join("summary.json"), text.as_bytes());
     };
-    let mut sim = match p.scenario.simulation_on(Some(kernel_threads())) {
+    let mut sim = match p.scenario.simulation_on(kernel_threads()) {
         Ok(sim) => sim,
         Err(e) => return fail(e.to_string()),
     };
