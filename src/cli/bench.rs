@@ -243,8 +243,8 @@ fn baseline_of<'a>(rows: &'a [Row], r: &Row) -> Option<&'a Row> {
 
 fn table(rows: &[Row], divider: &Divider) -> String {
     let mut out = String::from(
-        "| beads | threads | path | whole step (bead-steps/s) | steps/s | x baseline | gel kernel (bead-steps/s) | x baseline | divider bound (bead-steps/s) | kernel / bound | fixed (us/step) | field | friction | Rapier | gel | checks |\n\
-         |---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| beads | threads | path | whole step (bead-steps/s) | steps/s | x baseline | gel kernel (bead-steps/s) | x baseline | bond lanes / bead | divider bound (bead-steps/s) | kernel / bound | fixed (us/step) | field | friction | Rapier | gel | checks |\n\
+         |---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
         let base = baseline_of(rows, r).expect("every gel has its baseline");
@@ -253,7 +253,7 @@ fn table(rows: &[Row], divider: &Divider) -> String {
         let bound = r.divider_bound(divider.pair);
         let _ = writeln!(
             out,
-            "| {} | {} | {}{} | {:.3e} | {:.0} | {:.2} | {:.3e} | {:.2} | {} | {} | {:.1} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {}{} | {:.3e} | {:.0} | {:.2} | {:.3e} | {:.2} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} |",
             r.beads,
             r.threads,
             r.path,
@@ -263,6 +263,7 @@ fn table(rows: &[Row], divider: &Divider) -> String {
             base.step.as_secs_f64() / r.step.as_secs_f64(),
             r.bead_steps(r.gel),
             base.gel.as_secs_f64() / r.gel.as_secs_f64(),
+            r.bond_lanes.map_or("-".into(), |l| format!("{:.2}", l as f64 / r.beads as f64)),
             bound.map_or("-".into(), |b| format!("{b:.3e}")),
             bound.map_or("-".into(), |b| format!("{:.0} %", 100.0 * r.bead_steps(r.gel) / b)),
             r.fixed_per_step().as_secs_f64() * 1e6,

@@ -144,7 +144,7 @@ pub struct KernelOptions {
 }
 
 /// Beads from which two kernel threads beat one (`cheerios bench` on 2-core AMD EPYC (AVX2)
-/// and Intel (AVX-512) machines; docs/performance.md, "Threads"): below it a step is so short
+/// and Intel (AVX-512) machines; README, "Performance"): below it a step is so short
 /// that the barrier and the fixed per-step costs eat what the second band gives.
 pub const TWO_THREADS_FROM: usize = 20_000;
 
