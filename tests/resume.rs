@@ -86,7 +86,13 @@ fn stopped_and_resumed_runs_match_the_uninterrupted_run_bit_for_bit() {
     let cases: [(&str, &[&str], &[u64]); 3] = [
         (
             "pair.toml",
-            &["run.duration=12", "output.frames=true", "output.frame_interval=3"],
+            &[
+                "run.duration=12",
+                "output.frames=true",
+                "output.frame_interval=3",
+                "output.gsd=true",
+                "output.gsd_interval=3",
+            ],
             &[299, 352, 799],
         ),
         ("complete.toml", &["run.duration=6", "output.interval=0.5"], &[120, 433]),
@@ -172,10 +178,13 @@ fn wait_for_checkpoint(child: &mut Child, dir: &Path) -> bool {
     panic!("no checkpoint in {} after 120 s", dir.display());
 }
 
-const PROCESS_RUN: [&str; 5] = [
+const PROCESS_RUN: [&str; 7] = [
     "run.duration=200",
     "output.frames=true",
     "output.frame_interval=10",
+    // frames.gsd rewrites its index and header at each frame: a kill inside one is resumed too.
+    "output.gsd=true",
+    "output.gsd_interval=10",
     // Often, so that a kill finds one recent; the wall-clock checkpoints (every 0.05 s here)
     // land at whatever step the clock says, which is what a long run does.
     "output.checkpoint_interval=0.5",

@@ -167,3 +167,46 @@ fn the_trajectory_estimate_is_the_written_size() {
     let none = cheerios::Scenario::load(&scenario_path("pair.toml"), &[]).unwrap();
     assert!(none.trajectory_estimate().is_none(), "no frames, no estimate");
 }
+
+/// `frames.gsd` weighs what its estimate says (within 2 %: the estimate counts every chunk's
+/// bytes, so what is left is rounding of the name list), a seventh of `frames.xyz` for the same
+/// frames, and its surface-only variant a small part of that; a second frame cadence is
+/// refused, naming the key.
+#[test]
+fn gsd_frames_are_their_estimated_size_and_share_the_frame_cadence() {
+    let sets = [
+        "run.duration=20",
+        "run.stop_when=\"never\"",
+        "output.gsd=true",
+        "output.gsd_interval=5",
+        "output.frames=true",
+        "output.frame_interval=5",
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("all");
+    run_into(&scenario_path("pair.toml"), &run, &sets);
+    let owned: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let s = cheerios::Scenario::load(&scenario_path("pair.toml"), &owned).unwrap();
+    let e = s.gsd_estimate().expect("gsd frames are on");
+    let gsd = std::fs::metadata(run.join("frames.gsd")).unwrap().len() as f64;
+    let xyz = std::fs::metadata(run.join("frames.xyz")).unwrap().len() as f64;
+    assert!((e.bytes / gsd - 1.0).abs() < 0.02, "estimated {} B, wrote {gsd} B", e.bytes);
+    assert!(gsd < xyz / 5.0, "GSD {gsd} B against extxyz {xyz} B");
+
+    let surface = dir.path().join("surface");
+    let mut sets_surface = sets[..4].to_vec();
+    sets_surface.push("output.gsd_particles=\"surface\"");
+    run_into(&scenario_path("pair.toml"), &surface, &sets_surface);
+    let small = std::fs::metadata(surface.join("frames.gsd")).unwrap().len() as f64;
+    assert!(small < gsd / 10.0, "surface only: {small} B against {gsd} B");
+
+    let clash: Vec<String> =
+        ["output.gsd=true", "output.gsd_interval=5", "output.frames=true", "output.frame_interval=3"]
+            .map(String::from)
+            .to_vec();
+    let err = cheerios::Scenario::load(&scenario_path("pair.toml"), &clash).expect_err("two cadences");
+    assert!(err.to_string().contains("output.gsd_interval"), "{err}");
+    let bad = ["output.gsd=true".to_string(), "output.gsd_particles=\"some\"".to_string()];
+    let err = cheerios::Scenario::load(&scenario_path("pair.toml"), &bad).expect_err("an unknown choice");
+    assert!(err.to_string().contains("gsd_particles"), "{err}");
+}

@@ -165,7 +165,7 @@ fn print_summary(s: &Scenario, sim: &Simulation, r: &RunReport, folder: &RunFold
     println!("  output     {dir}");
     println!("next:");
     println!("  cheerios analyze {dir}    measure it (Lc and A, the coalescence law) and draw its figures");
-    if s.frame_interval().is_some() {
+    if s.output.xyz.frames {
         println!("  cheerios render {dir}     a snapshot of the gel (add --gif movie.gif for a movie)");
     } else {
         println!(

@@ -21,6 +21,7 @@ use std::sync::Arc;
 
 use super::atomic::write_atomically;
 use super::format::{Checkpoint, FileLength, CHECKPOINT_MAGIC, CHECKSUM_BYTES};
+use super::gsd;
 use super::read::{open_regular, read_bytes, CHECKPOINT_CAP, OUTPUT_CAP};
 use crate::error::RunError;
 use crate::pipeline::State;
@@ -56,11 +57,32 @@ pub fn run_identity(scenario_toml: &str) -> String {
     Fnv64::of(scenario_toml.as_bytes())
 }
 
-/// FNV-1a 64 of the first `len` bytes of `path` (16 hex digits); `Err` also when it is shorter.
+/// FNV-1a 64 of the checkpointed part of the first `len` bytes of `path` (16 hex digits):
+/// all of them, or for a GSD file those after its header (the header is rewritten at every
+/// frame: `gsd`); `Err` also when the file is shorter.
 pub fn prefix_digest(path: &Path, len: u64) -> std::io::Result<String> {
     let mut h = Fnv64::default();
-    hash_range(path, 0, len, &mut h)?;
+    hash_range(path, digest_start(path), len, &mut h)?;
     Ok(h.hex())
+}
+
+/// Where the checkpointed part of an output file starts: 0, or after a GSD file's header.
+fn digest_start(path: &Path) -> u64 {
+    let gsd = path.file_name().and_then(|n| n.to_str()).is_some_and(gsd::is_gsd);
+    if gsd {
+        gsd::HEADER_BYTES
+    } else {
+        0
+    }
+}
+
+/// The checkpointed length of the output file `path` of `len` bytes: all of it, or a GSD
+/// file's bytes up to its index (the index is rewritten at every frame: `gsd`).
+fn checkpointed_len(path: &Path, len: u64) -> std::io::Result<u64> {
+    if digest_start(path) > 0 {
+        return gsd::checkpointed_range(path).map(|(_, end)| end);
+    }
+    Ok(len)
 }
 
 /// Feeds bytes `from..to` of `path` to `h`.
@@ -94,19 +116,20 @@ fn hash_range(path: &Path, from: u64, to: u64, h: &mut Fnv64) -> std::io::Result
 pub struct PrefixDigests(Vec<(String, u64, Fnv64)>);
 
 impl PrefixDigests {
-    /// The digest of the first `len` bytes of `dir/name`.
+    /// The digest of the checkpointed part of the first `len` bytes of `dir/name`.
     fn digest(&mut self, dir: &Path, name: &str, len: u64) -> std::io::Result<String> {
         let path = dir.join(name);
+        let start = digest_start(&path);
         let at = match self.0.iter().position(|(n, _, _)| n == name) {
             Some(i) => i,
             None => {
-                self.0.push((name.to_string(), 0, Fnv64::default()));
+                self.0.push((name.to_string(), start, Fnv64::default()));
                 self.0.len() - 1
             }
         };
         let (_, done, h) = &mut self.0[at];
         if *done > len {
-            (*done, *h) = (0, Fnv64::default());
+            (*done, *h) = (start, Fnv64::default());
         }
         hash_range(&path, *done, len, h)?;
         *done = len;
@@ -163,8 +186,9 @@ pub fn write_checkpoint(
         let named = |e: std::io::Error| RunError::Write { file: dir.join(name), message: e.to_string() };
         match std::fs::symlink_metadata(dir.join(name)) {
             Ok(m) => {
-                let fnv1a64 = digests.digest(dir, name, m.len()).map_err(named)?;
-                files.push(FileLength { file: name.to_string(), bytes: m.len(), fnv1a64 });
+                let bytes = checkpointed_len(&dir.join(name), m.len()).map_err(named)?;
+                let fnv1a64 = digests.digest(dir, name, bytes).map_err(named)?;
+                files.push(FileLength { file: name.to_string(), bytes, fnv1a64 });
             }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
             Err(e) => return Err(named(e)),

@@ -1,6 +1,6 @@
 //! The run folder, whole: how it is created and replaced (`folder`), what is written into it
 //! and how (`writers`, LAMMPS's dumps: one file and one registry line per format), the serde
-//! types of every file, shared by writers and readers (`format`), checkpoint files
+//! types of every file, shared by writers and readers (`format`; GSD's layout: `gsd`), checkpoint files
 //! (`checkpoint`), crash-safe whole-file writes (`atomic`), the run folder's lock (`lock`) and
 //! the one bounded reader of every file the program reads (`read`).
 //!
@@ -12,6 +12,7 @@ pub mod atomic;
 pub mod checkpoint;
 mod folder;
 pub mod format;
+pub mod gsd;
 pub mod lock;
 pub mod read;
 pub mod writers;

@@ -12,6 +12,7 @@ mod writer;
 
 pub use checkpoints::Checkpointer;
 pub use cylinders_csv::CylindersCsv;
+pub use gsd::{GsdParticles, GsdWriter};
 pub use surface_csv::SurfaceCsv;
 pub(crate) use writer::{create, refuse_link, write_error};
 pub use writer::{WriterContext, WriterParams};
@@ -131,11 +132,16 @@ macro_rules! writers {
             /// Problems with the writers' settings, each named by key; `dt` is the time step.
             pub fn problems(&self, dt: f64) -> Vec<(String, String)> {
                 let mut out: Vec<(String, String)> = Vec::new();
+                let mut cadences: Vec<(&str, &str, f64)> = Vec::new();
                 $(
                     let mut v = Vec::new();
                     self.$module.check(dt, &mut v);
                     out.extend(v.into_iter().map(|(k, m)| (k.to_string(), m)));
+                    if let Some(f) = self.$module.frame_interval(self.interval).filter(|_| self.$module.enabled()) {
+                        cadences.push((<$params>::INTERVAL_KEY, <$params>::FILE, f));
+                    }
                 )*
+                out.extend(cadence_problem(&cadences));
                 out
             }
 
@@ -160,7 +166,21 @@ writers! {
     cylinders_csv::CylinderRows,
     surface_csv::SurfaceRows,
     xyz::Frames,
+    gsd::GsdFrames,
     checkpoints::Checkpoints,
+}
+
+/// The run has one frame cadence: frame writers that are on must share their interval.
+fn cadence_problem(cadences: &[(&str, &str, f64)]) -> Option<(String, String)> {
+    let (key0, file0, f0) = cadences.first()?;
+    let (key, file, f) = cadences.iter().find(|c| c.2 != *f0)?;
+    Some((
+        key.to_string(),
+        format!(
+            "{file} and {file0} are written at one frame cadence: got {key} = {f} and {key0} = {f0} \
+             (give them the same interval)"
+        ),
+    ))
 }
 
 impl Serialize for OutputTable {

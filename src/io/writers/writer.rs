@@ -73,6 +73,8 @@ pub trait WriterParams: PluginParams {
     const FILE: &'static str;
     /// Whether these settings turn it on.
     fn enabled(&self) -> bool;
+    /// The key of its frame interval (frame writers share one cadence: `OutputTable::problems`).
+    const INTERVAL_KEY: &'static str = "frame_interval";
     /// The interval of the frames it writes, if it writes frames (it is then called at frame
     /// times; rows are written at the output interval).
     fn frame_interval(&self, _output_interval: f64) -> Option<f64> {
