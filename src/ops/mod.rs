@@ -1,13 +1,15 @@
 //! Operations: what the fronts (the command line, Python, sweeps, the report) ask of the
 //! library, one function each, with every policy of a run in one place: running a scenario
 //! into a run folder (`run`: the folder's writers, the run, the lone-cylinder law of an
-//! undecided many-cylinder run, `summary.json`), resuming one from its checkpoint (`resume`),
+//! undecided many-cylinder run, `summary.json`), resuming one from its checkpoint (`resume`), a run's results in SI units (`si`),
 //! and writing a relaxed state as a run folder (`relax`).
 
 mod relax;
 mod resume;
 mod run;
+mod si;
 
 pub use relax::{relax_into, write_relaxed};
 pub use resume::{prepare_resume, resume_run};
 pub use run::{continue_run, dumps, execute, RunControl};
+pub use si::{summary_si, SUMMARY_SI_FILE};

@@ -84,6 +84,9 @@ fn run_observed(
         predict_open_contacts(scenario, sim, report);
     }
     folder.write_summary(&Summary::new(&scenario.name, sim, &result))?;
+    if let Ok(report) = &result {
+        super::si::write_summary_si(folder, scenario, report)?;
+    }
     if result.is_ok() {
         // Only now: a run killed between its last step and a whole summary.json is resumed
         // from its last checkpoint (and ends with the same bytes).

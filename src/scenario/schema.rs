@@ -36,6 +36,38 @@ pub struct Scenario {
     pub run: RunConfig,
     /// The run folder's writers (`interval`, and each writer's keys: docs/architecture.md).
     pub output: OutputTable,
+    /// `[units]`: the physical system this scenario stands for (SI), if given; its run also
+    /// writes `summary_si.json`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub units: Option<UnitsConfig>,
+}
+
+/// The `[units]` table (`scenario::physical` maps it): the same quantities `cheerios units` takes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnitsConfig {
+    /// The gel's shear modulus mu, Pa.
+    pub shear_modulus: f64,
+    /// The gel layer's thickness, m.
+    pub thickness: f64,
+    /// The rods' radius, m.
+    pub radius: f64,
+    /// The density whose weight loads the gel (the rod's, or its excess over the liquid's), kg/m^3.
+    pub density: f64,
+    /// The gel's density, kg/m^3 (sets the time scale); default 1000.
+    #[serde(default = "default_gel_density")]
+    pub gel_density: f64,
+    /// Gravity, m/s^2; default 9.81.
+    #[serde(default = "default_g")]
+    pub g: f64,
+}
+
+fn default_gel_density() -> f64 {
+    1000.0
+}
+
+fn default_g() -> f64 {
+    9.81
 }
 
 impl Default for Scenario {
@@ -50,6 +82,7 @@ impl Default for Scenario {
             friction: FrictionTable::default(),
             run: RunConfig::default(),
             output: OutputTable::default(),
+            units: None,
         }
     }
 }

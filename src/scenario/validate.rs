@@ -56,6 +56,10 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     }
     check_geometry(s, &mut c);
     check_run(s, &mut c);
+    if let Some(Err(message)) = s.unit_map() {
+        let (field, message) = message.split_once(": ").unwrap_or(("units", &message));
+        c.fail(field, message.to_string());
+    }
     c.0
 }
 
