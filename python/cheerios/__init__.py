@@ -10,7 +10,8 @@ the same engine as the ``cheerios`` command line, the same run folders, byte for
   ``KeyboardInterrupt``), the state as NumPy arrays (copies), an observer called at every
   output interval, ``run_folder(out)`` writing a run folder as ``cheerios run`` does.
 - ``run(scenario, out)``: ``cheerios run`` in one call; ``read_run(dir)``: any run folder back
-  as pandas DataFrames (cylinders.csv, surface.csv) and dicts (summary.json).
+  as pandas DataFrames (cylinders.csv, surface.csv) and dicts (summary.json);
+  ``read_run(dir).gsd_frames()`` (or ``read_gsd(path)``): frames.gsd as NumPy arrays.
 - ``analyze(dir)``: ``cheerios analyze`` (Lc, A with standard errors, the window spread, the
   coalescence law, the cluster history) as a dict.
 - ``sweep(scenario, grid)``: ``cheerios sweep`` (one run folder per point, in parallel),
@@ -25,7 +26,7 @@ from __future__ import annotations
 
 from ._errors import AnalysisError, RunError, ScenarioError
 from ._native import Observation, Scenario, Simulation, __version__, units
-from .runs import Analysis, Run, analyze, read_run, run, sweep
+from .runs import Analysis, GsdFrames, Run, analyze, read_gsd, read_run, run, sweep
 
 __all__ = [
     "Scenario",
@@ -38,6 +39,8 @@ __all__ = [
     "Analysis",
     "run",
     "read_run",
+    "read_gsd",
+    "GsdFrames",
     "analyze",
     "sweep",
     "units",

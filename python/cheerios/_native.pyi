@@ -222,7 +222,13 @@ class Simulation:
 def analyze(run_dir: _Path, reference: Optional[_Path] = None, write: bool = False) -> Dict[str, Any]:
     """``cheerios analyze`` as a dict (``cheerios.analyze`` wraps it in ``Analysis``)."""
 
-def sweep_grid(scenario: Scenario, grid: Sequence[str], jobs: int = 1, out: Optional[_Path] = None) -> Dict[str, Any]:
+def sweep_grid(
+    scenario: Scenario,
+    grid: Sequence[str],
+    jobs: int = 1,
+    out: Optional[_Path] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> Dict[str, Any]:
     """The native half of ``cheerios.sweep``."""
 
 def parse_grid(grid: Sequence[str]) -> List[Tuple[str, List[str]]]:

@@ -23,7 +23,7 @@ from ._native import Observation, Scenario
 PathLike = Union[str, "os.PathLike[str]"]
 ScenarioLike = Union[Scenario, PathLike]
 
-__all__ = ["Run", "Analysis", "run", "read_run", "analyze", "sweep"]
+__all__ = ["Run", "Analysis", "GsdFrames", "run", "read_run", "read_gsd", "analyze", "sweep"]
 
 
 def _scenario(scenario: ScenarioLike, set: Optional[Sequence[str]] = None) -> Scenario:
@@ -151,15 +151,15 @@ class _Progress:
     """Simulated time against the run's duration: a tqdm bar when tqdm is importable, else a
     line on stderr rewritten at most once a second; nothing when disabled."""
 
-    def __init__(self, duration: float, desc: str, enabled: bool) -> None:
-        self.duration, self.desc, self.bar, self.plain = duration, desc, None, False
+    def __init__(self, duration: float, desc: str, enabled: bool, unit: str = "t") -> None:
+        self.duration, self.desc, self.bar, self.plain, self.unit = duration, desc, None, False, unit
         self.start = self.shown = time.monotonic()
         if not enabled or not duration > 0:
             return
         try:
             from tqdm.auto import tqdm  # type: ignore[import-untyped]
 
-            self.bar = tqdm(total=duration, desc=desc, unit="t", unit_scale=True)
+            self.bar = tqdm(total=duration, desc=desc, unit=unit, unit_scale=unit == "t")
         except ImportError:
             self.plain = True
 
@@ -174,7 +174,8 @@ class _Progress:
         elapsed = time.monotonic() - self.start
         frac = min(max(t / self.duration, 0.0), 1.0)
         eta = f", ETA {elapsed * (1 - frac) / frac:.0f} s" if 0 < frac < 1 else ""
-        sys.stderr.write(f"\r{self.desc}: t = {t:g} / {self.duration:g} ({100 * frac:.0f} %), {elapsed:.0f} s{eta}{end}")
+        what = "t" if self.unit == "t" else f"{self.unit}s"
+        sys.stderr.write(f"\r{self.desc}: {what} = {t:g} / {self.duration:g} ({100 * frac:.0f} %), {elapsed:.0f} s{eta}{end}")
         sys.stderr.flush()
 
     def close(self, t: Optional[float]) -> None:
@@ -201,6 +202,20 @@ class Run:
         """``frames.xyz``, if the run wrote frames (``output.frames = true``)."""
         p = self.dir / "frames.xyz"
         return p if p.exists() else None
+
+    @property
+    def gsd(self) -> Optional[Path]:
+        """``frames.gsd``, if the run wrote GSD frames (``output.gsd = true``)."""
+        p = self.dir / "frames.gsd"
+        return p if p.exists() else None
+
+    def gsd_frames(self) -> "GsdFrames":
+        """``frames.gsd`` read as NumPy arrays (a small reader of its own: the ``gsd``
+        package is not needed). Raises ``FileNotFoundError`` when the run wrote none and
+        ``ValueError`` naming the file when it is not a GSD file cheerios wrote."""
+        if self.gsd is None:
+            raise FileNotFoundError(f"{self.dir / 'frames.gsd'}: missing; run with --set output.gsd=true")
+        return read_gsd(self.gsd)
 
     @property
     def times(self) -> List[float]:
@@ -243,6 +258,91 @@ class Run:
 
     def _repr_html_(self) -> str:
         return _html_table("Run", self.headline())
+
+
+@dataclass(repr=False)
+class GsdFrames:
+    """The frames of a ``frames.gsd``: ``step`` and ``time`` (F,), ``positions`` (F, N, 2) in
+    the model's coordinates (the file's float32, box-centred values plus ``origin``, so to
+    about 1e-7 relative), ``types`` (the names), ``typeid`` and ``diameter`` (N,), ``box``
+    (the box's width and height)."""
+
+    step: Any
+    time: Any
+    positions: Any
+    types: List[str]
+    typeid: Any
+    diameter: Any
+    box: Any
+    origin: Any
+
+    def __len__(self) -> int:
+        return len(self.step)
+
+    def __repr__(self) -> str:
+        f, n = self.positions.shape[:2]
+        return f"GsdFrames({f} frames of {n} particles, types {self.types})"
+
+
+_GSD_TYPES = {1: "u1", 2: "u2", 3: "u4", 4: "u8", 5: "i1", 6: "i2", 7: "i4", 8: "i8", 9: "f4", 10: "f8", 11: "S1"}
+
+
+def _gsd_chunks(path: Path) -> tuple:
+    """The raw bytes, the name list and the index (frame, N, location, M, id, type) of a GSD
+    2.0 file (the layout of ``gsd/gsd.c``)."""
+    import numpy as np
+
+    data = path.read_bytes()
+    bad = lambda why: ValueError(f"{path}: {why}")  # noqa: E731
+    if len(data) < 256 or int.from_bytes(data[0:8], "little") != 0x65DF65DF65DF65DF:
+        raise bad("not a GSD file (no GSD magic number)")
+    index_at, index_n, names_at, names_n = (int.from_bytes(data[8 * i : 8 * i + 8], "little") for i in range(1, 5))
+    if (int.from_bytes(data[44:48], "little") >> 16) != 2:
+        raise bad("not a GSD 2.x file")
+    if index_at + 32 * index_n > len(data) or names_at + 64 * names_n > len(data):
+        raise bad("its index or name list lies outside the file (cut short?)")
+    names = data[names_at : names_at + 64 * names_n].split(b"\0")
+    listed = [n.decode() for n in names[: names.index(b"")]] if b"" in names else []
+    dtype = np.dtype([("frame", "<u8"), ("N", "<u8"), ("location", "<i8"), ("M", "<u4"), ("id", "<u2"), ("type", "u1"), ("flags", "u1")])
+    index = np.frombuffer(data, dtype=dtype, count=index_n, offset=index_at)
+    return data, listed, index[index["location"] != 0]
+
+
+def read_gsd(path: PathLike) -> GsdFrames:
+    """Reads a ``frames.gsd`` cheerios wrote into NumPy arrays (see ``GsdFrames``)."""
+    import numpy as np
+
+    p = Path(path)
+    data, names, index = _gsd_chunks(p)
+    frames = int(index["frame"].max()) + 1 if len(index) else 0
+
+    def chunk(name: str, frame: int) -> Any:
+        if name not in names:
+            raise ValueError(f"{p}: no chunk {name!r}")
+        i = names.index(name)
+        for f in (frame, 0):  # a chunk missing from a frame is frame 0's (HOOMD schema)
+            hit = index[(index["frame"] == f) & (index["id"] == i)]
+            if len(hit):
+                e = hit[0]
+                dt = np.dtype("<" + _GSD_TYPES[int(e["type"])])
+                a = np.frombuffer(data, dtype=dt, count=int(e["N"]) * int(e["M"]), offset=int(e["location"]))
+                return a.reshape(int(e["N"]), int(e["M"])) if e["M"] > 1 else a
+        raise ValueError(f"{p}: no chunk {name!r} in frame {frame} or frame 0")
+
+    origin = chunk("log/cheerios/origin", 0).astype(float)
+    types_raw = chunk("particles/types", 0)
+    return GsdFrames(
+        step=np.array([int(chunk("configuration/step", f)[0]) for f in range(frames)], dtype=np.uint64),
+        time=np.array([float(chunk("log/cheerios/time", f)[0]) for f in range(frames)]),
+        positions=np.stack([chunk("particles/position", f)[:, :2].astype(float) + origin for f in range(frames)])
+        if frames
+        else np.zeros((0, 0, 2)),
+        types=[bytes(r).rstrip(b"\0").decode() for r in types_raw.astype(np.uint8)],
+        typeid=chunk("particles/typeid", 0).copy(),
+        diameter=chunk("particles/diameter", 0).astype(float),
+        box=chunk("configuration/box", 0)[:2].astype(float),
+        origin=origin,
+    )
 
 
 def read_run(path: PathLike) -> Run:
@@ -316,6 +416,7 @@ def sweep(
     set: Optional[Sequence[str]] = None,
     jobs: int = 1,
     out: Optional[PathLike] = None,
+    progress: bool = True,
 ) -> pd.DataFrame:
     """``cheerios sweep FILE --grid ... [--jobs N] [--out DIR]``: one run folder per grid
     point (``jobs`` at a time; the results do not depend on it), resumed if stopped, then
@@ -325,10 +426,26 @@ def sweep(
     values, e.g. ``{"cylinders.gap": "4:12:2", "friction.model": ["viscous", "coulomb"]}``;
     or is a list of ``"KEY=VALUES"`` strings, as ``--grid`` takes them. The first axis varies
     slowest. Returns sweep.csv as a DataFrame; ``df.attrs`` holds ``dir``, ``csv``,
-    ``figure`` and how many points ran, were kept from before, and failed.
+    ``figure`` and how many points ran, were kept from before, and failed. ``progress``
+    shows the points done (a tqdm bar when tqdm is installed, a line on stderr otherwise,
+    updated after each batch of ``jobs`` runs); ``progress=False`` is silent.
     """
     specs = [_axis(k, v) for k, v in grid.items()] if isinstance(grid, Mapping) else list(grid)
-    res = _native.sweep_grid(_scenario(scenario, set), specs, jobs, None if out is None else os.fspath(out))
+    bars: List[_Progress] = []
+    done: List[int] = []
+
+    def tick(n: int, total: int) -> None:
+        if not bars:
+            bars.append(_Progress(float(total), "sweep", progress, unit="point"))
+        done[:] = [n]
+        bars[0].update(float(n))
+
+    out_path = None if out is None else os.fspath(out)
+    try:
+        res = _native.sweep_grid(_scenario(scenario, set), specs, jobs, out_path, tick)
+    finally:
+        if bars:
+            bars[0].close(float(done[0]) if done else None)
     df = pd.read_csv(res["csv"], keep_default_na=False, na_values=[""])
     df.attrs.update(res)
     return df

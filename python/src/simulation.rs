@@ -8,9 +8,11 @@
 //!
 //! Ctrl-C: stepping polls `Python::check_signals` every `POLL` of wall time (re-acquiring the
 //! GIL for a moment), through `Observer::after_step` inside `Simulation::run`, so a
-//! `KeyboardInterrupt` (or any signal handler's exception) stops a run within that time.
+//! `KeyboardInterrupt` (or any signal handler's exception) stops a run within that time; the
+//! build polls the same way and stops the library's builder through its cancel flag.
 
-use std::sync::{Mutex, MutexGuard, TryLockError};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard, TryLockError};
 use std::time::{Duration, Instant};
 
 use cheerios::compute::neighbour_gaps;
@@ -31,8 +33,39 @@ use crate::convert::{f64_array, to_py, xy_array};
 use crate::errors::{run_error, scenario_error};
 use crate::scenario::PyScenario;
 
-/// Wall time between two signal checks while stepping.
+/// Wall time between two signal checks while stepping (and while building).
 const POLL: Duration = Duration::from_millis(50);
+
+/// Builds the simulation of `s` on a worker thread with the GIL released, checking signals
+/// every `POLL` meanwhile: Ctrl-C raises the builder's cancel flag (the library knows no
+/// Python), which stops the lattice build or the gel's relaxation at its next check, and the
+/// `KeyboardInterrupt` is raised here.
+fn build_interruptibly(py: Python<'_>, s: &cheerios::Scenario) -> PyResult<Simulation> {
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (built, interrupt) = py.detach(|| {
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(|| s.simulation_with(None, Some(cancel.clone())));
+            let mut interrupt = None;
+            while !worker.is_finished() {
+                std::thread::sleep(Duration::from_millis(10));
+                if interrupt.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        cancel.store(true, Ordering::Relaxed);
+                        interrupt = Some(e);
+                    }
+                }
+            }
+            (worker.join(), interrupt)
+        })
+    });
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    match built {
+        Ok(result) => result.map_err(|e| scenario_error(py, &e)),
+        Err(_) => Err(PyRuntimeError::new_err("the simulation's build panicked")),
+    }
+}
 
 /// The run's hook into Python: calls the observer at every output time and checks signals
 /// between steps. A Python exception is kept here and the run stopped with
@@ -147,7 +180,7 @@ impl PySimulation {
     /// Builds the simulation of a scenario with the GIL released.
     pub fn build(py: Python<'_>, scenario: &Bound<'_, PyScenario>) -> PyResult<PySimulation> {
         let s = &scenario.get().scenario;
-        let sim = py.detach(|| s.simulation()).map_err(|e| scenario_error(py, &e))?;
+        let sim = build_interruptibly(py, s)?;
         Ok(PySimulation {
             inner: Mutex::new(Inner { sim, report: None, relaxed: false }),
             scenario: scenario.clone().unbind(),

@@ -49,15 +49,17 @@ pub fn analyze<'py>(
 /// The native half of ``cheerios.sweep``: runs every point of the grid as ``cheerios sweep``
 /// does (one run folder each, ``jobs`` at a time, resuming finished points), writes
 /// sweep.csv and the figure, and returns ``{"dir", "csv", "figure", "ran", "skipped",
-/// "failed"}``. Ctrl-C is seen between batches of ``jobs`` runs (a stopped sweep resumes).
+/// "failed"}``. Ctrl-C is seen between batches of ``jobs`` runs (a stopped sweep resumes);
+/// ``progress(done, total)`` is called after each batch.
 #[pyfunction]
-#[pyo3(signature = (scenario, grid, jobs = 1, out = None))]
+#[pyo3(signature = (scenario, grid, jobs = 1, out = None, progress = None))]
 pub fn sweep_grid<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyScenario>,
     grid: Vec<String>,
     jobs: usize,
     out: Option<PathBuf>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let usage = |m: String| scenario_error(py, &InputError::Usage(m));
     if jobs == 0 {
@@ -84,6 +86,9 @@ pub fn sweep_grid<'py>(
         tally.ran += t.ran;
         tally.skipped += t.skipped;
         tally.failed += t.failed;
+        if let Some(f) = &progress {
+            f.call1((rows.len(), points.len()))?;
+        }
         if last_check.elapsed() > Duration::from_millis(50) {
             py.check_signals()?;
             last_check = Instant::now();

@@ -98,3 +98,48 @@ def test_stepping_releases_the_gil_and_locks_the_simulation(scenarios):
     elapsed = time.monotonic() - started
     assert sim.step_count == 3000 and other.step_count == 300
     assert ticks > 20 and busy > 20, (ticks, busy, elapsed)
+
+
+BUILD_CHILD = r"""
+import sys, time, cheerios
+# A pre-stressed gel of ~350k beads relaxed to a tolerance it reaches only after a long time:
+# the build is in the relaxation when the signal comes.
+s = cheerios.Scenario.load(sys.argv[1], set=[
+    "gel.width=1000", "gel.depth=300", "gel.prestressed=true",
+    "gel.relax_tolerance=1e-12", "gel.relax_max_steps=10000000",
+])
+print("building", flush=True)
+try:
+    s.simulation()
+    print("built", flush=True)
+except KeyboardInterrupt:
+    print("KeyboardInterrupt", flush=True)
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT")
+def test_ctrl_c_stops_a_long_build_within_a_second(scenarios):
+    p = subprocess.Popen(
+        [sys.executable, "-c", BUILD_CHILD, str(scenarios / "single.toml")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert p.stdout.readline().strip() == "building"
+        time.sleep(3.0)  # past the lattice, into the relaxation
+        assert p.poll() is None, p.stderr.read()
+        sent = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        line = p.stdout.readline().strip()
+        elapsed = time.monotonic() - sent
+        err = p.stderr.read()
+        p.wait(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert line == "KeyboardInterrupt", (line, err)
+    print(f"build: KeyboardInterrupt {elapsed * 1000:.0f} ms after SIGINT")
+    # The relaxation looks at its flag every 16 steps (~0.1 s each here); 1 s is the bound
+    # test_ctrl_c_raises_keyboard_interrupt_within_a_second holds runs to.
+    assert elapsed < 1.0, f"{elapsed:.2f} s from SIGINT to KeyboardInterrupt"

@@ -81,3 +81,23 @@ def test_a_sweep_writes_the_cli_sweep_csv(cli, tmp_path):
     assert (tmp_path / "cli" / "sweep.csv").read_bytes() == (tmp_path / "py" / "sweep.csv").read_bytes()
     with pytest.raises(cheerios.ScenarioError):
         cheerios.sweep(s, ["cylinders.gap=1:0:1"], out=tmp_path / "bad")
+
+
+def test_a_sweep_shows_its_progress_unless_told_not_to(tmp_path, capsys, monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_tqdm(name, *args, **kwargs):
+        if name.startswith("tqdm"):
+            raise ImportError("no tqdm here")
+        return real_import(name, *args, **kwargs)
+
+    # Without tqdm: the plain line on stderr, ending at every point done.
+    monkeypatch.setattr(builtins, "__import__", no_tqdm)
+    s = cheerios.Scenario.from_dict({**PAIR_SHORT, "output": {"interval": 5.0}}, set=["run.duration=2"])
+    cheerios.sweep(s, {"cylinders.gap": [8.0, 10.0]}, out=tmp_path / "shown")
+    err = capsys.readouterr().err
+    assert "sweep: points = 2 / 2 (100 %)" in err, err
+    cheerios.sweep(s, {"cylinders.gap": [8.0, 10.0]}, out=tmp_path / "quiet", progress=False)
+    assert capsys.readouterr().err == ""

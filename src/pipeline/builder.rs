@@ -3,6 +3,8 @@
 //! gel, place the cylinders. A step called before the one it needs runs that one first.
 
 use rapier2d_f64::math::Vector;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use super::params::SimulationParams;
 use super::simulation::Simulation;
@@ -70,6 +72,9 @@ pub enum BuildError {
         /// omega_max^2.
         rate: f64,
     },
+    /// The caller's cancel flag was raised (`SimulationBuilder::cancel_on`: Ctrl-C in Python).
+    #[error("the build was cancelled (the cancel flag was raised: Ctrl-C)")]
+    Cancelled,
 }
 
 impl Simulation {
@@ -94,7 +99,12 @@ pub struct SimulationBuilder {
     lattice: Option<Lattice>,
     dt_bound: Option<f64>,
     relaxation: Option<Relaxation>,
+    /// Raised from outside to stop the build between two of its parts (`cancel_on`).
+    cancel: Option<Arc<AtomicBool>>,
 }
+
+/// Relaxation steps between two looks at the cancel flag (a 7M-bead gel takes ~0.1 s a step).
+const CANCEL_EVERY: u64 = 16;
 
 impl SimulationBuilder {
     /// Starts from the parameters; nothing is built yet.
@@ -110,6 +120,23 @@ impl SimulationBuilder {
             lattice: None,
             dt_bound: None,
             relaxation: None,
+            cancel: None,
+        }
+    }
+
+    /// Stops the build with `BuildError::Cancelled` when `flag` is raised: it is looked at
+    /// between the build's parts (the lattice, the beads, the force field, the time-step
+    /// bound, the cylinders) and every few steps of the gel's relaxation. The library knows no
+    /// signals; a front raises the flag (Python on Ctrl-C).
+    pub fn cancel_on(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.cancel = Some(flag);
+        self
+    }
+
+    fn check_cancel(cancel: &Option<Arc<AtomicBool>>) -> Result<(), BuildError> {
+        match cancel {
+            Some(f) if f.load(Ordering::Relaxed) => Err(BuildError::Cancelled),
+            _ => Ok(()),
         }
     }
 
@@ -153,8 +180,11 @@ impl SimulationBuilder {
         let r0 = rest_length(g.stiffness, l, l)
             .ok_or(BuildError::NoRestLength { stiffness: g.stiffness, bond_length: l })?;
         let spacing = if g.prestressed { l } else { r0 };
+        Self::check_cancel(&self.cancel)?;
         let built = lattice::build(g.lattice, spacing, g.width, g.depth, g.walls);
+        Self::check_cancel(&self.cancel)?;
         let gel = Gel::from_lattice(&built, g.bead_mass, g.damping);
+        Self::check_cancel(&self.cancel)?;
         let field = ForceField::new(
             &g.field(&self.params.contact),
             &built,
@@ -177,6 +207,7 @@ impl SimulationBuilder {
         if self.dt_bound.is_some() {
             return Ok(self);
         }
+        Self::check_cancel(&self.cancel)?;
         let gel = self.gel.as_ref().expect("built");
         let bodies: Vec<Body> =
             self.params.cylinders.iter().map(|c| Cylinder::from(c).body(Vector::new(c.x, 0.0))).collect();
@@ -214,7 +245,11 @@ impl SimulationBuilder {
         let field = self.field.as_mut().expect("built");
         let mut none = CylinderForces::default();
         let mut steps = 0;
+        let cancel = self.cancel.clone();
         let relaxation = loop {
+            if steps % CANCEL_EVERY == 0 {
+                Self::check_cancel(&cancel)?;
+            }
             // Every bead's force now (a non-finite one shows in the residual, which ends the loop).
             let _ = field.compute(gel, &[], &mut none, Mode::Minimisation);
             let residual = field
@@ -240,6 +275,7 @@ impl SimulationBuilder {
     /// surface; the simulation is ready to step.
     pub fn place_cylinders(self) -> Result<Simulation, BuildError> {
         let mut b = self.relax_gel()?;
+        Self::check_cancel(&b.cancel)?;
         let p = b.params;
         let gel = b.gel.take().expect("built");
         b.lattice = None;

@@ -83,11 +83,23 @@ impl Scenario {
 
     /// `simulation` on `threads` kernel threads (None: every core; the bits do not depend on it).
     pub fn simulation_on(&self, threads: Option<usize>) -> Result<Simulation, InputError> {
-        let builder = self.builder()?;
-        let builder = match threads {
-            Some(t) => builder.threads(t),
-            None => builder,
-        };
+        self.simulation_with(threads, None)
+    }
+
+    /// `simulation_on` that stops early with `BuildError::Cancelled` (as an `InputError` on
+    /// the field `build`) when `cancel` is raised (`SimulationBuilder::cancel_on`).
+    pub fn simulation_with(
+        &self,
+        threads: Option<usize>,
+        cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    ) -> Result<Simulation, InputError> {
+        let mut builder = self.builder()?;
+        if let Some(t) = threads {
+            builder = builder.threads(t);
+        }
+        if let Some(flag) = cancel {
+            builder = builder.cancel_on(flag);
+        }
         builder.build().map_err(|e| self.build_error(e))
     }
 
@@ -97,6 +109,7 @@ impl Scenario {
             BuildError::NoRestLength { .. } => "gel.stiffness",
             BuildError::Lattice(_) => "gel.width",
             BuildError::TimeStep { .. } | BuildError::NoBound { .. } => "run.dt",
+            BuildError::Cancelled => "build",
         };
         InputError::Invalid {
             path: self.origin.clone(),
