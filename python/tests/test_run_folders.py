@@ -101,3 +101,15 @@ def test_relax_writes_the_cli_relax_folder(tmp_path, cli, scenarios):
     np.testing.assert_array_equal(other.cylinder_positions(), sim.cylinder_positions())
     with pytest.raises(RuntimeError, match="fresh"):
         other.relax(write=True, out=tmp_path / "again")
+
+
+def test_python_writes_the_cli_frames_gsd_byte_for_byte(tmp_path, cli, scenarios):
+    sets = ["run.duration=6", "output.gsd=true", "output.gsd_interval=2", "output.gsd_particles=\"surface\""]
+    args = [a for s in sets for a in ("--set", s)]
+    o = run_cli(cli, "run", scenarios / "pair.toml", "--out", tmp_path / "cli", "--quiet", *args, cwd=tmp_path)
+    assert o.returncode == 0, o.stderr
+    r = cheerios.run(scenarios / "pair.toml", tmp_path / "py", set=sets, progress=False)
+    assert (tmp_path / "cli" / "frames.gsd").read_bytes() == (tmp_path / "py" / "frames.gsd").read_bytes()
+    f = r.gsd_frames()
+    # The surface only: the top row's beads (one per column) and the two cylinders.
+    assert len(f) == 4 and f.positions.shape[1] == len(r.surface_at(0.0)) + 2
