@@ -225,7 +225,7 @@ def analyze(run_dir: _Path, reference: Optional[_Path] = None, write: bool = Fal
 def sweep_grid(
     scenario: Scenario,
     grid: Sequence[str],
-    jobs: int = 1,
+    jobs: Optional[int] = None,
     out: Optional[_Path] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Dict[str, Any]:

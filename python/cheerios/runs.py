@@ -414,13 +414,14 @@ def sweep(
     grid: Union[Mapping[str, Union[str, Sequence[Any]]], Sequence[str]],
     *,
     set: Optional[Sequence[str]] = None,
-    jobs: int = 1,
+    jobs: Optional[int] = None,
     out: Optional[PathLike] = None,
     progress: bool = True,
 ) -> pd.DataFrame:
     """``cheerios sweep FILE --grid ... [--jobs N] [--out DIR]``: one run folder per grid
-    point (``jobs`` at a time; the results do not depend on it), resumed if stopped, then
-    sweep.csv and its figure in the sweep folder (default ``sweeps/<name>/``).
+    point (``jobs`` at a time, by default one per core; the results do not depend on
+    it), resumed if stopped, then sweep.csv and its figure in the sweep folder (default
+    ``sweeps/<name>/``).
 
     ``grid`` maps each key to ``"START:STOP:STEP"`` (inclusive), ``"V1,V2,..."`` or a list of
     values, e.g. ``{"cylinders.gap": "4:12:2", "friction.model": ["viscous", "coulomb"]}``;

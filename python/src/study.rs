@@ -47,22 +47,22 @@ pub fn analyze<'py>(
 }
 
 /// The native half of ``cheerios.sweep``: runs every point of the grid as ``cheerios sweep``
-/// does (one run folder each, ``jobs`` at a time, resuming finished points), writes
+/// does (one run folder each, ``jobs`` at a time, by default one per core, resuming finished points), writes
 /// sweep.csv and the figure, and returns ``{"dir", "csv", "figure", "ran", "skipped",
 /// "failed"}``. Ctrl-C is seen between batches of ``jobs`` runs (a stopped sweep resumes);
 /// ``progress(done, total)`` is called after each batch.
 #[pyfunction]
-#[pyo3(signature = (scenario, grid, jobs = 1, out = None, progress = None))]
+#[pyo3(signature = (scenario, grid, jobs = None, out = None, progress = None))]
 pub fn sweep_grid<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyScenario>,
     grid: Vec<String>,
-    jobs: usize,
+    jobs: Option<usize>,
     out: Option<PathBuf>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let usage = |m: String| scenario_error(py, &InputError::Usage(m));
-    if jobs == 0 {
+    if jobs == Some(0) {
         return Err(usage("jobs must be at least 1".into()));
     }
     if grid.is_empty() {
@@ -77,6 +77,8 @@ pub fn sweep_grid<'py>(
     let points = sweep::points(&file, &set, &axes, &out).map_err(|e| scenario_error(py, &e))?;
     std::fs::create_dir_all(&out)
         .map_err(|e| PyOSError::new_err(format!("cannot create {}: {e}", out.display())))?;
+    // As `cheerios sweep`: a point per core unless told (`sweep::auto_jobs`).
+    let jobs = jobs.unwrap_or_else(|| sweep::auto_jobs(points.len()));
     let mut rows = Vec::new();
     let mut tally = sweep::Tally::default();
     let mut last_check = Instant::now();
