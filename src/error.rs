@@ -135,9 +135,11 @@ pub enum RunError {
     /// An observer stopped the run (the Python front: an exception in a callback, or Ctrl-C).
     #[error("stopped: {0}")]
     Stopped(String),
-    /// A file of the run folder could not be written whole (a full disk, a lost mount): it is
-    /// the file named, and it is incomplete or, for the files written atomically, absent.
-    #[error("cannot write {}: {message}; that file is incomplete", file.display())]
+    /// A file of the run folder could not be written (a full disk, a file size limit, a
+    /// read-only folder): the system's reason, as it says it. The row files are cut back to
+    /// their last whole row (the message says so), the files written atomically keep their
+    /// previous version (or stay absent).
+    #[error("cannot write {}: {message}{}", file.display(), read_only_hint(message))]
     Write {
         /// The file.
         file: PathBuf,
@@ -194,6 +196,16 @@ impl InputError {
     /// The process exit status this error gives: always 2 (nothing was run).
     pub fn exit_code(&self) -> u8 {
         EXIT_BAD_INPUT
+    }
+}
+
+/// What a permission error means for a run folder (EACCES, EROFS: the system's words say
+/// "permission", not why).
+fn read_only_hint(message: &str) -> &'static str {
+    if message.contains("(os error 13)") || message.contains("(os error 30)") {
+        " (the folder is read-only, or not writable by this user)"
+    } else {
+        ""
     }
 }
 

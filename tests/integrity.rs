@@ -362,3 +362,120 @@ fn random_mutations_of_run_folder_files_never_resume_other_bytes() {
         std::fs::write(&ckpt, &good).unwrap();
     }
 }
+
+/// `cheerios ARGS` with a file size limit of `kib` KiB (`ulimit -f`, SIGXFSZ ignored, so a
+/// write past it fails with EFBIG as a full disk fails with ENOSPC), optionally with the
+/// permission override dropped (`setpriv`, for a root test of a read-only folder).
+fn limited(kib: u32, prefix: &[&str], args: &[&str]) -> (i32, String) {
+    let script = "trap '' XFSZ; ulimit -f \"$0\"; exec \"$@\"";
+    let out = std::process::Command::new("bash")
+        .args(["-c", script, &kib.to_string()])
+        .args(prefix)
+        .arg(env!("CARGO_BIN_EXE_cheerios"))
+        .args(args)
+        .output()
+        .unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// The arguments of a 20-time-unit run of the tiny gel into `dir`, with `extra` overrides.
+fn tiny_run_args(dir: &Path, extra: &[&str]) -> Vec<String> {
+    let mut args = vec!["run".to_string(), scenario_path("single.toml").display().to_string()];
+    for s in ["gel.width=30", "gel.depth=8", "run.duration=20", "output.interval=1"].iter().chain(extra) {
+        args.extend(["--set".to_string(), s.to_string()]);
+    }
+    args.extend(["--out".to_string(), dir.display().to_string(), "-q".to_string()]);
+    args
+}
+
+/// Every line of a CSV file is whole: it ends in a newline and each row has the header's
+/// number of fields.
+fn assert_whole_rows(path: &Path) {
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.ends_with('\n'), "{} ends in a torn row", path.display());
+    let fields = text.lines().next().unwrap().split(',').count();
+    for line in text.lines() {
+        assert_eq!(line.split(',').count(), fields, "{}: torn row {line:?}", path.display());
+    }
+}
+
+fn temporary_files(dir: &Path) -> usize {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .count()
+}
+
+/// A write that fails (a file size limit standing in for a full disk: the same path through
+/// the writers) is reported as the system says it, naming the file; surface.csv is cut back to
+/// its last whole row (before: a torn row), summary.json says the run failed; a failed
+/// checkpoint leaves no temporary file; `analyze` leaves no analysis.json rather than a cut
+/// one; a sweep's sweep.csv names the file in its error column.
+#[test]
+fn write_errors_name_the_file_and_leave_whole_rows() {
+    let tmp = tempfile::tempdir().unwrap();
+    // 8 KiB: scenario.toml, summary.json and cylinders.csv fit, surface.csv (37 KB) does not.
+    let dir = tmp.path().join("rows");
+    let args = tiny_run_args(&dir, &[]);
+    let (code, err) = limited(8, &[], &args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("surface.csv") && err.contains("File too large"), "{err}");
+    assert!(!err.contains("incomplete"), "{err}");
+    assert_whole_rows(&dir.join("surface.csv"));
+    assert_whole_rows(&dir.join("cylinders.csv"));
+    let summary = RunFolder::read_summary(&dir).unwrap().unwrap();
+    assert_eq!(summary.status, cheerios::io::RunStatus::Failed);
+    assert!(summary.error.unwrap_or_default().contains("surface.csv"));
+    // A checkpoint every step: checkpoint.bin (about 20 KB) is the file over 16 KiB.
+    let dir = tmp.path().join("ckpt");
+    let args = tiny_run_args(&dir, &["output.checkpoint_interval=1"]);
+    let (code, err) = limited(16, &[], &args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("checkpoint.bin") && err.contains("File too large"), "{err}");
+    assert_eq!(temporary_files(&dir), 0, "no temporary checkpoint is left");
+    assert_eq!(RunFolder::read_summary(&dir).unwrap().unwrap().status, cheerios::io::RunStatus::Failed);
+    // analyze: analysis.json over 2 KiB.
+    let dir = tmp.path().join("whole");
+    let args = tiny_run_args(&dir, &[]);
+    let (code, err) = limited(1 << 20, &[], &args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = limited(2, &[], &["analyze", dir.to_str().unwrap(), "-q"]);
+    assert_ne!(code, 0, "{err}");
+    assert!(err.contains("analysis.json") && err.contains("File too large"), "{err}");
+    assert!(!dir.join("analysis.json").exists() && temporary_files(&dir) == 0, "no cut analysis.json");
+    // A sweep whose points fail: sweep.csv (small) records why, naming the file.
+    let sweep = tmp.path().join("sweep");
+    let mut args = tiny_run_args(&sweep, &[]);
+    args[0] = "sweep".to_string();
+    args.extend(["--grid".to_string(), "cylinders.radius=2,3".to_string()]);
+    let (code, err) = limited(8, &[], &args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_ne!(code, 0, "{err}");
+    let table = std::fs::read_to_string(sweep.join("sweep.csv")).unwrap();
+    assert!(table.contains("surface.csv: File too large"), "{table}");
+}
+
+/// A read-only run folder is reported as one (before: "that file is incomplete"). As root,
+/// chmod alone does not stop a write, so the test drops the permission override with
+/// `setpriv` (util-linux); without it, a root test skips this case.
+#[test]
+fn a_read_only_folder_is_reported_as_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let root = std::process::Command::new("id").arg("-u").output().unwrap().stdout == b"0\n";
+    let setpriv = ["setpriv", "--inh-caps=-dac_override", "--bounding-set=-dac_override"];
+    let has_setpriv = std::process::Command::new("setpriv").arg("--version").output().is_ok();
+    if root && !has_setpriv {
+        eprintln!("skipped: root without setpriv cannot make a folder read-only to itself");
+        return;
+    }
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let prefix: &[&str] = if root { &setpriv } else { &[] };
+    let (code, err) = limited(1 << 20, prefix, &["resume", dir.to_str().unwrap(), "-q"]);
+    std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o755)).unwrap();
+    assert_ne!(code, 0, "{err}");
+    assert!(err.contains("read-only") && !err.contains("incomplete"), "{err}");
+    assert!(err.contains(&dir.display().to_string()), "{err}");
+}

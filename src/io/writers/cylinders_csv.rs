@@ -1,7 +1,5 @@
 //! `cylinders.csv`: one row per cylinder per output interval.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -34,7 +32,7 @@ impl WriterParams for CylinderRows {
 
 /// The writer of `cylinders.csv`.
 pub struct CylindersCsv {
-    out: csv::Writer<BufWriter<File>>,
+    out: csv::Writer<super::WholeWrites>,
     path: PathBuf,
 }
 

@@ -13,7 +13,7 @@ mod writer;
 pub use checkpoints::Checkpointer;
 pub use cylinders_csv::CylindersCsv;
 pub use surface_csv::SurfaceCsv;
-pub(crate) use writer::{create, refuse_link, write_error};
+pub(crate) use writer::{create, refuse_link, write_error, WholeWrites};
 pub use writer::{WriterContext, WriterParams};
 pub use xyz::ExtendedXyz;
 

@@ -1,7 +1,5 @@
 //! `surface.csv`: the top-row beads at each output interval, with xi against the unloaded gel.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -34,7 +32,7 @@ impl WriterParams for SurfaceRows {
 
 /// The writer of `surface.csv`.
 pub struct SurfaceCsv {
-    out: csv::Writer<BufWriter<File>>,
+    out: csv::Writer<super::WholeWrites>,
     path: PathBuf,
 }
 

@@ -2,7 +2,7 @@
 //! is made with (`WriterContext`), and how it opens its file and names its write errors.
 
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::Write;
 use std::path::Path;
 
 use crate::error::RunError;
@@ -14,17 +14,75 @@ use crate::plugin::PluginParams;
 /// or, resuming (`append`), opens the existing one to write on at its end. Neither follows a
 /// symbolic link (`create_new` is O_EXCL, which refuses one; an existing file is looked at
 /// first), so no write leaves the folder through one. Errors name the file.
-pub(crate) fn create(path: &Path, append: bool) -> Result<BufWriter<File>, RunError> {
+pub(crate) fn create(path: &Path, append: bool) -> Result<WholeWrites, RunError> {
     if append {
         refuse_link(path)?;
     }
+    // O_APPEND in both cases: after a failed write is cut back, the next write lands at the end.
     let file = if append {
         std::fs::OpenOptions::new().append(true).open(path)
     } else {
-        std::fs::OpenOptions::new().write(true).create_new(true).open(path)
+        std::fs::OpenOptions::new().append(true).create_new(true).open(path)
     };
-    let file = file.map_err(|e| RunError::Write { file: path.to_path_buf(), message: e.to_string() })?;
-    Ok(BufWriter::new(file))
+    let named = |e: std::io::Error| RunError::Write { file: path.to_path_buf(), message: e.to_string() };
+    let file = file.map_err(named)?;
+    let whole = file.metadata().map_err(named)?.len();
+    Ok(WholeWrites { file, buf: Vec::with_capacity(CHUNK), whole, pending: 0 })
+}
+
+/// Bytes buffered before they go to the file (a frame of a big gel is written in chunks).
+const CHUNK: usize = 1 << 20;
+
+/// A row file written whole records at a time: what is written between two `flush`es (an
+/// output interval's rows, a frame) reaches the file whole, or, when a write fails (a full
+/// disk, a file size limit), the file is cut back to its length at the last `flush`, so it
+/// never ends in a torn row; the error says so (or that the cut failed too).
+pub(crate) struct WholeWrites {
+    file: File,
+    buf: Vec<u8>,
+    /// The file's length at the last whole record.
+    whole: u64,
+    /// Bytes of the current record already in the file.
+    pending: u64,
+}
+
+impl WholeWrites {
+    /// Writes the buffer to the file; on failure cuts the file back to its last whole record.
+    fn drain(&mut self) -> std::io::Result<()> {
+        match self.file.write_all(&self.buf) {
+            Ok(()) => {
+                self.pending += self.buf.len() as u64;
+                self.buf.clear();
+                Ok(())
+            }
+            Err(e) => {
+                self.buf.clear();
+                self.pending = 0;
+                let note = match self.file.set_len(self.whole) {
+                    Ok(()) => "the file is cut back to its last whole row".to_string(),
+                    Err(cut) => format!("and it cannot be cut back to its last whole row ({cut})"),
+                };
+                Err(std::io::Error::new(e.kind(), format!("{e}; {note}")))
+            }
+        }
+    }
+}
+
+impl Write for WholeWrites {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        self.buf.extend_from_slice(bytes);
+        if self.buf.len() >= CHUNK {
+            self.drain()?;
+        }
+        Ok(bytes.len())
+    }
+
+    /// Ends a whole record: the rest of it goes to the file.
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.drain()?;
+        self.whole += std::mem::take(&mut self.pending);
+        Ok(())
+    }
 }
 
 /// `Err` when `path` is a symbolic link (or anything but a regular file): a run folder's

@@ -2,8 +2,7 @@
 //! Species B are beads, C cylinders; `radius` sizes them, `dy` is the vertical displacement
 //! from the unloaded gel (0 for cylinders), `sigma` is each cylinder's exclusion radius.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -58,7 +57,7 @@ impl WriterParams for Frames {
 
 /// The writer of `frames.xyz`.
 pub struct ExtendedXyz {
-    out: BufWriter<File>,
+    out: super::WholeWrites,
     /// The box written in each frame's `Lattice`: the gel's width (or period) and its depth
     /// plus room for the cylinders above it.
     cell: [f64; 2],
