@@ -126,7 +126,13 @@ fn reproduce_quick_writes_a_report_computed_from_its_runs() {
     let dir = tempfile::tempdir().unwrap();
     let out =
         std::env::var_os("CHEERIOS_REPRODUCE_OUT").map_or_else(|| dir.path().join("report"), Into::into);
-    let opts = ReproduceOptions { out: out.clone(), quick: true, scenarios: common::scenario_path("") };
+    let opts = ReproduceOptions {
+        out: out.clone(),
+        quick: true,
+        scenarios: common::scenario_path(""),
+        stop: None,
+        resume: false,
+    };
     let r = reproduce(&opts, &mut |what| eprintln!("{what}")).expect("reproduce --quick runs");
     write_report(&r, &out).unwrap();
     let text = std::fs::read_to_string(out.join("REPORT.md")).unwrap();

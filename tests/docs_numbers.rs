@@ -403,6 +403,8 @@ fn sensitivity_numbers_match_fresh_runs() {
         out: dir.path().to_path_buf(),
         quick: false,
         scenarios: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios"),
+        stop: None,
+        resume: false,
     };
     // Jobs: each variant, then the square lattice's pair at gap 4 (index SENS.len()).
     let next = AtomicUsize::new(0);

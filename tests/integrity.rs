@@ -479,3 +479,91 @@ fn a_read_only_folder_is_reported_as_one() {
     assert!(err.contains("read-only") && !err.contains("incomplete"), "{err}");
     assert!(err.contains(&dir.display().to_string()), "{err}");
 }
+
+/// Starts `cheerios ARGS` with stderr captured.
+fn spawn_cheerios(args: &[&str]) -> std::process::Child {
+    use std::process::{Command, Stdio};
+    Command::new(env!("CARGO_BIN_EXE_cheerios"))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Sends `signal` to `child` and returns its exit code and stderr.
+fn signal_and_wait(child: std::process::Child, signal: &str) -> (Option<i32>, String) {
+    let pid = child.id().to_string();
+    assert!(std::process::Command::new("kill").args([signal, &pid]).status().unwrap().success());
+    let out = child.wait_with_output().unwrap();
+    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// Waits up to a minute for `ready`.
+fn wait_for(what: &str, ready: impl Fn() -> bool) {
+    let started = std::time::Instant::now();
+    while !ready() {
+        assert!(started.elapsed() < std::time::Duration::from_secs(60), "{what}: never");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
+
+/// SIGINT to `relax` stops FIRE between two steps: exit 130, a message, the folder's files
+/// whole, and a summary with status `interrupted` (before: killed with no message, no folder).
+#[test]
+fn an_interrupted_relax_leaves_whole_files_and_says_so() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("relaxed");
+    let file = scenario_path("single.toml");
+    // A tolerance FIRE does not reach in the half second before the signal (2,000 steps/s).
+    let args = ["relax", file.to_str().unwrap(), "--out", dir.to_str().unwrap(), "-q"];
+    let child = spawn_cheerios(&[&args[..], &["--tolerance", "1e-14", "--max-steps", "100000000"]].concat());
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let (code, err) = signal_and_wait(child, "-INT");
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("interrupted by SIGINT") && err.contains("not converged"), "{err}");
+    assert_whole_rows(&dir.join("surface.csv"));
+    assert_whole_rows(&dir.join("cylinders.csv"));
+    let summary = RunFolder::read_summary(&dir).unwrap().expect("a summary");
+    assert_eq!(summary.status, cheerios::io::RunStatus::Interrupted);
+    assert_eq!(summary.relax.unwrap().interrupted_by, Some(2));
+    assert_eq!(temporary_files(&dir), 0);
+}
+
+/// SIGINT to `reproduce` exits 130 saying how to continue; the same command continues it:
+/// the finished study (single) is reused (its files untouched), the interrupted one (pair)
+/// resumed from its checkpoint (its scenario.toml not rewritten, its step count beyond the
+/// first stop), and SIGTERM stops that with 143.
+#[test]
+fn an_interrupted_reproduce_continues_where_it_stopped() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("report");
+    let scenarios = scenario_path("");
+    let args =
+        ["reproduce", "--quick", "--out", out.to_str().unwrap(), "--scenarios", scenarios.to_str().unwrap()];
+    let pair = out.join("runs").join("pair");
+    let child = spawn_cheerios(&args);
+    wait_for("pair.toml's first rows", || pair.join("cylinders.csv").is_file());
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let (code, err) = signal_and_wait(child, "-INT");
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("run the same command again"), "{err}");
+    let stopped_at = |err: &str| {
+        let s = RunFolder::read_summary(&pair).unwrap().unwrap_or_else(|| panic!("no summary: {err}"));
+        assert_eq!(s.status, cheerios::io::RunStatus::Interrupted, "{err}");
+        s.interrupted_at_step.unwrap()
+    };
+    let first = stopped_at(&err);
+    let mtime = |p: &Path| std::fs::metadata(p).unwrap().modified().unwrap();
+    let single_summary = out.join("runs").join("single").join("summary.json");
+    let (single_before, pair_scenario) = (mtime(&single_summary), mtime(&pair.join("scenario.toml")));
+    let size = std::fs::metadata(pair.join("cylinders.csv")).unwrap().len();
+    let child = spawn_cheerios(&args);
+    wait_for("the resumed pair run", || std::fs::metadata(pair.join("cylinders.csv")).unwrap().len() > size);
+    let (code, err) = signal_and_wait(child, "-TERM");
+    assert_eq!(code, Some(143), "{err}");
+    assert!(err.contains("continuing the interrupted reproduction"), "{err}");
+    assert!(stopped_at(&err) > first, "pair resumed beyond step {first}");
+    assert_eq!(mtime(&single_summary), single_before, "the finished study is reused");
+    assert_eq!(mtime(&pair.join("scenario.toml")), pair_scenario, "pair resumed, not restarted");
+}

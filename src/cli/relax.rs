@@ -6,8 +6,8 @@ use std::process::ExitCode;
 
 use super::{ScenarioArgs, BAD_INPUT, FAILED};
 use cheerios::io::RunFolder;
-use cheerios::ops::relax_into;
-use cheerios::relax::RelaxOptions;
+use cheerios::ops::{interrupted_message, relax_into_until};
+use cheerios::relax::{RelaxOptions, RelaxReport};
 use cheerios::scenario::default_run_dir;
 use cheerios::Scenario;
 
@@ -42,24 +42,20 @@ pub fn relax_command(
             return ExitCode::from(BAD_INPUT);
         }
     };
-    let report = match relax_into(&s, &mut sim, options, Some(&folder)) {
+    let stop = super::signals::install();
+    let report = match relax_into_until(&s, &mut sim, options, Some(&folder), Some(&stop)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: relaxation failed: {e}");
             return ExitCode::from(FAILED);
         }
     };
+    if let Some(signal) = report.interrupted_by {
+        eprintln!("{} ({})", interrupted_message(signal, report.steps), folder.dir.display());
+        return ExitCode::from(128u8.saturating_add(signal as u8));
+    }
     if !quiet {
-        println!("cheerios {} · {} (FIRE relaxation)", cheerios::VERSION, s.name);
-        println!(
-            "  {} in {} steps, largest free force {:.3e} (tolerance {:.1e}), energy {:.6}",
-            if report.converged { "converged" } else { "NOT converged" },
-            report.steps,
-            report.residual_force,
-            options.force_tolerance,
-            report.energy
-        );
-        println!("  wall {:.2} s; output {}", report.wall_seconds, folder.dir.display());
+        print_report(&s.name, &report, &folder.dir);
     }
     if report.converged {
         ExitCode::SUCCESS
@@ -70,4 +66,17 @@ pub fn relax_command(
         );
         ExitCode::from(FAILED)
     }
+}
+
+fn print_report(name: &str, report: &RelaxReport, dir: &std::path::Path) {
+    println!("cheerios {} · {name} (FIRE relaxation)", cheerios::VERSION);
+    println!(
+        "  {} in {} steps, largest free force {:.3e} (tolerance {:.1e}), energy {:.6}",
+        if report.converged { "converged" } else { "NOT converged" },
+        report.steps,
+        report.residual_force,
+        report.force_tolerance,
+        report.energy
+    );
+    println!("  wall {:.2} s; output {}", report.wall_seconds, dir.display());
 }

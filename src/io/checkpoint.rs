@@ -35,11 +35,13 @@ pub fn writing() -> bool {
     WRITING.load(Ordering::SeqCst)
 }
 
-/// Clears `WRITING` when the write ends, however it ends.
-struct Writing;
+/// Raises `WRITING` for as long as it lives (a second signal then waits for the write to end)
+/// and clears it when the write ends, however it ends.
+pub struct Writing;
 
 impl Writing {
-    fn start() -> Writing {
+    /// Marks a write that a second signal must not cut (a checkpoint, a relaxed folder).
+    pub fn start() -> Writing {
         WRITING.store(true, Ordering::SeqCst);
         Writing
     }

@@ -8,6 +8,6 @@ mod relax;
 mod resume;
 mod run;
 
-pub use relax::{relax_into, write_relaxed};
+pub use relax::{interrupted_message, relax_into, relax_into_until, write_relaxed};
 pub use resume::{prepare_resume, resume_run};
 pub use run::{continue_run, dumps, execute, RunControl};

@@ -5,9 +5,9 @@
 use super::run::dumps;
 use crate::compute::{neighbour_gaps, surface_profile, Outcome};
 use crate::error::RunError;
-use crate::io::{RunFolder, Summary};
+use crate::io::{RunFolder, RunStatus, StopFlag, Summary};
 use crate::pipeline::{Observation, RunReport, Simulation, StopReason};
-use crate::relax::{relax, RelaxOptions, RelaxReport};
+use crate::relax::{relax_until, RelaxOptions, RelaxReport};
 use crate::scenario::Scenario;
 
 /// Relaxes `sim` (built from `scenario`) by FIRE and, with a `folder`, writes it as a one-frame
@@ -18,8 +18,23 @@ pub fn relax_into(
     options: RelaxOptions,
     folder: Option<&RunFolder>,
 ) -> Result<RelaxReport, RunError> {
-    let report = relax(sim, options)?;
+    relax_into_until(scenario, sim, options, folder, None)
+}
+
+/// `relax_into` stopped by `stop` (a signal): the folder then holds the state of the last
+/// FIRE step, its files whole, and a summary with status `interrupted` (the report's
+/// `interrupted_by` says which signal); `cheerios relax` exits 130 or 143 on it.
+pub fn relax_into_until(
+    scenario: &Scenario,
+    sim: &mut Simulation,
+    options: RelaxOptions,
+    folder: Option<&RunFolder>,
+    stop: Option<&StopFlag>,
+) -> Result<RelaxReport, RunError> {
+    let report = relax_until(sim, options, &|| stop.and_then(StopFlag::requested))?;
     if let Some(folder) = folder {
+        // A second Ctrl-C waits for the files to be whole (the signal handler's rule).
+        let _writing = crate::io::checkpoint::Writing::start();
         write_relaxed(scenario, sim, folder, &report)?;
     }
     Ok(report)
@@ -78,6 +93,27 @@ pub fn write_relaxed(
         d.observe(&obs)?;
         d.finish(&report)?;
     }
-    let summary = Summary { relax: Some(relax.clone()), ..Summary::new(&scenario.name, sim, &Ok(report)) };
-    folder.write_summary(&summary)
+    folder.write_summary(&relaxed_summary(scenario, sim, report, relax))
+}
+
+/// The summary of a relaxed folder: the FIRE report under `relax`; an interrupted
+/// minimisation has status `interrupted` and says so.
+fn relaxed_summary(scenario: &Scenario, sim: &Simulation, report: RunReport, relax: &RelaxReport) -> Summary {
+    let mut summary =
+        Summary { relax: Some(relax.clone()), ..Summary::new(&scenario.name, sim, &Ok(report)) };
+    if let Some(signal) = relax.interrupted_by {
+        summary.status = RunStatus::Interrupted;
+        summary.interrupted_at_step = Some(relax.steps);
+        summary.error = Some(interrupted_message(signal, relax.steps));
+    }
+    summary
+}
+
+/// What an interrupted relaxation's summary and `cheerios relax` say.
+pub fn interrupted_message(signal: i32, steps: u64) -> String {
+    format!(
+        "relaxation interrupted by {} after {steps} FIRE steps, not converged: the folder holds that \
+         state; run `cheerios relax` again (with --force) to relax from the start",
+        crate::error::signal_name(signal)
+    )
 }

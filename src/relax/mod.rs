@@ -68,34 +68,36 @@ pub struct RelaxReport {
     pub energy: f64,
     /// Wall-clock time, in seconds.
     pub wall_seconds: f64,
+    /// The signal that stopped the minimisation before it converged or ran out of steps
+    /// (2 SIGINT, 15 SIGTERM), if one did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interrupted_by: Option<i32>,
 }
 
 /// Minimises the simulation's energy in place; the state it leaves has zero velocities and
 /// forces evaluated at the final positions.
 pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, RunError> {
+    relax_until(sim, opts, &|| None)
+}
+
+/// `relax`, stopped between two FIRE steps when `stop` returns a signal (a front's Ctrl-C):
+/// the report then says so (`interrupted_by`) and the state is the last step's, whole.
+pub fn relax_until(
+    sim: &mut Simulation,
+    opts: RelaxOptions,
+    stop: &dyn Fn() -> Option<i32>,
+) -> Result<RelaxReport, RunError> {
     let rapier_contacts = sim.rapier_contacts();
     let started = std::time::Instant::now();
     let nb = sim.gel().len();
-    let nc = sim.cylinder_count();
-    let mut x = vec![0.0; 2 * (nb + nc)];
-    let mut mass = vec![sim.gel().bead_mass(); 2 * (nb + nc)];
-    for (i, p) in sim.gel().positions().enumerate() {
-        x[2 * i] = p.x;
-        x[2 * i + 1] = p.y;
-    }
-    for i in 0..nc {
-        let s = sim.state().bodies().state(i);
-        x[2 * (nb + i)] = s.pos.x;
-        x[2 * (nb + i) + 1] = s.pos.y;
-        mass[2 * (nb + i)] = sim.cylinders()[i].mass;
-        mass[2 * (nb + i) + 1] = sim.cylinders()[i].mass;
-    }
+    let (mut x, mass) = flat_positions(sim);
     // The MD step of FIRE obeys the same bound as the leap-frog (the gel's stiffest mode). Near
     // the bound the stiffest modes ring and keep turning the power negative: on the default gel
     // dt_max = 0.9 bound took 7,500 steps to 1e-7, 0.5-0.8 bound took 490-610; 0.7 is the middle.
     let mut fire = Fire::new(FireParams::new(sim.dt(), 0.7 * sim.dt_bound()), x.len());
     let mut f = vec![0.0; x.len()];
     let mut steps = 0;
+    let mut interrupted_by = None;
     let (residual, energy) = loop {
         load(sim, &x);
         let energy = forces(sim, &mut f)?;
@@ -112,6 +114,10 @@ pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, Ru
         if residual < opts.force_tolerance || steps >= opts.max_steps {
             break (residual, energy);
         }
+        interrupted_by = stop();
+        if interrupted_by.is_some() {
+            break (residual, energy);
+        }
         fire.step(&mut x, &f, &mass);
         if rapier_contacts {
             separate_overlaps(sim, nb, &mut x, &mut fire.vel);
@@ -125,7 +131,28 @@ pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, Ru
         force_tolerance: opts.force_tolerance,
         energy,
         wall_seconds: started.elapsed().as_secs_f64(),
+        interrupted_by,
     })
+}
+
+/// The flat degrees of freedom (every bead's x and y, then every cylinder's) and their masses.
+fn flat_positions(sim: &Simulation) -> (Vec<f64>, Vec<f64>) {
+    let nb = sim.gel().len();
+    let nc = sim.cylinder_count();
+    let mut x = vec![0.0; 2 * (nb + nc)];
+    let mut mass = vec![sim.gel().bead_mass(); 2 * (nb + nc)];
+    for (i, p) in sim.gel().positions().enumerate() {
+        x[2 * i] = p.x;
+        x[2 * i + 1] = p.y;
+    }
+    for i in 0..nc {
+        let s = sim.state().bodies().state(i);
+        x[2 * (nb + i)] = s.pos.x;
+        x[2 * (nb + i) + 1] = s.pos.y;
+        mass[2 * (nb + i)] = sim.cylinders()[i].mass;
+        mass[2 * (nb + i) + 1] = sim.cylinders()[i].mass;
+    }
+    (x, mass)
 }
 
 /// Puts the flat positions into the gel and the Rapier bodies, all at rest.

@@ -11,9 +11,10 @@ use super::study::{run_study, ReproduceOptions, Study, ARRESTED, COMPLETE, FIVE,
 use crate::analysis::run_data::{RunData, SurfaceRow};
 use crate::compute::surface_profile;
 use crate::io::RunFolder;
+use crate::io::StopFlag;
 use crate::ops::write_relaxed;
 use crate::plot::movie::{render_gif, MovieOptions};
-use crate::relax::{relax, RelaxOptions};
+use crate::relax::{relax_until, RelaxOptions};
 
 /// The dynamics counts as having reached FIRE's minimum once its profile is within this
 /// fraction of the dent depth of FIRE's (max |xi_FIRE - xi_dynamics| / max |xi_FIRE|).
@@ -136,7 +137,11 @@ pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<R
 fn relax_check(opts: &ReproduceOptions, single: &Study) -> Result<RelaxCheck, String> {
     let mut sim = single.scenario.simulation().map_err(|e| e.to_string())?;
     let options = RelaxOptions::default();
-    let report = relax(&mut sim, options).map_err(|e| e.to_string())?;
+    let stop = || opts.stop.as_ref().and_then(StopFlag::requested);
+    let report = relax_until(&mut sim, options, &stop).map_err(|e| e.to_string())?;
+    if let Some(signal) = report.interrupted_by {
+        return Err(format!("interrupted by {} in the FIRE relaxation", crate::error::signal_name(signal)));
+    }
     let folder = RunFolder::create(&opts.out.join("runs").join("single-relaxed"), true)?;
     write_relaxed(&single.scenario, &sim, &folder, &report).map_err(|e| e.to_string())?;
     let relaxed = crate::analysis::lone::analyze_run(&folder.dir, None).map_err(|e| e.to_string())?;

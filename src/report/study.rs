@@ -6,7 +6,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::analysis::Analysis;
-use crate::io::RunFolder;
+use crate::io::read::{read_text, TOML_CAP};
+use crate::io::{has_checkpoint, RunFolder, RunStatus, StopFlag};
+use crate::ops::{resume_run, RunControl};
+use crate::pipeline::RunReport;
 use crate::plot::figures::draw_for_run;
 use crate::Scenario;
 
@@ -31,6 +34,11 @@ pub struct ReproduceOptions {
     pub quick: bool,
     /// The scenarios folder (it must hold `SCENARIOS`).
     pub scenarios: PathBuf,
+    /// Raised by a signal: the running study stops with a checkpoint, the others do not start.
+    pub stop: Option<StopFlag>,
+    /// Continuing an interrupted reproduction: a study whose folder holds a finished run of
+    /// the same resolved scenario is reused, one with a checkpoint of it is resumed.
+    pub resume: bool,
 }
 
 /// One run and its analysis.
@@ -68,16 +76,17 @@ pub fn run_study(
     sets: &[String],
     figures: bool,
 ) -> Result<Study, String> {
+    if let Some(signal) = opts.stop.as_ref().and_then(StopFlag::requested) {
+        return Err(format!("interrupted by {} before {name}", crate::error::signal_name(signal)));
+    }
     let path = opts.scenarios.join(file);
     let scenario = Scenario::load(&path, sets).map_err(|e| e.to_string())?;
     let mut sim = scenario.simulation().map_err(|e| e.to_string())?;
     let dir = opts.out.join("runs").join(name);
-    let folder = RunFolder::create(&dir, true)?;
     let started = Instant::now();
-    let run = crate::ops::execute(&folder, &scenario, &mut sim, &Default::default(), &mut [], &mut |_| {})
-        .map_err(|e| {
-            format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
-        })?;
+    let run = run_or_continue(opts, &scenario, &mut sim, &dir).map_err(|e| {
+        format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
+    })?;
     let analysis = crate::analysis::lone::analyze_run(&dir, None).map_err(|e| e.to_string())?;
     let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
     let analysis_path = dir.join("analysis.json");
@@ -107,4 +116,31 @@ pub fn run_study(
         wall_seconds,
         figures: copied,
     })
+}
+
+/// The run of a study into `dir`: a new one, or, continuing an interrupted reproduction
+/// (`opts.resume`) with `dir` holding this same resolved scenario, the finished run's report
+/// (reused) or the run resumed from its checkpoint (which checks every file against it).
+fn run_or_continue(
+    opts: &ReproduceOptions,
+    scenario: &Scenario,
+    sim: &mut crate::Simulation,
+    dir: &std::path::Path,
+) -> Result<RunReport, String> {
+    let control = RunControl { stop: opts.stop.clone(), threads: None };
+    // The folder's scenario.toml is a header (comments) and the resolved scenario.
+    let same = read_text(&dir.join("scenario.toml"), TOML_CAP)
+        .is_ok_and(|t| t.ends_with(&scenario.resolved().to_toml()));
+    if opts.resume && same {
+        if let Some(summary) = RunFolder::read_summary(dir)? {
+            if let (RunStatus::Finished, Some(report)) = (summary.status, summary.report) {
+                return Ok(report);
+            }
+        }
+        if has_checkpoint(dir) {
+            return resume_run(dir, &control, &mut [], &mut |_| {}).map_err(|e| e.to_string());
+        }
+    }
+    let folder = RunFolder::create(dir, true)?;
+    crate::ops::execute(&folder, scenario, sim, &control, &mut [], &mut |_| {}).map_err(|e| e.to_string())
 }
