@@ -73,6 +73,24 @@ impl Fnv64 {
     }
 }
 
+/// The largest magnitude a physical parameter may have (stiffness, weights, densities,
+/// gravities), in the model's units: far above any study (the defaults are 1 to 2000), and
+/// far enough below overflow that the time-step bound, built of their products, stays finite.
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
+/// The longest line of an echoed input in a message, in characters.
+pub const MAX_ECHO_CHARS: usize = 300;
+
+/// `text` with every line over `MAX_ECHO_CHARS` cut there and the cut said (a parser's message
+/// echoes the offending line in full: a 2 MB line must not make a 2 MB message).
+pub fn cap_lines(text: &str) -> String {
+    let cut = |line: &str| match line.char_indices().nth(MAX_ECHO_CHARS) {
+        Some((at, _)) => format!("{}... ({} more characters)", &line[..at], line[at..].chars().count()),
+        None => line.to_string(),
+    };
+    text.split('\n').map(cut).collect::<Vec<_>>().join("\n")
+}
+
 /// A number for a message: plain where that is short, else in scientific notation (so that
 /// `1e308` is not printed with 309 digits).
 pub fn number(v: f64) -> String {

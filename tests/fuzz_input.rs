@@ -505,20 +505,64 @@ fn names_are_one_folder_name() {
     assert!(ok.is_ok(), "{:?}", ok.err());
 }
 
-/// Stiffness and weight that make the stability bound absurd fail at check with the numbers
-/// in scientific notation (the defects: passed check, or printed a 300-digit number).
+/// Values out of their range are refused naming their own field, with the range, in short
+/// numbers (issue 17, "Messages that name the wrong thing": each of these blamed `run.dt`,
+/// `friction.zeta`, `gel.width`, `cylinders.gap` or a coordinate printed with 300 digits).
 #[test]
-fn absurd_stiffness_and_weight_fail_at_check() {
+fn out_of_range_values_name_their_own_field() {
     let _guard = serial();
-    for set in ["gel.stiffness=1e160", "cylinders.weight=1e200", "gel.stiffness=1e308"] {
-        let (e, _, _) = refused(&[set]);
+    let cases: [(&[&str], &str); 17] = [
+        (&["gel.stiffness=1e160"], "gel.stiffness"),
+        (&["gel.stiffness=1e300"], "gel.stiffness"),
+        (&["gel.stiffness=1e308"], "gel.stiffness"),
+        (&["cylinders.weight=1e200"], "cylinders.weight"),
+        (&["cylinders.weight=1e300"], "cylinders.weight"),
+        (&["cylinders.density=1e300"], "cylinders.density"),
+        (&["cylinders.g=1e300"], "cylinders.g"),
+        (&["gel.gravity=1e300"], "gel.gravity"),
+        (&["cylinders.sigma_factor=1e-300"], "cylinders.sigma_factor"),
+        (&["run.dt=1e300"], "run.dt"),
+        (&["gel.bond_length=0"], "gel.bond_length"),
+        (&["gel.bond_length=1e-300"], "gel.bond_length"),
+        (&["gel.depth=inf"], "gel.depth"),
+        (&["cylinders.radius=1e5"], "cylinders.radius"),
+        (&["cylinders.jitter=1e300"], "cylinders.jitter"),
+        (&["cylinders.count=1000", "cylinders.gap=0.1"], "cylinders.count"),
+        (&["gel.bead_mass=1e-300"], "gel.bead_mass"),
+    ];
+    for (sets, field) in cases {
+        let (e, _, _) = refused(sets);
         let message = e.to_string();
-        assert_eq!(field_of(&e), "run.dt", "{set}: {message}");
-        assert!(message.len() < 400, "{set}: {message}");
-        assert!(!message.contains("0000000000"), "{set}: a long number in {message}");
+        assert_eq!(field_of(&e), field, "{sets:?}: {message}");
+        assert!(message.len() < 600, "{sets:?}: {message}");
+        assert!(!message.contains("0000000000"), "{sets:?}: a long number in {message}");
+        assert!(!message.contains("inf B"), "{sets:?}: {message}");
     }
-    let (e, _, _) = refused(&["gel.stiffness=1e308"]);
-    assert!(e.to_string().contains("stability bound is not finite"), "{e}");
+    // A real time-step problem still blames run.dt, with the bound.
+    let (e, _, _) = refused(&["cylinders.weight=1e7"]);
+    assert_eq!(field_of(&e), "run.dt", "{e}");
+    assert!(e.to_string().contains("stability bound"), "{e}");
+}
+
+/// A name taken from the file name says so; an echoed line is capped (a 100,000-character
+/// value gave a 100 kB message).
+#[test]
+fn file_names_and_long_lines_in_messages() {
+    let _guard = serial();
+    let text = pair().lines().filter(|l| !l.starts_with("name")).collect::<Vec<_>>().join("\n");
+    for file in ["my pair.toml", ".hidden.toml"] {
+        let stem = file.trim_end_matches(".toml");
+        let e = Scenario::from_toml_str(&text, Path::new(file), Some(stem), &[]).expect_err("refused");
+        let message = e.to_string();
+        assert_eq!(field_of(&e), "name", "{message}");
+        assert!(message.contains("taken from the file name") && message.contains(file), "{message}");
+    }
+    let long = format!("[gel]\nstiffness = \"{}\"\n", "a".repeat(100_000));
+    let e = Scenario::from_toml_str(&long, Path::new("p.toml"), Some("p"), &[]).expect_err("refused");
+    assert!(e.to_string().len() < 2_000, "{} bytes", e.to_string().len());
+    let set = format!("gel.stiffness={}", "x".repeat(50_000));
+    let e = Scenario::from_toml_str(&pair(), Path::new("p.toml"), None, &[set]).expect_err("refused");
+    assert!(e.to_string().len() < 2_000, "{} bytes", e.to_string().len());
 }
 
 /// The heap cost per bead that `limits::BYTES_PER_BEAD` claims is at least what building a

@@ -234,9 +234,17 @@ fn bead_problems(s: &Scenario, fail: &mut impl FnMut(&str, String)) {
     if sizes.iter().all(|v| v.is_finite() && *v > 0.0) && g.width >= 4.0 * g.bond_length {
         let beads = bead_count(s);
         if beads.is_nan() || beads > MAX_BEADS as f64 {
-            // Blame the dimension that holds the more beads.
+            // Blame the dimension that holds the more beads, or the spacing when both hold
+            // more than a gel of the limit could (4096 beads a side: a bond length far too short).
             let a = spacing(s);
-            let field = if g.width / a >= g.depth / a { "gel.width" } else { "gel.depth" };
+            let side = (MAX_BEADS as f64).sqrt();
+            let field = if g.width / a > side && g.depth / a > side {
+                "gel.bond_length"
+            } else if g.width / a >= g.depth / a {
+                "gel.width"
+            } else {
+                "gel.depth"
+            };
             fail(
                 field,
                 format!(
@@ -255,7 +263,8 @@ fn bead_problems(s: &Scenario, fail: &mut impl FnMut(&str, String)) {
 fn memory_problem(s: &Scenario) -> Option<Problem> {
     let available = available_memory()?;
     let need = memory_estimate(s);
-    if need <= available as f64 {
+    // Not finite: a size that is 0, infinite or NaN, which the range checks name.
+    if !need.is_finite() || need <= available as f64 {
         return None;
     }
     // Blame the term that needs more memory per bead than the gel itself, if one does.

@@ -27,13 +27,15 @@ impl Scenario {
             |e: serde_path_to_error::Error<toml::de::Error>, source: &str| InputError::Schema {
                 path: file.clone(),
                 field: field_of(&e.path().to_string(), &e.inner().to_string()),
-                message: format!("{}{source}", e.inner().to_string().trim_end()),
+                message: crate::util::cap_lines(&format!("{}{source}", e.inner().to_string().trim_end())),
             };
         if text.len() as u64 > limits::MAX_SCENARIO_BYTES {
             return Err(too_large(&file));
         }
-        let mut table: toml::Table = toml::from_str(text)
-            .map_err(|e| InputError::Parse { path: file.clone(), message: e.to_string() })?;
+        let mut table: toml::Table = toml::from_str(text).map_err(|e| InputError::Parse {
+            path: file.clone(),
+            message: crate::util::cap_lines(&e.to_string()),
+        })?;
         // Tables given as arrays (`run = [0.005, 10.0]`) would be read field by field in order
         // by serde: refuse them before the typed pass accepts them.
         shape::check(&table).map_err(|p| InputError::Invalid { path: file.clone(), problems: vec![p] })?;
@@ -43,23 +45,22 @@ impl Scenario {
         for item in overrides {
             apply_override(&mut table, item).map_err(|message| InputError::Override {
                 path: file.clone(),
-                item: item.clone(),
-                message,
+                item: crate::util::cap_lines(item),
+                message: crate::util::cap_lines(&message),
             })?;
         }
         shape::check(&table).map_err(|mut p| {
             p.message.push_str(" (after the --set overrides)");
             InputError::Invalid { path: file.clone(), problems: vec![p] }
         })?;
-        if !table.contains_key("name") {
-            if let Some(name) = default_name {
-                table.insert("name".into(), toml::Value::String(name.into()));
-            }
+        let named_from_file = !table.contains_key("name") && default_name.is_some();
+        if let (true, Some(name)) = (named_from_file, default_name) {
+            table.insert("name".into(), toml::Value::String(name.into()));
         }
         let mut scenario: Scenario = serde_path_to_error::deserialize(table)
             .map_err(|e| schema_error(e, " (after the --set overrides)"))?;
         scenario.origin = file.clone();
-        scenario.validate(&file)?;
+        scenario.validate(&file).map_err(|e| if named_from_file { name_from_file(e, &file) } else { e })?;
         Ok(scenario)
     }
 
@@ -93,6 +94,21 @@ fn read_capped(path: &Path) -> Result<String, InputError> {
             ),
         }
     })
+}
+
+/// A refused `name` that the file name gave (no `name` in the file): the message says so and
+/// how to give one.
+fn name_from_file(mut e: InputError, file: &Path) -> InputError {
+    if let InputError::Invalid { problems, .. } = &mut e {
+        for p in problems.iter_mut().filter(|p| p.field == "name") {
+            p.message.push_str(&format!(
+                " (the scenario has no `name`, so it was taken from the file name {:?}: add `name = \"...\"` \
+                 to the file or pass --set name=...)",
+                file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+            ));
+        }
+    }
+    e
 }
 
 fn too_large(path: &Path) -> InputError {

@@ -6,7 +6,20 @@
 use super::{ContactModel, CylinderSpec, Scenario, Walls};
 use crate::dynamics::friction::{FrictionContext, KeyProblem};
 use crate::error::Problem;
-use crate::util::number;
+use crate::util::{decimals, number, MAX_MAGNITUDE};
+
+/// The range of `gel.bond_length` and of `cylinders.sigma_factor`: lengths and ratios of the
+/// model, whose defaults are 1; outside it the gel's bead count or the wall's stiffness is
+/// absurd, and the message would blame another field.
+const LENGTH_RANGE: (f64, f64) = (1e-6, 1e6);
+
+/// The range of the masses (`gel.bead_mass`, `cylinders.mass`; defaults 1): a mass near 0
+/// makes the time-step bound vanish and the message blame `run.dt`.
+const MASS_RANGE: (f64, f64) = (1e-6, MAX_MAGNITUDE);
+
+/// The range of `run.dt`: far below any unstable step is fine (the step limit refuses a run
+/// too long), far above the largest stable one (about 0.02 by default) is a typo.
+const DT_RANGE: (f64, f64) = (1e-12, 1e3);
 
 struct Checker(Vec<Problem>);
 
@@ -30,6 +43,23 @@ impl Checker {
     fn non_negative(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v < 0.0 {
             self.fail(field, format!("must be >= 0, got {}", number(v)));
+        }
+    }
+    /// `v` within 0..=MAX_MAGNITUDE (sign and finiteness are checked by the caller's check).
+    fn not_huge(&mut self, field: &str, v: f64) {
+        if v.is_finite() && v.abs() > MAX_MAGNITUDE {
+            let m = format!(
+                "must be at most {MAX_MAGNITUDE:e} (the largest physical parameter), got {}",
+                number(v)
+            );
+            self.fail(field, m);
+        }
+    }
+    /// `v` in `lo..=hi` when finite and positive (the sign is the caller's other check).
+    fn within(&mut self, field: &str, v: f64, (lo, hi): (f64, f64), why: &str) {
+        if v.is_finite() && v > 0.0 && !(lo..=hi).contains(&v) {
+            let m = format!("must be from {lo:e} to {hi:e} ({why}), got {}", number(v));
+            self.fail(field, m);
         }
     }
     fn at_least(&mut self, field: &str, v: f64, min: f64, why: &str) {
@@ -62,9 +92,13 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
 fn check_gel(s: &Scenario, c: &mut Checker) {
     let g = &s.gel;
     c.positive("gel.stiffness", g.stiffness);
+    c.not_huge("gel.stiffness", g.stiffness);
     c.positive("gel.bond_length", g.bond_length);
+    c.within("gel.bond_length", g.bond_length, LENGTH_RANGE, "in the model's lengths");
     c.non_negative("gel.damping", g.damping);
+    c.not_huge("gel.damping", g.damping);
     c.positive("gel.bead_mass", g.bead_mass);
+    c.within("gel.bead_mass", g.bead_mass, MASS_RANGE, "the bead's mass");
     if s.run.solver_iterations == 0 {
         c.fail("run.solver_iterations", "must be >= 1, got 0".into());
     }
@@ -85,12 +119,17 @@ fn check_cylinders(s: &Scenario, c: &mut Checker) {
     let cy = &s.cylinders;
     c.positive("cylinders.radius", cy.radius);
     c.non_negative("cylinders.density", cy.density);
+    c.not_huge("cylinders.density", cy.density);
     c.non_negative("cylinders.g", cy.g);
+    c.not_huge("cylinders.g", cy.g);
     if let Some(w) = cy.weight {
         c.non_negative("cylinders.weight", w);
+        c.not_huge("cylinders.weight", w);
     }
+    c.within("cylinders.mass", cy.mass, MASS_RANGE, "the inertial mass");
     c.positive("cylinders.mass", cy.mass);
     c.positive("cylinders.sigma_factor", cy.sigma_factor);
+    c.within("cylinders.sigma_factor", cy.sigma_factor, LENGTH_RANGE, "sigma in units of the radius");
     c.at_least("cylinders.cutoff_factor", cy.cutoff_factor, 1.0, "in units of sigma");
     c.non_negative("cylinders.contact_friction", cy.contact_friction);
     if let Some(h) = cy.height {
@@ -111,6 +150,9 @@ fn check_cylinders(s: &Scenario, c: &mut Checker) {
                 Some(v) => c.non_negative(&f(name), v),
                 None => {}
             }
+            if let Some(v) = v {
+                c.not_huge(&f(name), v);
+            }
         }
     }
 }
@@ -118,6 +160,11 @@ fn check_cylinders(s: &Scenario, c: &mut Checker) {
 fn check_run(s: &Scenario, c: &mut Checker) {
     let r = &s.run;
     c.positive("run.dt", r.dt);
+    let before = c.0.len();
+    c.within("run.dt", r.dt, DT_RANGE, "the time step");
+    if c.0.len() > before {
+        return; // the checks below are against dt
+    }
     c.positive("run.duration", r.duration);
     if let Some(v) = r.cluster_gap {
         c.non_negative("run.cluster_gap", v);
@@ -177,7 +224,11 @@ fn check_geometry(s: &Scenario, c: &mut Checker) {
             sp.x - sp.radius >= 0.0 && sp.x + sp.radius <= w
         };
         if !inside {
-            outside.add(field(i, "x"), || format!("cylinder {i} at x = {:.4} (radius {})", sp.x, sp.radius));
+            let at = if from_list { field(i, "x") } else { outside_cause(s, i) };
+            let at = if 2.0 * sp.radius > w { field(i, "radius") } else { at };
+            outside.add(at, || {
+                format!("cylinder {i} at x = {} (radius {})", decimals(sp.x, 4), number(sp.radius))
+            });
         }
         if sp.height < sp.radius {
             sunk.add(field(i, "height"), || {
@@ -190,17 +241,47 @@ fn check_geometry(s: &Scenario, c: &mut Checker) {
     let mut overlapping = Reported::default();
     for_each_overlap(&specs, periodic.then_some(w), |i, j, d, contact| {
         overlapping.add_pair((i, j), || {
-            let text = format!("cylinders {i} and {j} (centres {d:.4} apart, radii sum to {contact})");
+            let text = format!(
+                "cylinders {i} and {j} (centres {} apart, radii sum to {})",
+                decimals(d, 4),
+                number(contact)
+            );
             (field(j, "x"), text)
         });
     });
     overlapping.report(c, "overlap");
-    if s.cylinders.contact == ContactModel::Soft && specs.len() > 1 && s.cylinders.contact_friction > 0.0 {
+    check_contact_friction(s, specs.len(), c);
+}
+
+/// Contact friction needs Rapier contacts: with soft contact it would do nothing.
+fn check_contact_friction(s: &Scenario, cylinders: usize, c: &mut Checker) {
+    if s.cylinders.contact == ContactModel::Soft && cylinders > 1 && s.cylinders.contact_friction > 0.0 {
         c.fail(
             "cylinders.contact_friction",
             "has no effect with contact = \"soft\" (no Rapier contacts); set it to 0".into(),
         );
     }
+}
+
+/// The field to blame for cylinder `i` of a row (`cylinders.count`, no list) lying outside the
+/// gel: the jitter when the row without it fits, the count when that many cylinders do not fit
+/// side by side, else the gap.
+fn outside_cause(s: &Scenario, i: usize) -> String {
+    let cy = &s.cylinders;
+    let w = s.gel.width;
+    if cy.jitter > 0.0 {
+        let mut plain = s.clone();
+        plain.cylinders.jitter = 0.0;
+        let fits =
+            plain.cylinder_specs().get(i).is_some_and(|sp| sp.x - sp.radius >= 0.0 && sp.x + sp.radius <= w);
+        if fits {
+            return "cylinders.jitter".into();
+        }
+    }
+    if cy.count.unwrap_or(1) as f64 * 2.0 * cy.radius > w {
+        return "cylinders.count".into();
+    }
+    "cylinders.gap".into()
 }
 
 /// Instances of one geometry problem: the first few are described, the rest counted, so that

@@ -42,10 +42,11 @@ pub(super) fn stable_rate(
             out,
             key,
             format!(
-                "{key} = {coefficient} is unstable with run.dt = {dt}: {what} must be < 2, so {key} < {:.4} \
-                 (or dt < {:.5})",
-                2.0 / (per_inertia * dt),
-                2.0 / rate
+                "{key} = {} is unstable with run.dt = {}: {what} must be < 2, so {key} < {} (or dt < {})",
+                crate::util::number(coefficient),
+                crate::util::number(dt),
+                crate::util::decimals(2.0 / (per_inertia * dt), 4),
+                crate::util::decimals(2.0 / rate, 5)
             ),
         );
     }

@@ -26,6 +26,15 @@ impl GelTermSettings for Gravity {
                 key: "gravity".into(),
                 message: format!("must be a finite number, got {}", number(self.gravity)),
             });
+        } else if self.gravity > crate::util::MAX_MAGNITUDE {
+            out.push(KeyProblem {
+                key: "gravity".into(),
+                message: format!(
+                    "must be at most {:e} (the largest physical parameter), got {}",
+                    crate::util::MAX_MAGNITUDE,
+                    number(self.gravity)
+                ),
+            });
         } else if self.gravity < 0.0 {
             // Negative gravity pulls the gel up off its base: no physical state to relax to.
             out.push(KeyProblem {
