@@ -567,3 +567,58 @@ fn an_interrupted_reproduce_continues_where_it_stopped() {
     assert_eq!(mtime(&single_summary), single_before, "the finished study is reused");
     assert_eq!(mtime(&pair.join("scenario.toml")), pair_scenario, "pair resumed, not restarted");
 }
+
+/// A checkpoint from a build with other numerics (its identity bytes changed, the checksum
+/// made to match again, as another build would have written it) is refused, saying so.
+#[test]
+fn a_checkpoint_from_other_numerics_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let path = dir.join(CHECKPOINT_FILE);
+    let mut bytes = std::fs::read(&path).unwrap();
+    let ours = cheerios::NUMERICS.as_bytes();
+    let at = bytes.windows(ours.len()).position(|w| w == ours).expect("the identity is in the checkpoint");
+    let other: Vec<u8> = ours.iter().map(|&b| if b == b'0' { b'1' } else { b'0' }).collect();
+    bytes[at..at + ours.len()].copy_from_slice(&other);
+    let body = bytes.len() - cheerios::io::format::CHECKSUM_BYTES;
+    let mut h = cheerios::util::Fnv64::default();
+    h.update(&bytes[..body]);
+    bytes[body..].copy_from_slice(&h.value().to_le_bytes());
+    std::fs::write(&path, &bytes).unwrap();
+    let e = resume_error(&dir);
+    assert!(e.contains("other numerics") && e.contains(cheerios::NUMERICS), "{e}");
+}
+
+/// SIGTERM to an in-process sweep stops its running point with a checkpoint in its work
+/// folder (exit 143); the same command then finishes every point (resuming from it).
+#[test]
+fn a_terminated_in_process_sweep_resumes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("sweep");
+    let file = scenario_path("single.toml");
+    let mut args = vec!["sweep".to_string(), file.display().to_string()];
+    for s in ["gel.width=30", "gel.depth=8", "run.duration=3000", "output.interval=50"] {
+        args.extend(["--set".to_string(), s.to_string()]);
+    }
+    args.extend(["--grid", "cylinders.radius=3", "--out", dir.to_str().unwrap(), "-q"].map(String::from));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let child = spawn_cheerios(&args);
+    let partial = dir.join(".work").join("partial");
+    let started = || {
+        let entries = std::fs::read_dir(&partial).into_iter().flatten().flatten();
+        entries.map(|e| e.path()).any(|p| p.join("cylinders.csv").is_file())
+    };
+    wait_for("the point's first rows", started);
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let (code, err) = signal_and_wait(child, "-TERM");
+    assert_eq!(code, Some(143), "{err}");
+    let checkpointed =
+        std::fs::read_dir(&partial).unwrap().flatten().any(|e| e.path().join(CHECKPOINT_FILE).is_file());
+    assert!(checkpointed, "the stopped point kept a checkpoint");
+    let (code, _, err) = common::cheerios(&args);
+    assert_eq!(code, 0, "{err}");
+    let c = collect(&dir).unwrap();
+    assert_eq!(c.rows.len(), 1);
+    assert_eq!(c.rows[0].status, "finished");
+}

@@ -138,6 +138,12 @@ pub fn default_run_dir(name: &str) -> PathBuf {
 /// whole (`[gel]` with its terms' keys, `[output]`, `[friction]`) the key itself, which the
 /// path stops short of.
 fn field_of(path: &str, message: &str) -> String {
+    // A table read whole (`[gel]` with its plug-ins' keys) names the key inside its message:
+    // "invalid type: ..., expected f64\nin `gravity`".
+    let inner = message.lines().find_map(|l| l.strip_prefix("in `")?.strip_suffix('`'));
+    if let Some(key) = inner.filter(|k| !k.contains('.') && !path.is_empty() && !path.ends_with(k)) {
+        return format!("{path}.{key}");
+    }
     let unknown = message.split("unknown field `").nth(1).and_then(|rest| rest.split('`').next());
     match unknown {
         Some(key) if !path.ends_with(key) => {

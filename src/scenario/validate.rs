@@ -118,6 +118,7 @@ fn check_gel(s: &Scenario, c: &mut Checker) {
 fn check_cylinders(s: &Scenario, c: &mut Checker) {
     let cy = &s.cylinders;
     c.positive("cylinders.radius", cy.radius);
+    c.within("cylinders.radius", cy.radius, LENGTH_RANGE, "in the model's lengths");
     c.non_negative("cylinders.density", cy.density);
     c.not_huge("cylinders.density", cy.density);
     c.non_negative("cylinders.g", cy.g);
@@ -131,6 +132,7 @@ fn check_cylinders(s: &Scenario, c: &mut Checker) {
     c.positive("cylinders.sigma_factor", cy.sigma_factor);
     c.within("cylinders.sigma_factor", cy.sigma_factor, LENGTH_RANGE, "sigma in units of the radius");
     c.at_least("cylinders.cutoff_factor", cy.cutoff_factor, 1.0, "in units of sigma");
+    c.within("cylinders.cutoff_factor", cy.cutoff_factor, LENGTH_RANGE, "in units of sigma");
     c.non_negative("cylinders.contact_friction", cy.contact_friction);
     if let Some(h) = cy.height {
         c.positive("cylinders.height", h);

@@ -58,7 +58,9 @@ pub(super) fn check_coefficients(mu_static: f64, mu_kinetic: f64, out: &mut Vec<
         out.push(KeyProblem {
             key: "mu_kinetic".into(),
             message: format!(
-                "must not exceed mu_static = {mu_static} (kinetic friction is at most static), got {mu_kinetic}"
+                "must not exceed mu_static = {} (kinetic friction is at most static), got {}",
+                crate::util::number(mu_static),
+                crate::util::number(mu_kinetic)
             ),
         });
     }
