@@ -622,3 +622,89 @@ fn a_terminated_in_process_sweep_resumes() {
     assert_eq!(c.rows.len(), 1);
     assert_eq!(c.rows[0].status, "finished");
 }
+
+/// `work` on a clone of `dir` with `file` mutated in one of three ways (a byte changed, cut,
+/// zeros appended), in a thread with a timeout and panics caught: `Some(Ok(result))`,
+/// `Some(Err(()))` for a refusal, `None` never (a panic or a hang fails the test).
+fn mutated<R: Send + 'static>(
+    bytes: &[u8],
+    file: &Path,
+    k: usize,
+    below: &mut impl FnMut(usize) -> usize,
+    work: impl FnOnce() -> Option<R> + Send + 'static,
+) -> Option<R> {
+    let mut bad = bytes.to_vec();
+    match k % 3 {
+        0 => {
+            let at = below(bad.len());
+            bad[at] ^= 1 + below(255) as u8;
+        }
+        1 => bad.truncate(below(bad.len())),
+        _ => bad.extend(std::iter::repeat_n(0u8, 1 + below(64))),
+    }
+    std::fs::write(file, &bad).unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)));
+    });
+    let r = rx
+        .recv_timeout(std::time::Duration::from_secs(30))
+        .unwrap_or_else(|_| panic!("mutation {k}: a hang"));
+    r.unwrap_or_else(|_| panic!("mutation {k} of {}: a panic", file.display()))
+}
+
+/// File fuzz of the readers (seeded): random mutations of surface.csv for `analyze` and of
+/// summary.json, plan.json and manifest.tsv for `sweep --collect`: never a panic, never a hang.
+/// A result that differs from the unmutated one while accepted is counted and printed: the
+/// files of a finished run carry no digest, so an edited digit of them is still measured
+/// (the checkpointed prefixes and the sweep plan are the digested parts).
+#[test]
+fn random_mutations_of_results_never_panic_or_hang() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let args = tiny_run_args(&run, &[]);
+    let (code, _, err) = common::cheerios(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{err}");
+    let measure = |dir: std::path::PathBuf| {
+        move || {
+            cheerios::analysis::lone::analyze_run(&dir, None).ok().map(|a| serde_json::to_string(&a).unwrap())
+        }
+    };
+    let good = measure(run.clone())().expect("the unmutated run is analysed");
+    let mut rng = cheerios::util::SplitMix64::new(1717);
+    let mut below = |n: usize| (rng.next_u64() % n.max(1) as u64) as usize;
+    let surface = run.join("surface.csv");
+    let bytes = std::fs::read(&surface).unwrap();
+    let mut silent = 0;
+    for k in 0..24 {
+        if mutated(&bytes, &surface, k, &mut below, measure(run.clone())).is_some_and(|a| a != good) {
+            silent += 1;
+        }
+    }
+    std::fs::write(&surface, &bytes).unwrap();
+    let sweep = tmp.path().join("sweep");
+    let set: Vec<String> = TINY.iter().map(|s| s.to_string()).collect();
+    let axes = [Axis::parse("cylinders.radius=2,3").unwrap()];
+    plan(&scenario_path("single.toml"), &set, &axes, &sweep).unwrap().write(&sweep, false).unwrap();
+    let (code, _, err) = common::cheerios(&["sweep", "--point", "0", sweep.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let table = |dir: std::path::PathBuf| {
+        move || collect(&dir).ok().map(|_| std::fs::read_to_string(dir.join("sweep.csv")).unwrap())
+    };
+    let good_table = table(sweep.clone())().unwrap();
+    let summary = std::fs::read_dir(&sweep)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path().join("summary.json"))
+        .find(|p| p.is_file());
+    let mut collected_silent = 0;
+    for file in [summary.unwrap(), sweep.join("plan.json"), sweep.join("manifest.tsv")] {
+        let bytes = std::fs::read(&file).unwrap();
+        for k in 0..12 {
+            let r = mutated(&bytes, &file, k, &mut below, table(sweep.clone()));
+            collected_silent += usize::from(r.is_some_and(|t| t != good_table));
+        }
+        std::fs::write(&file, &bytes).unwrap();
+    }
+    println!("accepted with another result: surface.csv {silent} of 24, collect {collected_silent} of 36");
+}
