@@ -118,6 +118,34 @@ fn stale_because(path: &Path, text: &str) -> Option<String> {
         .then(|| format!("its {holder} is no longer running"))
 }
 
+/// How long a lock may stay without a holder's text before its creator counts as dead (it
+/// writes the text right after creating the file: microseconds).
+const TORN_GRACE: Duration = Duration::from_secs(1);
+
+/// The lock's text; an empty or unreadable one (just created, or its creator killed between
+/// creating and writing it: the window of a flaky take-over) is read again until it parses or
+/// `TORN_GRACE` has passed.
+fn holder_text(path: &Path) -> String {
+    let started = std::time::Instant::now();
+    loop {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        if Holder::parse(&text).is_some() || started.elapsed() >= TORN_GRACE || !path.exists() {
+            return text;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Why a lock with no holder's text after `TORN_GRACE` may be taken over.
+fn torn_because(text: &str) -> Option<String> {
+    Holder::parse(text).is_none().then(|| {
+        format!(
+            "it names no holder {} s after it was created (its creator died while writing it)",
+            TORN_GRACE.as_secs()
+        )
+    })
+}
+
 /// What `acquire` found.
 pub enum Acquired {
     /// The lock is ours until the `Lock` is released or dropped.
@@ -148,9 +176,8 @@ pub fn acquire(path: &Path, holder: &Holder) -> std::io::Result<Acquired> {
                 return Ok(Acquired::Taken(Lock::start(path, holder, took_over)));
             }
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                // A lock just created may still be empty; then only its age can free it.
-                let text = std::fs::read_to_string(path).unwrap_or_default();
-                match stale_because(path, &text) {
+                let text = holder_text(path);
+                match stale_because(path, &text).or_else(|| torn_because(&text)) {
                     Some(why) => {
                         // Renamed away rather than removed, so that of two processes taking
                         // over at once only one removes it (the other's rename fails).
@@ -259,5 +286,28 @@ mod tests {
         std::fs::OpenOptions::new().write(true).open(&path).unwrap().set_modified(old).unwrap();
         let Acquired::Taken(lock) = acquire(&path, &b).unwrap() else { panic!("a stale lock was kept") };
         assert!(lock.took_over.as_deref().unwrap().contains("heartbeat"));
+    }
+
+    /// A lock left empty (its creator killed between creating and writing it: the window of
+    /// a flaky take-over in tests/sweep_cluster.rs) is taken over after `TORN_GRACE`, not left
+    /// to a holder that does not exist; a lock whose text comes within the grace is respected.
+    #[test]
+    fn an_empty_lock_is_taken_over_after_its_grace() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("p.lock");
+        std::fs::write(&path, "").unwrap();
+        let Acquired::Taken(lock) = acquire(&path, &Holder::me()).unwrap() else {
+            panic!("an empty lock was left to nobody")
+        };
+        assert!(lock.took_over.as_deref().unwrap().contains("names no holder"));
+        drop(lock);
+        std::fs::write(&path, "").unwrap();
+        let (writer, holder) = (path.clone(), Holder::me());
+        let late = std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_millis(100));
+            std::fs::write(&writer, holder.to_text()).unwrap();
+        });
+        assert!(matches!(acquire(&path, &Holder::me()).unwrap(), Acquired::Held(Some(_))));
+        late.join().unwrap();
     }
 }
