@@ -113,6 +113,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    cli::signals::catch_file_size_signal();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

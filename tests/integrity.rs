@@ -363,11 +363,12 @@ fn random_mutations_of_run_folder_files_never_resume_other_bytes() {
     }
 }
 
-/// `cheerios ARGS` with a file size limit of `kib` KiB (`ulimit -f`, SIGXFSZ ignored, so a
-/// write past it fails with EFBIG as a full disk fails with ENOSPC), optionally with the
+/// `cheerios ARGS` with a file size limit of `kib` KiB (`ulimit -f`; the program handles
+/// SIGXFSZ, so a write past it fails with EFBIG as a full disk fails with ENOSPC), optionally with the
 /// permission override dropped (`setpriv`, for a root test of a read-only folder).
 fn limited(kib: u32, prefix: &[&str], args: &[&str]) -> (i32, String) {
-    let script = "trap '' XFSZ; ulimit -f \"$0\"; exec \"$@\"";
+    // No `trap '' XFSZ`: the program handles SIGXFSZ itself (`signals::catch_file_size_signal`).
+    let script = "ulimit -f \"$0\"; exec \"$@\"";
     let out = std::process::Command::new("bash")
         .args(["-c", script, &kib.to_string()])
         .args(prefix)

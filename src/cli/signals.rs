@@ -11,6 +11,16 @@ use cheerios::io::checkpoint::writing;
 use cheerios::io::StopFlag;
 use signal_hook::consts::{SIGINT, SIGTERM};
 
+/// Handles SIGXFSZ (a write past `ulimit -f`) with a handler that does nothing, so that the
+/// write fails with EFBIG and is reported naming the file, as a full disk is, instead of the
+/// signal killing the process with a core dump and torn files.
+pub fn catch_file_size_signal() {
+    let seen = Arc::new(AtomicBool::new(false));
+    if let Err(e) = signal_hook::flag::register(signal_hook::consts::SIGXFSZ, seen) {
+        eprintln!("warning: cannot handle SIGXFSZ ({e}): a file size limit will kill the program");
+    }
+}
+
 /// Installs the handlers and returns the flag they raise. Failing to install them (which does
 /// not happen on Linux) leaves the default behaviour, said once on stderr.
 pub fn install() -> StopFlag {
