@@ -362,3 +362,350 @@ fn random_mutations_of_run_folder_files_never_resume_other_bytes() {
         std::fs::write(&ckpt, &good).unwrap();
     }
 }
+
+/// `cheerios ARGS` with a file size limit of `kib` KiB (`ulimit -f`; the program handles
+/// SIGXFSZ, so a write past it fails with EFBIG as a full disk fails with ENOSPC), optionally with the
+/// permission override dropped (`setpriv`, for a root test of a read-only folder).
+fn limited(kib: u32, prefix: &[&str], args: &[&str]) -> (i32, String) {
+    // No `trap '' XFSZ`: the program handles SIGXFSZ itself (`signals::catch_file_size_signal`).
+    let script = "ulimit -f \"$0\"; exec \"$@\"";
+    let out = std::process::Command::new("bash")
+        .args(["-c", script, &kib.to_string()])
+        .args(prefix)
+        .arg(env!("CARGO_BIN_EXE_cheerios"))
+        .args(args)
+        .output()
+        .unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// The arguments of a 20-time-unit run of the tiny gel into `dir`, with `extra` overrides.
+fn tiny_run_args(dir: &Path, extra: &[&str]) -> Vec<String> {
+    let mut args = vec!["run".to_string(), scenario_path("single.toml").display().to_string()];
+    for s in ["gel.width=30", "gel.depth=8", "run.duration=20", "output.interval=1"].iter().chain(extra) {
+        args.extend(["--set".to_string(), s.to_string()]);
+    }
+    args.extend(["--out".to_string(), dir.display().to_string(), "-q".to_string()]);
+    args
+}
+
+/// Every line of a CSV file is whole: it ends in a newline and each row has the header's
+/// number of fields.
+fn assert_whole_rows(path: &Path) {
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.ends_with('\n'), "{} ends in a torn row", path.display());
+    let fields = text.lines().next().unwrap().split(',').count();
+    for line in text.lines() {
+        assert_eq!(line.split(',').count(), fields, "{}: torn row {line:?}", path.display());
+    }
+}
+
+fn temporary_files(dir: &Path) -> usize {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .count()
+}
+
+/// A write that fails (a file size limit standing in for a full disk: the same path through
+/// the writers) is reported as the system says it, naming the file; surface.csv is cut back to
+/// its last whole row (before: a torn row), summary.json says the run failed; a failed
+/// checkpoint leaves no temporary file; `analyze` leaves no analysis.json rather than a cut
+/// one; a sweep's sweep.csv names the file in its error column.
+#[test]
+fn write_errors_name_the_file_and_leave_whole_rows() {
+    let tmp = tempfile::tempdir().unwrap();
+    // 8 KiB: scenario.toml, summary.json and cylinders.csv fit, surface.csv (37 KB) does not.
+    let dir = tmp.path().join("rows");
+    let args = tiny_run_args(&dir, &[]);
+    let (code, err) = limited(8, &[], &args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("surface.csv") && err.contains("File too large"), "{err}");
+    assert!(!err.contains("incomplete"), "{err}");
+    assert_whole_rows(&dir.join("surface.csv"));
+    assert_whole_rows(&dir.join("cylinders.csv"));
+    let summary = RunFolder::read_summary(&dir).unwrap().unwrap();
+    assert_eq!(summary.status, cheerios::io::RunStatus::Failed);
+    assert!(summary.error.unwrap_or_default().contains("surface.csv"));
+    // A checkpoint every step: checkpoint.bin (about 20 KB) is the file over 16 KiB.
+    let dir = tmp.path().join("ckpt");
+    let args = tiny_run_args(&dir, &["output.checkpoint_interval=1"]);
+    let (code, err) = limited(16, &[], &args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("checkpoint.bin") && err.contains("File too large"), "{err}");
+    assert_eq!(temporary_files(&dir), 0, "no temporary checkpoint is left");
+    assert_eq!(RunFolder::read_summary(&dir).unwrap().unwrap().status, cheerios::io::RunStatus::Failed);
+    // analyze: analysis.json over 2 KiB.
+    let dir = tmp.path().join("whole");
+    let args = tiny_run_args(&dir, &[]);
+    let (code, err) = limited(1 << 20, &[], &args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = limited(2, &[], &["analyze", dir.to_str().unwrap(), "-q"]);
+    assert_ne!(code, 0, "{err}");
+    assert!(err.contains("analysis.json") && err.contains("File too large"), "{err}");
+    assert!(!dir.join("analysis.json").exists() && temporary_files(&dir) == 0, "no cut analysis.json");
+    // A sweep whose points fail: sweep.csv (small) records why, naming the file.
+    let sweep = tmp.path().join("sweep");
+    let mut args = tiny_run_args(&sweep, &[]);
+    args[0] = "sweep".to_string();
+    args.extend(["--grid".to_string(), "cylinders.radius=2,3".to_string()]);
+    let (code, err) = limited(8, &[], &args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_ne!(code, 0, "{err}");
+    let table = std::fs::read_to_string(sweep.join("sweep.csv")).unwrap();
+    assert!(table.contains("surface.csv: File too large"), "{table}");
+}
+
+/// A read-only run folder is reported as one (before: "that file is incomplete"). As root,
+/// chmod alone does not stop a write, so the test drops the permission override with
+/// `setpriv` (util-linux); without it, a root test skips this case.
+#[test]
+fn a_read_only_folder_is_reported_as_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let root = std::process::Command::new("id").arg("-u").output().unwrap().stdout == b"0\n";
+    let setpriv = ["setpriv", "--inh-caps=-dac_override", "--bounding-set=-dac_override"];
+    let has_setpriv = std::process::Command::new("setpriv").arg("--version").output().is_ok();
+    if root && !has_setpriv {
+        eprintln!("skipped: root without setpriv cannot make a folder read-only to itself");
+        return;
+    }
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let prefix: &[&str] = if root { &setpriv } else { &[] };
+    let (code, err) = limited(1 << 20, prefix, &["resume", dir.to_str().unwrap(), "-q"]);
+    std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o755)).unwrap();
+    assert_ne!(code, 0, "{err}");
+    assert!(err.contains("read-only") && !err.contains("incomplete"), "{err}");
+    assert!(err.contains(&dir.display().to_string()), "{err}");
+}
+
+/// Starts `cheerios ARGS` with stderr captured.
+fn spawn_cheerios(args: &[&str]) -> std::process::Child {
+    use std::process::{Command, Stdio};
+    Command::new(env!("CARGO_BIN_EXE_cheerios"))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Sends `signal` to `child` and returns its exit code and stderr.
+fn signal_and_wait(child: std::process::Child, signal: &str) -> (Option<i32>, String) {
+    let pid = child.id().to_string();
+    assert!(std::process::Command::new("kill").args([signal, &pid]).status().unwrap().success());
+    let out = child.wait_with_output().unwrap();
+    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// Waits up to a minute for `ready`.
+fn wait_for(what: &str, ready: impl Fn() -> bool) {
+    let started = std::time::Instant::now();
+    while !ready() {
+        assert!(started.elapsed() < std::time::Duration::from_secs(60), "{what}: never");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
+
+/// SIGINT to `relax` stops FIRE between two steps: exit 130, a message, the folder's files
+/// whole, and a summary with status `interrupted` (before: killed with no message, no folder).
+#[test]
+fn an_interrupted_relax_leaves_whole_files_and_says_so() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("relaxed");
+    let file = scenario_path("single.toml");
+    // A tolerance FIRE does not reach in the half second before the signal (2,000 steps/s).
+    let args = ["relax", file.to_str().unwrap(), "--out", dir.to_str().unwrap(), "-q"];
+    let child = spawn_cheerios(&[&args[..], &["--tolerance", "1e-14", "--max-steps", "100000000"]].concat());
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let (code, err) = signal_and_wait(child, "-INT");
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("interrupted by SIGINT") && err.contains("not converged"), "{err}");
+    assert_whole_rows(&dir.join("surface.csv"));
+    assert_whole_rows(&dir.join("cylinders.csv"));
+    let summary = RunFolder::read_summary(&dir).unwrap().expect("a summary");
+    assert_eq!(summary.status, cheerios::io::RunStatus::Interrupted);
+    assert_eq!(summary.relax.unwrap().interrupted_by, Some(2));
+    assert_eq!(temporary_files(&dir), 0);
+}
+
+/// SIGINT to `reproduce` exits 130 saying how to continue; the same command continues it:
+/// the finished study (single) is reused (its files untouched), the interrupted one (pair)
+/// resumed from its checkpoint (its scenario.toml not rewritten, its step count beyond the
+/// first stop), and SIGTERM stops that with 143.
+#[test]
+fn an_interrupted_reproduce_continues_where_it_stopped() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("report");
+    let scenarios = scenario_path("");
+    let args =
+        ["reproduce", "--quick", "--out", out.to_str().unwrap(), "--scenarios", scenarios.to_str().unwrap()];
+    let pair = out.join("runs").join("pair");
+    let child = spawn_cheerios(&args);
+    wait_for("pair.toml's first rows", || pair.join("cylinders.csv").is_file());
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let (code, err) = signal_and_wait(child, "-INT");
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("run the same command again"), "{err}");
+    let stopped_at = |err: &str| {
+        let s = RunFolder::read_summary(&pair).unwrap().unwrap_or_else(|| panic!("no summary: {err}"));
+        assert_eq!(s.status, cheerios::io::RunStatus::Interrupted, "{err}");
+        s.interrupted_at_step.unwrap()
+    };
+    let first = stopped_at(&err);
+    let mtime = |p: &Path| std::fs::metadata(p).unwrap().modified().unwrap();
+    let single_summary = out.join("runs").join("single").join("summary.json");
+    let (single_before, pair_scenario) = (mtime(&single_summary), mtime(&pair.join("scenario.toml")));
+    let size = std::fs::metadata(pair.join("cylinders.csv")).unwrap().len();
+    let child = spawn_cheerios(&args);
+    wait_for("the resumed pair run", || std::fs::metadata(pair.join("cylinders.csv")).unwrap().len() > size);
+    let (code, err) = signal_and_wait(child, "-TERM");
+    assert_eq!(code, Some(143), "{err}");
+    assert!(err.contains("continuing the interrupted reproduction"), "{err}");
+    assert!(stopped_at(&err) > first, "pair resumed beyond step {first}");
+    assert_eq!(mtime(&single_summary), single_before, "the finished study is reused");
+    assert_eq!(mtime(&pair.join("scenario.toml")), pair_scenario, "pair resumed, not restarted");
+}
+
+/// A checkpoint from a build with other numerics (its identity bytes changed, the checksum
+/// made to match again, as another build would have written it) is refused, saying so.
+#[test]
+fn a_checkpoint_from_other_numerics_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    stopped_run(&dir, &[]);
+    let path = dir.join(CHECKPOINT_FILE);
+    let mut bytes = std::fs::read(&path).unwrap();
+    let ours = cheerios::NUMERICS.as_bytes();
+    let at = bytes.windows(ours.len()).position(|w| w == ours).expect("the identity is in the checkpoint");
+    let other: Vec<u8> = ours.iter().map(|&b| if b == b'0' { b'1' } else { b'0' }).collect();
+    bytes[at..at + ours.len()].copy_from_slice(&other);
+    let body = bytes.len() - cheerios::io::format::CHECKSUM_BYTES;
+    let mut h = cheerios::util::Fnv64::default();
+    h.update(&bytes[..body]);
+    bytes[body..].copy_from_slice(&h.value().to_le_bytes());
+    std::fs::write(&path, &bytes).unwrap();
+    let e = resume_error(&dir);
+    assert!(e.contains("other numerics") && e.contains(cheerios::NUMERICS), "{e}");
+}
+
+/// SIGTERM to an in-process sweep stops its running point with a checkpoint in its work
+/// folder (exit 143); the same command then finishes every point (resuming from it).
+#[test]
+fn a_terminated_in_process_sweep_resumes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("sweep");
+    let file = scenario_path("single.toml");
+    let mut args = vec!["sweep".to_string(), file.display().to_string()];
+    for s in ["gel.width=30", "gel.depth=8", "run.duration=3000", "output.interval=50"] {
+        args.extend(["--set".to_string(), s.to_string()]);
+    }
+    args.extend(["--grid", "cylinders.radius=3", "--out", dir.to_str().unwrap(), "-q"].map(String::from));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let child = spawn_cheerios(&args);
+    let partial = dir.join(".work").join("partial");
+    let started = || {
+        let entries = std::fs::read_dir(&partial).into_iter().flatten().flatten();
+        entries.map(|e| e.path()).any(|p| p.join("cylinders.csv").is_file())
+    };
+    wait_for("the point's first rows", started);
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let (code, err) = signal_and_wait(child, "-TERM");
+    assert_eq!(code, Some(143), "{err}");
+    let checkpointed =
+        std::fs::read_dir(&partial).unwrap().flatten().any(|e| e.path().join(CHECKPOINT_FILE).is_file());
+    assert!(checkpointed, "the stopped point kept a checkpoint");
+    let (code, _, err) = common::cheerios(&args);
+    assert_eq!(code, 0, "{err}");
+    let c = collect(&dir).unwrap();
+    assert_eq!(c.rows.len(), 1);
+    assert_eq!(c.rows[0].status, "finished");
+}
+
+/// `work` on a clone of `dir` with `file` mutated in one of three ways (a byte changed, cut,
+/// zeros appended), in a thread with a timeout and panics caught: `Some(Ok(result))`,
+/// `Some(Err(()))` for a refusal, `None` never (a panic or a hang fails the test).
+fn mutated<R: Send + 'static>(
+    bytes: &[u8],
+    file: &Path,
+    k: usize,
+    below: &mut impl FnMut(usize) -> usize,
+    work: impl FnOnce() -> Option<R> + Send + 'static,
+) -> Option<R> {
+    let mut bad = bytes.to_vec();
+    match k % 3 {
+        0 => {
+            let at = below(bad.len());
+            bad[at] ^= 1 + below(255) as u8;
+        }
+        1 => bad.truncate(below(bad.len())),
+        _ => bad.extend(std::iter::repeat_n(0u8, 1 + below(64))),
+    }
+    std::fs::write(file, &bad).unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)));
+    });
+    let r = rx
+        .recv_timeout(std::time::Duration::from_secs(30))
+        .unwrap_or_else(|_| panic!("mutation {k}: a hang"));
+    r.unwrap_or_else(|_| panic!("mutation {k} of {}: a panic", file.display()))
+}
+
+/// File fuzz of the readers (seeded): random mutations of surface.csv for `analyze` and of
+/// summary.json, plan.json and manifest.tsv for `sweep --collect`: never a panic, never a hang.
+/// A result that differs from the unmutated one while accepted is counted and printed: the
+/// files of a finished run carry no digest, so an edited digit of them is still measured
+/// (the checkpointed prefixes and the sweep plan are the digested parts).
+#[test]
+fn random_mutations_of_results_never_panic_or_hang() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let args = tiny_run_args(&run, &[]);
+    let (code, _, err) = common::cheerios(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{err}");
+    let measure = |dir: std::path::PathBuf| {
+        move || {
+            cheerios::analysis::lone::analyze_run(&dir, None).ok().map(|a| serde_json::to_string(&a).unwrap())
+        }
+    };
+    let good = measure(run.clone())().expect("the unmutated run is analysed");
+    let mut rng = cheerios::util::SplitMix64::new(1717);
+    let mut below = |n: usize| (rng.next_u64() % n.max(1) as u64) as usize;
+    let surface = run.join("surface.csv");
+    let bytes = std::fs::read(&surface).unwrap();
+    let mut silent = 0;
+    for k in 0..24 {
+        if mutated(&bytes, &surface, k, &mut below, measure(run.clone())).is_some_and(|a| a != good) {
+            silent += 1;
+        }
+    }
+    std::fs::write(&surface, &bytes).unwrap();
+    let sweep = tmp.path().join("sweep");
+    let set: Vec<String> = TINY.iter().map(|s| s.to_string()).collect();
+    let axes = [Axis::parse("cylinders.radius=2,3").unwrap()];
+    plan(&scenario_path("single.toml"), &set, &axes, &sweep).unwrap().write(&sweep, false).unwrap();
+    let (code, _, err) = common::cheerios(&["sweep", "--point", "0", sweep.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let table = |dir: std::path::PathBuf| {
+        move || collect(&dir).ok().map(|_| std::fs::read_to_string(dir.join("sweep.csv")).unwrap())
+    };
+    let good_table = table(sweep.clone())().unwrap();
+    let summary = std::fs::read_dir(&sweep)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path().join("summary.json"))
+        .find(|p| p.is_file());
+    let mut collected_silent = 0;
+    for file in [summary.unwrap(), sweep.join("plan.json"), sweep.join("manifest.tsv")] {
+        let bytes = std::fs::read(&file).unwrap();
+        for k in 0..12 {
+            let r = mutated(&bytes, &file, k, &mut below, table(sweep.clone()));
+            collected_silent += usize::from(r.is_some_and(|t| t != good_table));
+        }
+        std::fs::write(&file, &bytes).unwrap();
+    }
+    println!("accepted with another result: surface.csv {silent} of 24, collect {collected_silent} of 36");
+}
