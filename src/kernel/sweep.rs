@@ -262,22 +262,17 @@ unsafe fn run_band<V: Lanes, const U: usize, const PER: bool, const EN: bool, co
     }
 }
 
-/// The first half of a bond a-b in eight lanes (`force::bond`'s expression, operation for
-/// operation): the separation and its squared length.
+/// Energy and force on bead a of the bonds a-b in eight lanes: `force::bond`'s expression,
+/// operation for operation (one square root, one division).
 #[inline(always)]
-fn bond_vector<V: Lanes, const PER: bool>(xa: V, ya: V, xb: V, yb: V, c: &Consts<V>) -> (V, V, V) {
+fn bond<V: Lanes, const PER: bool>(xa: V, ya: V, xb: V, yb: V, rest: V, c: &Consts<V>) -> (V, V, V) {
     let mut dx = xb.sub(xa);
     if PER {
         dx = dx.min_image(c.period, c.half_period);
     }
     let dy = yb.sub(ya);
-    (dx, dy, dx.mul(dx).add(dy.mul(dy)))
-}
-
-/// The second half: energy and force on bead a from the separation, its squared length and
-/// `inv_r` = 1 / sqrt(r2) (one square root, one division: the divider's work).
-#[inline(always)]
-fn bond_force<V: Lanes>((dx, dy, r2): (V, V, V), inv_r: V, rest: V, c: &Consts<V>) -> (V, V, V) {
+    let r2 = dx.mul(dx).add(dy.mul(dy));
+    let inv_r = c.one.div(r2.sqrt());
     let inv_r2 = inv_r.mul(inv_r);
     let s6 = c.l6.mul(inv_r2).mul(inv_r2).mul(inv_r2);
     let stretch = r2.mul(inv_r).sub(rest);
@@ -409,36 +404,19 @@ unsafe fn bonds_block<V: Lanes, const U: usize, const PER: bool, const EN: bool,
     } else {
         (V::load(a.x.add(s)), V::load(a.y.add(s)))
     };
-    // Every bond's separation first, then every square root and division, then the rest:
-    // the block's three or four divider chains are issued back to back, so that their
-    // latency overlaps (each lane's arithmetic is unchanged, hence its bits).
-    let none = V::splat(0.0);
-    let mut masks = [V::mask(range_bits(col, 0, row.right)); 1 + MAX_UP];
-    let mut vecs = [(none, none, none); 1 + MAX_UP];
-    let (xb, yb) =
-        (edge_load::<V, EDGE>(a.x.add(s + 1), masks[0]), edge_load::<V, EDGE>(a.y.add(s + 1), masks[0]));
-    vecs[0] = bond_vector::<V, PER>(xa, ya, xb, yb, c);
-    let bonds = if let Some(up) = &row.up {
+    let m = V::mask(range_bits(col, 0, row.right));
+    let (xb, yb) = (edge_load::<V, EDGE>(a.x.add(s + 1), m), edge_load::<V, EDGE>(a.y.add(s + 1), m));
+    let right = bond::<V, PER>(xa, ya, xb, yb, c.rest[0], c);
+    put::<V, EN, EDGE>(out, 0, col, right, m, acc);
+    if let Some(up) = &row.up {
         for u in 0..U {
             let t = (up.slot + col).wrapping_add_signed(up.offset[u]);
             let (lo, hi) = up.range[u];
-            masks[1 + u] = V::mask(range_bits(col, lo, hi));
-            let m = masks[1 + u];
+            let m = V::mask(range_bits(col, lo, hi));
             let (xb, yb) = (edge_load::<V, EDGE>(a.x.add(t), m), edge_load::<V, EDGE>(a.y.add(t), m));
-            vecs[1 + u] = bond_vector::<V, PER>(xa, ya, xb, yb, c);
+            let upward = bond::<V, PER>(xa, ya, xb, yb, c.rest[1 + u], c);
+            put::<V, EN, EDGE>(out, 2 + 2 * u, col, upward, m, acc);
         }
-        1 + U
-    } else {
-        1
-    };
-    let mut inv_r = [none; 1 + MAX_UP];
-    for k in 0..bonds {
-        inv_r[k] = c.one.div(vecs[k].2.sqrt());
-    }
-    // Array k of the buffers: 0 for the right bond, 2 + 2 u for up type u.
-    for k in 0..bonds {
-        let f = bond_force(vecs[k], inv_r[k], c.rest[k], c);
-        put::<V, EN, EDGE>(out, 2 * k, col, f, masks[k], acc);
     }
 }
 
