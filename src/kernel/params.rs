@@ -143,10 +143,11 @@ pub struct KernelOptions {
     pub threading: Threading,
 }
 
-/// Beads from which two kernel threads beat one (`cheerios bench` on 2-core AMD EPYC (AVX2)
-/// and Intel (AVX-512) machines; README, "Performance"): below it a step is so short
-/// that the barrier and the fixed per-step costs eat what the second band gives.
-pub const TWO_THREADS_FROM: usize = 20_000;
+/// Beads from which two kernel threads beat one on the whole step (`cheerios bench`, 2-core
+/// AMD EPYC, quiet: 0.7-0.95x at 977 beads, 0.86-1.24x at 2,031, 1.07-1.38x at 3,059,
+/// 1.26-1.44x at 4,724; README, "Performance"): below it a step is so short that the
+/// barrier and the fixed per-step costs eat what the second band gives.
+pub const TWO_THREADS_FROM: usize = 3_000;
 
 /// The kernel's threads when the caller does not say: every core on a gel of at least
 /// `TWO_THREADS_FROM` beads, one below it. The bits do not depend on it.
