@@ -21,19 +21,34 @@ pub fn save<F: Figure>(fig: &F, stem: &Path, size: (u32, u32)) -> Result<Vec<Pat
     init_fonts();
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
+    replace_with(&png, |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         fig.draw(&root)?;
-        root.present().map_err(|e| format!("{}: {e}", png.display()))?;
-    }
-    {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        root.present().map_err(err)
+    })?;
+    replace_with(&svg, |tmp| {
+        let root = SVGBackend::new(tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         fig.draw(&root)?;
-        root.present().map_err(|e| format!("{}: {e}", svg.display()))?;
-    }
+        root.present().map_err(err)
+    })?;
     Ok(vec![png, svg])
+}
+
+/// Draws a figure file whole or not at all: `draw` writes a temporary file beside `path`
+/// (`.NAME.PID.tmp.EXT`: plotters picks the format from the extension), renamed over `path`
+/// once it is complete, so a full disk or a crash never leaves a torn figure. The error
+/// names `path`.
+pub fn replace_with(path: &Path, draw: impl FnOnce(&Path) -> DrawResult) -> DrawResult {
+    let stem = path.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let ext = path.extension().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{stem}.{}.tmp.{ext}", std::process::id()));
+    let done = draw(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(err));
+    if done.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    done.map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// A plotters error as text.
@@ -100,4 +115,29 @@ pub(crate) fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
         .label_font(legend_font())
         .draw()
         .map_err(err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A figure whose drawing fails halfway leaves the previous figure as it was and no
+    /// temporary file; one that succeeds replaces it whole.
+    #[test]
+    fn a_failed_figure_keeps_the_old_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("sweep.png");
+        std::fs::write(&path, b"old figure").unwrap();
+        let failed = replace_with(&path, |tmp| {
+            std::fs::write(tmp, b"half a figu").unwrap();
+            Err("No space left on device".into())
+        });
+        let message = failed.unwrap_err();
+        assert!(message.contains("sweep.png") && message.contains("No space left"), "{message}");
+        assert_eq!(std::fs::read(&path).unwrap(), b"old figure");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "a temporary file was left");
+        replace_with(&path, |tmp| std::fs::write(tmp, b"new figure").map_err(err)).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new figure");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
 }

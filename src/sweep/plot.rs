@@ -8,6 +8,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 use super::{Axis, Row};
+use crate::plot::figure::replace_with;
 use crate::plot::{init_fonts, FIGURE_SIZE, FONT};
 
 /// The colour of an outcome (and of failed runs).
@@ -29,16 +30,20 @@ const LEGEND: [(&str, RGBColor); 4] = [
 
 /// Draws `sweep.png` for one or two axes; more axes have no single figure (Ok(false)).
 pub fn draw(path: &Path, title: &str, axes: &[Axis], rows: &[Row]) -> Result<bool, String> {
+    if !(1..=2).contains(&axes.len()) {
+        return Ok(false);
+    }
     init_fonts();
-    let root = BitMapBackend::new(path, FIGURE_SIZE).into_drawing_area();
-    let result = match axes {
-        [x] => line(&root, title, x, rows),
-        [x, y] => phase(&root, title, x, y, rows),
-        _ => return Ok(false),
-    };
-    result
-        .and_then(|_| root.present().map_err(|e| e.to_string()))
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+    // Whole or not at all (a full disk once left a torn sweep.png).
+    replace_with(path, |tmp| {
+        let root = BitMapBackend::new(tmp, FIGURE_SIZE).into_drawing_area();
+        match axes {
+            [x] => line(&root, title, x, rows),
+            [x, y] => phase(&root, title, x, y, rows),
+            _ => Ok(()), // not reached: one or two axes (checked above)
+        }?;
+        root.present().map_err(|e| e.to_string())
+    })?;
     Ok(true)
 }
 
