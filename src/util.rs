@@ -25,6 +25,11 @@ impl SplitMix64 {
     }
 }
 
+/// The cores this process may use (1 when the system cannot say).
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// Fsyncs a folder so that a rename inside it survives a crash (best effort: some file
 /// systems cannot open a folder for syncing, and then nothing more can be done).
 pub fn sync_dir(dir: &std::path::Path) {

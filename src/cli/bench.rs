@@ -79,7 +79,7 @@ impl Row {
     /// The kernel's divider bound in bead-steps/s: every thread's divider busy with nothing
     /// but the bonds' square roots and divisions (`pair` seconds per lane each).
     fn divider_bound(&self, pair: f64) -> Option<f64> {
-        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let cores = cheerios::util::cores();
         let lanes = self.bond_lanes? as f64;
         Some(self.threads.min(cores) as f64 * self.beads as f64 / (lanes * pair))
     }
@@ -325,7 +325,7 @@ fn machine() -> String {
                 .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
         })
         .unwrap_or_else(|| "unknown CPU".into());
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = cheerios::util::cores();
     format!(
         "cheerios {} bench on {cpu}, {cores} cores. Whole step = gel + coupling + friction + Rapier + leap-frog, output off; \
          ratios against the generic bond-list path at the same thread count, measured in this run.\n",

@@ -61,7 +61,7 @@ pub fn sweep_bench(out: &Path) -> Result<String, String> {
 }
 
 fn table(points: usize, walls: &mut [Vec<f64>]) -> String {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = cheerios::util::cores();
     let mut out = format!(
         "Sweep throughput: `friction-pair.toml` over {GRID} ({points} points, {}), in process, on {cores} cores; \
          median of {ROUNDS} interleaved rounds.\n\n\

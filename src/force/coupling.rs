@@ -29,6 +29,18 @@ pub struct Contact {
     pub force_on_cylinder: Vector,
 }
 
+/// `contacts` (grouped by cylinder in cylinder order, as `Coupling::contacts`) cut into the
+/// slice of each of `n` cylinders, in order.
+pub fn per_cylinder(contacts: &[Contact], n: usize) -> impl Iterator<Item = &[Contact]> {
+    let mut first = 0;
+    (0..n).map(move |i| {
+        let count = contacts[first..].iter().take_while(|c| c.cylinder as usize == i).count();
+        let mine = &contacts[first..first + count];
+        first += count;
+        mine
+    })
+}
+
 /// The coupling's state between steps: the bead grid, each cylinder's near list and this
 /// step's contacts.
 #[derive(Default)]

@@ -155,7 +155,7 @@ pub fn auto_threads(beads: usize) -> usize {
     if beads < TWO_THREADS_FROM {
         1
     } else {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
+        crate::util::cores()
     }
 }
 

@@ -18,7 +18,7 @@ use super::state::State;
 use crate::dynamics::friction::{self, FrictionInput, FrictionModel};
 use crate::dynamics::{apply_friction, Cylinder, CylinderState, RigidPipeline};
 use crate::error::RunError;
-use crate::force::coupling::Contact;
+use crate::force::coupling::{per_cylinder, Contact};
 use crate::force::field::NonFinite;
 use crate::force::{Body, CylinderForces, Energies, ForceField, Mode};
 
@@ -140,10 +140,8 @@ impl Stepper {
     }
 
     fn friction_stage(&mut self, state: &mut State) {
-        let contacts = self.field.contacts();
-        let mut first = 0;
-        for i in 0..self.records.len() {
-            let count = contacts[first..].iter().take_while(|c| c.cylinder as usize == i).count();
+        let n = self.records.len();
+        for (i, contacts) in per_cylinder(self.field.contacts(), n).enumerate() {
             let cyl = &self.rigid.cylinders()[i];
             let record = &mut self.records[i];
             let input = FrictionInput {
@@ -152,12 +150,11 @@ impl Stepper {
                 radius: cyl.radius,
                 gel_force: record.gel_force,
                 driving_force: self.rigid.driving_force(&state.bodies, i, record.field_force),
-                contacts: &contacts[first..first + count],
+                contacts,
                 beads: &state.gel.store,
                 period: state.gel.period,
                 dt: self.dt,
             };
-            first += count;
             let out = apply_friction(
                 &mut self.rigid,
                 &mut state.bodies,
@@ -251,17 +248,9 @@ impl Stepper {
     /// its centre to the beads it touches (the radius it rolls on), if it touches any. An
     /// observable: computed when asked for, from this step's contacts and positions.
     pub fn contact_radii(&self, state: &State) -> Vec<Option<f64>> {
-        let contacts = self.field.contacts();
-        let mut first = 0;
-        self.records
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                let count = contacts[first..].iter().take_while(|c| c.cylinder as usize == i).count();
-                let mine = &contacts[first..first + count];
-                first += count;
-                friction::contact_radius(r.state.pos, mine, &state.gel.store, state.gel.period)
-            })
+        per_cylinder(self.field.contacts(), self.records.len())
+            .zip(&self.records)
+            .map(|(mine, r)| friction::contact_radius(r.state.pos, mine, &state.gel.store, state.gel.period))
             .collect()
     }
 

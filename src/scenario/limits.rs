@@ -61,7 +61,7 @@ pub const BYTES_PER_CYLINDER: u64 = 4096;
 
 /// The most `--jobs` this machine accepts: `JOBS_PER_CORE` times its cores.
 pub fn max_jobs() -> usize {
-    JOBS_PER_CORE * std::thread::available_parallelism().map_or(1, |n| n.get())
+    JOBS_PER_CORE * crate::util::cores()
 }
 
 /// The machine's available memory in bytes (`MemAvailable` of `/proc/meminfo`), or `None`

@@ -36,13 +36,13 @@ pub use crate::scenario::limits::{max_jobs, JOBS_PER_CORE};
 /// scale without a barrier, so this beats kernel threads on every gel `cheerios bench
 /// --sweep` measured (docs/cluster.md, "Throughput").
 pub fn auto_jobs(points: usize) -> usize {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = crate::util::cores();
     cores.min(points).max(1)
 }
 
 /// Checks `--jobs`: at least 1, at most `max_jobs()`.
 pub fn check_jobs(jobs: usize) -> Result<(), String> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = crate::util::cores();
     if jobs == 0 {
         Err("--jobs must be at least 1".into())
     } else if jobs > max_jobs() {

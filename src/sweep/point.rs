@@ -260,7 +260,7 @@ pub fn set_kernel_threads(threads: Option<usize>) {
 fn kernel_threads() -> Option<usize> {
     match KERNEL_THREADS.load(std::sync::atomic::Ordering::Relaxed) {
         0 => {
-            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            let cores = crate::util::cores();
             rayon::current_thread_index().map(|_| (cores / rayon::current_num_threads()).max(1))
         }
         t => Some(t),
