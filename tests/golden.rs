@@ -46,7 +46,8 @@ fn digest_path() -> PathBuf {
 }
 
 /// A file's content as it enters the digest: summary.json without its wall-clock fields and
-/// version, scenario.toml without the version, everything else as written.
+/// version, scenario.toml without the version, checksums.json without those two files'
+/// digests, everything else as written.
 fn normalised(name: &str, bytes: Vec<u8>) -> Vec<u8> {
     let version = env!("CARGO_PKG_VERSION");
     match name {
@@ -63,6 +64,18 @@ fn normalised(name: &str, bytes: Vec<u8>) -> Vec<u8> {
             .replace(&format!("cheerios {version}"), "cheerios VERSION")
             .replace(&format!("cheerios_version = \"{version}\""), "cheerios_version = \"VERSION\"")
             .into_bytes(),
+        // The seal digests the two files above as written: their entries are left out (the
+        // files themselves are in the digest, normalised).
+        "checksums.json" => {
+            let mut v: serde_json::Value = serde_json::from_slice(&bytes).expect("checksums.json is JSON");
+            for f in v["files"].as_array_mut().expect("checksums.json lists files") {
+                if ["summary.json", "scenario.toml"].contains(&f["name"].as_str().unwrap_or_default()) {
+                    f["bytes"] = serde_json::Value::Null;
+                    f["fnv1a64"] = serde_json::Value::Null;
+                }
+            }
+            (serde_json::to_string_pretty(&v).unwrap() + "\n").into_bytes()
+        }
         _ => bytes,
     }
 }

@@ -656,11 +656,11 @@ fn mutated<R: Send + 'static>(
 
 /// File fuzz of the readers (seeded): random mutations of surface.csv for `analyze` and of
 /// summary.json, plan.json and manifest.tsv for `sweep --collect`: never a panic, never a hang.
-/// A result that differs from the unmutated one while accepted is counted and printed: the
-/// files of a finished run carry no digest, so an edited digit of them is still measured
-/// (the checkpointed prefixes and the sweep plan are the digested parts).
+/// And never a different result: the run is sealed (`checksums.json`), the sweep's points
+/// are recorded (`sweep-point.json`) and its plan digested, so every mutation is refused or
+/// reported (a point left out of the table and named as damaged is a right answer).
 #[test]
-fn random_mutations_of_results_never_panic_or_hang() {
+fn random_mutations_of_results_never_panic_hang_or_pass() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");
     let args = tiny_run_args(&run, &[]);
@@ -689,8 +689,13 @@ fn random_mutations_of_results_never_panic_or_hang() {
     plan(&scenario_path("single.toml"), &set, &axes, &sweep).unwrap().write(&sweep, false).unwrap();
     let (code, _, err) = common::cheerios(&["sweep", "--point", "0", sweep.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
+    // A collected table with a point left out and reported missing is a correct answer.
     let table = |dir: std::path::PathBuf| {
-        move || collect(&dir).ok().map(|_| std::fs::read_to_string(dir.join("sweep.csv")).unwrap())
+        move || {
+            collect(&dir)
+                .ok()
+                .map(|c| (std::fs::read_to_string(dir.join("sweep.csv")).unwrap(), c.missing.len()))
+        }
     };
     let good_table = table(sweep.clone())().unwrap();
     let summary = std::fs::read_dir(&sweep)
@@ -703,9 +708,88 @@ fn random_mutations_of_results_never_panic_or_hang() {
         let bytes = std::fs::read(&file).unwrap();
         for k in 0..12 {
             let r = mutated(&bytes, &file, k, &mut below, table(sweep.clone()));
-            collected_silent += usize::from(r.is_some_and(|t| t != good_table));
+            collected_silent += usize::from(r.is_some_and(|(t, missing)| t != good_table.0 && missing == 0));
         }
         std::fs::write(&file, &bytes).unwrap();
     }
     println!("accepted with another result: surface.csv {silent} of 24, collect {collected_silent} of 36");
+    // The run is sealed and the sweep's results are recorded: no edit passes for a result.
+    assert_eq!((silent, collected_silent), (0, 0), "edited results were read as results");
+}
+
+/// Two Ctrl-C in quick succession (0 to 8 ms apart: the second lands before, during or after
+/// the checkpoint the first asks for) leave a folder that resumes: `checkpoint.bin` whole, no
+/// temporary file, exit 130 (before: a second signal during the write exited at once and left
+/// `.checkpoint.bin.PID.tmp` and no checkpoint, as a run younger than
+/// `checkpoint_wall_seconds` has none from before).
+#[test]
+fn a_second_ctrl_c_right_after_the_first_leaves_a_resumable_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = scenario_path("pair.toml");
+    for gap_ms in [0, 1, 2, 4, 8] {
+        let dir = tmp.path().join(format!("run{gap_ms}"));
+        let args = ["run", file.to_str().unwrap(), "--out", dir.to_str().unwrap(), "-q"];
+        let child = spawn_cheerios(&[&args[..], &["--set", "run.duration=200"]].concat());
+        // Stepping has begun once the first output rows are there.
+        wait_for("the first rows", || std::fs::metadata(dir.join("surface.csv")).is_ok_and(|m| m.len() > 0));
+        let pid = child.id().to_string();
+        let kill =
+            || assert!(std::process::Command::new("kill").args(["-INT", &pid]).status().unwrap().success());
+        kill();
+        std::thread::sleep(std::time::Duration::from_millis(gap_ms));
+        kill();
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(130), "{gap_ms} ms: {err}");
+        assert!(dir.join(CHECKPOINT_FILE).is_file(), "{gap_ms} ms apart: no checkpoint ({err})");
+        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name()).collect();
+        assert_eq!(temporary_files(&dir), 0, "{gap_ms} ms apart: a temporary file is left: {names:?}");
+        let (code, _, err) = common::cheerios(&["resume", dir.to_str().unwrap(), "-q"]);
+        assert_eq!(code, 0, "{gap_ms} ms apart: the folder does not resume: {err}");
+    }
+}
+
+/// An interrupted `relax` leaves a checkpoint of its progress, and `cheerios resume` goes on
+/// from it to the very state of the uninterrupted relaxation: the same files, byte for byte,
+/// and the same FIRE report (steps, residual, energy); then the checkpoint is gone and the
+/// folder sealed. (FIRE's state is deterministic: an identical end means the progress was
+/// restored whole; any lost field, as its time step or velocities, changes the bits.)
+#[test]
+fn an_interrupted_relax_resumes_to_the_uninterrupted_result() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = scenario_path("single.toml");
+    // Unreachable tolerance, a step cap: about 1.3 s of FIRE on this machine, 6,000 steps.
+    let relax = |dir: &Path| {
+        let d = dir.to_str().unwrap().to_string();
+        ["relax", file.to_str().unwrap(), "--out", &d, "-q", "--tolerance", "1e-12", "--max-steps", "6000"]
+            .map(String::from)
+    };
+    let full = tmp.path().join("full");
+    let args = relax(&full);
+    let (code, _, err) = common::cheerios(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 1, "not converged within the cap: {err}");
+    let cut = tmp.path().join("cut");
+    let args = relax(&cut);
+    let child = spawn_cheerios(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    wait_for("the relaxation under way", || cut.exists());
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let (code, err) = signal_and_wait(child, "-INT");
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("cheerios resume"), "{err}");
+    let stopped = RunFolder::read_summary(&cut).unwrap().unwrap().relax.unwrap();
+    assert!(stopped.steps < 6000 && stopped.interrupted_by == Some(2), "{stopped:?}");
+    let (code, _, err) = common::cheerios(&["resume", cut.to_str().unwrap(), "-q"]);
+    assert_eq!(code, 1, "the resumed relaxation ends as the whole one: {err}");
+    for name in ["cylinders.csv", "surface.csv", "scenario.toml"] {
+        assert_eq!(std::fs::read(full.join(name)).unwrap(), std::fs::read(cut.join(name)).unwrap(), "{name}");
+    }
+    let (a, b) = (
+        RunFolder::read_summary(&full).unwrap().unwrap().relax.unwrap(),
+        RunFolder::read_summary(&cut).unwrap().unwrap().relax.unwrap(),
+    );
+    assert_eq!(
+        (a.steps, a.residual_force.to_bits(), a.energy.to_bits(), b.interrupted_by),
+        (b.steps, b.residual_force.to_bits(), b.energy.to_bits(), None)
+    );
+    assert!(!cut.join(CHECKPOINT_FILE).exists() && cut.join("checksums.json").is_file());
 }

@@ -34,6 +34,12 @@ fn folder_contents(dir: &Path) -> BTreeMap<String, Vec<u8>> {
             }
             bytes = serde_json::to_vec_pretty(&v).unwrap();
         }
+        if name == "checksums.json" {
+            // The seal digests summary.json as written, wall-clock fields included.
+            let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+            v["files"].as_array_mut().unwrap().retain(|f| f["name"] != "summary.json");
+            bytes = serde_json::to_vec_pretty(&v).unwrap();
+        }
         out.insert(name, bytes);
     }
     out
@@ -314,7 +320,7 @@ fn force_clears_the_whole_run_folder() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(names, ["cylinders.csv", "scenario.toml", "summary.json", "surface.csv"]);
+    assert_eq!(names, ["checksums.json", "cylinders.csv", "scenario.toml", "summary.json", "surface.csv"]);
     // A folder that is not a run folder is never emptied.
     let other = tmp.path().join("notes");
     std::fs::create_dir(&other).unwrap();

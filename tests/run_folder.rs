@@ -10,11 +10,15 @@ use cheerios::analysis::analyze;
 use cheerios::io::{RunFolder, RunStatus};
 use common::{run_into, scenario_path};
 
+/// A copy of a finished run folder as a run killed mid-write leaves it: without the seal
+/// (`checksums.json`, written last), so that its files may then be cut.
 fn copy_folder(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
     for e in std::fs::read_dir(from).unwrap() {
         let p = e.unwrap().path();
-        std::fs::copy(&p, to.join(p.file_name().unwrap())).unwrap();
+        if p.file_name().unwrap() != "checksums.json" {
+            std::fs::copy(&p, to.join(p.file_name().unwrap())).unwrap();
+        }
     }
 }
 
@@ -209,4 +213,42 @@ fn gsd_frames_are_their_estimated_size_and_share_the_frame_cadence() {
     let bad = ["output.gsd=true".to_string(), "output.gsd_particles=\"some\"".to_string()];
     let err = cheerios::Scenario::load(&scenario_path("pair.toml"), &bad).expect_err("an unknown choice");
     assert!(err.to_string().contains("gsd_particles"), "{err}");
+}
+
+/// A file of an ended run edited afterwards is refused by `analyze` and by the frame reader,
+/// naming the file, whichever file it is; the unedited run and an edited run whose seal was
+/// removed on purpose are read (the seal guards against accidents, not against its owner).
+#[test]
+fn an_edited_file_of_a_sealed_run_is_refused_naming_it() {
+    use cheerios::analysis::frames::FrameReader;
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    run_into(
+        &scenario_path("single.toml"),
+        &dir,
+        &["run.duration=10", "output.frames=true", "output.frame_interval=5"],
+    );
+    let good = analyze(&dir, None).expect("the run as it ended is analysed");
+    for name in ["surface.csv", "cylinders.csv", "summary.json", "scenario.toml", "frames.xyz"] {
+        let path = dir.join(name);
+        let bytes = std::fs::read(&path).unwrap();
+        // One digit changed near the end: still a file of the right shape, other numbers.
+        let mut edited = bytes.clone();
+        let at = edited.iter().rposition(|b| b.is_ascii_digit() && *b != b'9').unwrap();
+        edited[at] += 1;
+        std::fs::write(&path, &edited).unwrap();
+        let err = if name == "frames.xyz" {
+            FrameReader::open(&path).map(|_| ()).expect_err("an edited trajectory is refused").to_string()
+        } else {
+            analyze(&dir, None).map(|_| ()).expect_err("an edited run is refused").to_string()
+        };
+        assert!(err.contains(name) && err.contains("changed after the run ended"), "{name}: {err}");
+        std::fs::write(&path, &bytes).unwrap();
+    }
+    assert_eq!(analyze(&dir, None).unwrap().final_time, good.final_time);
+    let surface = dir.join("surface.csv");
+    let text = std::fs::read_to_string(&surface).unwrap();
+    std::fs::write(&surface, text.replacen("\n0,", "\n0.0,", 1)).unwrap();
+    std::fs::remove_file(dir.join("checksums.json")).unwrap();
+    assert!(analyze(&dir, None).is_ok(), "without its seal an edited folder reads as it is");
 }

@@ -222,6 +222,10 @@ class Simulation:
 def analyze(run_dir: _Path, reference: Optional[_Path] = None, write: bool = False) -> Dict[str, Any]:
     """``cheerios analyze`` as a dict (``cheerios.analyze`` wraps it in ``Analysis``)."""
 
+def verify_run(run_dir: _Path, names: Sequence[str]) -> None:
+    """Checks files of a run folder against its seal (``checksums.json``); raises
+    ``AnalysisError`` naming the first file changed since the run ended."""
+
 def sweep_grid(
     scenario: Scenario,
     grid: Sequence[str],

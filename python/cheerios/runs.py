@@ -215,6 +215,7 @@ class Run:
         ``ValueError`` naming the file when it is not a GSD file cheerios wrote."""
         if self.gsd is None:
             raise FileNotFoundError(f"{self.dir / 'frames.gsd'}: missing; run with --set output.gsd=true")
+        _native.verify_run(os.fspath(self.dir), ["frames.gsd"])
         return read_gsd(self.gsd)
 
     @property
@@ -345,11 +346,17 @@ def read_gsd(path: PathLike) -> GsdFrames:
     )
 
 
-def read_run(path: PathLike) -> Run:
-    """Reads any run folder (from ``cheerios run``, ``sweep``, ``relax`` or ``run``)."""
+def read_run(path: PathLike, verify: bool = True) -> Run:
+    """Reads any run folder (from ``cheerios run``, ``sweep``, ``relax`` or ``run``).
+
+    A run that has ended is sealed (``checksums.json``: each file's size and digest); with
+    ``verify`` (the default) the files read are checked against it first, and a file changed
+    since raises ``AnalysisError`` naming it. ``verify=False`` reads edited files as they are."""
     d = Path(path)
     if not d.is_dir():
         raise FileNotFoundError(f"{d}: no such run folder")
+    if verify:
+        _native.verify_run(os.fspath(d), ["cylinders.csv", "surface.csv", "summary.json", "scenario.toml"])
 
     def csv(name: str) -> pd.DataFrame:
         p = d / name

@@ -18,6 +18,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulation::PySimulation>()?;
     m.add_class::<simulation::PyObservation>()?;
     m.add_function(wrap_pyfunction!(study::analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(study::verify_run, m)?)?;
     m.add_function(wrap_pyfunction!(study::sweep_grid, m)?)?;
     m.add_function(wrap_pyfunction!(study::parse_grid, m)?)?;
     m.add_function(wrap_pyfunction!(units::units, m)?)?;

@@ -16,6 +16,16 @@ use crate::convert::to_py;
 use crate::errors::{analysis_error, scenario_error};
 use crate::scenario::PyScenario;
 
+/// Checks the files ``names`` of the run folder ``run_dir`` against its seal
+/// (``checksums.json``, written when the run ended): raises ``AnalysisError`` naming the first
+/// file changed since; a folder without a seal passes.
+#[pyfunction]
+pub fn verify_run(py: Python<'_>, run_dir: PathBuf, names: Vec<String>) -> PyResult<()> {
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    py.detach(|| cheerios::io::seal::verify(&run_dir, &names))
+        .map_err(|e| analysis_error(py, &cheerios::analysis::AnalysisError::new(&e.file, &e.message)))
+}
+
 /// Measures a run folder as ``cheerios analyze RUN_DIR [--reference DIR]`` does and returns
 /// the analysis (analysis.json's content) as a dict. A many-cylinder run needs the
 /// lone-cylinder profile of its gel: from ``reference`` (a single-cylinder run folder) or,
@@ -34,9 +44,9 @@ pub fn analyze<'py>(
     let out = to_py(py, &a)?;
     if write {
         let json = serde_json::to_string_pretty(&a).expect("an analysis serialises");
-        let file = run_dir.join("analysis.json");
-        std::fs::write(&file, json + "\n")
-            .map_err(|e| PyOSError::new_err(format!("cannot write {}: {e}", file.display())))?;
+        // Whole or not at all, as the CLI's (a full disk leaves no torn analysis.json).
+        cheerios::io::atomic::write_text_atomically(&run_dir.join("analysis.json"), &(json + "\n"))
+            .map_err(|e| PyOSError::new_err(e.to_string()))?;
         let drawn = py.detach(|| figures::draw_for_run(&a, &run_dir)).map_err(|e| {
             PyRuntimeError::new_err(format!("drawing the figures of {}: {e}", run_dir.display()))
         })?;

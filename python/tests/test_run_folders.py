@@ -3,6 +3,7 @@ byte for byte (summary.json's wall-clock fields aside); run folders read back as
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -24,13 +25,32 @@ def without_wall_clock(text: str) -> str:
 def assert_same_folder(a: Path, b: Path, frames: bool = False) -> None:
     names = sorted(p.name for p in a.iterdir())
     assert names == sorted(p.name for p in b.iterdir())
-    expected = {"scenario.toml", "cylinders.csv", "surface.csv", "summary.json"} | ({"frames.xyz"} if frames else set())
-    assert set(names) == expected
+    expected = {"scenario.toml", "cylinders.csv", "surface.csv", "summary.json", "checksums.json"}
+    assert set(names) == expected | ({"frames.xyz"} if frames else set())
     for name in names:
         x, y = (a / name).read_bytes(), (b / name).read_bytes()
         if name == "summary.json":
             x, y = without_wall_clock(x.decode()).encode(), without_wall_clock(y.decode()).encode()
+        if name == "checksums.json":
+            # The seal digests summary.json as written, wall-clock fields included.
+            x, y = (without_seal_of_summary(v) for v in (x, y))
         assert x == y, f"{name} differs between {a} and {b}"
+
+
+def without_seal_of_summary(seal: bytes) -> bytes:
+    v = json.loads(seal)
+    v["files"] = [f for f in v["files"] if f["name"] != "summary.json"]
+    return json.dumps(v).encode()
+
+
+def test_an_edited_file_of_an_ended_run_is_refused_by_read_run(tmp_path):
+    run = cheerios.run(cheerios.Scenario.from_dict(PAIR_SHORT), tmp_path / "run", progress=False)
+    surface = run.dir / "surface.csv"
+    text = surface.read_text()
+    surface.write_text(text[:-2] + ("1" if text[-2] != "1" else "2") + "\n")
+    with pytest.raises(cheerios.AnalysisError, match="surface.csv.*changed after the run ended"):
+        cheerios.read_run(run.dir)
+    assert len(cheerios.read_run(run.dir, verify=False).surface) == len(run.surface)
 
 
 def test_dict_scenario_writes_the_cli_run_folder_byte_for_byte(tmp_path, cli):

@@ -33,6 +33,9 @@ pub struct FrameReader {
 impl FrameReader {
     /// Opens `path`; the error says how to have frames written when it is missing.
     pub fn open(path: &Path) -> Result<Self, AnalysisError> {
+        if let (Some(dir), Some(name)) = (path.parent(), path.file_name().and_then(|n| n.to_str())) {
+            crate::io::seal::verify(dir, &[name]).map_err(|e| AnalysisError::new(&e.file, &e.message))?;
+        }
         let file = crate::io::read::open_regular(path, crate::io::read::OUTPUT_CAP).map_err(|e| {
             AnalysisError::new(path, &format!("cannot read ({e}); run with output.frames = true to write it"))
         })?;

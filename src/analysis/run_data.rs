@@ -2,7 +2,8 @@
 //! `surface.csv` and `summary.json`, with the types that write them (`output::format`). Every
 //! failure names the file it came from.
 //!
-//! Validation: a run stopped mid-write (a kill, a full disk) may end a CSV file with a torn
+//! Validation: a sealed run (`io::seal`) is checked against its seal first, so an edited file
+//! of an ended run is refused, not measured. A run stopped mid-write (a kill, a full disk) may end a CSV file with a torn
 //! row or an incomplete last output interval. Those are dropped with a warning
 //! (`RunData::warnings`), never measured: an interval of `surface.csv` with fewer rows than
 //! the others would give a partial profile and a wrong settling depth. Both files are then cut
@@ -59,6 +60,9 @@ impl RunData {
                 "missing: not a run folder written by `cheerios run`",
             ));
         }
+        // A sealed (ended) run is read only as it ended: an edited file is refused, by name.
+        crate::io::seal::verify(dir, &["scenario.toml", "cylinders.csv", "surface.csv", "summary.json"])
+            .map_err(|e| AnalysisError::new(&e.file, &e.message))?;
         let scenario = Scenario::load(&scenario_path, &[])
             .map_err(|e| AnalysisError::new(&scenario_path, &e.to_string()))?;
         let mut warnings = Vec::new();

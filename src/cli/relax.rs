@@ -1,7 +1,7 @@
 //! `cheerios relax FILE`: the loaded static equilibrium by FIRE energy minimisation, written
 //! as a one-frame run folder (the files of `run`; summary.json holds the FIRE report).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use super::{ScenarioArgs, BAD_INPUT, FAILED};
@@ -9,7 +9,7 @@ use cheerios::io::RunFolder;
 use cheerios::ops::{interrupted_message, relax_into_until};
 use cheerios::relax::{RelaxOptions, RelaxReport};
 use cheerios::scenario::default_run_dir;
-use cheerios::Scenario;
+use cheerios::{RunError, Scenario};
 
 pub fn relax_command(
     args: &ScenarioArgs,
@@ -43,7 +43,13 @@ pub fn relax_command(
         }
     };
     let stop = super::signals::install();
-    let report = match relax_into_until(&s, &mut sim, options, Some(&folder), Some(&stop)) {
+    let result = relax_into_until(&s, &mut sim, options, Some(&folder), Some(&stop));
+    relax_ended(&s.name, result, &folder.dir, quiet)
+}
+
+/// What `relax` (and `resume` of an interrupted relaxation) says and exits with.
+pub fn relax_ended(name: &str, result: Result<RelaxReport, RunError>, dir: &Path, quiet: bool) -> ExitCode {
+    let report = match result {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: relaxation failed: {e}");
@@ -51,24 +57,21 @@ pub fn relax_command(
         }
     };
     if let Some(signal) = report.interrupted_by {
-        eprintln!("{} ({})", interrupted_message(signal, report.steps), folder.dir.display());
+        eprintln!("{} ({})", interrupted_message(signal, report.steps), dir.display());
         return ExitCode::from(128u8.saturating_add(signal as u8));
     }
     if !quiet {
-        print_report(&s.name, &report, &folder.dir);
+        print_report(name, &report, dir);
     }
     if report.converged {
         ExitCode::SUCCESS
     } else {
-        eprintln!(
-            "error: not converged after {} steps (raise --max-steps or --tolerance)",
-            options.max_steps
-        );
+        eprintln!("error: not converged after {} steps (raise --max-steps or --tolerance)", report.steps);
         ExitCode::from(FAILED)
     }
 }
 
-fn print_report(name: &str, report: &RelaxReport, dir: &std::path::Path) {
+fn print_report(name: &str, report: &RelaxReport, dir: &Path) {
     println!("cheerios {} · {name} (FIRE relaxation)", cheerios::VERSION);
     println!(
         "  {} in {} steps, largest free force {:.3e} (tolerance {:.1e}), energy {:.6}",

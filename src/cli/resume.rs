@@ -1,6 +1,6 @@
 //! `cheerios resume RUN_DIR`: continues a run stopped by a signal or killed, from its last
-//! checkpoint (`output::checkpoint`), into the same folder; its files end as the
-//! uninterrupted run's would.
+//! checkpoint (`io::checkpoint`), into the same folder; its files end as the uninterrupted
+//! run's would. An interrupted `relax` folder continues its minimisation the same way.
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -9,13 +9,20 @@ use cheerios::ops::{self, RunControl};
 
 pub fn resume_command(dir: &Path, quiet: bool) -> ExitCode {
     let control = RunControl { stop: Some(super::signals::install()), threads: None };
-    let (scenario, mut sim, folder) = match ops::prepare_resume(dir, &control) {
+    let ops::Prepared { scenario, mut sim, folder, relax } = match ops::prepare_resume(dir, &control) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(e.exit_code());
         }
     };
+    if let Some(progress) = relax {
+        if !quiet {
+            eprintln!("resuming the relaxation of {} at FIRE step {}", dir.display(), progress.steps);
+        }
+        let result = ops::continue_relax(&scenario, &mut sim, &folder, control.stop.as_ref(), progress);
+        return super::relax::relax_ended(&scenario.name, result, &folder.dir, quiet);
+    }
     if !quiet {
         eprintln!("resuming {} at step {} (t = {})", dir.display(), sim.step_count(), sim.time());
     }

@@ -1,13 +1,16 @@
 //! Ctrl-C and SIGTERM for the commands that run: the first one raises the run's stop flag
 //! (the run finishes its step, writes a checkpoint and an `interrupted` summary, and exits
-//! 130 or 143); a second one exits at once with the same status, unless a checkpoint is being
-//! written: then the write ends first (its rename is what keeps the folder resumable) and the
-//! run stops right after it, as asked by the first signal.
+//! 130 or 143). A second one exits at once with the same status once that checkpoint is in
+//! place; before (the step still running, or the checkpoint being written: its rename is what
+//! keeps the folder resumable) it only repeats the first, and the run stops right after the
+//! checkpoint. A third exits at once whatever is being written (a process that does not stop
+//! can always be ended from the keyboard).
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 
-use cheerios::io::checkpoint::writing;
+use cheerios::io::atomic::writing;
+use cheerios::io::checkpoint::stop_saved;
 use cheerios::io::StopFlag;
 use signal_hook::consts::{SIGINT, SIGTERM};
 
@@ -25,12 +28,13 @@ pub fn catch_file_size_signal() {
 /// not happen on Linux) leaves the default behaviour, said once on stderr.
 pub fn install() -> StopFlag {
     let stop = StopFlag::new();
-    let asked = Arc::new(AtomicBool::new(false));
+    let seen = Arc::new(AtomicUsize::new(0));
     for signal in [SIGINT, SIGTERM] {
-        let (asked, flag) = (asked.clone(), stop.0.clone());
+        let (seen, flag) = (seen.clone(), stop.0.clone());
         let handler = move || {
             // Async-signal-safe: atomics and _exit only.
-            if asked.swap(true, Ordering::SeqCst) && !writing() {
+            let count = seen.fetch_add(1, Ordering::SeqCst) + 1;
+            if count >= 3 || (count == 2 && stop_saved() && !writing()) {
                 signal_hook::low_level::exit(128 + signal);
             }
             flag.store(signal as usize, Ordering::SeqCst);

@@ -7,8 +7,36 @@
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::error::RunError;
+
+/// How many whole-file writes (or groups of them: a checkpoint, a relaxed folder) this
+/// process has under way: the CLI's second-signal exit waits while any is (an exit between
+/// a temporary file and its rename leaves the temporary file, and no checkpoint of the stop).
+static WRITING: AtomicUsize = AtomicUsize::new(0);
+
+/// Whether a whole-file write is under way (read by signal handlers: an atomic load only).
+pub fn writing() -> bool {
+    WRITING.load(Ordering::SeqCst) > 0
+}
+
+/// Marks a write that a second signal must not cut for as long as it lives, however it ends.
+pub struct Writing(());
+
+impl Writing {
+    /// Marks a write under way (guards nest).
+    pub fn start() -> Writing {
+        WRITING.fetch_add(1, Ordering::SeqCst);
+        Writing(())
+    }
+}
+
+impl Drop for Writing {
+    fn drop(&mut self) {
+        WRITING.fetch_sub(1, Ordering::SeqCst);
+    }
+}
 
 /// The temporary name of `path` while this process writes it: `.NAME.PID.tmp` beside it (the
 /// process id keeps two writers of one file, as two sweep processes placing one point, from
@@ -32,6 +60,7 @@ pub fn write_atomically_io(
     path: &Path,
     fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
+    let _writing = Writing::start();
     let tmp = temporary_path(path);
     let written = (|| {
         let mut out = BufWriter::with_capacity(1 << 20, File::create(&tmp)?);

@@ -25,33 +25,21 @@ use super::gsd;
 use super::read::{open_regular, read_bytes, CHECKPOINT_CAP, OUTPUT_CAP};
 use crate::error::RunError;
 use crate::pipeline::State;
+use crate::relax::RelaxProgress;
 use crate::util::Fnv64;
 
-/// Raised while this process writes a checkpoint: the CLI's second-signal exit waits for it
-/// to clear (an exit between the temporary file and its rename would leave none).
-static WRITING: AtomicBool = AtomicBool::new(false);
+/// Raised once the checkpoint a stop asked for is in place (`mark_stop_saved`): until then a
+/// second signal must not end the process, whose folder would hold no checkpoint of the stop.
+static STOP_SAVED: AtomicBool = AtomicBool::new(false);
 
-/// Whether a checkpoint is being written now (read by signal handlers: an atomic load only).
-pub fn writing() -> bool {
-    WRITING.load(Ordering::SeqCst)
+/// Whether the checkpoint of a requested stop has been written (read by signal handlers).
+pub fn stop_saved() -> bool {
+    STOP_SAVED.load(Ordering::SeqCst)
 }
 
-/// Raises `WRITING` for as long as it lives (a second signal then waits for the write to end)
-/// and clears it when the write ends, however it ends.
-pub struct Writing;
-
-impl Writing {
-    /// Marks a write that a second signal must not cut (a checkpoint, a relaxed folder).
-    pub fn start() -> Writing {
-        WRITING.store(true, Ordering::SeqCst);
-        Writing
-    }
-}
-
-impl Drop for Writing {
-    fn drop(&mut self) {
-        WRITING.store(false, Ordering::SeqCst);
-    }
+/// Says that the stop's checkpoint (or a relaxed folder's files) is in place.
+pub fn mark_stop_saved() {
+    STOP_SAVED.store(true, Ordering::SeqCst);
 }
 
 /// The run identity written into a checkpoint: FNV-1a 64 of the run folder's scenario.toml.
@@ -175,13 +163,15 @@ pub fn has_checkpoint(dir: &Path) -> bool {
 
 /// Writes `dir/checkpoint.bin` for `state` (between two steps), with the current length and
 /// prefix digest of each of the run's output files `outputs` that exists (the writers flush
-/// whole rows at every output time, so these are whole intervals).
+/// whole rows at every output time, so these are whole intervals), and `relax`, the progress
+/// of an interrupted minimisation (`None` for a run).
 pub fn write_checkpoint(
     dir: &Path,
     state: &State,
     scenario_toml: &str,
     outputs: &[&str],
     digests: &mut PrefixDigests,
+    relax: Option<&RelaxProgress>,
 ) -> Result<(), RunError> {
     let mut files = Vec::new();
     for name in outputs.iter().filter(|&&n| n != CHECKPOINT_FILE) {
@@ -203,6 +193,7 @@ pub fn write_checkpoint(
         scenario_toml,
         files: &files,
         state,
+        relax,
     };
     let mut bytes = CHECKPOINT_MAGIC.to_vec();
     postcard::to_io(&checkpoint, &mut bytes).map_err(|e| RunError::Write {
@@ -212,7 +203,7 @@ pub fn write_checkpoint(
     let mut h = Fnv64::default();
     h.update(&bytes);
     bytes.extend_from_slice(&h.value().to_le_bytes());
-    let _writing = Writing::start();
+    let _writing = super::atomic::Writing::start();
     write_atomically(&dir.join(CHECKPOINT_FILE), |out| out.write_all(&bytes))
 }
 
@@ -226,6 +217,7 @@ struct CheckpointRef<'a> {
     scenario_toml: &'a str,
     files: &'a [FileLength],
     state: &'a State,
+    relax: Option<&'a RelaxProgress>,
 }
 
 /// Reads `dir/checkpoint.bin`; every failure is a `RunError::Resume` naming the file and,

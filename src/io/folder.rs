@@ -88,6 +88,12 @@ impl RunFolder {
         write_text_atomically(&self.dir.join("summary.json"), &(text + "\n"))
     }
 
+    /// Seals the folder (`seal`: every file's size and digest in `checksums.json`), last, once
+    /// its run has ended (finished or failed; an interrupted run is resumed, not sealed).
+    pub fn seal(&self) -> Result<(), RunError> {
+        super::seal::write(&self.dir)
+    }
+
     /// Reads this folder's `summary.json`, typed (None when there is none: a run killed
     /// before writing it); `Err` names the file and what is wrong with it.
     pub fn read_summary(dir: &Path) -> Result<Option<Summary>, String> {
@@ -123,6 +129,7 @@ fn replaceable_entries(dir: &Path) -> Result<Vec<PathBuf>, String> {
     let own_file = |p: &PathBuf| {
         let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         super::writers::ALL_FILES.contains(&name.as_str())
+            || name == super::seal::SEAL_FILE
             || (name.starts_with('.') && name.ends_with(".tmp"))
     };
     let run_folder = ["scenario.toml", "summary.json"].iter().any(|n| dir.join(n).is_file())

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::gel::LatticeInfo;
 use crate::pipeline::{Relaxation, RunReport, State};
+use crate::relax::RelaxProgress;
 
 /// Shortest text that reads back as the same f64 (Rust's formatting round-trips); exponent
 /// notation for very small or large magnitudes keeps the columns short.
@@ -246,8 +247,9 @@ pub struct CylinderSummary {
 
 /// The first bytes of `checkpoint.bin` (the format's name and version; then `Checkpoint` in
 /// postcard's binary encoding, then `CHECKSUM_BYTES` of checksum). Version 02 added the
-/// checksum, the build identity, the run identity and the prefix digests.
-pub const CHECKPOINT_MAGIC: &[u8; 16] = b"cheerios-ckpt-02";
+/// checksum, the build identity, the run identity and the prefix digests; 03 the progress of
+/// an interrupted relaxation.
+pub const CHECKPOINT_MAGIC: &[u8; 16] = b"cheerios-ckpt-03";
 
 /// The checkpoint's last bytes: FNV-1a 64 (`util::Fnv64`) of everything before them, little
 /// endian. It detects accidental damage (a flipped bit, a torn copy), not tampering.
@@ -282,6 +284,9 @@ pub struct Checkpoint {
     pub files: Vec<FileLength>,
     /// The simulation's state (`pipeline::State`, whole).
     pub state: State,
+    /// The minimisation's progress, when the checkpoint is of an interrupted `relax` (whose
+    /// folder is then written again when it ends), not of a run.
+    pub relax: Option<RelaxProgress>,
 }
 
 #[cfg(test)]

@@ -1,8 +1,8 @@
 //! The run folder, whole: how it is created and replaced (`folder`), what is written into it
 //! and how (`writers`, LAMMPS's dumps: one file and one registry line per format), the serde
 //! types of every file, shared by writers and readers (`format`; GSD's layout: `gsd`), checkpoint files
-//! (`checkpoint`), crash-safe whole-file writes (`atomic`), the run folder's lock (`lock`) and
-//! the one bounded reader of every file the program reads (`read`).
+//! (`checkpoint`), crash-safe whole-file writes (`atomic`), the run folder's lock (`lock`), the seal of an ended run
+//! (`seal`) and the one bounded reader of every file the program reads (`read`).
 //!
 //! This layer writes and reads files; it runs no simulation and knows no scenario schema
 //! (the resolved scenario reaches it as text). Running into a folder, resuming one and the
@@ -15,6 +15,7 @@ pub mod format;
 pub mod gsd;
 pub mod lock;
 pub mod read;
+pub mod seal;
 pub mod writers;
 
 pub use checkpoint::{has_checkpoint, StopFlag, CHECKPOINT_FILE};

@@ -9,7 +9,7 @@ mod resume;
 mod run;
 mod si;
 
-pub use relax::{interrupted_message, relax_into, relax_into_until, write_relaxed};
-pub use resume::{prepare_resume, resume_run};
+pub use relax::{continue_relax, interrupted_message, relax_into, relax_into_until, write_relaxed};
+pub use resume::{prepare_resume, resume_run, Prepared};
 pub use run::{continue_run, dumps, execute, RunControl};
 pub use si::{summary_si, SUMMARY_SI_FILE};

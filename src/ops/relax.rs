@@ -1,13 +1,16 @@
 //! A relaxed state written as a run folder with the files of `run` (one output frame):
 //! `scenario.toml`, `cylinders.csv`, `surface.csv`, `frames.xyz` when asked for, and
-//! `summary.json`, which also records the FIRE report under `relax`.
+//! `summary.json`, which also records the FIRE report under `relax`. An interrupted
+//! relaxation also leaves `checkpoint.bin` with its progress, and `continue_relax` goes on from it.
 
 use super::run::dumps;
 use crate::compute::{neighbour_gaps, surface_profile, Outcome};
 use crate::error::RunError;
-use crate::io::{RunFolder, RunStatus, StopFlag, Summary};
+use crate::io::checkpoint::{write_checkpoint, PrefixDigests};
+use crate::io::read::{read_text, TOML_CAP};
+use crate::io::{RunFolder, RunStatus, StopFlag, Summary, CHECKPOINT_FILE, SCENARIO_FILE};
 use crate::pipeline::{Observation, RunReport, Simulation, StopReason};
-use crate::relax::{relax_until, RelaxOptions, RelaxReport};
+use crate::relax::{relax_from, RelaxOptions, RelaxProgress, RelaxReport};
 use crate::scenario::Scenario;
 
 /// Relaxes `sim` (built from `scenario`) by FIRE and, with a `folder`, writes it as a one-frame
@@ -31,11 +34,60 @@ pub fn relax_into_until(
     folder: Option<&RunFolder>,
     stop: Option<&StopFlag>,
 ) -> Result<RelaxReport, RunError> {
-    let report = relax_until(sim, options, &|| stop.and_then(StopFlag::requested))?;
+    relax_folder(scenario, sim, options, folder, stop, None)
+}
+
+/// Continues the interrupted relaxation of `folder` from `progress` (`cheerios resume`: the
+/// simulation restored by `resume::prepare_resume`, which also gave `progress`): the same
+/// steps, bit for bit, as if it had not stopped; the folder's files are written again from
+/// the state it ends in.
+pub fn continue_relax(
+    scenario: &Scenario,
+    sim: &mut Simulation,
+    folder: &RunFolder,
+    stop: Option<&StopFlag>,
+    progress: RelaxProgress,
+) -> Result<RelaxReport, RunError> {
+    let options = RelaxOptions { force_tolerance: progress.force_tolerance, max_steps: progress.max_steps };
+    for name in crate::io::writers::ALL_FILES.iter().filter(|&&n| n != CHECKPOINT_FILE) {
+        match std::fs::remove_file(folder.dir.join(name)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(RunError::Write {
+                    file: folder.dir.join(name),
+                    message: format!("cannot remove: {e}"),
+                })
+            }
+            _ => {}
+        }
+    }
+    relax_folder(scenario, sim, options, Some(folder), stop, Some(progress))
+}
+
+/// The relaxation from `from` (or the start), then the folder; an interrupted one also writes
+/// `checkpoint.bin` with its progress, after the folder's files.
+fn relax_folder(
+    scenario: &Scenario,
+    sim: &mut Simulation,
+    options: RelaxOptions,
+    folder: Option<&RunFolder>,
+    stop: Option<&StopFlag>,
+    from: Option<RelaxProgress>,
+) -> Result<RelaxReport, RunError> {
+    let (report, progress) = relax_from(sim, options, &|| stop.and_then(StopFlag::requested), from)?;
     if let Some(folder) = folder {
         // A second Ctrl-C waits for the files to be whole (the signal handler's rule).
-        let _writing = crate::io::checkpoint::Writing::start();
+        let _writing = crate::io::atomic::Writing::start();
         write_relaxed(scenario, sim, folder, &report)?;
+        if report.interrupted_by.is_some() {
+            let scenario_path = folder.dir.join(SCENARIO_FILE);
+            let scenario_toml = read_text(&scenario_path, TOML_CAP).map_err(|e| RunError::Write {
+                file: scenario_path,
+                message: format!("cannot read back: {e}"),
+            })?;
+            let mut digests = PrefixDigests::default();
+            write_checkpoint(&folder.dir, sim.state(), &scenario_toml, &[], &mut digests, Some(&progress))?;
+            crate::io::checkpoint::mark_stop_saved();
+        }
     }
     Ok(report)
 }
@@ -94,7 +146,13 @@ pub fn write_relaxed(
         d.observe(&obs)?;
         d.finish(&report)?;
     }
-    folder.write_summary(&relaxed_summary(scenario, sim, report, relax))
+    folder.write_summary(&relaxed_summary(scenario, sim, report, relax))?;
+    if relax.interrupted_by.is_none() {
+        // A resumed relaxation has ended: its checkpoint goes before the folder is sealed.
+        folder.remove_checkpoint()?;
+        folder.seal()?;
+    }
+    Ok(())
 }
 
 /// The summary of a relaxed folder: the FIRE report under `relax`; an interrupted
@@ -114,7 +172,7 @@ fn relaxed_summary(scenario: &Scenario, sim: &Simulation, report: RunReport, rel
 pub fn interrupted_message(signal: i32, steps: u64) -> String {
     format!(
         "relaxation interrupted by {} after {steps} FIRE steps, not converged: the folder holds that \
-         state; run `cheerios relax` again (with --force) to relax from the start",
+         state and its checkpoint; `cheerios resume` on the folder continues the relaxation",
         crate::error::signal_name(signal)
     )
 }

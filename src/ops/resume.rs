@@ -14,6 +14,7 @@ use crate::io::read::{read_text, TOML_CAP};
 use crate::io::writers::refuse_link;
 use crate::io::{RunFolder, CHECKPOINT_FILE};
 use crate::pipeline::{Observer, RunReport, Simulation};
+use crate::relax::RelaxProgress;
 use crate::scenario::Scenario;
 
 /// Continues the run in `dir` from its checkpoint: checks the folder against it, truncates
@@ -27,8 +28,28 @@ pub fn resume_run(
     extra: &mut [&mut dyn Observer],
     progress: &mut dyn FnMut(&Simulation),
 ) -> Result<RunReport, RunError> {
-    let (scenario, mut sim, folder) = prepare_resume(dir, control)?;
+    let Prepared { scenario, mut sim, folder, relax } = prepare_resume(dir, control)?;
+    if relax.is_some() {
+        return Err(resume_error(
+            &dir.join(CHECKPOINT_FILE),
+            "the checkpoint of an interrupted relaxation, not of a run: `cheerios resume` continues it"
+                .into(),
+        ));
+    }
     continue_run(&folder, &scenario, &mut sim, control, extra, progress)
+}
+
+/// A run folder ready to go on from its checkpoint.
+pub struct Prepared {
+    /// The folder's scenario.
+    pub scenario: Scenario,
+    /// The simulation, restored to the checkpoint's state.
+    pub sim: Simulation,
+    /// The folder, locked.
+    pub folder: RunFolder,
+    /// The minimisation's progress when the checkpoint is of an interrupted `relax`
+    /// (`ops::continue_relax` goes on from it); `None` for a run.
+    pub relax: Option<RelaxProgress>,
 }
 
 fn resume_error(path: &Path, message: String) -> RunError {
@@ -37,10 +58,7 @@ fn resume_error(path: &Path, message: String) -> RunError {
 
 /// Everything of a resume up to the run: the scenario, the restored simulation and the
 /// folder, locked (a second process is refused), with its files truncated to the checkpoint.
-pub fn prepare_resume(
-    dir: &Path,
-    control: &RunControl,
-) -> Result<(Scenario, Simulation, RunFolder), RunError> {
+pub fn prepare_resume(dir: &Path, control: &RunControl) -> Result<Prepared, RunError> {
     if !dir.join(CHECKPOINT_FILE).exists() {
         read_checkpoint(dir)?; // its error says there is none
     }
@@ -74,7 +92,7 @@ pub fn prepare_resume(
         builder.build().map_err(|e| resume_error(&scenario_path, scenario.build_error(e).to_string()))?;
     sim.restore(checkpoint.state).map_err(|m| resume_error(&dir.join(CHECKPOINT_FILE), m))?;
     truncate_files(dir, &checkpoint.files)?;
-    Ok((scenario, sim, folder))
+    Ok(Prepared { scenario, sim, folder, relax: checkpoint.relax })
 }
 
 /// Every output file the checkpoint records, checked before any is changed: a regular file
@@ -114,8 +132,9 @@ fn check_files(dir: &Path, files: &[FileLength]) -> Result<(), RunError> {
 }
 
 /// Cuts each output file back to its recorded length, and removes the temporary files a
-/// killed writer left.
+/// killed writer left and the seal of a failed run (its files grow again).
 fn truncate_files(dir: &Path, files: &[FileLength]) -> Result<(), RunError> {
+    crate::io::seal::remove(dir)?;
     for f in files {
         let path = dir.join(&f.file);
         let file = std::fs::OpenOptions::new().write(true).open(&path);

@@ -92,6 +92,9 @@ fn run_observed(
         // from its last checkpoint (and ends with the same bytes).
         folder.remove_checkpoint()?;
     }
+    if !matches!(result, Err(RunError::Interrupted { .. })) {
+        folder.seal()?;
+    }
     result
 }
 

@@ -9,7 +9,7 @@
 
 /// FIRE's parameters: FIRE 2.0's (LAMMPS' defaults) with the 2006 paper's alpha_start = 0.1,
 /// which needed half the steps of 0.25 on our gels.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 pub struct FireParams {
     /// Initial MD time step.
     pub dt_start: f64,
@@ -49,7 +49,7 @@ impl FireParams {
 }
 
 /// The minimiser's state between steps.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Fire {
     /// The parameters.
     pub params: FireParams,

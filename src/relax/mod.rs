@@ -74,6 +74,21 @@ pub struct RelaxReport {
     pub interrupted_by: Option<i32>,
 }
 
+/// Where a minimisation stands between two FIRE steps: with the simulation's positions, all
+/// it needs to go on bit for bit (an interrupted `relax` writes it into `checkpoint.bin`;
+/// `cheerios resume` continues from it).
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
+pub struct RelaxProgress {
+    /// The force tolerance it runs to (`RelaxOptions`).
+    pub force_tolerance: f64,
+    /// The most FIRE steps it takes (`RelaxOptions`).
+    pub max_steps: u64,
+    /// FIRE steps taken.
+    pub steps: u64,
+    /// The minimiser's own state (time step, mixing, velocities).
+    pub fire: Fire,
+}
+
 /// Minimises the simulation's energy in place; the state it leaves has zero velocities and
 /// forces evaluated at the final positions.
 pub fn relax(sim: &mut Simulation, opts: RelaxOptions) -> Result<RelaxReport, RunError> {
@@ -87,6 +102,18 @@ pub fn relax_until(
     opts: RelaxOptions,
     stop: &dyn Fn() -> Option<i32>,
 ) -> Result<RelaxReport, RunError> {
+    relax_from(sim, opts, stop, None).map(|(report, _)| report)
+}
+
+/// `relax_until` from `from` (the progress of an interrupted minimisation of this simulation,
+/// whose positions are those it stopped at; `None`: from the start); also returns where it
+/// ended, to go on from there.
+pub fn relax_from(
+    sim: &mut Simulation,
+    opts: RelaxOptions,
+    stop: &dyn Fn() -> Option<i32>,
+    from: Option<RelaxProgress>,
+) -> Result<(RelaxReport, RelaxProgress), RunError> {
     let rapier_contacts = sim.rapier_contacts();
     let started = std::time::Instant::now();
     let nb = sim.gel().len();
@@ -94,9 +121,11 @@ pub fn relax_until(
     // The MD step of FIRE obeys the same bound as the leap-frog (the gel's stiffest mode). Near
     // the bound the stiffest modes ring and keep turning the power negative: on the default gel
     // dt_max = 0.9 bound took 7,500 steps to 1e-7, 0.5-0.8 bound took 490-610; 0.7 is the middle.
-    let mut fire = Fire::new(FireParams::new(sim.dt(), 0.7 * sim.dt_bound()), x.len());
+    let (mut fire, mut steps) = match from {
+        Some(p) if p.fire.vel.len() == x.len() => (p.fire, p.steps),
+        _ => (Fire::new(FireParams::new(sim.dt(), 0.7 * sim.dt_bound()), x.len()), 0),
+    };
     let mut f = vec![0.0; x.len()];
-    let mut steps = 0;
     let mut interrupted_by = None;
     let (residual, energy) = loop {
         load(sim, &x);
@@ -124,7 +153,7 @@ pub fn relax_until(
         }
         steps += 1;
     };
-    Ok(RelaxReport {
+    let report = RelaxReport {
         converged: residual < opts.force_tolerance,
         steps,
         residual_force: residual,
@@ -132,7 +161,11 @@ pub fn relax_until(
         energy,
         wall_seconds: started.elapsed().as_secs_f64(),
         interrupted_by,
-    })
+    };
+    Ok((
+        report,
+        RelaxProgress { force_tolerance: opts.force_tolerance, max_steps: opts.max_steps, steps, fire },
+    ))
 }
 
 /// The flat degrees of freedom (every bead's x and y, then every cylinder's) and their masses.

@@ -167,34 +167,82 @@ pub struct Lock {
 /// Takes the lock at `path` for `holder`, taking over a stale one.
 pub fn acquire(path: &Path, holder: &Holder) -> std::io::Result<Acquired> {
     let mut took_over = None;
-    // Two rounds: a stale lock removed in the first may be re-taken by someone else at once.
+    // Three rounds: a stale lock moved away in one may be re-taken by someone else at once.
     for _ in 0..3 {
-        match std::fs::OpenOptions::new().write(true).create_new(true).open(path) {
-            Ok(mut f) => {
-                f.write_all(holder.to_text().as_bytes())?;
-                f.sync_all()?;
-                return Ok(Acquired::Taken(Lock::start(path, holder, took_over)));
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                let text = holder_text(path);
-                match stale_because(path, &text).or_else(|| torn_because(&text)) {
-                    Some(why) => {
-                        // Renamed away rather than removed, so that of two processes taking
-                        // over at once only one removes it (the other's rename fails).
-                        let aside = path.with_extension(format!("stale.{}", holder.attempt));
-                        if std::fs::rename(path, &aside).is_ok() {
-                            let _ = std::fs::remove_file(&aside);
-                            took_over = Some(why);
-                        }
-                    }
-                    None => return Ok(Acquired::Held(Holder::parse(&text))),
-                }
-            }
-            Err(e) => return Err(e),
+        if create_with_text(path, holder)? {
+            return Ok(Acquired::Taken(Lock::start(path, holder, took_over)));
+        }
+        let text = holder_text(path);
+        match stale_because(path, &text).or_else(|| torn_because(&text)) {
+            Some(why) => match take_over(path, &text, holder)? {
+                TakeOver::Removed => took_over = Some(why),
+                TakeOver::Gone => {}
+                TakeOver::Live(h) => return Ok(Acquired::Held(h)),
+            },
+            None => return Ok(Acquired::Held(Holder::parse(&text))),
         }
     }
     let text = std::fs::read_to_string(path).unwrap_or_default();
     Ok(Acquired::Held(Holder::parse(&text)))
+}
+
+/// Creates the lock at `path` holding `holder`'s text, whole: the text is written to a file
+/// of this attempt's own and hard-linked into place (a link, like O_EXCL, fails when the
+/// lock exists), so no process ever sees a lock without its holder. Where the file system
+/// has no hard links it falls back to `create_new` and a write. False: a lock is in place.
+fn create_with_text(path: &Path, holder: &Holder) -> std::io::Result<bool> {
+    let staged = path.with_extension(format!("new.{}", holder.attempt));
+    let mut f = std::fs::File::create(&staged)?;
+    f.write_all(holder.to_text().as_bytes())?;
+    f.sync_all()?;
+    drop(f);
+    let linked = std::fs::hard_link(&staged, path);
+    let _ = std::fs::remove_file(&staged);
+    match linked {
+        Ok(()) => Ok(true),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(false),
+        Err(_) => match std::fs::OpenOptions::new().write(true).create_new(true).open(path) {
+            Ok(mut f) => {
+                f.write_all(holder.to_text().as_bytes())?;
+                f.sync_all()?;
+                Ok(true)
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(false),
+            Err(e) => Err(e),
+        },
+    }
+}
+
+/// What `take_over` did.
+enum TakeOver {
+    /// The stale lock was moved away and removed.
+    Removed,
+    /// No lock was there any more (another process took it over first).
+    Gone,
+    /// The lock in place was not the stale one judged but a live holder's (another process
+    /// took over in between and holds it now): it was put back.
+    Live(Option<Holder>),
+}
+
+/// Removes the lock at `path` judged stale from its text `judged`. It is renamed away first
+/// (of two processes taking over at once, one rename fails) and then compared with the
+/// judged text: between the judgement and the rename another process may have taken the
+/// stale lock over and created its own, which is then linked back into place, not removed
+/// (lock texts are unique to an attempt, so equal texts are the same lock).
+fn take_over(path: &Path, judged: &str, holder: &Holder) -> std::io::Result<TakeOver> {
+    let aside = path.with_extension(format!("stale.{}", holder.attempt));
+    if std::fs::rename(path, &aside).is_err() {
+        return Ok(TakeOver::Gone);
+    }
+    let moved = std::fs::read_to_string(&aside).unwrap_or_default();
+    if moved == judged {
+        std::fs::remove_file(&aside)?;
+        return Ok(TakeOver::Removed);
+    }
+    // Back into place unless a third process has created a lock in the instant between.
+    let _ = std::fs::hard_link(&aside, path);
+    std::fs::remove_file(&aside)?;
+    Ok(TakeOver::Live(Holder::parse(&moved)))
 }
 
 impl Lock {
@@ -203,11 +251,12 @@ impl Lock {
         let (p, me) = (path.to_path_buf(), holder.attempt.clone());
         let heartbeat = std::thread::spawn(move || {
             while let Err(mpsc::RecvTimeoutError::Timeout) = ticks.recv_timeout(HEARTBEAT_INTERVAL) {
-                // Refresh only a lock that is still ours (a taken-over one is left alone).
-                let ours = std::fs::read_to_string(&p)
-                    .is_ok_and(|t| Holder::parse(&t).is_some_and(|h| h.attempt == me));
-                if !ours {
-                    return;
+                // Refresh only a lock that is still ours (a taken-over one is left alone; a
+                // missing one may be on its way back from a mistaken take-over: `take_over`).
+                match std::fs::read_to_string(&p) {
+                    Ok(t) if Holder::parse(&t).is_some_and(|h| h.attempt == me) => {}
+                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
+                    _ => return,
                 }
                 if let Ok(f) = std::fs::OpenOptions::new().write(true).open(&p) {
                     let _ = f.set_modified(SystemTime::now());
@@ -309,5 +358,34 @@ mod tests {
         });
         assert!(matches!(acquire(&path, &Holder::me()).unwrap(), Acquired::Held(Some(_))));
         late.join().unwrap();
+    }
+
+    /// The race of two take-overs: B judges a dead holder's lock stale, A takes it over and
+    /// holds it, and only then does B act on its judgement. B must find A's lock and leave it
+    /// in place (before, B's rename removed A's fresh lock and both ran the point).
+    #[test]
+    fn a_late_take_over_leaves_the_new_holders_lock() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("p.lock");
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let dead = child.id();
+        child.wait().unwrap();
+        let ghost = Holder { pid: dead, ..Holder::me() };
+        std::fs::write(&path, ghost.to_text()).unwrap();
+        let (a, b) = (Holder::me(), Holder::me());
+        let judged = holder_text(&path);
+        assert!(stale_because(&path, &judged).is_some(), "B's judgement: the ghost is stale");
+        let Acquired::Taken(lock) = acquire(&path, &a).unwrap() else { panic!("A takes the stale lock") };
+        match take_over(&path, &judged, &b).unwrap() {
+            TakeOver::Live(Some(h)) => assert_eq!(h, a, "B sees A as the holder"),
+            _ => panic!("B removed A's lock"),
+        }
+        let now = Holder::parse(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert_eq!(now, a, "A's lock is back in place");
+        assert!(matches!(acquire(&path, &b).unwrap(), Acquired::Held(Some(h)) if h == a));
+        let leftovers = std::fs::read_dir(dir.path()).unwrap().count();
+        assert_eq!(leftovers, 1, "no staged or moved-aside file is left");
+        lock.release();
+        assert!(!path.exists());
     }
 }

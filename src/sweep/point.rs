@@ -8,16 +8,16 @@
 //! record (damaged after it finished) does not count as finished and is run again.
 
 use serde::{Deserialize, Serialize};
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use super::lock::{self, Acquired, Holder};
 use super::types::{planned_steps, read_row_at, Monitor, Point};
 use crate::io::atomic::write_bytes_atomically as write_atomic;
 use crate::io::checkpoint::{has_checkpoint, CHECKPOINT_FILE};
+use crate::io::seal::{digest_file, digest_folder, FileDigest};
 use crate::io::{RunFolder, StopFlag};
 use crate::ops::{resume_run, RunControl};
-use crate::util::{sync_dir, Fnv64};
+use crate::util::sync_dir;
 use crate::RunError;
 use crate::Simulation;
 
@@ -34,18 +34,7 @@ pub struct Record {
     /// `finished` or `failed` (summary.json's status).
     pub status: String,
     /// Every file of the result but this record, by name.
-    pub files: Vec<RecordedFile>,
-}
-
-/// One file of a placed result.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RecordedFile {
-    /// File name inside the point's folder.
-    pub name: String,
-    /// Its size in bytes.
-    pub bytes: u64,
-    /// FNV-1a of its content.
-    pub fnv1a64: String,
+    pub files: Vec<FileDigest>,
 }
 
 /// What a point's folder holds.
@@ -99,21 +88,6 @@ fn control() -> RunControl {
 /// being replaced.
 fn work_root(p: &Point) -> PathBuf {
     p.dir.parent().unwrap_or(Path::new(".")).join(".work")
-}
-
-fn digest_file(path: &Path) -> std::io::Result<(u64, String)> {
-    let mut f = crate::io::read::open_regular(path, crate::io::read::OUTPUT_CAP)?;
-    let mut h = Fnv64::default();
-    let mut buf = vec![0u8; 1 << 16];
-    let mut bytes = 0u64;
-    loop {
-        let n = f.read(&mut buf)?;
-        if n == 0 {
-            return Ok((bytes, h.hex()));
-        }
-        bytes += n as u64;
-        h.update(&buf[..n]);
-    }
 }
 
 /// The state of the point in `dir` whose resolved scenario has digest `scenario_digest`.
@@ -313,20 +287,7 @@ fn finish(p: &Point, work: &Path, root: &Path) -> std::io::Result<State> {
         let _ = std::fs::remove_dir_all(work);
         return Ok(State::Damaged("the run wrote no summary.json".into()));
     }
-    let mut files = Vec::new();
-    let mut names: Vec<String> = std::fs::read_dir(work)?
-        .filter_map(|e| e.ok())
-        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n != RECORD && !n.ends_with(".tmp"))
-        .collect();
-    names.sort();
-    for name in names {
-        let path = work.join(&name);
-        std::fs::File::open(&path)?.sync_all()?;
-        let (bytes, fnv1a64) = digest_file(&path)?;
-        files.push(RecordedFile { name, bytes, fnv1a64 });
-    }
+    let files = digest_folder(work, &[RECORD])?;
     let record = Record { point: p.index, scenario_digest: super::plan::scenario_digest(p), status, files };
     let json = serde_json::to_string_pretty(&record).expect("a record serialises") + "\n";
     write_atomic(&work.join(RECORD), json.as_bytes())?;

@@ -108,8 +108,11 @@ impl Observer for Checkpointer {
             || self.interval.is_some_and(|i| state.step() % every(i) == 0)
             || self.wall.is_some_and(|w| self.last.elapsed() >= w);
         if due {
-            write_checkpoint(&self.dir, state, &self.scenario_toml, &self.outputs, &mut self.digests)?;
+            write_checkpoint(&self.dir, state, &self.scenario_toml, &self.outputs, &mut self.digests, None)?;
             self.last = Instant::now();
+            if signal.is_some() {
+                crate::io::checkpoint::mark_stop_saved();
+            }
         }
         match signal {
             Some(signal) => Err(RunError::Interrupted {
