@@ -654,7 +654,8 @@ fn mutated<R: Send + 'static>(
     r.unwrap_or_else(|_| panic!("mutation {k} of {}: a panic", file.display()))
 }
 
-/// File fuzz of the readers (seeded): random mutations of surface.csv for `analyze` and of
+/// File fuzz of the readers (seeded): random mutations of surface.csv, cylinders.csv and
+/// summary.json for `analyze` and of
 /// summary.json, plan.json and manifest.tsv for `sweep --collect`: never a panic, never a hang.
 /// And never a different result: the run is sealed (`checksums.json`), the sweep's points
 /// are recorded (`sweep-point.json`) and its plan digested, so every mutation is refused or
@@ -674,15 +675,17 @@ fn random_mutations_of_results_never_panic_hang_or_pass() {
     let good = measure(run.clone())().expect("the unmutated run is analysed");
     let mut rng = cheerios::util::SplitMix64::new(1717);
     let mut below = |n: usize| (rng.next_u64() % n.max(1) as u64) as usize;
-    let surface = run.join("surface.csv");
-    let bytes = std::fs::read(&surface).unwrap();
     let mut silent = 0;
-    for k in 0..24 {
-        if mutated(&bytes, &surface, k, &mut below, measure(run.clone())).is_some_and(|a| a != good) {
-            silent += 1;
+    for name in ["surface.csv", "cylinders.csv", "summary.json"] {
+        let file = run.join(name);
+        let bytes = std::fs::read(&file).unwrap();
+        for k in 0..12 {
+            if mutated(&bytes, &file, k, &mut below, measure(run.clone())).is_some_and(|a| a != good) {
+                silent += 1;
+            }
         }
+        std::fs::write(&file, &bytes).unwrap();
     }
-    std::fs::write(&surface, &bytes).unwrap();
     let sweep = tmp.path().join("sweep");
     let set: Vec<String> = TINY.iter().map(|s| s.to_string()).collect();
     let axes = [Axis::parse("cylinders.radius=2,3").unwrap()];
@@ -712,7 +715,7 @@ fn random_mutations_of_results_never_panic_hang_or_pass() {
         }
         std::fs::write(&file, &bytes).unwrap();
     }
-    println!("accepted with another result: surface.csv {silent} of 24, collect {collected_silent} of 36");
+    println!("accepted with another result: analyze {silent} of 36, collect {collected_silent} of 36");
     // The run is sealed and the sweep's results are recorded: no edit passes for a result.
     assert_eq!((silent, collected_silent), (0, 0), "edited results were read as results");
 }

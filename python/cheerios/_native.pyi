@@ -8,7 +8,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["__version__", "Scenario", "Simulation", "Observation", "analyze", "sweep_grid", "parse_grid", "units"]
+__all__ = ["__version__", "Scenario", "Simulation", "Observation", "analyze", "verify_run", "sweep_grid", "parse_grid", "units"]
 __version__: str
 
 _Path = Union[str, "os.PathLike[str]"]
