@@ -86,6 +86,16 @@ pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> 
     write_atomically_io(path, |out| out.write_all(bytes))
 }
 
+/// Removes the file at `path` if there is one (a missing file is no error); the error names it.
+pub fn remove_if_present(path: &Path) -> Result<(), RunError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(RunError::Write { file: path.to_path_buf(), message: format!("cannot remove: {e}") })
+        }
+        _ => Ok(()),
+    }
+}
+
 /// `write_atomically` for a whole text.
 pub fn write_text_atomically(path: &Path, text: &str) -> Result<(), RunError> {
     write_atomically(path, |out| out.write_all(text.as_bytes()))

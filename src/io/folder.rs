@@ -73,13 +73,7 @@ impl RunFolder {
 
     /// Removes `checkpoint.bin` (a finished run needs it no more); none is no error.
     pub fn remove_checkpoint(&self) -> Result<(), RunError> {
-        let path = self.dir.join(CHECKPOINT_FILE);
-        match std::fs::remove_file(&path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                Err(RunError::Write { file: path, message: format!("cannot remove: {e}") })
-            }
-            _ => Ok(()),
-        }
+        super::atomic::remove_if_present(&self.dir.join(CHECKPOINT_FILE))
     }
 
     /// Writes `summary.json` (atomically: to a temporary file, fsync, rename).

@@ -91,13 +91,7 @@ pub fn write(dir: &Path) -> Result<(), RunError> {
 
 /// Removes the seal of `dir` (a folder about to be written again); none is no error.
 pub fn remove(dir: &Path) -> Result<(), RunError> {
-    let path = dir.join(SEAL_FILE);
-    match std::fs::remove_file(&path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-            Err(RunError::Write { file: path, message: format!("cannot remove: {e}") })
-        }
-        _ => Ok(()),
-    }
+    super::atomic::remove_if_present(&dir.join(SEAL_FILE))
 }
 
 /// A file of a sealed folder that is not as sealed (or the seal itself, unreadable).

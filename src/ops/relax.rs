@@ -6,6 +6,7 @@
 use super::run::dumps;
 use crate::compute::{neighbour_gaps, surface_profile, Outcome};
 use crate::error::RunError;
+use crate::io::atomic::remove_if_present;
 use crate::io::checkpoint::{write_checkpoint, PrefixDigests};
 use crate::io::read::{read_text, TOML_CAP};
 use crate::io::{RunFolder, RunStatus, StopFlag, Summary, CHECKPOINT_FILE, SCENARIO_FILE};
@@ -50,15 +51,7 @@ pub fn continue_relax(
 ) -> Result<RelaxReport, RunError> {
     let options = RelaxOptions { force_tolerance: progress.force_tolerance, max_steps: progress.max_steps };
     for name in crate::io::writers::ALL_FILES.iter().filter(|&&n| n != CHECKPOINT_FILE) {
-        match std::fs::remove_file(folder.dir.join(name)) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(RunError::Write {
-                    file: folder.dir.join(name),
-                    message: format!("cannot remove: {e}"),
-                })
-            }
-            _ => {}
-        }
+        remove_if_present(&folder.dir.join(name))?;
     }
     relax_folder(scenario, sim, options, Some(folder), stop, Some(progress))
 }
