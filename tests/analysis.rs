@@ -196,6 +196,9 @@ fn bad_run_folders_are_refused_with_the_file_named() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("surface.csv"), "{err}");
 
+    // A sealed run refuses any edit (tests/run_folder.rs); the readers' own checks are for a
+    // folder without a seal (a run killed before its last write).
+    std::fs::remove_file(run.join("checksums.json")).unwrap();
     std::fs::write(&surface, good.replace("39.7", "3x.7")).unwrap();
     let e = analyze_run(&run, None).expect_err("a corrupt CSV is refused");
     assert!(e.to_string().contains("surface.csv") && e.to_string().contains("row"), "{e}");

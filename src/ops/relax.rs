@@ -139,9 +139,14 @@ pub fn write_relaxed(
         d.observe(&obs)?;
         d.finish(&report)?;
     }
-    folder.write_summary(&relaxed_summary(scenario, sim, report, relax))?;
-    if relax.interrupted_by.is_none() {
-        // A resumed relaxation has ended: its checkpoint goes before the folder is sealed.
+    close_relaxed(folder, &relaxed_summary(scenario, sim, report, relax))
+}
+
+/// The summary, then, for a relaxation that has ended (not an interrupted one), the removal
+/// of a resumed one's checkpoint and the seal.
+fn close_relaxed(folder: &RunFolder, summary: &Summary) -> Result<(), RunError> {
+    folder.write_summary(summary)?;
+    if summary.status != RunStatus::Interrupted {
         folder.remove_checkpoint()?;
         folder.seal()?;
     }
