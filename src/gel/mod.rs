@@ -1,6 +1,6 @@
 //! The gel: a bead network (`beads`: `Gel`, the particle system), its beads held as structure
 //! of arrays (`store`), its lattice (`lattice`), and plain id-ordered arrays for the generic
-//! path (`arrays`).
+//! path (`arrays`). `fcc` builds the 3D front's FCC slab (not used by the engine yet).
 //!
 //! The gel owns its particles. Force terms (`crate::force`) add their forces into the store's
 //! accumulator, the structured kernel (`crate::kernel`) adds the bonds and moves the beads in
@@ -8,6 +8,7 @@
 
 mod arrays;
 mod beads;
+pub mod fcc;
 pub mod lattice;
 pub mod store;
 
