@@ -163,3 +163,96 @@ fn walled_slabs_hold_their_faces() {
     }
     assert!(build_fcc(1.0, 0.2, 4.0, 7.0, Walls::Periodic, Walls::Free).is_err(), "no whole period in x");
 }
+
+/// The largest eigenvalue of M^-1 H of a built slab (power iteration on its bond Hessian,
+/// the bottom layer pinned), from the bonds at their built length a.
+fn slab_rate(s: &FccSlab, along: f64, across: f64, mass: f64) -> f64 {
+    let n = s.pos.len();
+    let (px, pz) = (s.period_x, s.period_z);
+    let unit: Vec<[f64; 3]> = s
+        .bonds
+        .iter()
+        .map(|&[i, j]| {
+            let mut d: [f64; 3] = std::array::from_fn(|c| s.pos[j as usize][c] - s.pos[i as usize][c]);
+            for (c, p) in [(0, px), (2, pz)] {
+                if let Some(p) = p {
+                    d[c] -= p * (d[c] / p).round();
+                }
+            }
+            let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            d.map(|x| x / r)
+        })
+        .collect();
+    let mut v: Vec<f64> = (0..3 * n).map(|k| ((k * 7919) % 1013) as f64 / 1013.0 - 0.5).collect();
+    let mut rate = 0.0;
+    for _ in 0..400 {
+        let mut hv = vec![0.0; 3 * n];
+        for (&[i, j], u) in s.bonds.iter().zip(&unit) {
+            let (i, j) = (i as usize, j as usize);
+            let dv: [f64; 3] = std::array::from_fn(|c| v[3 * j + c] - v[3 * i + c]);
+            let along_dv = u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2];
+            for c in 0..3 {
+                let f = along * along_dv * u[c] + across * (dv[c] - along_dv * u[c]);
+                hv[3 * i + c] -= f;
+                hv[3 * j + c] += f;
+            }
+        }
+        for (k, h) in hv.iter_mut().enumerate() {
+            *h *= s.mobility[k / 3][k % 3] / mass;
+        }
+        let norm = hv.iter().map(|x| x * x).sum::<f64>().sqrt();
+        rate = norm / v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        v = hv.iter().map(|x| x / norm).collect();
+    }
+    rate
+}
+
+/// The FCC band edge (`force::stability::fcc_band_edge_rate`, the 3D time-step bound):
+/// - on the stress-free slab it is 8 k / m, k the bond's along-bond stiffness at r0 (the
+///   maximum of the dynamical matrix sits at the phase (0, 0, pi), a sample; the margin is
+///   the function's 1e-3 for smooth maxima between samples);
+/// - it bounds the built slab's own largest mode from above (the slab's Hessian is a
+///   principal submatrix of the lattice's with some PSD bond blocks removed), and a slab of
+///   16 layers comes within 3 % of it (its modes are standing waves of the lattice's; the
+///   layer-alternating mode of the maximum is cut short by the two faces);
+/// - under tension (a = 1.02 r0) the transverse term raises it, still above the slab's.
+#[test]
+fn the_fcc_band_edge_bounds_the_slab_and_is_8k_over_m_stress_free() {
+    use cheerios::force::stability::fcc_band_edge_rate;
+    let (k, l, m) = (2000.0, 1.0, 1.0);
+    let r0 = reference()["r0"].as_f64().unwrap();
+    let along = k - 42.0 / r0.powi(8);
+    let rate = fcc_band_edge_rate(k, l, r0, m);
+    let ratio = rate / (8.0 * along / m);
+    assert!((1.0..=1.0 + 1.0e-3 + 1e-12).contains(&ratio), "band edge {rate} against 8k/m: {ratio}");
+    let slab = build_fcc(
+        r0,
+        8.0 * r0,
+        15.0 * r0 * (2.0f64 / 3.0).sqrt(),
+        4.0 * 3f64.sqrt() * r0,
+        Walls::Periodic,
+        Walls::Periodic,
+    )
+    .unwrap();
+    assert_eq!(slab.layers, 16);
+    let finite = slab_rate(&slab, along, 0.0, m);
+    println!("stress-free: slab {finite:.2}, band edge {rate:.2}, 8k/m {:.2}", 8.0 * along / m);
+    assert!(finite <= rate && finite >= 0.97 * rate / (1.0 + 1e-3), "slab {finite}, band edge {rate}");
+    let a = 1.02 * r0;
+    let stretched = build_fcc(
+        a,
+        8.0 * a,
+        15.0 * a * (2.0f64 / 3.0).sqrt(),
+        4.0 * 3f64.sqrt() * a,
+        Walls::Periodic,
+        Walls::Periodic,
+    )
+    .unwrap();
+    let du = k * (a - l) + 6.0 / a.powi(7);
+    let tense = fcc_band_edge_rate(k, l, a, m);
+    let finite = slab_rate(&stretched, k - 42.0 / a.powi(8), du / a, m);
+    assert!(
+        finite <= tense && tense > 8.0 * (k - 42.0 / a.powi(8)),
+        "stretched: slab {finite}, band edge {tense}"
+    );
+}

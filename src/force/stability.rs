@@ -164,6 +164,78 @@ fn dynamical_matrix_maximum(stencil: &[StencilBond], steps: &[(f64, f64)]) -> f6
     best
 }
 
+/// FCC phase samples per reciprocal axis (a multiple of 6, as `PHASE_SAMPLES`, so that the
+/// high-symmetry phases are samples; the maximum of a stress-free slab sits at one of them).
+const FCC_PHASE_SAMPLES: usize = 48;
+
+/// The FCC lattice's nearest-neighbour half stencil as integer steps along its primitive
+/// vectors a1 = a (1, 0, 0), a2 = a (1/2, 0, sqrt 3/2) (in the layer) and a3 = a (1/2,
+/// sqrt(2/3), 1/(2 sqrt 3)) (to the layer above): 6 of the 12 bonds, the others their negatives.
+const FCC_STEPS: [[f64; 3]; 6] =
+    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-1.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 1.0], [0.0, -1.0, 1.0]];
+
+/// omega_max^2 of the infinite FCC lattice (the 3D front's slab, `gel::fcc`) of beads of
+/// `mass` at spacing `a`, bonded to their 12 nearest neighbours by the bond law of `stiffness`
+/// and `lj_length` (which is also the bonds' rest length, as for the straight bonds of 2D), with the sampling margin: the bound of `band_edge_rate` for the 3D slab
+/// (a negative tension's transverse term left out, as there). Not used by the engine yet.
+pub fn fcc_band_edge_rate(stiffness: f64, lj_length: f64, a: f64, mass: f64) -> f64 {
+    let l6 = lj_length.powi(6);
+    let (_, du) = bond_energy(stiffness, lj_length, l6, a);
+    let (along, across) = (stiffness - 42.0 * l6 / a.powi(8), (du / a).max(0.0));
+    let (s3, h) = (3f64.sqrt(), (2.0f64 / 3.0).sqrt());
+    let primitive = [[1.0, 0.0, 0.0], [0.5, 0.0, 0.5 * s3], [0.5, h, 0.5 / s3]];
+    // Each bond's block along u u^T + across (I - u u^T), as [xx, xy, xz, yy, yz, zz].
+    let blocks: Vec<[f64; 6]> = FCC_STEPS
+        .iter()
+        .map(|n| {
+            let d: [f64; 3] = std::array::from_fn(|c| (0..3).map(|i| n[i] * primitive[i][c]).sum());
+            let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            let u = d.map(|x| x / len);
+            let (k, t) = (along, across);
+            [
+                t + (k - t) * u[0] * u[0],
+                (k - t) * u[0] * u[1],
+                (k - t) * u[0] * u[2],
+                t + (k - t) * u[1] * u[1],
+                (k - t) * u[1] * u[2],
+                t + (k - t) * u[2] * u[2],
+            ]
+        })
+        .collect();
+    let phase = |i: usize| TAU * i as f64 / FCC_PHASE_SAMPLES as f64;
+    let mut best = 0.0f64;
+    for i in 0..FCC_PHASE_SAMPLES {
+        for j in 0..FCC_PHASE_SAMPLES {
+            for k in 0..FCC_PHASE_SAMPLES {
+                let theta = [phase(i), phase(j), phase(k)];
+                let mut m = [0.0; 6];
+                for (n, p) in FCC_STEPS.iter().zip(&blocks) {
+                    let w = 2.0 * (1.0 - (n[0] * theta[0] + n[1] * theta[1] + n[2] * theta[2]).cos());
+                    m.iter_mut().zip(p).for_each(|(m, p)| *m += w * p);
+                }
+                best = best.max(largest_symmetric_eigenvalue(m));
+            }
+        }
+    }
+    best / mass * (1.0 + SAMPLING_MARGIN)
+}
+
+/// The largest eigenvalue of the symmetric 3 x 3 matrix [xx, xy, xz, yy, yz, zz], in closed
+/// form (the trigonometric solution of its characteristic cubic).
+fn largest_symmetric_eigenvalue(m: [f64; 6]) -> f64 {
+    let [a, b, c, d, e, f] = m;
+    let q = (a + d + f) / 3.0;
+    let off = b * b + c * c + e * e;
+    let p = (((a - q).powi(2) + (d - q).powi(2) + (f - q).powi(2) + 2.0 * off) / 6.0).sqrt();
+    if p == 0.0 {
+        return q;
+    }
+    let (a, d, f) = ((a - q) / p, (d - q) / p, (f - q) / p);
+    let (b, c, e) = (b / p, c / p, e / p);
+    let half_det = 0.5 * (a * (d * f - e * e) - b * (b * f - e * c) + c * (b * e - d * c));
+    q + 2.0 * p * (half_det.clamp(-1.0, 1.0).acos() / 3.0).cos()
+}
+
 /// Estimated omega_max^2 of the bond network. Power iteration converges from below; the
 /// caller adds a margin. The iteration runs on the stiffness blocks divided by the largest of
 /// them (and the result is multiplied back), so that a huge K (1e160) does not overflow the
