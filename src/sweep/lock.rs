@@ -1,5 +1,6 @@
-//! The lock of a sweep point: a file created atomically (`create_new`, O_EXCL) holding the
-//! holder's pid, hostname, start time and attempt name, its modification time refreshed by a
+//! The lock of a sweep point: a file created whole and atomically (a staged copy hard-linked
+//! into place, which fails as O_EXCL does when a lock exists) holding the holder's pid,
+//! hostname, start time and attempt name, its modification time refreshed by a
 //! heartbeat while the point runs. A lock whose holder is dead is taken over: on the same
 //! host when the process is gone (`/proc/PID`), on any host when the heartbeat is older than
 //! `STALE_AFTER`. The lock only saves duplicate work: that two runs of a point leave one
