@@ -225,29 +225,18 @@ fn the_fcc_band_edge_bounds_the_slab_and_is_8k_over_m_stress_free() {
     let rate = fcc_band_edge_rate(k, l, r0, m);
     let ratio = rate / (8.0 * along / m);
     assert!((1.0..=1.0 + 1.0e-3 + 1e-12).contains(&ratio), "band edge {rate} against 8k/m: {ratio}");
-    let slab = build_fcc(
-        r0,
-        8.0 * r0,
-        15.0 * r0 * (2.0f64 / 3.0).sqrt(),
-        4.0 * 3f64.sqrt() * r0,
-        Walls::Periodic,
-        Walls::Periodic,
-    )
-    .unwrap();
+    // 8 x 4 periods of the layer, 16 layers, at spacing a.
+    let slab_at = |a: f64| {
+        let (height, length) = (15.0 * a * (2.0f64 / 3.0).sqrt(), 4.0 * 3f64.sqrt() * a);
+        build_fcc(a, 8.0 * a, height, length, Walls::Periodic, Walls::Periodic).unwrap()
+    };
+    let slab = slab_at(r0);
     assert_eq!(slab.layers, 16);
     let finite = slab_rate(&slab, along, 0.0, m);
     println!("stress-free: slab {finite:.2}, band edge {rate:.2}, 8k/m {:.2}", 8.0 * along / m);
     assert!(finite <= rate && finite >= 0.97 * rate / (1.0 + 1e-3), "slab {finite}, band edge {rate}");
     let a = 1.02 * r0;
-    let stretched = build_fcc(
-        a,
-        8.0 * a,
-        15.0 * a * (2.0f64 / 3.0).sqrt(),
-        4.0 * 3f64.sqrt() * a,
-        Walls::Periodic,
-        Walls::Periodic,
-    )
-    .unwrap();
+    let stretched = slab_at(a);
     let du = k * (a - l) + 6.0 / a.powi(7);
     let tense = fcc_band_edge_rate(k, l, a, m);
     let finite = slab_rate(&stretched, k - 42.0 / a.powi(8), du / a, m);

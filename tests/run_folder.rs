@@ -248,7 +248,11 @@ fn an_edited_file_of_a_sealed_run_is_refused_naming_it() {
     assert_eq!(analyze(&dir, None).unwrap().final_time, good.final_time);
     let surface = dir.join("surface.csv");
     let text = std::fs::read_to_string(&surface).unwrap();
-    std::fs::write(&surface, text.replacen("\n0,", "\n0.0,", 1)).unwrap();
+    // `0,` to `0.0,` in the first data row: other bytes, the same numbers.
+    let edited = text.replacen("\n0,", "\n0.0,", 1);
+    assert_ne!(edited, text, "the edit changes the file");
+    std::fs::write(&surface, edited).unwrap();
+    assert!(analyze(&dir, None).is_err(), "the sealed folder refuses the edit");
     std::fs::remove_file(dir.join("checksums.json")).unwrap();
     assert!(analyze(&dir, None).is_ok(), "without its seal an edited folder reads as it is");
 }
