@@ -17,10 +17,12 @@
 //! finite values that the kernel masks out. Padding never moves (mobility 0, no force).
 //!
 //! Memory: 10 f64 arrays, 80 bytes per slot; with the padding about 83 bytes per bead on the
-//! paper's 100-wide gel and 81 on a 1600-wide one (`bytes_per_bead`).
+//! paper's 100-wide gel and 81 on a 1600-wide one (`bytes_per_bead`). A 3D gel (an FCC slab,
+//! `from_fcc`) adds the five z arrays (120 bytes per slot); in 2D they are empty.
 
 use rapier2d_f64::math::Vector;
 
+use super::fcc::FccSlab;
 use super::lattice::{Lattice, LatticeRow};
 use super::ArrayBeads;
 
@@ -28,6 +30,8 @@ use super::ArrayBeads;
 pub const LANES: usize = 8;
 /// Spare slots before the first row (the first row's left ghost lives in the last of them).
 const FRONT: usize = LANES;
+/// Ghost slots per side of an FCC slab's rows (`RowSlots::ghosts`).
+pub const FCC_GHOSTS: usize = 2;
 /// Spare slots after the last row: vector loads near a row's end may read past it.
 const TAIL: usize = 2 * LANES;
 
@@ -92,26 +96,34 @@ pub struct RowSlots {
     pub len: usize,
     /// Storage slot of the row's first bead (rows are padded to the SIMD width).
     pub slot: usize,
+    /// Ghost slots on each side: 1 in 2D, 2 on an FCC slab (whose rows reach columns two
+    /// away across an x seam, the layers being shifted by up to 3 half spacings).
+    pub ghosts: usize,
 }
 
 impl RowSlots {
-    /// Slots reserved for the row: its beads, its right ghost, the next row's left ghost, and
-    /// rounding up to whole vectors.
+    /// Slots reserved for the row: its beads, its right ghosts, the next row's left ghosts,
+    /// and rounding up to whole vectors.
     pub fn stride(&self) -> usize {
-        (self.len + 2).next_multiple_of(LANES)
+        (self.len + 2 * self.ghosts).next_multiple_of(LANES)
     }
 }
 
 /// The slot layout of a lattice's rows (the kernel and the store derive it from here alone).
 pub fn row_slots(rows: &[LatticeRow]) -> Vec<RowSlots> {
+    slots_of(rows.iter().map(|r| (r.first, r.len)), 1)
+}
+
+/// The slot layout of rows given as (first id, length), bottom first, with `ghosts` ghost
+/// slots on each side.
+pub fn slots_of(rows: impl Iterator<Item = (usize, usize)>, ghosts: usize) -> Vec<RowSlots> {
     let mut slot = FRONT;
-    rows.iter()
-        .map(|r| {
-            let s = RowSlots { first_id: r.first, len: r.len, slot };
-            slot += s.stride();
-            s
-        })
-        .collect()
+    rows.map(|(first_id, len)| {
+        let s = RowSlots { first_id, len, slot, ghosts };
+        slot += s.stride();
+        s
+    })
+    .collect()
 }
 
 /// The beads of a lattice gel in structure-of-arrays form (see the module docs). A checkpoint
@@ -132,6 +144,12 @@ pub struct BeadStore {
     /// The unloaded, relaxed gel (reference of the surface profile).
     pub(crate) rx: Aligned,
     pub(crate) ry: Aligned,
+    /// The z components of all the above (3D; empty in 2D).
+    z: Aligned,
+    vz: Aligned,
+    fz: Aligned,
+    mz: Aligned,
+    rz: Aligned,
     rows: Vec<RowSlots>,
     /// The slot of each bead id (4 bytes a bead for an O(1) lookup: the coupling and friction
     /// read hundreds of beads by id each step).
@@ -144,8 +162,9 @@ impl BeadStore {
     /// Whether `other` (from a checkpoint) is a store of the same lattice: the same beads in
     /// the same slots, held by the same walls; `Err` says what differs.
     pub fn check_layout(&self, other: &BeadStore) -> Result<(), String> {
-        let same_mobility =
-            self.mx.as_slice() == other.mx.as_slice() && self.my.as_slice() == other.my.as_slice();
+        let same_mobility = self.mx.as_slice() == other.mx.as_slice()
+            && self.my.as_slice() == other.my.as_slice()
+            && self.mz.as_slice() == other.mz.as_slice();
         if self.beads != other.beads
             || self.rows != other.rows
             || self.period != other.period
@@ -167,26 +186,7 @@ impl BeadStore {
 impl BeadStore {
     /// The lattice's beads at rest, its positions as the reference, its wall mask as mobility.
     pub fn from_lattice(l: &Lattice) -> Self {
-        let rows = row_slots(&l.rows);
-        let slots = rows.last().map_or(FRONT, |r| r.slot + r.stride()) + TAIL;
-        let zeros = Aligned::zeros(slots);
-        let mut s = BeadStore {
-            x: zeros.clone(),
-            y: zeros.clone(),
-            vx: zeros.clone(),
-            vy: zeros.clone(),
-            fx: zeros.clone(),
-            fy: zeros.clone(),
-            mx: zeros.clone(),
-            my: zeros.clone(),
-            rx: zeros.clone(),
-            ry: zeros,
-            rows,
-            slot_of: Vec::new(),
-            beads: l.pos.len(),
-            period: l.info.period,
-        };
-        s.slot_of = s.bead_slots().map(|slot| slot as u32).collect();
+        let mut s = BeadStore::empty(row_slots(&l.rows), l.pos.len(), l.info.period, false);
         // Padding first: each row continued by whole spacings on both sides (finite, about a
         // spacing from the row's end beads), then the beads themselves.
         let a = l.info.spacing;
@@ -211,6 +211,132 @@ impl BeadStore {
         s.set_reference_to_positions();
         s.sync_ghosts();
         s
+    }
+
+    /// Zeroed arrays for `rows` (and the z arrays if `three_d`).
+    fn empty(rows: Vec<RowSlots>, beads: usize, period: Option<f64>, three_d: bool) -> Self {
+        let slots = rows.last().map_or(FRONT, |r| r.slot + r.stride()) + TAIL;
+        let zeros = Aligned::zeros(slots);
+        let z = Aligned::zeros(if three_d { slots } else { 0 });
+        let mut s = BeadStore {
+            x: zeros.clone(),
+            y: zeros.clone(),
+            vx: zeros.clone(),
+            vy: zeros.clone(),
+            fx: zeros.clone(),
+            fy: zeros.clone(),
+            mx: zeros.clone(),
+            my: zeros.clone(),
+            rx: zeros.clone(),
+            ry: zeros,
+            z: z.clone(),
+            vz: z.clone(),
+            fz: z.clone(),
+            mz: z.clone(),
+            rz: z,
+            rows,
+            slot_of: Vec::new(),
+            beads,
+            period,
+        };
+        s.slot_of = s.bead_slots().map(|slot| slot as u32).collect();
+        s
+    }
+
+    /// An FCC slab's beads at rest (3D), its positions as the reference, its walls as mobility.
+    /// Padding continues each row by whole spacings along x, as in 2D.
+    pub fn from_fcc(slab: &FccSlab, spacing: f64) -> Self {
+        let rows = slots_of(slab.rows.iter().map(|r| (r.first, r.len)), FCC_GHOSTS);
+        let mut s = BeadStore::empty(rows, slab.pos.len(), slab.period_x, true);
+        for r in s.rows.clone() {
+            let (first, last) = (slab.pos[r.first_id], slab.pos[r.first_id + r.len - 1]);
+            let mut put = |slot: usize, p: [f64; 3]| {
+                for (a, v) in [&mut s.x, &mut s.y, &mut s.z].into_iter().zip(p) {
+                    a.as_mut_slice()[slot] = v;
+                }
+            };
+            for k in r.len..r.stride() {
+                put(r.slot + k, [last[0] + (k - r.len + 1) as f64 * spacing, last[1], last[2]]);
+            }
+            for g in 1..=r.ghosts {
+                put(r.slot - g, [first[0] - g as f64 * spacing, first[1], first[2]]);
+            }
+            for k in 0..r.len {
+                put(r.slot + k, slab.pos[r.first_id + k]);
+                let m = slab.mobility[r.first_id + k];
+                for (a, v) in [&mut s.mx, &mut s.my, &mut s.mz].into_iter().zip(m) {
+                    a.as_mut_slice()[r.slot + k] = v;
+                }
+            }
+        }
+        s.set_reference_to_positions();
+        s.sync_ghosts();
+        s
+    }
+
+    /// Components per bead: 2, or 3 for an FCC slab.
+    pub fn dims(&self) -> usize {
+        if self.z.as_slice().is_empty() {
+            2
+        } else {
+            3
+        }
+    }
+
+    /// The arrays of positions, velocities, external forces and mobility factors, each as
+    /// x, y, z (z dangling in 2D), for the kernel's sweep.
+    pub(crate) fn component_pointers(&mut self) -> [[*mut f64; 3]; 4] {
+        [
+            [self.x.as_mut_ptr(), self.y.as_mut_ptr(), self.z.as_mut_ptr()],
+            [self.vx.as_mut_ptr(), self.vy.as_mut_ptr(), self.vz.as_mut_ptr()],
+            [self.fx.as_mut_ptr(), self.fy.as_mut_ptr(), self.fz.as_mut_ptr()],
+            [self.mx.as_mut_ptr(), self.my.as_mut_ptr(), self.mz.as_mut_ptr()],
+        ]
+    }
+
+    /// Bead `id`'s position, velocity and external force accumulated so far, as x, y, z
+    /// (z = 0 in 2D).
+    pub fn state_3d(&self, id: usize) -> [[f64; 3]; 3] {
+        let s = self.slot(id);
+        let get = |a: &Aligned| a.as_slice().get(s).copied().unwrap_or(0.0);
+        [
+            [get(&self.x), get(&self.y), get(&self.z)],
+            [get(&self.vx), get(&self.vy), get(&self.vz)],
+            [get(&self.fx), get(&self.fy), get(&self.fz)],
+        ]
+    }
+
+    /// Bead `id`'s reference position, as x, y, z.
+    pub fn reference_3d(&self, id: usize) -> [f64; 3] {
+        let s = self.slot(id);
+        let get = |a: &Aligned| a.as_slice().get(s).copied().unwrap_or(0.0);
+        [get(&self.rx), get(&self.ry), get(&self.rz)]
+    }
+
+    /// Moves bead `id` of a 3D gel (and its ghost copy, on an x-periodic gel).
+    pub fn set_position_3d(&mut self, id: usize, p: [f64; 3]) {
+        let s = self.slot(id);
+        for (a, v) in [&mut self.x, &mut self.y, &mut self.z].into_iter().zip(p) {
+            a.as_mut_slice()[s] = v;
+        }
+        let r = *self.row_of(id);
+        self.sync_row_ghosts(&r);
+    }
+
+    /// Sets bead `id`'s velocity in a 3D gel.
+    pub fn set_velocity_3d(&mut self, id: usize, v: [f64; 3]) {
+        let s = self.slot(id);
+        for (a, v) in [&mut self.vx, &mut self.vy, &mut self.vz].into_iter().zip(v) {
+            a.as_mut_slice()[s] = v;
+        }
+    }
+
+    /// Adds a force on bead `id` of a 3D gel for this step.
+    pub fn add_force_3d(&mut self, id: usize, f: [f64; 3]) {
+        let s = self.slot(id);
+        for (a, v) in [&mut self.fx, &mut self.fy, &mut self.fz].into_iter().zip(f) {
+            a.as_mut_slice()[s] += v;
+        }
     }
 
     /// Number of beads (padding excluded).
@@ -321,18 +447,21 @@ impl BeadStore {
     pub fn clear_forces(&mut self) {
         self.fx.as_mut_slice().fill(0.0);
         self.fy.as_mut_slice().fill(0.0);
+        self.fz.as_mut_slice().fill(0.0);
     }
 
     /// Zeroes every velocity.
     pub fn zero_velocities(&mut self) {
         self.vx.as_mut_slice().fill(0.0);
         self.vy.as_mut_slice().fill(0.0);
+        self.vz.as_mut_slice().fill(0.0);
     }
 
     /// The current positions become the reference (after a relaxation).
     pub fn set_reference_to_positions(&mut self) {
         self.rx.as_mut_slice().copy_from_slice(self.x.as_slice());
         self.ry.as_mut_slice().copy_from_slice(self.y.as_slice());
+        self.rz.as_mut_slice().copy_from_slice(self.z.as_slice());
     }
 
     /// Slots of the beads, in id order.
@@ -445,10 +574,15 @@ impl BeadStore {
 
     fn sync_row_ghosts(&mut self, r: &RowSlots) {
         if self.period.is_some() {
-            for a in [&mut self.x, &mut self.y] {
+            for a in [&mut self.x, &mut self.y, &mut self.z] {
                 let a = a.as_mut_slice();
-                a[r.slot - 1] = a[r.slot + r.len - 1];
-                a[r.slot + r.len] = a[r.slot];
+                if a.is_empty() {
+                    continue;
+                }
+                for g in 1..=r.ghosts {
+                    a[r.slot - g] = a[r.slot + r.len - g];
+                    a[r.slot + r.len + g - 1] = a[r.slot + g - 1];
+                }
             }
         }
     }
@@ -457,6 +591,7 @@ impl BeadStore {
     pub fn bytes_per_bead(&self) -> f64 {
         let arrays = [
             &self.x, &self.y, &self.vx, &self.vy, &self.fx, &self.fy, &self.mx, &self.my, &self.rx, &self.ry,
+            &self.z, &self.vz, &self.fz, &self.mz, &self.rz,
         ];
         let bytes: usize = arrays.iter().map(|a| a.bytes()).sum::<usize>()
             + self.rows.len() * std::mem::size_of::<RowSlots>()

@@ -1,6 +1,6 @@
-//! Threads for the sweep: the rows cut into one band per thread, and persistent workers that
-//! run a step's two phases (every band's rows, then each band's deferred bottom row) with a
-//! barrier between them.
+//! Threads for the sweep: the layers (rows, in 2D) cut into one band per thread, and
+//! persistent workers that run a step's two phases (every band's layers, then each band's
+//! deferred bottom layer) with a barrier between them.
 //!
 //! Two ways to run them (`Threading`), measured against each other by
 //! `LATTICE_BENCH=threads cargo bench --bench lattice_kernel`:
@@ -36,7 +36,6 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use super::params::Threading;
-use super::plan::RowPlan;
 
 /// How long a waiting thread spins before it starts yielding its core, and until when it
 /// yields before it parks. A step of the paper's gel takes ~15-30 us and the engine's other
@@ -45,10 +44,10 @@ use super::plan::RowPlan;
 const SPIN: Duration = Duration::from_micros(2);
 const YIELD: Duration = Duration::from_micros(300);
 
-/// Consecutive row ranges, one per band, as equal as whole rows allow (lattice rows hold
-/// nearly equal bead counts); never more bands than rows.
-pub(crate) fn partition(rows: &[RowPlan], threads: usize) -> Vec<(usize, usize)> {
-    let (n, bands) = (rows.len(), threads.clamp(1, rows.len().max(1)));
+/// Consecutive ranges of `layers` layers, one per band, as equal as whole layers allow (a
+/// gel's layers hold nearly equal bead counts); never more bands than layers.
+pub(crate) fn partition(layers: usize, threads: usize) -> Vec<(usize, usize)> {
+    let (n, bands) = (layers, threads.clamp(1, layers.max(1)));
     (0..bands).map(|t| (n * t / bands, n * (t + 1) / bands)).collect()
 }
 
@@ -265,20 +264,13 @@ impl Drop for SpinPool {
 mod tests {
     use super::*;
 
-    fn rows(lens: &[usize]) -> Vec<RowPlan> {
-        lens.iter().map(|&len| RowPlan { first_id: 0, len, slot: 8, blocks: 1, right: 0, up: None }).collect()
-    }
-
     #[test]
-    fn bands_cover_the_rows_in_order_and_balance_beads() {
-        for (lens, threads) in
-            [(vec![10; 47], 2), (vec![10; 47], 3), (vec![5; 3], 3), (vec![5; 2], 4), (vec![7], 2)]
-        {
-            let r = rows(&lens);
-            let b = partition(&r, threads);
-            assert_eq!(b.len(), threads.min(lens.len()));
+    fn bands_cover_the_layers_in_order_and_balance_them() {
+        for (layers, threads) in [(47, 2), (47, 3), (3, 3), (2, 4), (1, 2)] {
+            let b = partition(layers, threads);
+            assert_eq!(b.len(), threads.min(layers));
             assert_eq!(b[0].0, 0);
-            assert_eq!(b.last().unwrap().1, lens.len());
+            assert_eq!(b.last().unwrap().1, layers);
             assert!(b.windows(2).all(|w| w[0].1 == w[1].0 && w[0].0 < w[0].1), "{b:?}");
             let sizes: Vec<usize> = b.iter().map(|(lo, hi)| hi - lo).collect();
             assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1, "{b:?}");

@@ -1,10 +1,14 @@
-//! The structured lattice kernel: bond forces of a triangular or square lattice gel and the
-//! damped leap-frog, fused into one sweep over the rows of a `gel::store::BeadStore`, on SIMD
-//! lanes chosen at run time and on bands of rows per thread, with outputs that are
-//! byte-identical whatever the path and the thread count.
+//! The structured lattice kernel: bond forces of a triangular or square lattice gel (2D) or an
+//! FCC slab (3D, `LatticeKernel::fcc`) and the damped leap-frog, fused into one sweep over the
+//! rows of a `gel::store::BeadStore`, on SIMD lanes chosen at run time and on bands of layers
+//! per thread, with outputs that are byte-identical whatever the path and the thread count.
+//! Both dimensions run the same sweep (`sweep`), generic over the plan's links per row and the
+//! number of components; the summation order below is stated for 2D, and is in both one rule:
+//! a bead's bonds by the key (class of dy, dz, dx) of the neighbour (`plan`).
 //!
 //! - `params`: the parameter and option types every file below uses (the lowest file);
-//! - `plan`: the implicit topology (half stencil per row), checked against `lattice::build`;
+//! - `plan`: the implicit topology (the links of each row: the half stencil), derived from the
+//!   bond list and checked to give each bond once;
 //! - `lanes`: eight f64 lanes, the unit the sweep is written in; `scalar`, `avx2`, `avx512`
 //!   implement it;
 //! - `sweep`: the fused sweep (each block's bonds, then its gather and leap-frog update);
@@ -85,12 +89,14 @@ pub use params::{
     SIMD_ENV, TWO_THREADS_FROM,
 };
 
+use crate::gel::fcc::FccSlab;
 use crate::gel::lattice::Lattice;
-use crate::gel::store::{row_slots, Aligned, BeadStore, RowSlots};
-use plan::{Plan, MAX_UP};
-use sweep::{Arrays, Best, Job, Mode, Phase, RowBonds, Scalars};
+use crate::gel::store::{row_slots, slots_of, Aligned, BeadStore, RowSlots, FCC_GHOSTS};
+use plan::Plan;
+use sweep::{Arrays, Best, Job, LayerBonds, Mode, Phase, RowBonds, Scalars};
 
-/// The structured row-sweep kernel for one lattice: bond forces and the fused leap-frog.
+/// The structured row-sweep kernel for one gel (a 2D lattice or an FCC slab): bond forces and
+/// the fused leap-frog.
 pub struct LatticeKernel {
     plan: Plan,
     slots: Vec<RowSlots>,
@@ -98,41 +104,58 @@ pub struct LatticeKernel {
     simd: SimdPath,
     threads: usize,
     threading: Threading,
+    /// Layers `lo..hi` of each band.
     bands: Vec<(usize, usize)>,
-    /// Per band: three buffer sets (`sweep::RowBonds`) in one allocation, and pointers to them.
+    /// Per band: three buffer sets (`sweep::LayerBonds`) in one allocation, and pointers to them.
     buffers: Vec<Aligned>,
-    sets: Vec<[RowBonds; 3]>,
+    /// Each row's buffers in them.
+    row_bonds: Vec<RowBonds>,
+    /// The row of zeros a missing link reads.
+    zeros: Aligned,
     row_energy: Vec<f64>,
     best: Vec<Best>,
     pool: Option<bands::Pool>,
 }
 
-// SAFETY: `sets` points into `buffers`' heap allocations, owned by the kernel and never shared
+// SAFETY: `row_bonds` points into `buffers`' heap allocations, owned by the kernel and never shared
 // outside a call; the pool's workers only touch them during a call.
 unsafe impl Send for LatticeKernel {}
 
 impl LatticeKernel {
     /// A kernel for this lattice, if its stencil reproduces the lattice's bonds exactly.
     pub fn new(lattice: &Lattice, bonds: BondParams, options: KernelOptions) -> Result<Self, KernelError> {
-        let plan = Plan::new(lattice)?;
-        let mut rest = [0.0; 1 + MAX_UP];
-        rest[0] = 1.0 * bonds.bond_length;
-        for u in 0..plan.up_types {
-            rest[1 + u] = plan.up_scale[u] * bonds.bond_length;
-        }
+        Self::with_plan(Plan::new(lattice)?, row_slots(&lattice.rows), bonds, options)
+    }
+
+    /// A kernel for this FCC slab (3D), if its stencil reproduces the slab's bonds exactly.
+    pub fn fcc(slab: &FccSlab, bonds: BondParams, options: KernelOptions) -> Result<Self, KernelError> {
+        let slots = slots_of(slab.rows.iter().map(|r| (r.first, r.len)), FCC_GHOSTS);
+        Self::with_plan(Plan::fcc(slab)?, slots, bonds, options)
+    }
+
+    fn with_plan(
+        plan: Plan,
+        slots: Vec<RowSlots>,
+        bonds: BondParams,
+        options: KernelOptions,
+    ) -> Result<Self, KernelError> {
         let scalars = Scalars {
             stiffness: bonds.stiffness,
             l6: bonds.lj_length.powi(6),
-            rest,
-            period: lattice.info.period.unwrap_or(0.0),
+            bond_length: bonds.bond_length,
+            period_x: plan.period_x.unwrap_or(0.0),
+            period_z: plan.period_z.unwrap_or(0.0),
             dt: 0.0,
             keep: 0.0,
             kick: 0.0,
-            body: Vector::ZERO,
+            body: [0.0; 3],
+            ghosts: plan.ghosts,
         };
         let mut kernel = LatticeKernel {
-            slots: row_slots(&lattice.rows),
+            slots,
             row_energy: vec![0.0; plan.rows.len()],
+            // Read as an incoming link's components, `cap` apart.
+            zeros: Aligned::zeros(plan.stencil.dims() * RowBonds::capacity(plan.max_stride)),
             plan,
             scalars,
             simd: SimdPath::resolve(options.simd)?,
@@ -140,7 +163,7 @@ impl LatticeKernel {
             threading: options.threading,
             bands: Vec::new(),
             buffers: Vec::new(),
-            sets: Vec::new(),
+            row_bonds: Vec::new(),
             best: Vec::new(),
             pool: None,
         };
@@ -153,19 +176,19 @@ impl LatticeKernel {
         self.simd
     }
 
-    /// Bond evaluations per step, counted in lanes: every block of every row computes its
-    /// right bond and each up type on all eight lanes, padding and masked lanes included,
-    /// since they occupy the divider all the same (one square root and one division each).
-    pub fn bond_lanes_per_step(&self) -> usize {
-        let up = self.plan.up_types;
-        self.plan
-            .rows
-            .iter()
-            .map(|r| r.blocks * lanes::LANES * (1 + if r.up.is_some() { up } else { 0 }))
-            .sum()
+    /// Components per bead: 2, or 3 for an FCC slab.
+    pub fn dims(&self) -> usize {
+        self.plan.stencil.dims()
     }
 
-    /// Threads in use (at most one per row).
+    /// Bond evaluations per step, counted in lanes: every block of every row computes each of
+    /// its links on all eight lanes, padding and masked lanes included, since they occupy the
+    /// divider all the same (one square root and one division each).
+    pub fn bond_lanes_per_step(&self) -> usize {
+        self.plan.rows.iter().map(|r| r.blocks * lanes::LANES * r.n_links).sum()
+    }
+
+    /// Threads in use (at most one per layer).
     pub fn threads(&self) -> usize {
         self.bands.len()
     }
@@ -173,20 +196,22 @@ impl LatticeKernel {
     /// Re-cuts the bands and (re)starts the workers.
     pub fn set_threads(&mut self, threads: usize) {
         self.pool = None;
-        self.bands = bands::partition(&self.plan.rows, threads.max(1));
+        self.bands = bands::partition(self.plan.layers.len(), threads.max(1));
         self.threads = self.bands.len();
         let cap = RowBonds::capacity(self.plan.max_stride);
-        let per_set = RowBonds::arrays(self.plan.up_types) * cap;
+        let row_len = self.plan.stencil.links() * self.plan.stencil.dims() * cap;
+        let per_set = self.plan.max_layer_rows * row_len;
         self.buffers = (0..self.threads).map(|_| Aligned::zeros(3 * per_set)).collect();
-        self.sets = self
+        let sets: Vec<[LayerBonds; 3]> = self
             .buffers
             .iter_mut()
             .map(|b| {
                 let base = b.as_mut_ptr();
                 // SAFETY: each set lies inside the band's allocation of 3 sets.
-                std::array::from_fn(|k| RowBonds { base: unsafe { base.add(k * per_set) }, cap })
+                std::array::from_fn(|k| LayerBonds { base: unsafe { base.add(k * per_set) }, cap, row_len })
             })
             .collect();
+        self.row_bonds = sweep::row_buffers(&self.plan, &self.bands, &sets);
         self.best = vec![Best::NONE; self.threads];
         if self.threads > 1 {
             self.pool = Some(bands::Pool::new(self.threads, self.threading));
@@ -202,16 +227,28 @@ impl LatticeKernel {
     /// gel's depth except for the per-row tables.
     pub fn scratch_bytes(&self) -> usize {
         self.buffers.iter().map(|b| b.bytes()).sum::<usize>()
+            + self.zeros.bytes()
             + self.plan.rows.len()
                 * (std::mem::size_of::<plan::RowPlan>() + 8 + std::mem::size_of::<RowSlots>())
     }
 
-    /// One step (see the module docs, "Step contract").
+    /// One step of a 2D gel (see the module docs, "Step contract").
     pub fn step(
         &mut self,
         store: &mut BeadStore,
         leapfrog: &Leapfrog,
         body: Vector,
+        energy: bool,
+    ) -> StepReport {
+        self.step_3d(store, leapfrog, [body.x, body.y, 0.0], energy)
+    }
+
+    /// One step (see the module docs, "Step contract"); `body` in x, y, z (z unused in 2D).
+    pub fn step_3d(
+        &mut self,
+        store: &mut BeadStore,
+        leapfrog: &Leapfrog,
+        body: [f64; 3],
         energy: bool,
     ) -> StepReport {
         let scalars =
@@ -231,13 +268,22 @@ impl LatticeKernel {
         }
     }
 
-    /// Forces at the current positions (bonds, then the store's external forces, then `body`:
-    /// the bits a step would use) into `forces`, in id order; returns the bond energy. The
-    /// external accumulator is consumed (zeroed); positions and velocities are untouched.
+    /// Forces at the current positions of a 2D gel (bonds, then the store's external forces,
+    /// then `body`: the bits a step would use) into `forces`, in id order; returns the bond
+    /// energy. The external accumulator is consumed (zeroed); positions and velocities are
+    /// untouched.
     pub fn evaluate(&mut self, store: &mut BeadStore, body: Vector, forces: &mut [Vector]) -> f64 {
-        assert_eq!(forces.len(), store.len(), "one force per bead");
-        let scalars = Scalars { body, ..self.scalars };
+        assert!(self.dims() == 2 && forces.len() == store.len(), "one 2D force per bead");
+        let scalars = Scalars { body: [body.x, body.y, 0.0], ..self.scalars };
         self.run(store, scalars, Mode::Evaluate(forces.as_mut_ptr()));
+        self.total_energy()
+    }
+
+    /// `evaluate` for a 3D gel.
+    pub fn evaluate_3d(&mut self, store: &mut BeadStore, body: [f64; 3], forces: &mut [[f64; 3]]) -> f64 {
+        assert!(self.dims() == 3 && forces.len() == store.len(), "one 3D force per bead");
+        let scalars = Scalars { body, ..self.scalars };
+        self.run(store, scalars, Mode::Evaluate3(forces.as_mut_ptr()));
         self.total_energy()
     }
 
@@ -250,23 +296,19 @@ impl LatticeKernel {
     }
 
     fn run(&mut self, store: &mut BeadStore, scalars: Scalars, mode: Mode) {
-        assert!(store.rows() == self.slots.as_slice(), "the store was built for another lattice");
-        let arrays = Arrays {
-            x: store.x.as_mut_ptr(),
-            y: store.y.as_mut_ptr(),
-            vx: store.vx.as_mut_ptr(),
-            vy: store.vy.as_mut_ptr(),
-            fx: store.fx.as_mut_ptr(),
-            fy: store.fy.as_mut_ptr(),
-            mx: store.mx.as_mut_ptr(),
-            my: store.my.as_mut_ptr(),
-        };
+        assert!(
+            store.rows() == self.slots.as_slice() && store.dims() == self.dims(),
+            "the store was built for another gel"
+        );
+        let [pos, vel, force, mobility] = store.component_pointers();
+        let arrays = Arrays { pos, vel, force, mobility };
         let job = Job {
             plan: &self.plan,
             arrays,
             scalars,
             bands: &self.bands,
-            sets: &self.sets,
+            row_bonds: &self.row_bonds,
+            zeros: RowBonds { base: self.zeros.as_mut_ptr(), cap: RowBonds::capacity(self.plan.max_stride) },
             row_energy: self.row_energy.as_mut_ptr(),
             best: self.best.as_mut_ptr(),
             mode,

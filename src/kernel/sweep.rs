@@ -1,22 +1,30 @@
-//! The fused sweep, written once over `Lanes` and compiled for each instruction set.
+//! The fused sweep, written once over `Lanes` and the stencil (`plan`), compiled for each
+//! instruction set, each stencil (`T` links a row, `D` components) and each periodicity.
 //!
-//! A band of rows is swept bottom to top, each row eight columns (one block) at a time. For
-//! block b of row j, `bonds_block` computes the bonds its beads own (the half stencil: to the
-//! right, and the up types to row j + 1) and stores each bond's force on its owner (the lower,
-//! or left, bead) in the row's bond buffers, indexed by the owner's column. The block's force
-//! is then complete: its bonds to row j - 1 sit in that row's buffers, its left neighbours'
-//! right bonds in block b - 1's. `finalize_block` gathers it in the canonical order (see the
-//! `kernel` docs), adds the external and body forces, and either applies the leap-frog update
-//! (a step) or writes the force out (an evaluation), right behind the bonds so that its memory
-//! traffic overlaps the next block's divisions. Updating row j early is safe: row j's
-//! remaining blocks read only columns to their right, and row j + 1 bonds only upward and to
-//! the right. On a periodic row block 0 is finalized last, after the seam bond.
+//! A band is a run of layers, swept bottom to top, each layer's rows in order, each row eight
+//! columns (one block) at a time. For block b of row j, `bonds_block` computes the bonds its
+//! beads own (the row's links: the half stencil) and stores each bond's force on its owner in
+//! the row's bond buffers, indexed by the owner's column. The block's force is then complete:
+//! its incoming bonds sit in the buffers of rows swept earlier, its left neighbours' right
+//! bonds in block b - 1's. `finalize_block` gathers it in the canonical order (incoming links
+//! subtracted, then the row's own links added, each in `plan`'s order), adds the external and
+//! body forces, and either applies the leap-frog update (a step) or writes the force out (an
+//! evaluation), right behind the bonds so that its memory traffic overlaps the next block's
+//! divisions. Updating row j early is safe: the rows that still read its positions are its
+//! own later blocks (to the right) and rows whose bonds to it are already computed.
 //!
-//! Bands (`bands.rs`): a band's bottom row is bonded to by the band below, so its update waits
-//! for a barrier (`Phase::Deferred`); its bonds are computed first (`Phase::Main`) and kept in
-//! the band's first buffer set, and the forces from below arrive through the lower band's last
-//! buffer set (the halo). Every bead's force is the same expression on every path and band
-//! split, hence the same bits.
+//! Three kinds of update wait (their bonds are computed in order, their gather later):
+//! - block 0 of an x-periodic row, until the row's last block (the seam bond);
+//! - row 0 of a z-periodic layer, until the layer's last row (whose bond to row 0 crosses the
+//!   seam), and which reads row 0's positions;
+//! - a band's bottom layer, bonded to by the band below: its update waits for a barrier
+//!   (`Phase::Deferred`), and the forces from below arrive through the lower band's buffers of
+//!   its top layer (the halo).
+//!
+//! Buffers: per band, three sets of a layer's rows: the bottom layer's, then two that
+//! alternate over the other layers (a row's bonds are read by its own layer and the next).
+//! A link a row lacks reads a shared buffer of zeros. Every bead's force is the same
+//! expression on every path and band split, hence the same bits.
 //!
 //! Memory discipline between threads: bond loads in a row's first and last block are masked
 //! to the lanes that hold each bond, the gather's loads stay inside the row's own slots (its
@@ -24,28 +32,29 @@
 //! ghost slots are written by nobody during a sweep (the caller refreshes ghosts after it). So
 //! no thread reads a slot another thread may be writing.
 
+// Index loops over the const component count D and link count T are the sweep's shape: they
+// unroll, and the same index reaches a position, a buffer and an array of lanes.
+#![allow(clippy::needless_range_loop)]
+
 use rapier2d_f64::math::Vector;
 
 use super::lanes::{range_bits, Lanes, LANES};
-use super::plan::{Plan, RowPlan, MAX_UP};
+use super::plan::{Plan, RowPlan, Stencil};
 
-/// The store's arrays, indexed by slot.
+/// The store's arrays, indexed by slot (the z arrays are used only in 3D).
 #[derive(Clone, Copy)]
 pub(crate) struct Arrays {
-    pub x: *mut f64,
-    pub y: *mut f64,
-    pub vx: *mut f64,
-    pub vy: *mut f64,
-    pub fx: *mut f64,
-    pub fy: *mut f64,
-    pub mx: *mut f64,
-    pub my: *mut f64,
+    /// Positions, velocities, external forces, mobility factors: x, y, z each.
+    pub pos: [*mut f64; 3],
+    pub vel: [*mut f64; 3],
+    pub force: [*mut f64; 3],
+    pub mobility: [*mut f64; 3],
 }
 
-/// The bond buffers of one row: `2 + 2 U` arrays of `cap` f64 (right bond x, y; then x, y of
-/// each up type), column 0 at offset `LANES` so that column -1 exists. Entry c of an array is
-/// the force of that bond on the bead in column c (+0 where the bond does not exist); columns
-/// -1 and `len` hold the seam's ghosts on a periodic gel and +0 otherwise.
+/// The bond buffers of one row: `D T` arrays of `cap` f64 (each link's components in turn),
+/// column 0 at offset `LANES` so that column -1 exists. Entry c of an array is the force of
+/// that bond on the bead in column c (+0 where the bond does not exist); columns -1 and `len`
+/// hold the seam's ghosts on an x-periodic gel and +0 otherwise.
 #[derive(Clone, Copy)]
 pub(crate) struct RowBonds {
     pub base: *mut f64,
@@ -63,9 +72,21 @@ impl RowBonds {
     pub(crate) fn capacity(max_stride: usize) -> usize {
         max_stride + 2 * LANES
     }
+}
 
-    pub(crate) fn arrays(up_types: usize) -> usize {
-        2 + 2 * up_types
+/// A band's buffers for one layer: row i's at `base + i * row_len`.
+#[derive(Clone, Copy)]
+pub(crate) struct LayerBonds {
+    pub base: *mut f64,
+    pub cap: usize,
+    /// f64 per row: arrays per row times `cap`.
+    pub row_len: usize,
+}
+
+impl LayerBonds {
+    fn row(self, i: usize) -> RowBonds {
+        // SAFETY (of the pointer arithmetic): the set holds `max_layer_rows` rows.
+        RowBonds { base: unsafe { self.base.add(i * self.row_len) }, cap: self.cap }
     }
 }
 
@@ -74,13 +95,15 @@ impl RowBonds {
 pub(crate) struct Scalars {
     pub stiffness: f64,
     pub l6: f64,
-    /// Rest length of the right bond, then of each up type.
-    pub rest: [f64; 1 + MAX_UP],
-    pub period: f64,
+    pub bond_length: f64,
+    pub period_x: f64,
+    pub period_z: f64,
     pub dt: f64,
     pub keep: f64,
     pub kick: f64,
-    pub body: Vector,
+    pub body: [f64; 3],
+    /// Ghost slots per side of a row (`Plan::ghosts`).
+    pub ghosts: usize,
 }
 
 struct Consts<V> {
@@ -90,14 +113,14 @@ struct Consts<V> {
     one: V,
     minus_one: V,
     l6: V,
-    rest: [V; 1 + MAX_UP],
-    period: f64,
-    half_period: f64,
+    bond_length: f64,
+    period: [f64; 2],
+    half_period: [f64; 2],
     dt: V,
     keep: V,
     kick: V,
-    body_x: V,
-    body_y: V,
+    body: [V; 3],
+    ghosts: usize,
 }
 
 impl<V: Lanes> Consts<V> {
@@ -110,14 +133,14 @@ impl<V: Lanes> Consts<V> {
             one: V::splat(1.0),
             minus_one: V::splat(-1.0),
             l6: V::splat(s.l6),
-            rest: s.rest.map(V::splat),
-            period: s.period,
-            half_period: 0.5 * s.period,
+            bond_length: s.bond_length,
+            period: [s.period_x, s.period_z],
+            half_period: [0.5 * s.period_x, 0.5 * s.period_z],
             dt: V::splat(s.dt),
             keep: V::splat(s.keep),
             kick: V::splat(s.kick),
-            body_x: V::splat(s.body.x),
-            body_y: V::splat(s.body.y),
+            body: [V::splat(s.body[0]), V::splat(s.body[1]), V::splat(s.body[2])],
+            ghosts: s.ghosts,
         }
     }
 }
@@ -155,29 +178,33 @@ impl Best {
 pub(crate) enum Mode {
     Step,
     StepWithEnergy,
-    /// Forces into this id-indexed array, no update.
+    /// Forces into this id-indexed array (2D), no update.
     Evaluate(*mut Vector),
+    /// Forces into this id-indexed array (3D), no update.
+    Evaluate3(*mut [f64; 3]),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Phase {
-    /// A band starting at row 0, or the only band: every row, nothing deferred.
+    /// A band starting at layer 0, or the only band: every layer, nothing deferred.
     Whole,
-    /// Every row of the band; the bottom row's bonds only (its update is deferred).
+    /// Every layer of the band; the bottom layer's bonds only (its update is deferred).
     Main,
-    /// The bottom row's update, once every band has finished `Main`.
+    /// The bottom layer's update, once every band has finished `Main`.
     Deferred,
 }
 
-/// One sweep's shared description; each band works on its own rows and buffers.
+/// One sweep's shared description; each band works on its own layers and buffers.
 pub(crate) struct Job<'a> {
     pub plan: &'a Plan,
     pub arrays: Arrays,
     pub scalars: Scalars,
-    /// Rows `lo..hi` of each band, in order.
+    /// Layers `lo..hi` of each band, in order.
     pub bands: &'a [(usize, usize)],
-    /// Per band: the bottom row's buffers, then two that alternate over the other rows.
-    pub sets: &'a [[RowBonds; 3]],
+    /// Each row's bond buffers (`row_buffers`).
+    pub row_bonds: &'a [RowBonds],
+    /// A row of zeros, read for the links a row lacks (never written).
+    pub zeros: RowBonds,
     /// Per row (written when energy is asked for).
     pub row_energy: *mut f64,
     /// Per band.
@@ -189,13 +216,51 @@ pub(crate) struct Job<'a> {
 // accesses disjoint (see the module docs).
 unsafe impl Sync for Job<'_> {}
 
-/// The buffer set of row j in a band starting at row lo.
-#[inline(always)]
-fn set_index(lo: usize, j: usize) -> usize {
-    if j == lo {
-        0
-    } else {
-        1 + (j - lo - 1) % 2
+/// Each row's buffers, fixed by the band split: per band, the bottom layer's rows in set 0,
+/// the other layers' in sets 1 and 2 by turns (a band's rows read the band below's top layer
+/// as its halo, through this same table).
+pub(crate) fn row_buffers(plan: &Plan, bands: &[(usize, usize)], sets: &[[LayerBonds; 3]]) -> Vec<RowBonds> {
+    let mut out = Vec::with_capacity(plan.rows.len());
+    for (&(lo, hi), set) in bands.iter().zip(sets) {
+        for layer in lo..hi {
+            let k = if layer == lo { 0 } else { 1 + (layer - lo - 1) % 2 };
+            let (r0, r1) = plan.layers[layer];
+            out.extend((r0..r1).map(|j| set[k].row(j - r0)));
+        }
+    }
+    out
+}
+
+impl Job<'_> {
+    /// Row j's buffers.
+    #[inline(always)]
+    fn buffers(&self, _band: usize, j: usize) -> RowBonds {
+        self.row_bonds[j]
+    }
+}
+
+/// Where a row's gather reads: each incoming link's x array (subtracted; component k is `k
+/// cap` further), shifted so that column c is read at `+ c`, then the row's own links (added;
+/// link u's component k is `(u D + k) cap` from `own`). One pointer per term, not per array:
+/// fewer registers in the hot loop.
+struct Gather<const T: usize> {
+    incoming: [*const f64; T],
+    own: *const f64,
+    n_own: usize,
+    cap: usize,
+}
+
+impl<const T: usize> Gather<T> {
+    #[inline(always)]
+    unsafe fn new<const D: usize>(job: &Job, band: usize, j: usize) -> Self {
+        let row = &job.plan.rows[j];
+        let cur = job.buffers(band, j);
+        let mut g =
+            Gather { incoming: [job.zeros.col0(0); T], own: cur.col0(0), n_own: row.n_links, cap: cur.cap };
+        for (t, inc) in row.incoming[..row.n_in].iter().enumerate() {
+            g.incoming[t] = job.buffers(band, inc.row).col0(inc.link * D).offset(-inc.offset);
+        }
+        g
     }
 }
 
@@ -203,137 +268,222 @@ fn set_index(lo: usize, j: usize) -> usize {
 ///
 /// # Safety
 /// The job's pointers must cover the store and buffers laid out for `job.plan`; the bands must
-/// be consecutive row ranges from row 0; `Main` phases of different bands may run at once,
+/// be consecutive layer ranges from layer 0; `Main` phases of different bands may run at once,
 /// `Deferred` phases only after every `Main` phase has returned; `Whole` only for a band that
-/// starts at row 0.
+/// starts at layer 0.
 #[inline(always)]
 pub(crate) unsafe fn run<V: Lanes>(job: &Job, band: usize, phase: Phase) {
-    macro_rules! go {
-        ($u:literal, $per:literal) => {
+    macro_rules! modes {
+        ($t:literal, $d:literal, $px:literal, $pz:literal) => {
             match job.mode {
-                Mode::Step => run_band::<V, $u, $per, false, true>(job, band, phase),
-                Mode::StepWithEnergy => run_band::<V, $u, $per, true, true>(job, band, phase),
-                Mode::Evaluate(_) => run_band::<V, $u, $per, true, false>(job, band, phase),
+                Mode::Step => run_band::<V, $t, $d, $px, $pz, false, true>(job, band, phase),
+                Mode::StepWithEnergy => run_band::<V, $t, $d, $px, $pz, true, true>(job, band, phase),
+                Mode::Evaluate(_) | Mode::Evaluate3(_) => {
+                    run_band::<V, $t, $d, $px, $pz, true, false>(job, band, phase)
+                }
             }
         };
     }
-    match (job.plan.up_types, job.plan.periodic) {
-        (2, false) => go!(2, false),
-        (2, true) => go!(2, true),
-        (_, false) => go!(3, false),
-        (_, true) => go!(3, true),
+    let plan = job.plan;
+    match (plan.stencil, plan.period_x.is_some(), plan.period_z.is_some()) {
+        (Stencil::Triangular, false, _) => modes!(3, 2, false, false),
+        (Stencil::Triangular, true, _) => modes!(3, 2, true, false),
+        (Stencil::Square, false, _) => modes!(4, 2, false, false),
+        (Stencil::Square, true, _) => modes!(4, 2, true, false),
+        (Stencil::Fcc, false, false) => modes!(6, 3, false, false),
+        (Stencil::Fcc, true, false) => modes!(6, 3, true, false),
+        (Stencil::Fcc, false, true) => modes!(6, 3, false, true),
+        (Stencil::Fcc, true, true) => modes!(6, 3, true, true),
     }
 }
 
 #[inline(always)]
-unsafe fn run_band<V: Lanes, const U: usize, const PER: bool, const EN: bool, const STEP: bool>(
+unsafe fn run_band<
+    V: Lanes,
+    const T: usize,
+    const D: usize,
+    const PX: bool,
+    const PZ: bool,
+    const EN: bool,
+    const STEP: bool,
+>(
     job: &Job,
     band: usize,
     phase: Phase,
 ) {
     let c = Consts::<V>::new(&job.scalars);
     let (lo, hi) = job.bands[band];
-    let rows = &job.plan.rows;
-    let sets = &job.sets[band];
+    let plan = job.plan;
     let mut best = Best::NONE;
     match phase {
         Phase::Whole | Phase::Main => {
             debug_assert!(phase == Phase::Main || lo == 0);
-            for j in lo..hi {
-                let cur = sets[set_index(lo, j)];
-                let e = if j == lo && phase == Phase::Main {
-                    bonds_row::<V, U, PER, EN>(&rows[j], &job.arrays, cur, &c)
-                } else {
-                    let below = (j > lo).then(|| (&rows[j - 1], sets[set_index(lo, j - 1)]));
-                    fused_row::<V, U, PER, EN, STEP>(&rows[j], below, cur, job, &c, &mut best)
-                };
-                if EN {
-                    *job.row_energy.add(j) = e;
+            for layer in lo..hi {
+                let deferred = layer == lo && phase == Phase::Main;
+                let (r0, r1) = plan.layers[layer];
+                for j in r0..r1 {
+                    let cur = job.buffers(band, j);
+                    let e = if deferred || (PZ && j == r0) {
+                        bonds_row::<V, T, D, PX, PZ, EN>(&plan.rows[j], &job.arrays, cur, &c)
+                    } else {
+                        fused_row::<V, T, D, PX, PZ, EN, STEP>(band, j, job, &c, &mut best)
+                    };
+                    if EN {
+                        *job.row_energy.add(j) = e;
+                    }
+                }
+                if PZ && !deferred {
+                    finalize_row::<V, T, D, STEP>(band, r0, job, &c, &mut best);
                 }
             }
             *job.best.add(band) = best;
         }
         Phase::Deferred => {
-            let (below_lo, below_hi) = job.bands[band - 1];
-            let halo = job.sets[band - 1][set_index(below_lo, below_hi - 1)];
-            finalize_row::<V, U, STEP>(&rows[lo], Some((&rows[lo - 1], halo)), sets[0], job, &c, &mut best);
+            let (r0, r1) = plan.layers[lo];
+            for j in r0..r1 {
+                finalize_row::<V, T, D, STEP>(band, j, job, &c, &mut best);
+            }
             (*job.best.add(band)).merge(best);
         }
     }
 }
 
 /// Energy and force on bead a of the bonds a-b in eight lanes: `force::bond`'s expression,
-/// operation for operation (one square root, one division).
+/// operation for operation (one square root, one division), r^2 summed x, y, then z.
 #[inline(always)]
-fn bond<V: Lanes, const PER: bool>(xa: V, ya: V, xb: V, yb: V, rest: V, c: &Consts<V>) -> (V, V, V) {
-    let mut dx = xb.sub(xa);
-    if PER {
-        dx = dx.min_image(c.period, c.half_period);
+fn bond<V: Lanes, const D: usize, const PX: bool, const PZ: bool>(
+    pa: &[V; 3],
+    pb: &[V; 3],
+    rest: V,
+    c: &Consts<V>,
+) -> (V, [V; 3]) {
+    let mut d = [pb[0].sub(pa[0]), pb[1].sub(pa[1]), V::splat(0.0)];
+    if PX {
+        d[0] = d[0].min_image(c.period[0], c.half_period[0]);
     }
-    let dy = yb.sub(ya);
-    let r2 = dx.mul(dx).add(dy.mul(dy));
+    let mut r2 = d[0].mul(d[0]).add(d[1].mul(d[1]));
+    if D == 3 {
+        d[2] = pb[2].sub(pa[2]);
+        if PZ {
+            d[2] = d[2].min_image(c.period[1], c.half_period[1]);
+        }
+        r2 = r2.add(d[2].mul(d[2]));
+    }
     let inv_r = c.one.div(r2.sqrt());
     let inv_r2 = inv_r.mul(inv_r);
     let s6 = c.l6.mul(inv_r2).mul(inv_r2).mul(inv_r2);
     let stretch = r2.mul(inv_r).sub(rest);
     let coef = c.k.mul(stretch).add(c.six.mul(s6).mul(inv_r)).mul(inv_r);
     let energy = c.half_k.mul(stretch).mul(stretch).sub(s6);
-    (energy, dx.mul(coef), dy.mul(coef))
+    // Loops, not `map`: a closure is compiled without the caller's target features, so its
+    // intrinsics would not inline.
+    for v in &mut d {
+        *v = v.mul(coef);
+    }
+    (energy, d)
 }
 
 /// The bonds row `row` owns, into `out`; returns the row's energy if `EN` (lane sums in column
 /// order, then the eight lanes in order).
 #[inline(always)]
-unsafe fn bonds_row<V: Lanes, const U: usize, const PER: bool, const EN: bool>(
+unsafe fn bonds_row<
+    V: Lanes,
+    const T: usize,
+    const D: usize,
+    const PX: bool,
+    const PZ: bool,
+    const EN: bool,
+>(
     row: &RowPlan,
     a: &Arrays,
     out: RowBonds,
     c: &Consts<V>,
 ) -> f64 {
     let mut acc = V::splat(0.0);
+    let links = RowLinks::<V, T, D>::new(row, a, c);
     let last = row.blocks - 1;
-    bonds_block::<V, U, PER, EN, true>(row, 0, a, out, c, &mut acc);
+    bonds_block::<V, T, D, PX, PZ, EN, true>(row, 0, a, out, c, &links, &mut acc);
     for b in 1..last {
-        bonds_block::<V, U, PER, EN, false>(row, b, a, out, c, &mut acc);
+        bonds_block::<V, T, D, PX, PZ, EN, false>(row, b, a, out, c, &links, &mut acc);
     }
     if last > 0 {
-        bonds_block::<V, U, PER, EN, true>(row, last, a, out, c, &mut acc);
+        bonds_block::<V, T, D, PX, PZ, EN, true>(row, last, a, out, c, &links, &mut acc);
     }
-    close_row::<V, U, PER, EN>(row, out, acc)
+    close_row::<V, D, PX, EN>(row, out, c.ghosts, acc)
+}
+
+/// A row's links as its blocks read them: the other ends' position arrays, shifted so that
+/// column c's neighbour is read at `+ slot(c)`, each link's columns and rest length.
+struct RowLinks<V, const T: usize, const D: usize> {
+    n: usize,
+    targets: [[*const f64; D]; T],
+    range: [(usize, usize); T],
+    rest: [V; T],
+}
+
+impl<V: Lanes, const T: usize, const D: usize> RowLinks<V, T, D> {
+    #[inline(always)]
+    fn new(row: &RowPlan, a: &Arrays, c: &Consts<V>) -> Self {
+        let mut l = RowLinks {
+            n: row.n_links.min(T),
+            targets: [[a.pos[0] as *const f64; D]; T],
+            range: [(0, 0); T],
+            rest: [V::splat(0.0); T],
+        };
+        for (u, link) in row.links[..l.n].iter().enumerate() {
+            for k in 0..D {
+                // Pointer arithmetic only: the sweep reads these at columns of the link's range.
+                l.targets[u][k] =
+                    a.pos[k].wrapping_add(link.slot).wrapping_offset(link.offset - row.slot as isize);
+            }
+            l.range[u] = link.range;
+            l.rest[u] = V::splat(link.scale * c.bond_length);
+        }
+        l
+    }
 }
 
 /// A row's bonds with each block's gather and update right behind its bonds, so that the
-/// update's loads and stores overlap the next block's divisions (the divider is the
-/// bottleneck). On a periodic row block 0 goes last: its left neighbour's bond crosses the
-/// seam and is computed in the last block.
+/// update's loads and stores overlap the next block's divisions. On an x-periodic row block 0
+/// goes last: its left neighbour's bond crosses the seam and is computed in the last block.
 #[inline(always)]
-unsafe fn fused_row<V: Lanes, const U: usize, const PER: bool, const EN: bool, const STEP: bool>(
-    row: &RowPlan,
-    below: Option<(&RowPlan, RowBonds)>,
-    cur: RowBonds,
+unsafe fn fused_row<
+    V: Lanes,
+    const T: usize,
+    const D: usize,
+    const PX: bool,
+    const PZ: bool,
+    const EN: bool,
+    const STEP: bool,
+>(
+    band: usize,
+    j: usize,
     job: &Job,
     c: &Consts<V>,
     best: &mut Best,
 ) -> f64 {
-    let a = &job.arrays;
+    let (row, a) = (&job.plan.rows[j], &job.arrays);
+    let cur = job.buffers(band, j);
+    let g = Gather::<T>::new::<D>(job, band, j);
+    let links = RowLinks::<V, T, D>::new(row, a, c);
     let mut acc = V::splat(0.0);
     let mut lanes = (V::splat(-1.0), V::splat(0.0)); // per lane: largest speed^2, its column
     let last = row.blocks - 1;
-    bonds_block::<V, U, PER, EN, true>(row, 0, a, cur, c, &mut acc);
-    if !PER {
-        finalize_block::<V, U, STEP, true, false>(row, 0, below, cur, job, c, &mut lanes);
+    bonds_block::<V, T, D, PX, PZ, EN, true>(row, 0, a, cur, c, &links, &mut acc);
+    if !PX {
+        finalize_block::<V, T, D, STEP, true, false>(row, 0, &g, job, c, &mut lanes);
     }
     for b in 1..last {
-        bonds_block::<V, U, PER, EN, false>(row, b, a, cur, c, &mut acc);
-        finalize_block::<V, U, STEP, false, false>(row, b, below, cur, job, c, &mut lanes);
+        bonds_block::<V, T, D, PX, PZ, EN, false>(row, b, a, cur, c, &links, &mut acc);
+        finalize_block::<V, T, D, STEP, false, false>(row, b, &g, job, c, &mut lanes);
     }
     if last > 0 {
-        bonds_block::<V, U, PER, EN, true>(row, last, a, cur, c, &mut acc);
-        finalize_block::<V, U, STEP, true, false>(row, last, below, cur, job, c, &mut lanes);
+        bonds_block::<V, T, D, PX, PZ, EN, true>(row, last, a, cur, c, &links, &mut acc);
+        finalize_block::<V, T, D, STEP, true, false>(row, last, &g, job, c, &mut lanes);
     }
-    let energy = close_row::<V, U, PER, EN>(row, cur, acc);
-    if PER {
-        finalize_block::<V, U, STEP, true, true>(row, 0, below, cur, job, c, &mut lanes);
+    let energy = close_row::<V, D, PX, EN>(row, cur, c.ghosts, acc);
+    if PX {
+        finalize_block::<V, T, D, STEP, true, true>(row, 0, &g, job, c, &mut lanes);
     }
     if STEP {
         reduce_lanes(row, lanes, best);
@@ -344,21 +494,23 @@ unsafe fn fused_row<V: Lanes, const U: usize, const PER: bool, const EN: bool, c
 /// After a row's bonds: columns -1 and len of its buffers (read by the gathers at the row's
 /// ends), and the row's energy if `EN` (lane sums in column order, then lanes 0 to 7).
 #[inline(always)]
-unsafe fn close_row<V: Lanes, const U: usize, const PER: bool, const EN: bool>(
+unsafe fn close_row<V: Lanes, const D: usize, const PX: bool, const EN: bool>(
     row: &RowPlan,
     out: RowBonds,
+    ghosts: usize,
     acc: V,
 ) -> f64 {
     let n = row.len;
-    let arrays = if row.up.is_some() { RowBonds::arrays(U) } else { 2 };
-    for k in 0..arrays {
+    for k in 0..row.n_links * D {
         let p = out.col0(k);
-        if PER {
-            *p.sub(1) = *p.add(n - 1);
-            *p.add(n) = *p;
-        } else {
-            *p.sub(1) = 0.0;
-            *p.add(n) = 0.0;
+        for g in 1..=ghosts {
+            if PX {
+                *p.sub(g) = *p.add(n - g);
+                *p.add(n + g - 1) = *p.add(g - 1);
+            } else {
+                *p.sub(g) = 0.0;
+                *p.add(n + g - 1) = 0.0;
+            }
         }
     }
     if EN {
@@ -388,34 +540,52 @@ fn reduce_lanes<V: Lanes>(row: &RowPlan, lanes: (V, V), best: &mut Best) {
 /// results to the lanes that hold each bond; the plan guarantees that every other block has
 /// every bond in every lane.
 #[inline(always)]
-unsafe fn bonds_block<V: Lanes, const U: usize, const PER: bool, const EN: bool, const EDGE: bool>(
+unsafe fn bonds_block<
+    V: Lanes,
+    const T: usize,
+    const D: usize,
+    const PX: bool,
+    const PZ: bool,
+    const EN: bool,
+    const EDGE: bool,
+>(
     row: &RowPlan,
     b: usize,
     a: &Arrays,
     out: RowBonds,
     c: &Consts<V>,
+    links: &RowLinks<V, T, D>,
     acc: &mut V,
 ) {
     let col = b * LANES;
     let s = row.slot + col;
     let own = V::mask(range_bits(col, 0, row.len));
-    let (xa, ya) = if EDGE {
-        (V::load_masked(a.x.add(s), own), V::load_masked(a.y.add(s), own))
-    } else {
-        (V::load(a.x.add(s)), V::load(a.y.add(s)))
-    };
-    let m = V::mask(range_bits(col, 0, row.right));
-    let (xb, yb) = (edge_load::<V, EDGE>(a.x.add(s + 1), m), edge_load::<V, EDGE>(a.y.add(s + 1), m));
-    let right = bond::<V, PER>(xa, ya, xb, yb, c.rest[0], c);
-    put::<V, EN, EDGE>(out, 0, col, right, m, acc);
-    if let Some(up) = &row.up {
-        for u in 0..U {
-            let t = (up.slot + col).wrapping_add_signed(up.offset[u]);
-            let (lo, hi) = up.range[u];
-            let m = V::mask(range_bits(col, lo, hi));
-            let (xb, yb) = (edge_load::<V, EDGE>(a.x.add(t), m), edge_load::<V, EDGE>(a.y.add(t), m));
-            let upward = bond::<V, PER>(xa, ya, xb, yb, c.rest[1 + u], c);
-            put::<V, EN, EDGE>(out, 2 + 2 * u, col, upward, m, acc);
+    let mut pa = [V::splat(0.0); 3];
+    for k in 0..D {
+        pa[k] = if EDGE { V::load_masked(a.pos[k].add(s), own) } else { V::load(a.pos[k].add(s)) };
+    }
+    for u in 0..T {
+        // Unrolled over T; a row lacking link u (and every later one) stops here.
+        if u >= links.n {
+            break;
+        }
+        let m = V::mask(range_bits(col, links.range[u].0, links.range[u].1));
+        let mut pb = [V::splat(0.0); 3];
+        for k in 0..D {
+            pb[k] = edge_load::<V, EDGE>(links.targets[u][k].add(s), m);
+        }
+        let (mut e, mut f) = bond::<V, D, PX, PZ>(&pa, &pb, links.rest[u], c);
+        if EDGE {
+            e = e.keep(m);
+            for v in &mut f {
+                *v = v.keep(m);
+            }
+        }
+        for k in 0..D {
+            f[k].store(out.col0(u * D + k).add(col));
+        }
+        if EN {
+            *acc = acc.add(e);
         }
     }
 }
@@ -430,43 +600,27 @@ unsafe fn edge_load<V: Lanes, const EDGE: bool>(p: *const f64, m: V::Mask) -> V 
     }
 }
 
-/// A bond's (energy, fx, fy) into bond buffer arrays k, k + 1 and the energy lanes.
+/// Gathers each bead's force in the canonical order and updates (or reports) the row (one
+/// whose bonds were computed earlier: a band's deferred bottom layer, a z-periodic layer's
+/// first row).
 #[inline(always)]
-unsafe fn put<V: Lanes, const EN: bool, const EDGE: bool>(
-    out: RowBonds,
-    k: usize,
-    col: usize,
-    (e, fx, fy): (V, V, V),
-    m: V::Mask,
-    acc: &mut V,
-) {
-    let (e, fx, fy) = if EDGE { (e.keep(m), fx.keep(m), fy.keep(m)) } else { (e, fx, fy) };
-    fx.store(out.col0(k).add(col));
-    fy.store(out.col0(k + 1).add(col));
-    if EN {
-        *acc = acc.add(e);
-    }
-}
-
-/// Gathers each bead's force in the canonical order and updates (or reports) the row (a
-/// band's deferred bottom row, whose bonds were computed earlier).
-#[inline(always)]
-unsafe fn finalize_row<V: Lanes, const U: usize, const STEP: bool>(
-    row: &RowPlan,
-    below: Option<(&RowPlan, RowBonds)>,
-    cur: RowBonds,
+unsafe fn finalize_row<V: Lanes, const T: usize, const D: usize, const STEP: bool>(
+    band: usize,
+    j: usize,
     job: &Job,
     c: &Consts<V>,
     best: &mut Best,
 ) {
+    let row = &job.plan.rows[j];
+    let g = Gather::<T>::new::<D>(job, band, j);
     let mut lanes = (V::splat(-1.0), V::splat(0.0));
     let last = row.blocks - 1;
-    finalize_block::<V, U, STEP, true, false>(row, 0, below, cur, job, c, &mut lanes);
+    finalize_block::<V, T, D, STEP, true, false>(row, 0, &g, job, c, &mut lanes);
     for b in 1..last {
-        finalize_block::<V, U, STEP, false, false>(row, b, below, cur, job, c, &mut lanes);
+        finalize_block::<V, T, D, STEP, false, false>(row, b, &g, job, c, &mut lanes);
     }
     if last > 0 {
-        finalize_block::<V, U, STEP, true, false>(row, last, below, cur, job, c, &mut lanes);
+        finalize_block::<V, T, D, STEP, true, false>(row, last, &g, job, c, &mut lanes);
     }
     if STEP {
         reduce_lanes(row, lanes, best);
@@ -474,14 +628,20 @@ unsafe fn finalize_row<V: Lanes, const U: usize, const STEP: bool>(
 }
 
 /// One block's gather and update. `LATE`: the block comes after blocks of higher columns
-/// (block 0 of a periodic row), so it wins ties in the per-lane fastest bead.
+/// (block 0 of an x-periodic row), so it wins ties in the per-lane fastest bead.
 // Long: the hot loop, one SIMD block's fused bond gather and leap-frog update in one pass.
 #[inline(always)]
-unsafe fn finalize_block<V: Lanes, const U: usize, const STEP: bool, const EDGE: bool, const LATE: bool>(
+unsafe fn finalize_block<
+    V: Lanes,
+    const T: usize,
+    const D: usize,
+    const STEP: bool,
+    const EDGE: bool,
+    const LATE: bool,
+>(
     row: &RowPlan,
     b: usize,
-    below: Option<(&RowPlan, RowBonds)>,
-    cur: RowBonds,
+    g: &Gather<T>,
     job: &Job,
     c: &Consts<V>,
     lanes: &mut (V, V),
@@ -489,55 +649,56 @@ unsafe fn finalize_block<V: Lanes, const U: usize, const STEP: bool, const EDGE:
     let a = &job.arrays;
     let col = b * LANES;
     let s = row.slot + col;
-    // Canonical order: the row below in x order, the left then the right neighbour, the row
-    // above in x order; starting from +0, so that a missing bond (+0) changes nothing.
-    let (mut sx, mut sy) = (V::splat(0.0), V::splat(0.0));
-    if let Some((below_row, bonds)) = below {
-        if let Some(up) = &below_row.up {
-            // The lower neighbours in x order are the lower beads' up types in reverse order.
-            for u in (0..U).rev() {
-                let at = col as isize - up.offset[u];
-                sx = sx.sub(V::loadu(bonds.col0(2 + 2 * u).offset(at)));
-                sy = sy.sub(V::loadu(bonds.col0(3 + 2 * u).offset(at)));
+    // Canonical order: the incoming links, then the row's own, starting from +0, so that a
+    // missing bond (+0) changes nothing.
+    let mut f = [V::splat(0.0); 3];
+    for t in 0..T {
+        for k in 0..D {
+            f[k] = f[k].sub(V::loadu(g.incoming[t].add(k * g.cap + col)));
+        }
+    }
+    for u in 0..T {
+        // A link the row lacks adds +0, which changes nothing: skip it.
+        if u < g.n_own {
+            for k in 0..D {
+                f[k] = f[k].add(V::load(g.own.add((u * D + k) * g.cap + col)));
             }
         }
     }
-    sx = sx.sub(V::loadu(cur.col0(0).add(col).sub(1)));
-    sy = sy.sub(V::loadu(cur.col0(1).add(col).sub(1)));
-    sx = sx.add(V::load(cur.col0(0).add(col)));
-    sy = sy.add(V::load(cur.col0(1).add(col)));
-    if row.up.is_some() {
-        for u in 0..U {
-            sx = sx.add(V::load(cur.col0(2 + 2 * u).add(col)));
-            sy = sy.add(V::load(cur.col0(3 + 2 * u).add(col)));
-        }
-    }
-    let fx = sx.add(V::load(a.fx.add(s))).add(c.body_x);
-    let fy = sy.add(V::load(a.fy.add(s))).add(c.body_y);
     let own = V::mask(range_bits(col, 0, row.len));
     let zero = V::splat(0.0);
-    edge_store::<V, EDGE>(zero, a.fx.add(s), own);
-    edge_store::<V, EDGE>(zero, a.fy.add(s), own);
+    for k in 0..D {
+        f[k] = f[k].add(V::load(a.force[k].add(s))).add(c.body[k]);
+        edge_store::<V, EDGE>(zero, a.force[k].add(s), own);
+    }
     if STEP {
         // leapfrog.rs: v = (keep v + kick f) * mobility; x += dt v.
-        let vx = c.keep.mul(V::load(a.vx.add(s))).add(c.kick.mul(fx)).mul(V::load(a.mx.add(s)));
-        let vy = c.keep.mul(V::load(a.vy.add(s))).add(c.kick.mul(fy)).mul(V::load(a.my.add(s)));
-        edge_store::<V, EDGE>(vx, a.vx.add(s), own);
-        edge_store::<V, EDGE>(vy, a.vy.add(s), own);
-        edge_store::<V, EDGE>(V::load(a.x.add(s)).add(c.dt.mul(vx)), a.x.add(s), own);
-        edge_store::<V, EDGE>(V::load(a.y.add(s)).add(c.dt.mul(vy)), a.y.add(s), own);
-        let mut speed2 = vx.mul(vx).add(vy.mul(vy));
+        let mut v = [zero; 3];
+        for k in 0..D {
+            v[k] =
+                c.keep.mul(V::load(a.vel[k].add(s))).add(c.kick.mul(f[k])).mul(V::load(a.mobility[k].add(s)));
+            edge_store::<V, EDGE>(v[k], a.vel[k].add(s), own);
+            edge_store::<V, EDGE>(V::load(a.pos[k].add(s)).add(c.dt.mul(v[k])), a.pos[k].add(s), own);
+        }
+        let mut speed2 = v[0].mul(v[0]).add(v[1].mul(v[1]));
+        if D == 3 {
+            speed2 = speed2.add(v[2].mul(v[2]));
+        }
         if EDGE {
             speed2 = V::select(own, speed2, c.minus_one);
         }
         let take = if LATE { speed2.at_least(lanes.0) } else { speed2.beats(lanes.0) };
         lanes.0 = V::select(take, speed2, lanes.0);
         lanes.1 = V::select(take, V::splat(col as f64).add(V::iota()), lanes.1);
-    } else if let Mode::Evaluate(out) = job.mode {
-        let (fx, fy) = (fx.to_array(), fy.to_array());
-        let out = out.add(row.first_id + col);
+    } else {
+        let f = [f[0].to_array(), f[1].to_array(), f[2].to_array()];
+        let first = row.first_id + col;
         for l in 0..LANES.min(row.len - col) {
-            *out.add(l) = Vector::new(fx[l], fy[l]);
+            match job.mode {
+                Mode::Evaluate(out) => *out.add(first + l) = Vector::new(f[0][l], f[1][l]),
+                Mode::Evaluate3(out) => *out.add(first + l) = [f[0][l], f[1][l], f[2][l]],
+                _ => {}
+            }
         }
     }
 }
