@@ -53,6 +53,9 @@ pub struct BenchArgs {
     /// with --jobs 1 and 2 and kernel threads 1 and 2; into sweep.md)
     #[arg(long)]
     pub sweep: bool,
+    /// 3: the kernel alone on an FCC slab against a 2D gel of as many beads (into bench-3d.md)
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+    pub dimensions: u8,
 }
 
 /// One measured variant.
@@ -111,6 +114,9 @@ pub fn bench_command(args: &BenchArgs) -> ExitCode {
     }
     let result = if args.sweep {
         super::bench_sweep::sweep_bench(&args.out).map(|table| print!("{table}"))
+    } else if args.dimensions == 3 {
+        super::bench_3d::bench_3d(&args.beads, &args.threads, args.round, &args.out)
+            .map(|table| print!("{table}"))
     } else {
         run(args)
     };

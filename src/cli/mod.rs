@@ -2,6 +2,7 @@
 
 pub mod analyze;
 pub mod bench;
+pub mod bench_3d;
 pub mod bench_sweep;
 pub mod relax;
 pub mod render;

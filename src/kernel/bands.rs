@@ -1,6 +1,6 @@
-//! Threads for the sweep: the layers (rows, in 2D) cut into one band per thread, and
-//! persistent workers that run a step's two phases (every band's layers, then each band's
-//! deferred bottom layer) with a barrier between them.
+//! Threads for the sweep: the gel cut into one band per thread (`schedule`), and persistent
+//! workers that run a step's two phases (every band's schedule, then each band's deferred
+//! updates) with a barrier between them.
 //!
 //! Two ways to run them (`Threading`), measured against each other by
 //! `LATTICE_BENCH=threads cargo bench --bench lattice_kernel`:

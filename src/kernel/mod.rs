@@ -1,6 +1,6 @@
 //! The structured lattice kernel: bond forces of a triangular or square lattice gel (2D) or an
 //! FCC slab (3D, `LatticeKernel::fcc`) and the damped leap-frog, fused into one sweep over the
-//! rows of a `gel::store::BeadStore`, on SIMD lanes chosen at run time and on bands of layers
+//! rows of a `gel::store::BeadStore`, on SIMD lanes chosen at run time and on one band of rows
 //! per thread, with outputs that are byte-identical whatever the path and the thread count.
 //! Both dimensions run the same sweep (`sweep`), generic over the plan's links per row and the
 //! number of components; the summation order below is stated for 2D, and is in both one rule:
@@ -12,7 +12,8 @@
 //! - `lanes`: eight f64 lanes, the unit the sweep is written in; `scalar`, `avx2`, `avx512`
 //!   implement it;
 //! - `sweep`: the fused sweep (each block's bonds, then its gather and leap-frog update);
-//! - `bands`: rows cut into bands, persistent workers, the barrier between phases;
+//! - `schedule`: each band's rows in sweep order, which updates wait, each row's buffer slot;
+//! - `bands`: the band split, persistent workers, the barrier between phases;
 //! - `divider`: the square root and division throughput that bounds the sweep (for `bench`);
 //! - `reference`: the generic bond-list kernel in the canonical order (the tests' reference).
 //!
@@ -80,6 +81,7 @@ mod params;
 mod plan;
 pub mod reference;
 mod scalar;
+mod schedule;
 mod sweep;
 
 use rapier2d_f64::math::Vector;
@@ -93,7 +95,7 @@ use crate::gel::fcc::FccSlab;
 use crate::gel::lattice::Lattice;
 use crate::gel::store::{row_slots, slots_of, Aligned, BeadStore, RowSlots, FCC_GHOSTS};
 use plan::Plan;
-use sweep::{Arrays, Best, Job, LayerBonds, Mode, Phase, RowBonds, Scalars};
+use sweep::{Arrays, Best, Job, Mode, Phase, RowBonds, Scalars};
 
 /// The structured row-sweep kernel for one gel (a 2D lattice or an FCC slab): bond forces and
 /// the fused leap-frog.
@@ -104,9 +106,9 @@ pub struct LatticeKernel {
     simd: SimdPath,
     threads: usize,
     threading: Threading,
-    /// Layers `lo..hi` of each band.
-    bands: Vec<(usize, usize)>,
-    /// Per band: three buffer sets (`sweep::LayerBonds`) in one allocation, and pointers to them.
+    /// Each band's order of rows, deferred updates and buffer slots.
+    schedule: Vec<schedule::BandSchedule>,
+    /// Per band: its buffer slots in one allocation.
     buffers: Vec<Aligned>,
     /// Each row's buffers in them.
     row_bonds: Vec<RowBonds>,
@@ -161,7 +163,7 @@ impl LatticeKernel {
             simd: SimdPath::resolve(options.simd)?,
             threads: 0,
             threading: options.threading,
-            bands: Vec::new(),
+            schedule: Vec::new(),
             buffers: Vec::new(),
             row_bonds: Vec::new(),
             best: Vec::new(),
@@ -190,28 +192,23 @@ impl LatticeKernel {
 
     /// Threads in use (at most one per layer).
     pub fn threads(&self) -> usize {
-        self.bands.len()
+        self.schedule.len()
     }
 
     /// Re-cuts the bands and (re)starts the workers.
     pub fn set_threads(&mut self, threads: usize) {
         self.pool = None;
-        self.bands = bands::partition(self.plan.layers.len(), threads.max(1));
-        self.threads = self.bands.len();
+        let schedule = schedule::Schedule::new(&self.plan, threads.max(1));
+        self.threads = schedule.bands.len();
         let cap = RowBonds::capacity(self.plan.max_stride);
         let row_len = self.plan.stencil.links() * self.plan.stencil.dims() * cap;
-        let per_set = self.plan.max_layer_rows * row_len;
-        self.buffers = (0..self.threads).map(|_| Aligned::zeros(3 * per_set)).collect();
-        let sets: Vec<[LayerBonds; 3]> = self
-            .buffers
-            .iter_mut()
-            .map(|b| {
-                let base = b.as_mut_ptr();
-                // SAFETY: each set lies inside the band's allocation of 3 sets.
-                std::array::from_fn(|k| LayerBonds { base: unsafe { base.add(k * per_set) }, cap, row_len })
-            })
+        self.buffers = schedule.bands.iter().map(|b| Aligned::zeros(b.slots.max(1) * row_len)).collect();
+        let bases: Vec<*mut f64> = self.buffers.iter_mut().map(|b| b.as_mut_ptr()).collect();
+        // SAFETY: each slot lies inside its band's allocation of `slots` rows.
+        self.row_bonds = (schedule.slot_of.iter())
+            .map(|&(band, slot)| RowBonds { base: unsafe { bases[band].add(slot * row_len) }, cap })
             .collect();
-        self.row_bonds = sweep::row_buffers(&self.plan, &self.bands, &sets);
+        self.schedule = schedule.bands;
         self.best = vec![Best::NONE; self.threads];
         if self.threads > 1 {
             self.pool = Some(bands::Pool::new(self.threads, self.threading));
@@ -306,7 +303,7 @@ impl LatticeKernel {
             plan: &self.plan,
             arrays,
             scalars,
-            bands: &self.bands,
+            schedule: &self.schedule,
             row_bonds: &self.row_bonds,
             zeros: RowBonds { base: self.zeros.as_mut_ptr(), cap: RowBonds::capacity(self.plan.max_stride) },
             row_energy: self.row_energy.as_mut_ptr(),
@@ -318,16 +315,13 @@ impl LatticeKernel {
         // and the pool runs Deferred phases only after every Main phase (`bands::Pool::run`).
         let phase = |band: usize, phase: Phase| unsafe { dispatch(path, &job, band, phase) };
         match &mut self.pool {
-            None => phase(0, Phase::Whole),
-            Some(pool) => pool.run(
-                self.bands.len(),
-                &|t| phase(t, if t == 0 { Phase::Whole } else { Phase::Main }),
-                &|t| {
-                    if t > 0 {
-                        phase(t, Phase::Deferred)
-                    }
-                },
-            ),
+            None => {
+                phase(0, Phase::Main);
+                phase(0, Phase::Deferred)
+            }
+            Some(pool) => {
+                pool.run(self.schedule.len(), &|t| phase(t, Phase::Main), &|t| phase(t, Phase::Deferred))
+            }
         }
     }
 }

@@ -1,30 +1,21 @@
 //! The fused sweep, written once over `Lanes` and the stencil (`plan`), compiled for each
 //! instruction set, each stencil (`T` links a row, `D` components) and each periodicity.
 //!
-//! A band is a run of layers, swept bottom to top, each layer's rows in order, each row eight
-//! columns (one block) at a time. For block b of row j, `bonds_block` computes the bonds its
-//! beads own (the row's links: the half stencil) and stores each bond's force on its owner in
-//! the row's bond buffers, indexed by the owner's column. The block's force is then complete:
-//! its incoming bonds sit in the buffers of rows swept earlier, its left neighbours' right
-//! bonds in block b - 1's. `finalize_block` gathers it in the canonical order (incoming links
-//! subtracted, then the row's own links added, each in `plan`'s order), adds the external and
-//! body forces, and either applies the leap-frog update (a step) or writes the force out (an
-//! evaluation), right behind the bonds so that its memory traffic overlaps the next block's
-//! divisions. Updating row j early is safe: the rows that still read its positions are its
-//! own later blocks (to the right) and rows whose bonds to it are already computed.
+//! Each band walks its `schedule` (which rows, in which order, which updates wait, which
+//! buffers), each row eight columns (one block) at a time. For block b of row j, `bonds_block`
+//! computes the bonds its beads own (the row's links: the half stencil) and stores each bond's
+//! force on its owner in the row's bond buffers, indexed by the owner's column. Once every
+//! row that bonds to row j has done so, `finalize_block` gathers each bead's force in the
+//! canonical order (incoming links subtracted, then the row's own links added, each in
+//! `plan`'s order), adds the external and body forces, and either applies the leap-frog
+//! update (a step) or writes the force out (an evaluation). A `Fused` row does this for each
+//! block right behind its bonds, so that the update's memory traffic overlaps the next
+//! block's divisions; on an x-periodic row block 0 goes last (its left neighbour's bond
+//! crosses the seam and is computed in the last block). Rows bonded to from another band wait
+//! for the barrier (`Phase::Deferred`) and read that band's buffers.
 //!
-//! Three kinds of update wait (their bonds are computed in order, their gather later):
-//! - block 0 of an x-periodic row, until the row's last block (the seam bond);
-//! - row 0 of a z-periodic layer, until the layer's last row (whose bond to row 0 crosses the
-//!   seam), and which reads row 0's positions;
-//! - a band's bottom layer, bonded to by the band below: its update waits for a barrier
-//!   (`Phase::Deferred`), and the forces from below arrive through the lower band's buffers of
-//!   its top layer (the halo).
-//!
-//! Buffers: per band, three sets of a layer's rows: the bottom layer's, then two that
-//! alternate over the other layers (a row's bonds are read by its own layer and the next).
 //! A link a row lacks reads a shared buffer of zeros. Every bead's force is the same
-//! expression on every path and band split, hence the same bits.
+//! expression on every path, band split and order, hence the same bits.
 //!
 //! Memory discipline between threads: bond loads in a row's first and last block are masked
 //! to the lanes that hold each bond, the gather's loads stay inside the row's own slots (its
@@ -40,6 +31,7 @@ use rapier2d_f64::math::Vector;
 
 use super::lanes::{range_bits, Lanes, LANES};
 use super::plan::{Plan, RowPlan, Stencil};
+use super::schedule::{Action, BandSchedule};
 
 /// The store's arrays, indexed by slot (the z arrays are used only in 3D).
 #[derive(Clone, Copy)]
@@ -71,22 +63,6 @@ impl RowBonds {
     /// f64 per array for rows of at most `max_stride` slots.
     pub(crate) fn capacity(max_stride: usize) -> usize {
         max_stride + 2 * LANES
-    }
-}
-
-/// A band's buffers for one layer: row i's at `base + i * row_len`.
-#[derive(Clone, Copy)]
-pub(crate) struct LayerBonds {
-    pub base: *mut f64,
-    pub cap: usize,
-    /// f64 per row: arrays per row times `cap`.
-    pub row_len: usize,
-}
-
-impl LayerBonds {
-    fn row(self, i: usize) -> RowBonds {
-        // SAFETY (of the pointer arithmetic): the set holds `max_layer_rows` rows.
-        RowBonds { base: unsafe { self.base.add(i * self.row_len) }, cap: self.cap }
     }
 }
 
@@ -186,11 +162,10 @@ pub(crate) enum Mode {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Phase {
-    /// A band starting at layer 0, or the only band: every layer, nothing deferred.
-    Whole,
-    /// Every layer of the band; the bottom layer's bonds only (its update is deferred).
+    /// The band's schedule: every row's bonds, and the updates that need nothing from
+    /// another band.
     Main,
-    /// The bottom layer's update, once every band has finished `Main`.
+    /// The band's deferred updates, once every band has finished `Main`.
     Deferred,
 }
 
@@ -199,9 +174,9 @@ pub(crate) struct Job<'a> {
     pub plan: &'a Plan,
     pub arrays: Arrays,
     pub scalars: Scalars,
-    /// Layers `lo..hi` of each band, in order.
-    pub bands: &'a [(usize, usize)],
-    /// Each row's bond buffers (`row_buffers`).
+    /// Each band's schedule.
+    pub schedule: &'a [BandSchedule],
+    /// Each row's bond buffers (its slot in its band's buffers).
     pub row_bonds: &'a [RowBonds],
     /// A row of zeros, read for the links a row lacks (never written).
     pub zeros: RowBonds,
@@ -216,29 +191,6 @@ pub(crate) struct Job<'a> {
 // accesses disjoint (see the module docs).
 unsafe impl Sync for Job<'_> {}
 
-/// Each row's buffers, fixed by the band split: per band, the bottom layer's rows in set 0,
-/// the other layers' in sets 1 and 2 by turns (a band's rows read the band below's top layer
-/// as its halo, through this same table).
-pub(crate) fn row_buffers(plan: &Plan, bands: &[(usize, usize)], sets: &[[LayerBonds; 3]]) -> Vec<RowBonds> {
-    let mut out = Vec::with_capacity(plan.rows.len());
-    for (&(lo, hi), set) in bands.iter().zip(sets) {
-        for layer in lo..hi {
-            let k = if layer == lo { 0 } else { 1 + (layer - lo - 1) % 2 };
-            let (r0, r1) = plan.layers[layer];
-            out.extend((r0..r1).map(|j| set[k].row(j - r0)));
-        }
-    }
-    out
-}
-
-impl Job<'_> {
-    /// Row j's buffers.
-    #[inline(always)]
-    fn buffers(&self, _band: usize, j: usize) -> RowBonds {
-        self.row_bonds[j]
-    }
-}
-
 /// Where a row's gather reads: each incoming link's x array (subtracted; component k is `k
 /// cap` further), shifted so that column c is read at `+ c`, then the row's own links (added;
 /// link u's component k is `(u D + k) cap` from `own`). One pointer per term, not per array:
@@ -252,13 +204,13 @@ struct Gather<const T: usize> {
 
 impl<const T: usize> Gather<T> {
     #[inline(always)]
-    unsafe fn new<const D: usize>(job: &Job, band: usize, j: usize) -> Self {
+    unsafe fn new<const D: usize>(job: &Job, j: usize) -> Self {
         let row = &job.plan.rows[j];
-        let cur = job.buffers(band, j);
+        let cur = job.row_bonds[j];
         let mut g =
             Gather { incoming: [job.zeros.col0(0); T], own: cur.col0(0), n_own: row.n_links, cap: cur.cap };
         for (t, inc) in row.incoming[..row.n_in].iter().enumerate() {
-            g.incoming[t] = job.buffers(band, inc.row).col0(inc.link * D).offset(-inc.offset);
+            g.incoming[t] = job.row_bonds[inc.row].col0(inc.link * D).offset(-inc.offset);
         }
         g
     }
@@ -267,10 +219,9 @@ impl<const T: usize> Gather<T> {
 /// Runs one phase of one band.
 ///
 /// # Safety
-/// The job's pointers must cover the store and buffers laid out for `job.plan`; the bands must
-/// be consecutive layer ranges from layer 0; `Main` phases of different bands may run at once,
-/// `Deferred` phases only after every `Main` phase has returned; `Whole` only for a band that
-/// starts at layer 0.
+/// The job's pointers must cover the store and buffers laid out for `job.plan`, the schedule
+/// must be `Schedule::new`'s for it; `Main` phases of different bands may run at once,
+/// `Deferred` phases only after every `Main` phase has returned.
 #[inline(always)]
 pub(crate) unsafe fn run<V: Lanes>(job: &Job, band: usize, phase: Phase) {
     macro_rules! modes {
@@ -312,36 +263,40 @@ unsafe fn run_band<
     phase: Phase,
 ) {
     let c = Consts::<V>::new(&job.scalars);
-    let (lo, hi) = job.bands[band];
-    let plan = job.plan;
+    let (plan, sched) = (job.plan, &job.schedule[band]);
     let mut best = Best::NONE;
     match phase {
-        Phase::Whole | Phase::Main => {
-            debug_assert!(phase == Phase::Main || lo == 0);
-            for layer in lo..hi {
-                let deferred = layer == lo && phase == Phase::Main;
-                let (r0, r1) = plan.layers[layer];
-                for j in r0..r1 {
-                    let cur = job.buffers(band, j);
-                    let e = if deferred || (PZ && j == r0) {
-                        bonds_row::<V, T, D, PX, PZ, EN>(&plan.rows[j], &job.arrays, cur, &c)
-                    } else {
-                        fused_row::<V, T, D, PX, PZ, EN, STEP>(band, j, job, &c, &mut best)
-                    };
-                    if EN {
-                        *job.row_energy.add(j) = e;
+        Phase::Main => {
+            for action in &sched.main {
+                match *action {
+                    Action::Bonds(j) => {
+                        let e = bonds_row::<V, T, D, PX, PZ, EN>(
+                            &plan.rows[j],
+                            &job.arrays,
+                            job.row_bonds[j],
+                            &c,
+                        );
+                        if EN {
+                            *job.row_energy.add(j) = e;
+                        }
                     }
-                }
-                if PZ && !deferred {
-                    finalize_row::<V, T, D, STEP>(band, r0, job, &c, &mut best);
+                    Action::Fused(j) => {
+                        let e = fused_row::<V, T, D, PX, PZ, EN, STEP>(j, job, &c, &mut best);
+                        if EN {
+                            *job.row_energy.add(j) = e;
+                        }
+                    }
+                    // Only a z-periodic layer's first row waits within a band (`schedule`);
+                    // compiling the arm out elsewhere keeps the hot loop's code as small as it was.
+                    Action::Finalize(j) if PZ => finalize_row::<V, T, D, STEP>(j, job, &c, &mut best),
+                    Action::Finalize(_) => unreachable!("a Main-phase update waits only on a z-periodic gel"),
                 }
             }
             *job.best.add(band) = best;
         }
         Phase::Deferred => {
-            let (r0, r1) = plan.layers[lo];
-            for j in r0..r1 {
-                finalize_row::<V, T, D, STEP>(band, j, job, &c, &mut best);
+            for &j in &sched.deferred {
+                finalize_row::<V, T, D, STEP>(j, job, &c, &mut best);
             }
             (*job.best.add(band)).merge(best);
         }
@@ -456,15 +411,14 @@ unsafe fn fused_row<
     const EN: bool,
     const STEP: bool,
 >(
-    band: usize,
     j: usize,
     job: &Job,
     c: &Consts<V>,
     best: &mut Best,
 ) -> f64 {
     let (row, a) = (&job.plan.rows[j], &job.arrays);
-    let cur = job.buffers(band, j);
-    let g = Gather::<T>::new::<D>(job, band, j);
+    let cur = job.row_bonds[j];
+    let g = Gather::<T>::new::<D>(job, j);
     let links = RowLinks::<V, T, D>::new(row, a, c);
     let mut acc = V::splat(0.0);
     let mut lanes = (V::splat(-1.0), V::splat(0.0)); // per lane: largest speed^2, its column
@@ -605,14 +559,13 @@ unsafe fn edge_load<V: Lanes, const EDGE: bool>(p: *const f64, m: V::Mask) -> V 
 /// first row).
 #[inline(always)]
 unsafe fn finalize_row<V: Lanes, const T: usize, const D: usize, const STEP: bool>(
-    band: usize,
     j: usize,
     job: &Job,
     c: &Consts<V>,
     best: &mut Best,
 ) {
     let row = &job.plan.rows[j];
-    let g = Gather::<T>::new::<D>(job, band, j);
+    let g = Gather::<T>::new::<D>(job, j);
     let mut lanes = (V::splat(-1.0), V::splat(0.0));
     let last = row.blocks - 1;
     finalize_block::<V, T, D, STEP, true, false>(row, 0, &g, job, c, &mut lanes);
