@@ -89,8 +89,7 @@ impl Schedule {
             order.sort_by_key(|&j| (k[j] + 2 * plan.rows[j].layer, plan.rows[j].layer));
             band.main = main_phase(&order, &sources, &deferred);
             band.deferred = order.iter().copied().filter(|&j| deferred[j]).collect();
-            band.slots =
-                assign_slots(plan, &band.main, &sources, &deferred, |j, slot| slot_of[j] = (b, slot));
+            band.slots = assign_slots(plan, &band.main, &sources, |j, slot| slot_of[j] = (b, slot));
         }
         Schedule { bands, slot_of }
     }
@@ -126,30 +125,28 @@ fn main_phase(order: &[usize], sources: &[Vec<usize>], deferred: &[bool]) -> Vec
 
 /// Gives each row of the band a buffer slot for as long as it is read; returns the slots
 /// needed. Readers of row s: s itself and the rows it bonds to (its sources' lists name it).
+/// A reader after the barrier (a deferred row, here or in another band) never reads during
+/// the Main phase, so its source's count stays above zero and the slot is kept.
 fn assign_slots(
     plan: &Plan,
     main: &[Action],
     sources: &[Vec<usize>],
-    deferred: &[bool],
     mut put: impl FnMut(usize, usize),
 ) -> usize {
     let n = plan.rows.len();
     let mut readers = vec![1usize; n]; // itself
-    let mut late = vec![false; n]; // read after the barrier: kept to the end
-    for j in 0..n {
-        for &s in &sources[j] {
+    for (j, src) in sources.iter().enumerate() {
+        for &s in src {
             if s != j {
                 readers[s] += 1;
             }
-            late[s] |= deferred[j];
         }
-        late[j] |= deferred[j];
     }
     let (mut free, mut slots, mut slot) = (Vec::new(), 0, vec![usize::MAX; n]);
     let mut read = |r: usize, free: &mut Vec<usize>, slot: &[usize]| {
         for s in sources[r].iter().copied().chain((!sources[r].contains(&r)).then_some(r)) {
             readers[s] -= 1;
-            if readers[s] == 0 && !late[s] && slot[s] != usize::MAX {
+            if readers[s] == 0 && slot[s] != usize::MAX {
                 free.push(slot[s]);
             }
         }
@@ -171,4 +168,87 @@ fn assign_slots(
         }
     }
     slots
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gel::fcc::build_fcc;
+    use crate::gel::lattice::build;
+    use crate::gel::{LatticeKind, Walls};
+
+    fn plans() -> Vec<Plan> {
+        let mut out = Vec::new();
+        for walls in [Walls::Pinned, Walls::Periodic] {
+            out.push(Plan::new(&build(LatticeKind::Triangular, 1.0, 13.0, 9.0, walls)).unwrap());
+            out.push(Plan::new(&build(LatticeKind::Square, 1.0, 11.0, 6.0, walls)).unwrap());
+            for wz in [Walls::Pinned, Walls::Periodic] {
+                out.push(Plan::fcc(&build_fcc(1.0, 9.0, 3.0, 7.0, walls, wz).unwrap()).unwrap());
+            }
+        }
+        out
+    }
+
+    /// The schedule's contract on 2D lattices and FCC slabs, walled and periodic, on 1 to 4
+    /// bands: every row's bonds once and its update once; an update only after every source
+    /// in its band has its bonds, after the barrier exactly when a source is in another band;
+    /// a buffer slot handed to a new row only once every reader of its last row is done, and
+    /// never while a later phase still reads it.
+    #[test]
+    fn every_update_follows_its_sources_and_no_live_buffer_is_reused() {
+        for plan in plans() {
+            for threads in 1..=4 {
+                let s = Schedule::new(&plan, threads);
+                let n = plan.rows.len();
+                let sources = |j: usize| plan.rows[j].incoming[..plan.rows[j].n_in].iter().map(|i| i.row);
+                let band = |j: usize| s.slot_of[j].0;
+                let (mut bonds, mut updates) = (vec![0; n], vec![0; n]);
+                let mut late = vec![false; n];
+                for (b, bs) in s.bands.iter().enumerate() {
+                    for &j in &bs.deferred {
+                        assert_eq!(band(j), b);
+                        assert!(sources(j).any(|r| band(r) != b), "row {j} waits for no other band");
+                        updates[j] += 1;
+                        late[j] = true;
+                        sources(j).for_each(|r| late[r] = true);
+                    }
+                }
+                for (b, bs) in s.bands.iter().enumerate() {
+                    let mut done = vec![false; n]; // bonds computed so far in this band
+                    let mut owner: Vec<Option<usize>> = vec![None; bs.slots];
+                    let mut finalized = vec![false; n];
+                    for a in &bs.main {
+                        let (j, bonds_now, update_now) = match *a {
+                            Action::Bonds(j) => (j, true, false),
+                            Action::Fused(j) => (j, true, true),
+                            Action::Finalize(j) => (j, false, true),
+                        };
+                        if bonds_now {
+                            bonds[j] += 1;
+                            done[j] = true;
+                            let slot = s.slot_of[j].1;
+                            if let Some(o) = owner[slot] {
+                                // Every reader of o (o itself and the rows it bonds to) is done.
+                                assert!(!late[o], "slot of row {o}, read after the barrier, reused");
+                                let readers = (0..n).filter(|&r| r == o || sources(r).any(|x| x == o));
+                                for r in readers {
+                                    assert!(
+                                        finalized[r],
+                                        "row {j} takes row {o}'s slot before row {r} read it"
+                                    );
+                                }
+                            }
+                            owner[slot] = Some(j);
+                        }
+                        if update_now {
+                            assert!(sources(j).all(|r| band(r) == b && done[r]), "row {j} updated too early");
+                            updates[j] += 1;
+                            finalized[j] = true;
+                        }
+                    }
+                }
+                assert!(bonds.iter().all(|&c| c == 1) && updates.iter().all(|&c| c == 1));
+            }
+        }
+    }
 }
