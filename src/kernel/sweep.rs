@@ -263,25 +263,20 @@ unsafe fn run_band<
     phase: Phase,
 ) {
     let c = Consts::<V>::new(&job.scalars);
-    let (plan, sched) = (job.plan, &job.schedule[band]);
+    let sched = &job.schedule[band];
     let mut best = Best::NONE;
     match phase {
         Phase::Main => {
             for action in &sched.main {
                 match *action {
                     Action::Bonds(j) => {
-                        let e = bonds_row::<V, T, D, PX, PZ, EN>(
-                            &plan.rows[j],
-                            &job.arrays,
-                            job.row_bonds[j],
-                            &c,
-                        );
+                        let e = sweep_row::<V, T, D, PX, PZ, EN, STEP, false>(j, job, &c, &mut best);
                         if EN {
                             *job.row_energy.add(j) = e;
                         }
                     }
                     Action::Fused(j) => {
-                        let e = fused_row::<V, T, D, PX, PZ, EN, STEP>(j, job, &c, &mut best);
+                        let e = sweep_row::<V, T, D, PX, PZ, EN, STEP, true>(j, job, &c, &mut best);
                         if EN {
                             *job.row_energy.add(j) = e;
                         }
@@ -338,35 +333,6 @@ fn bond<V: Lanes, const D: usize, const PX: bool, const PZ: bool>(
     (energy, d)
 }
 
-/// The bonds row `row` owns, into `out`; returns the row's energy if `EN` (lane sums in column
-/// order, then the eight lanes in order).
-#[inline(always)]
-unsafe fn bonds_row<
-    V: Lanes,
-    const T: usize,
-    const D: usize,
-    const PX: bool,
-    const PZ: bool,
-    const EN: bool,
->(
-    row: &RowPlan,
-    a: &Arrays,
-    out: RowBonds,
-    c: &Consts<V>,
-) -> f64 {
-    let mut acc = V::splat(0.0);
-    let links = RowLinks::<V, T, D>::new(row, a, c);
-    let last = row.blocks - 1;
-    bonds_block::<V, T, D, PX, PZ, EN, true>(row, 0, a, out, c, &links, &mut acc);
-    for b in 1..last {
-        bonds_block::<V, T, D, PX, PZ, EN, false>(row, b, a, out, c, &links, &mut acc);
-    }
-    if last > 0 {
-        bonds_block::<V, T, D, PX, PZ, EN, true>(row, last, a, out, c, &links, &mut acc);
-    }
-    close_row::<V, D, PX, EN>(row, out, c.ghosts, acc)
-}
-
 /// A row's links as its blocks read them: the other ends' position arrays, shifted so that
 /// column c's neighbour is read at `+ slot(c)`, each link's columns and rest length.
 struct RowLinks<V, const T: usize, const D: usize> {
@@ -398,11 +364,14 @@ impl<V: Lanes, const T: usize, const D: usize> RowLinks<V, T, D> {
     }
 }
 
-/// A row's bonds with each block's gather and update right behind its bonds, so that the
-/// update's loads and stores overlap the next block's divisions. On an x-periodic row block 0
-/// goes last: its left neighbour's bond crosses the seam and is computed in the last block.
+/// The bonds row j owns, into its buffers; returns the row's energy if `EN` (lane sums in
+/// column order, then the eight lanes in order). `FUSE`: each block's gather and update right
+/// behind its bonds, so that the update's loads and stores overlap the next block's
+/// divisions; on an x-periodic row block 0 goes last (its left neighbour's bond crosses the
+/// seam and is computed in the last block). Without `FUSE` the update comes later
+/// (`finalize_row`).
 #[inline(always)]
-unsafe fn fused_row<
+unsafe fn sweep_row<
     V: Lanes,
     const T: usize,
     const D: usize,
@@ -410,6 +379,7 @@ unsafe fn fused_row<
     const PZ: bool,
     const EN: bool,
     const STEP: bool,
+    const FUSE: bool,
 >(
     j: usize,
     job: &Job,
@@ -424,22 +394,26 @@ unsafe fn fused_row<
     let mut lanes = (V::splat(-1.0), V::splat(0.0)); // per lane: largest speed^2, its column
     let last = row.blocks - 1;
     bonds_block::<V, T, D, PX, PZ, EN, true>(row, 0, a, cur, c, &links, &mut acc);
-    if !PX {
+    if FUSE && !PX {
         finalize_block::<V, T, D, STEP, true, false>(row, 0, &g, job, c, &mut lanes);
     }
     for b in 1..last {
         bonds_block::<V, T, D, PX, PZ, EN, false>(row, b, a, cur, c, &links, &mut acc);
-        finalize_block::<V, T, D, STEP, false, false>(row, b, &g, job, c, &mut lanes);
+        if FUSE {
+            finalize_block::<V, T, D, STEP, false, false>(row, b, &g, job, c, &mut lanes);
+        }
     }
     if last > 0 {
         bonds_block::<V, T, D, PX, PZ, EN, true>(row, last, a, cur, c, &links, &mut acc);
-        finalize_block::<V, T, D, STEP, true, false>(row, last, &g, job, c, &mut lanes);
+        if FUSE {
+            finalize_block::<V, T, D, STEP, true, false>(row, last, &g, job, c, &mut lanes);
+        }
     }
     let energy = close_row::<V, D, PX, EN>(row, cur, c.ghosts, acc);
-    if PX {
+    if FUSE && PX {
         finalize_block::<V, T, D, STEP, true, true>(row, 0, &g, job, c, &mut lanes);
     }
-    if STEP {
+    if FUSE && STEP {
         reduce_lanes(row, lanes, best);
     }
     energy
