@@ -109,6 +109,7 @@ fn coupling_forces_are_minus_the_energy_gradient_and_cancel() {
         // none closer than ~1.2 sigma where r^-12 would dwarf the test's resolution.
         let site = |x: f64, y: f64| Body {
             pos: Vector::new(x, y),
+            half_axis: Vector::ZERO,
             radius: 1.0,
             mass: 1.0,
             weight: 1.0,
@@ -155,7 +156,7 @@ fn soft_cylinder_contact_is_minus_the_energy_gradient() {
         let bodies: Vec<Body> = p
             .iter()
             .zip(radius)
-            .map(|(&pos, radius)| Body { pos, radius, mass: 1.0, weight: 1.0, sigma: 2.0, cutoff: 4.0 })
+            .map(|(&pos, radius)| Body { pos, half_axis: Vector::ZERO, radius, mass: 1.0, weight: 1.0, sigma: 2.0, cutoff: 4.0 })
             .collect();
         let mut f = vec![Vector::ZERO; p.len()];
         let e = SoftContact { cutoff_factor: 2.0, period: None }.accumulate(&bodies, &mut f);

@@ -36,6 +36,7 @@ impl Cylinder {
     pub fn body(&self, pos: Vector) -> Body {
         Body {
             pos,
+            half_axis: Vector::ZERO,
             radius: self.radius,
             mass: self.mass,
             weight: self.weight,

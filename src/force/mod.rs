@@ -45,11 +45,15 @@ pub trait GelForce: Send {
     fn max_mode_rate(&self, gel: &Gel) -> f64;
 }
 
-/// A cylinder as the force terms see it.
+/// A body as the force terms see it: a cylinder in 2D, a sphere or a rod in 3D (`V` the
+/// dimension's vector).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Body {
+pub struct Body<V = Vector> {
     /// Centre.
-    pub pos: Vector,
+    pub pos: V,
+    /// A rod's axis from its centre to one end (the coupling acts from the closest point of the
+    /// segment `pos +- half_axis`); zero for a cylinder or a sphere.
+    pub half_axis: V,
     /// Radius R.
     pub radius: f64,
     /// Inertial mass.

@@ -3,21 +3,23 @@
 //! beads by id, from the gel or from plain arrays.
 
 use rapier2d_f64::math::Vector;
+use rapier3d_f64::math::Vector as Vector3;
 
 use super::lattice::{self, LatticeInfo};
 use super::store;
+use crate::geometry::SpaceVector;
 
 /// Beads by id, as force terms and friction models read them: the gel's store, or plain
 /// arrays (tests, the generic path).
-pub trait BeadView {
+pub trait BeadView<V = Vector> {
     /// Number of beads.
     fn bead_count(&self) -> usize;
     /// Position of bead `id`.
-    fn bead_position(&self, id: usize) -> Vector;
+    fn bead_position(&self, id: usize) -> V;
     /// Velocity of bead `id` (zero where there is none).
-    fn bead_velocity(&self, id: usize) -> Vector;
+    fn bead_velocity(&self, id: usize) -> V;
     /// Every position in id order (a copy).
-    fn collect_positions(&self) -> Vec<Vector> {
+    fn collect_positions(&self) -> Vec<V> {
         (0..self.bead_count()).map(|i| self.bead_position(i)).collect()
     }
 }
@@ -37,18 +39,31 @@ impl BeadView for store::BeadStore {
     }
 }
 
-/// Positions alone (velocities zero).
-impl BeadView for Vec<Vector> {
+/// A 3D gel's beads (z = 0 in a 2D one).
+impl BeadView<Vector3> for store::BeadStore {
     fn bead_count(&self) -> usize {
         self.len()
     }
-    fn bead_position(&self, id: usize) -> Vector {
+    fn bead_position(&self, id: usize) -> Vector3 {
+        Vector3::from_array(self.state_3d(id)[0])
+    }
+    fn bead_velocity(&self, id: usize) -> Vector3 {
+        Vector3::from_array(self.state_3d(id)[1])
+    }
+}
+
+/// Positions alone (velocities zero).
+impl<V: SpaceVector> BeadView<V> for Vec<V> {
+    fn bead_count(&self) -> usize {
+        self.len()
+    }
+    fn bead_position(&self, id: usize) -> V {
         self[id]
     }
-    fn bead_velocity(&self, _id: usize) -> Vector {
-        Vector::ZERO
+    fn bead_velocity(&self, _id: usize) -> V {
+        V::ZERO
     }
-    fn collect_positions(&self) -> Vec<Vector> {
+    fn collect_positions(&self) -> Vec<V> {
         self.to_vec()
     }
 }
