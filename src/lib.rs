@@ -10,7 +10,8 @@
 //! - `integrate`: the damped leap-frog on plain arrays (the generic path: the kernel's
 //!   reference and the benchmark's baseline) and the stability bound;
 //! - `kernel`: the structured lattice kernel (bonds and leap-frog fused, SIMD, bands of rows);
-//! - `dynamics`: the cylinders in Rapier and the friction models (one file each);
+//! - `dynamics`: the bodies in Rapier (2D cylinders, 3D spheres and rods, one source for
+//!   Rapier's world in both) and the friction models (one file each);
 //! - `pipeline`: the engine's parameters, `SimulationBuilder`, `Simulation` with its step as
 //!   named stages, and the run loop with observers;
 //! - `compute`: observables (surface profile, gaps, clusters, outcome, predicted contacts);

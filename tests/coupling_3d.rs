@@ -39,7 +39,8 @@ fn bodies() -> Vec<Body<Vector>> {
 /// Distance from `p` to the segment from `a` to `b`, by its own parametrisation.
 fn segment_distance(p: Vector, a: Vector, b: Vector) -> f64 {
     let e = b - a;
-    let t = if e.length_squared() == 0.0 { 0.0 } else { ((p - a).dot(e) / e.length_squared()).clamp(0.0, 1.0) };
+    let t =
+        if e.length_squared() == 0.0 { 0.0 } else { ((p - a).dot(e) / e.length_squared()).clamp(0.0, 1.0) };
     (p - (a + e * t)).length()
 }
 

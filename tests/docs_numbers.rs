@@ -14,7 +14,8 @@
 //!   and `-- --ignored`);
 //! - `fpair.*` and `ffive.*`, the Coulomb sweeps of docs/friction.md (85 runs, ~20 s), only
 //!   with `-- --ignored`;
-//! - `reference.*` by `tests/reference.rs` (the LAMMPS comparison).
+//! - `reference.*` by `tests/reference.rs` (the LAMMPS comparison), `sphere3d.*` by
+//!   `tests/sphere_settles_3d.rs` (its 3D sphere).
 
 mod common;
 
@@ -311,6 +312,7 @@ fn checked_elsewhere(key: &str) -> bool {
         || key.starts_with("sens.")
         || key.starts_with("fpair.")
         || key.starts_with("ffive.")
+        || key.starts_with("sphere3d.")
 }
 
 #[test]

@@ -156,7 +156,15 @@ fn soft_cylinder_contact_is_minus_the_energy_gradient() {
         let bodies: Vec<Body> = p
             .iter()
             .zip(radius)
-            .map(|(&pos, radius)| Body { pos, half_axis: Vector::ZERO, radius, mass: 1.0, weight: 1.0, sigma: 2.0, cutoff: 4.0 })
+            .map(|(&pos, radius)| Body {
+                pos,
+                half_axis: Vector::ZERO,
+                radius,
+                mass: 1.0,
+                weight: 1.0,
+                sigma: 2.0,
+                cutoff: 4.0,
+            })
             .collect();
         let mut f = vec![Vector::ZERO; p.len()];
         let e = SoftContact { cutoff_factor: 2.0, period: None }.accumulate(&bodies, &mut f);

@@ -1,13 +1,16 @@
-//! The cylinders: rigid bodies in Rapier (`rigid`: their state, `RigidBodies`, and what steps
-//! it, `RigidPipeline`), their parameters (`params`), and the friction the gel exerts on them
-//! (`friction`, one model per file behind one trait). Friction is the engine's one "fix": it
-//! acts on a cylinder's velocity after the force field, through `apply_friction`.
+//! The bodies on the gel: rigid bodies in Rapier (`rigid`: the 2D cylinders, their state,
+//! `RigidBodies`, and what steps it, `RigidPipeline`; `rigid3`: the same for the spheres and
+//! rods of a 3D slab; both over one source for Rapier's world, `world.rs`), their parameters
+//! (`params`), and the friction the gel exerts on them (`friction`, one model per file behind
+//! one trait). Friction is the engine's one "fix": it acts on a cylinder's velocity after the
+//! force field, through `apply_friction`.
 
 pub mod friction;
 mod params;
 mod rigid;
+pub mod rigid3;
 
-pub use params::{ContactModel, ContactParams, CylinderParams};
+pub use params::{BodyParams, ContactModel, ContactParams, CylinderParams, Shape};
 pub use rigid::{Cylinder, CylinderState, RigidBodies, RigidPipeline, RigidSetup};
 
 use rapier2d_f64::math::Vector;

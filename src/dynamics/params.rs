@@ -53,3 +53,40 @@ pub enum ContactModel {
     /// The paper's pair energy (2R/r)^12 between cylinder centres.
     Soft,
 }
+
+/// A body's shape on a 3D slab.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// A ball of the body's radius.
+    Sphere,
+    /// A capsule: the body's radius around a horizontal axis segment of this length.
+    Rod {
+        /// Length of the axis segment (the capsule is this plus 2R long).
+        length: f64,
+    },
+}
+
+/// One body on a 3D slab (docs/model.md, "Three dimensions").
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyParams {
+    /// Sphere or rod.
+    pub shape: Shape,
+    /// Centre x at the start.
+    pub x: f64,
+    /// Centre z at the start.
+    pub z: f64,
+    /// Centre height above the relaxed surface at the start.
+    pub height: f64,
+    /// A rod's axis at the start: radians from x towards z, in the horizontal plane.
+    pub angle: f64,
+    /// Radius R.
+    pub radius: f64,
+    /// Weight (force, applied as gravity in Rapier).
+    pub weight: f64,
+    /// Inertial mass.
+    pub mass: f64,
+    /// Gel-body length scale sigma of the (sigma/d)^12 wall (length units).
+    pub sigma: f64,
+    /// Cutoff of that wall (length units; the energy is shifted to 0 there).
+    pub cutoff: f64,
+}

@@ -169,7 +169,13 @@ impl<V: SpaceVector> Coupling<V> {
     /// beads where they were at its build, at most `self.moved` from where they are, so a query
     /// that much wider (and as wide again as half the axis, around the centre) finds every bead
     /// now within `cutoff + SKIN` of the axis.
-    fn rebuild_list<B: BeadView<V> + ?Sized>(&mut self, ci: usize, beads: &B, site: &Body<V>, periods: V::Periods) {
+    fn rebuild_list<B: BeadView<V> + ?Sized>(
+        &mut self,
+        ci: usize,
+        beads: &B,
+        site: &Body<V>,
+        periods: V::Periods,
+    ) {
         let reach = site.cutoff + SKIN;
         let list = &mut self.lists[ci];
         list.beads.clear();

@@ -221,7 +221,11 @@ mod tests {
             let mut g = CellGrid::default();
             g.build(&pts, 1.5, periods);
             for q in 0..40 {
-                let c = Vector3::new(rng.next_f64() * 24.0 - 2.0, rng.next_f64() * 8.0, rng.next_f64() * 18.0 - 2.0);
+                let c = Vector3::new(
+                    rng.next_f64() * 24.0 - 2.0,
+                    rng.next_f64() * 8.0,
+                    rng.next_f64() * 18.0 - 2.0,
+                );
                 let r = 0.5 + 5.0 * (q as f64 / 40.0);
                 let mut found = Vec::new();
                 g.for_each_near(c, r, |i| {

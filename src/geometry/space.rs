@@ -27,7 +27,15 @@ pub trait SpaceVector:
     + SubAssign
 {
     /// An angular velocity, a torque: a scalar in 2D, a vector in 3D.
-    type Angular: Copy + Debug + PartialEq + Default + Send + Sync + 'static + Add<Output = Self::Angular> + AddAssign;
+    type Angular: Copy
+        + Debug
+        + PartialEq
+        + Default
+        + Send
+        + Sync
+        + 'static
+        + Add<Output = Self::Angular>
+        + AddAssign;
     /// The box's periods: x in 2D, x and z in 3D (`None`: walls).
     type Periods: Copy + Debug + PartialEq + Default + Send + Sync + 'static;
     /// 2 or 3.
@@ -141,7 +149,8 @@ mod tests {
     /// The 3D minimum image folds x and z independently, and agrees with the 2D one on x.
     #[test]
     fn minimum_image_folds_each_periodic_axis() {
-        let d = separation(Vector3::new(0.5, 0.0, 9.5), Vector3::new(9.5, 2.0, 0.5), [Some(10.0), Some(10.0)]);
+        let d =
+            separation(Vector3::new(0.5, 0.0, 9.5), Vector3::new(9.5, 2.0, 0.5), [Some(10.0), Some(10.0)]);
         assert_eq!(d, Vector3::new(-1.0, 2.0, 1.0));
         let walls = separation(Vector3::new(0.5, 0.0, 9.5), Vector3::new(9.5, 2.0, 0.5), [None, None]);
         assert_eq!(walls, Vector3::new(9.0, 2.0, -9.0));
