@@ -15,7 +15,7 @@
 //! - `fpair.*` and `ffive.*`, the Coulomb sweeps of docs/friction.md (85 runs, ~20 s), only
 //!   with `-- --ignored`;
 //! - `reference.*` by `tests/reference.rs` (the LAMMPS comparison), `sphere3d.*` by
-//!   `tests/sphere_settles_3d.rs` (its 3D sphere).
+//!   `tests/reference_3d.rs` (the 3D spheres).
 
 mod common;
 

@@ -5,7 +5,35 @@ use rapier2d_f64::math::Vector;
 
 use super::coupling::wall_energy;
 use super::{Body, CylinderForce};
-use crate::geometry::separation;
+use crate::geometry::{separation, SpaceVector};
+
+/// The soft pair between every two of `bodies` (cylinders, spheres: centre distances) into
+/// `force`, in a box with `periods`, its cutoff `cutoff_factor` (Ri + Rj); returns the energy.
+/// Rods need the distance between their axis segments instead, which this does not measure.
+pub fn soft_pairs<V: SpaceVector>(
+    bodies: &[Body<V>],
+    force: &mut [V],
+    cutoff_factor: f64,
+    periods: V::Periods,
+) -> f64 {
+    let mut energy = 0.0;
+    for i in 0..bodies.len() {
+        for j in i + 1..bodies.len() {
+            let sigma = bodies[i].radius + bodies[j].radius;
+            let cutoff = cutoff_factor * sigma;
+            let d = separation(bodies[i].pos, bodies[j].pos, periods);
+            let r = d.length_squared().sqrt();
+            if r < cutoff {
+                let (e, push) = wall_energy(sigma, cutoff, r);
+                energy += e;
+                let f = d * (push / r);
+                force[j] += f;
+                force[i] -= f;
+            }
+        }
+    }
+    energy
+}
 
 /// The soft pair between every two cylinders.
 pub struct SoftContact {
@@ -21,23 +49,7 @@ impl CylinderForce for SoftContact {
     }
 
     fn accumulate(&mut self, bodies: &[Body], force: &mut [Vector]) -> f64 {
-        let mut energy = 0.0;
-        for i in 0..bodies.len() {
-            for j in i + 1..bodies.len() {
-                let sigma = bodies[i].radius + bodies[j].radius;
-                let cutoff = self.cutoff_factor * sigma;
-                let d = separation(bodies[i].pos, bodies[j].pos, self.period);
-                let r = d.length();
-                if r < cutoff {
-                    let (e, push) = wall_energy(sigma, cutoff, r);
-                    energy += e;
-                    let f = d * (push / r);
-                    force[j] += f;
-                    force[i] -= f;
-                }
-            }
-        }
-        energy
+        soft_pairs(bodies, force, self.cutoff_factor, self.period)
     }
 
     /// At touching, r = Ri + Rj = s, U'' = 156 / s^2; a disk touches at most six others, so
