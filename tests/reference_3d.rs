@@ -147,7 +147,7 @@ impl Run {
             self.store.add_force_3d(c.bead as usize, (-c.force_on_cylinder).to_array());
         }
         let mut total = self.gel_force.clone();
-        soft_pairs(&sites, &mut total, 2.0, self.periods);
+        soft_pairs(&sites, &mut total, None, 2.0, self.periods);
         for (i, f) in total.into_iter().enumerate() {
             let drag = self.bodies.state(i).vel * (-self.damping * sites[i].mass);
             self.rigid.set_force(&mut self.bodies, i, f + drag, Vector::ZERO);

@@ -160,7 +160,7 @@ impl RigidPipeline {
     /// with periodic walls, ghost copies one period to either side).
     pub fn bodies(&self, s: &RigidSetup) -> RigidBodies {
         let groups = world::contact_groups(self.stepping.contacts);
-        let axes = if s.hold_x { held_axes() } else { free_axes(self.no_rotation) };
+        let axes = if s.hold_x { held_axes() } else { world::free_axes(!self.no_rotation) };
         let ghosts: Vec<Vector> =
             s.period.map_or(vec![], |p| vec![Vector::new(-p, 0.0), Vector::new(p, 0.0)]);
         let mut sets = Sets::new();
@@ -208,7 +208,7 @@ impl RigidPipeline {
 
     /// Frees the cylinders' x and rotation after the settling hold.
     pub fn release(&self, bodies: &mut RigidBodies) {
-        bodies.lock(|_| free_axes(self.no_rotation), false);
+        bodies.lock(|_| world::free_axes(!self.no_rotation), false);
     }
 
     /// One Rapier step of dt with the forces set since the last one.
@@ -220,15 +220,6 @@ impl RigidPipeline {
 impl From<&CylinderParams> for Cylinder {
     fn from(p: &CylinderParams) -> Self {
         Self { radius: p.radius, mass: p.mass, weight: p.weight, sigma: p.sigma, cutoff: p.cutoff }
-    }
-}
-
-/// The axes locked once a cylinder is free: none, or its rotation when nothing can turn it.
-fn free_axes(no_rotation: bool) -> LockedAxes {
-    if no_rotation {
-        LockedAxes::ROTATION_LOCKED
-    } else {
-        LockedAxes::empty()
     }
 }
 

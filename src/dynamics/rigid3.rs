@@ -195,7 +195,7 @@ impl RigidPipeline {
         let ghosts = ghost_offsets(self.periods);
         let mut sets = Sets::new();
         for (spec, &turns) in s.bodies.iter().zip(&self.turns) {
-            let axes = if s.hold { held_axes() } else { free_axes(turns) };
+            let axes = if s.hold { held_axes() } else { world::free_axes(turns) };
             let centre = Vector::new(spec.x, s.surface_y + spec.height, spec.z);
             let body = world::gel_body(centre, spec.mass, spec.weight, axes)
                 .rotation(lying_at(spec.angle).to_scaled_axis());
@@ -239,7 +239,7 @@ impl RigidPipeline {
 
     /// Frees the bodies' horizontal motion and rotation after the settling hold.
     pub fn release(&self, bodies: &mut RigidBodies) {
-        bodies.lock(|i| free_axes(self.turns[i]), false);
+        bodies.lock(|i| world::free_axes(self.turns[i]), false);
     }
 
     /// One Rapier step of dt with the forces set since the last one.
@@ -261,15 +261,6 @@ fn ghost_offsets([px, pz]: Periods) -> Vec<Vector> {
         }
     }
     out
-}
-
-/// The axes locked once a body is free: none, or its rotation when nothing can turn it.
-fn free_axes(turns: bool) -> LockedAxes {
-    if turns {
-        LockedAxes::empty()
-    } else {
-        LockedAxes::ROTATION_LOCKED
-    }
 }
 
 fn held_axes() -> LockedAxes {

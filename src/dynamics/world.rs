@@ -237,6 +237,15 @@ pub(super) fn contact_groups(contacts: bool) -> InteractionGroups {
     }
 }
 
+/// The axes locked once a body is free: none, or its rotation when nothing can turn it.
+pub(super) fn free_axes(turns: bool) -> LockedAxes {
+    if turns {
+        LockedAxes::empty()
+    } else {
+        LockedAxes::ROTATION_LOCKED
+    }
+}
+
 /// What steps `RigidBodies` and can be rebuilt from the parameters (see the module doc).
 pub struct Stepping {
     params: IntegrationParameters,

@@ -7,12 +7,15 @@ use super::coupling::wall_energy;
 use super::{Body, CylinderForce};
 use crate::geometry::{separation, SpaceVector};
 
-/// The soft pair between every two of `bodies` (cylinders, spheres: centre distances) into
-/// `force`, in a box with `periods`, its cutoff `cutoff_factor` (Ri + Rj); returns the energy.
-/// Rods need the distance between their axis segments instead, which this does not measure.
+/// The soft pair between every two of `bodies` into `force` (and, if given, the torques about
+/// their centres into `torque`), in a box with `periods`, its cutoff `cutoff_factor` (Ri + Rj);
+/// returns the energy. r is the distance between the bodies' axes: their centres for cylinders
+/// and spheres (no torque), the closest points of the axis segments for rods, where the pair's
+/// force acts.
 pub fn soft_pairs<V: SpaceVector>(
     bodies: &[Body<V>],
     force: &mut [V],
+    mut torque: Option<&mut [V::Angular]>,
     cutoff_factor: f64,
     periods: V::Periods,
 ) -> f64 {
@@ -21,7 +24,11 @@ pub fn soft_pairs<V: SpaceVector>(
         for j in i + 1..bodies.len() {
             let sigma = bodies[i].radius + bodies[j].radius;
             let cutoff = cutoff_factor * sigma;
-            let d = separation(bodies[i].pos, bodies[j].pos, periods);
+            let centres = separation(bodies[i].pos, bodies[j].pos, periods);
+            let (ui, uj) = (bodies[i].half_axis, bodies[j].half_axis);
+            let points = (ui == V::ZERO && uj == V::ZERO).then_some((V::ZERO, centres));
+            let (pi, pj) = points.unwrap_or_else(|| closest_points(ui, centres, uj));
+            let d = pj - pi;
             let r = d.length_squared().sqrt();
             if r < cutoff {
                 let (e, push) = wall_energy(sigma, cutoff, r);
@@ -29,10 +36,44 @@ pub fn soft_pairs<V: SpaceVector>(
                 let f = d * (push / r);
                 force[j] += f;
                 force[i] -= f;
+                if let Some(t) = torque.as_deref_mut() {
+                    t[i] += pi.cross(-f);
+                    t[j] += (pj - centres).cross(f);
+                }
             }
         }
     }
     energy
+}
+
+/// The closest points of the segment [-u1, u1] and the segment [d - u2, d + u2] (either may be
+/// a point: a zero half axis), by the clamped minimisation of |d + t u2 - s u1|^2 over s, t in
+/// [-1, 1] (after Ericson, Real-Time Collision Detection, 5.1.9).
+pub fn closest_points<V: SpaceVector>(u1: V, d: V, u2: V) -> (V, V) {
+    let (a, e) = (u1.length_squared(), u2.length_squared());
+    let (c, f) = (u1.dot(d), u2.dot(d));
+    // Minimise |d + t u2 - s u1|^2: the normal equations are a s - b t = c, b s - e t = f.
+    let (s, t) = if a == 0.0 && e == 0.0 {
+        (0.0, 0.0)
+    } else if a == 0.0 {
+        (0.0, (-f / e).clamp(-1.0, 1.0))
+    } else if e == 0.0 {
+        ((c / a).clamp(-1.0, 1.0), 0.0)
+    } else {
+        let b = u1.dot(u2);
+        let denom = a * e - b * b;
+        // Parallel axes (denom 0): any s gives a closest pair; take the middle.
+        let s = if denom > 0.0 { ((c * e - b * f) / denom).clamp(-1.0, 1.0) } else { 0.0 };
+        let t = (b * s - f) / e;
+        if t < -1.0 {
+            (((c - b) / a).clamp(-1.0, 1.0), -1.0)
+        } else if t > 1.0 {
+            (((c + b) / a).clamp(-1.0, 1.0), 1.0)
+        } else {
+            (s, t)
+        }
+    };
+    (u1 * s, d + u2 * t)
 }
 
 /// The soft pair between every two cylinders.
@@ -49,7 +90,7 @@ impl CylinderForce for SoftContact {
     }
 
     fn accumulate(&mut self, bodies: &[Body], force: &mut [Vector]) -> f64 {
-        soft_pairs(bodies, force, self.cutoff_factor, self.period)
+        soft_pairs(bodies, force, None, self.cutoff_factor, self.period)
     }
 
     /// At touching, r = Ri + Rj = s, U'' = 156 / s^2; a disk touches at most six others, so
