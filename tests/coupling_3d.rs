@@ -7,20 +7,8 @@
 
 use cheerios::force::coupling::Coupling;
 use cheerios::force::Body;
+use cheerios::util::SplitMix64;
 use rapier3d_f64::math::Vector;
-
-/// A SplitMix64 stream in [0, 1) (the test's own, so that it needs nothing from the crate).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn body(pos: Vector, half_axis: Vector) -> Body<Vector> {
     Body { pos, half_axis, radius: 1.0, mass: 2.0, weight: 1.0, sigma: 2.0, cutoff: 4.0 }
@@ -54,10 +42,10 @@ fn fold(d: f64, period: Option<f64>) -> f64 {
 /// Beads in a box under the bodies, none closer than 1.3 sigma to an axis (where r^-12 would
 /// dwarf the differences' resolution).
 fn beads(seed: u64, n: usize) -> Vec<Vector> {
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut out = Vec::new();
     while out.len() < n {
-        let p = Vector::new(rng.next() * 18.0, 1.0 + rng.next() * 4.0, rng.next() * 9.0);
+        let p = Vector::new(rng.next_f64() * 18.0, 1.0 + rng.next_f64() * 4.0, rng.next_f64() * 9.0);
         if bodies().iter().all(|b| segment_distance(p, b.pos - b.half_axis, b.pos + b.half_axis) > 2.6) {
             out.push(p);
         }
@@ -170,9 +158,10 @@ fn near_lists_match_brute_force_as_rods_move_and_turn() {
     // Periods above twice the reach of a rod's axis (half its length plus the cutoff), so that
     // the nearest image of the centre is the nearest of every point of the axis.
     let (px, pz) = (24.0, 20.0);
-    let mut rng = Rng(3);
-    let mut beads: Vec<Vector> =
-        (0..3000).map(|_| Vector::new(rng.next() * px, rng.next() * 5.0, rng.next() * pz)).collect();
+    let mut rng = SplitMix64::new(3);
+    let mut beads: Vec<Vector> = (0..3000)
+        .map(|_| Vector::new(rng.next_f64() * px, rng.next_f64() * 5.0, rng.next_f64() * pz))
+        .collect();
     let mut sites = bodies();
     let mut coupling = Coupling::<Vector>::default();
     let mut force = vec![Vector::ZERO; sites.len()];
@@ -192,8 +181,9 @@ fn near_lists_match_brute_force_as_rods_move_and_turn() {
         assert_eq!(got, brute, "step {step}");
         let largest = 0.02;
         for p in &mut beads {
-            let d = Vector::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5).normalize_or_zero();
-            *p += d * (largest * rng.next());
+            let d = Vector::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5)
+                .normalize_or_zero();
+            *p += d * (largest * rng.next_f64());
         }
         coupling.note_displacement(largest);
         sites[1].pos += Vector::new(0.07, 0.0, 0.05);

@@ -6,6 +6,7 @@
 
 use cheerios::force::soft_contact::{closest_points, soft_pairs};
 use cheerios::force::Body;
+use cheerios::util::SplitMix64;
 use rapier3d_f64::math::Vector;
 
 fn body(pos: Vector, half_axis: Vector, radius: f64) -> Body<Vector> {
@@ -81,11 +82,8 @@ fn soft_forces_and_torques_are_minus_the_energy_gradient() {
 /// segments' lengths), never above it.
 #[test]
 fn closest_points_of_two_segments_are_the_closest() {
-    let mut seed = 1u64;
-    let mut next = move || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rng = SplitMix64::new(1);
+    let mut next = move || rng.next_f64() - 0.5;
     for case in 0..200 {
         let v = |next: &mut dyn FnMut() -> f64, s: f64| Vector::new(next() * s, next() * s, next() * s);
         let (u1, u2) = (v(&mut next, 6.0), if case % 5 == 0 { Vector::ZERO } else { v(&mut next, 6.0) });

@@ -46,7 +46,6 @@ pub trait SpaceVector:
     /// `self x other` (in 2D its only component, the perp-dot product).
     fn cross(self, other: Self) -> Self::Angular;
     fn length_squared(self) -> f64;
-    fn is_finite(self) -> bool;
     /// The components along (x, y, z), z = 0 in 2D.
     fn xyz(self) -> [f64; 3];
     /// The periods along (x, y, z).
@@ -90,9 +89,6 @@ impl SpaceVector for Vector2 {
     fn length_squared(self) -> f64 {
         Vector2::length_squared(self)
     }
-    fn is_finite(self) -> bool {
-        Vector2::is_finite(self)
-    }
     #[inline(always)]
     fn xyz(self) -> [f64; 3] {
         [self.x, self.y, 0.0]
@@ -123,9 +119,6 @@ impl SpaceVector for Vector3 {
     #[inline(always)]
     fn length_squared(self) -> f64 {
         Vector3::length_squared(self)
-    }
-    fn is_finite(self) -> bool {
-        Vector3::is_finite(self)
     }
     #[inline(always)]
     fn xyz(self) -> [f64; 3] {
