@@ -113,6 +113,28 @@ pub enum RunError {
         /// Largest x of a bead.
         hi: f64,
     },
+    /// A 3D body's centre left the slab along z (past a wall in z).
+    #[error(
+        "body {body} left the gel at step {step} (t = {time}): centre at z = {z:.3}, y = {y:.3}, the slab \
+         spans {lo:.3} <= z <= {hi:.3}; nothing holds a body past a side wall (use a longer slab, \
+         periodic walls in z, or static friction)"
+    )]
+    LeftSlab {
+        /// The step at which it was found.
+        step: u64,
+        /// Simulated time of that step.
+        time: f64,
+        /// The body's id.
+        body: usize,
+        /// Its centre's z.
+        z: f64,
+        /// Its centre's y.
+        y: f64,
+        /// Smallest z of a bead.
+        lo: f64,
+        /// Largest z of a bead.
+        hi: f64,
+    },
     /// The state is finite but no longer a gel holding cylinders (`compute::sanity`): beads
     /// through the pinned bottom row, a cylinder sunk to it.
     #[error("not physical at step {step} (t = {time}): {detail} [{quantity}]")]

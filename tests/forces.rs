@@ -167,7 +167,11 @@ fn soft_cylinder_contact_is_minus_the_energy_gradient() {
             })
             .collect();
         let mut f = vec![Vector::ZERO; p.len()];
-        let e = SoftContact { cutoff_factor: 2.0, period: None }.accumulate(&bodies, &mut f);
+        let e = SoftContact { cutoff_factor: 2.0, period: None }.accumulate(
+            &bodies,
+            &mut f,
+            &mut vec![0.0; p.len()],
+        );
         (e, f)
     };
     let (_, f) = run(&pos);

@@ -7,7 +7,7 @@ use cheerios::dynamics::friction::{
     stribeck_force, Coulomb, Friction, FrictionConfig, FrictionInput, FrictionMemory, FrictionModel,
     FrictionParams, Interface, Power, Stribeck, Viscous,
 };
-use cheerios::dynamics::{apply_friction, CylinderState, RigidBodies, RigidPipeline, RigidSetup};
+use cheerios::dynamics::{apply_friction, CylinderState, Dim2, RigidBodies, RigidPipeline, RigidSetup};
 use cheerios::dynamics::{ContactModel, ContactParams, CylinderParams};
 use cheerios::force::coupling::Contact;
 use rapier2d_f64::math::Vector;
@@ -92,25 +92,27 @@ impl Rig {
             .into_iter()
             .collect();
         let input = FrictionInput {
-            state: &state,
+            pos: state.pos,
+            vel: state.vel,
+            omega: state.omega,
             mass: 1.0,
             radius: 3.0,
             gel_force,
             driving_force: self.pipeline.driving_force(&self.bodies, 0, gel_force),
             contacts: &contacts,
             beads: &(&bead_pos[..], &[Vector::ZERO][..]),
-            period: None,
+            periods: None,
             dt: DT,
         };
         let (model, memory) = (self.model.as_ref(), &mut self.memory);
-        let out = apply_friction(
+        let out = apply_friction::<Dim2>(
             &mut self.pipeline,
             &mut self.bodies,
             0,
             model,
             memory,
             &input,
-            gel_force,
+            (gel_force, 0.0),
             &mut self.reactions,
         );
         if self.torque != 0.0 {
@@ -119,7 +121,7 @@ impl Rig {
         }
         self.pipeline.step(&mut self.bodies);
         // Beads here are at rest, so reactions do no work.
-        out.power(&state)
+        out.power(state.vel, state.omega)
     }
 
     fn run(&mut self, steps: usize) -> f64 {
@@ -301,14 +303,16 @@ fn interface_reactions_conserve_momentum_and_angular_momentum() {
         })
         .collect();
     let input = FrictionInput {
-        state: &state,
+        pos: state.pos,
+        vel: state.vel,
+        omega: state.omega,
         mass: 1.0,
         radius: 3.0,
         gel_force: Vector::new(0.0, 30.0),
         driving_force: Vector::ZERO,
         contacts: &contacts,
         beads: &(&beads[..], &bead_vel[..]),
-        period: None,
+        periods: None,
         dt: DT,
     };
     let mut reactions = Vec::new();
@@ -326,7 +330,8 @@ fn interface_reactions_conserve_momentum_and_angular_momentum() {
         + reactions.iter().map(|&(j, f)| beads[j as usize].perp_dot(f)).sum::<f64>();
     assert!(net.abs() < 1e-11, "net torque {net}");
     // Total power of the pairs is -sum gamma w s^2 < 0 for this sliding, spinning state.
-    let power = out.power(&state) + reactions.iter().map(|&(j, f)| f.dot(bead_vel[j as usize])).sum::<f64>();
+    let power = out.power(state.vel, state.omega)
+        + reactions.iter().map(|&(j, f)| f.dot(bead_vel[j as usize])).sum::<f64>();
     assert!(power < 0.0 && out.torque != 0.0, "power {power}, torque {}", out.torque);
 }
 

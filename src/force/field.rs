@@ -15,6 +15,7 @@
 //! field (docs/architecture.md).
 
 use rapier2d_f64::math::Vector;
+use rapier3d_f64::math::Vector as Vector3;
 use serde::Serialize;
 
 use super::bond::BondTerm;
@@ -22,9 +23,11 @@ use super::coupling::{Contact, Coupling};
 use super::soft_contact::SoftContact;
 use super::terms::{GelTerms, TermBuild};
 use super::{Body, CylinderForce, GelForce};
+use crate::gel::fcc::FccSlab;
 use crate::gel::lattice::Lattice;
 use crate::gel::store::BeadStore;
-use crate::gel::Gel;
+use crate::gel::{BeadView, Gel};
+use crate::geometry::SpaceVector;
 use crate::integrate::{leapfrog_step, ArrayBeads};
 use crate::kernel::{BondParams, KernelError, KernelOptions, LatticeKernel, Leapfrog, SimdPath, StepReport};
 
@@ -101,16 +104,19 @@ impl Energies {
     }
 }
 
-/// The forces the field puts on each cylinder.
+/// The forces the field puts on each body (`V` the dimension's vector; 2D by default).
 #[derive(Debug, Clone, Default)]
-pub struct CylinderForces {
-    /// The gel's push on each cylinder (the coupling).
-    pub gel: Vec<Vector>,
-    /// The cylinder-side terms (soft contact, ...).
-    pub terms: Vec<Vector>,
+pub struct CylinderForces<V: SpaceVector = Vector> {
+    /// The gel's push on each body (the coupling).
+    pub gel: Vec<V>,
+    /// The body-side terms (soft contact, ...).
+    pub terms: Vec<V>,
     /// Everything the field applies: `gel + terms`, and in `Mode::Minimisation` minus the
     /// weight as well.
-    pub total: Vec<Vector>,
+    pub total: Vec<V>,
+    /// The torque of all of it about each body's centre (a rod's; zero for cylinders and
+    /// spheres, whose forces all act through the centre).
+    pub torque: Vec<V::Angular>,
 }
 
 /// A term whose energy came out non-finite: its name and the energy.
@@ -199,28 +205,54 @@ impl GenericBonds {
     }
 }
 
-/// The force terms of one simulation.
-pub struct ForceField {
-    /// The bonds, swept with the leap-frog (or the generic path).
+/// What the force field needs of a dimension beyond `SpaceVector`: how its beads are read and
+/// pushed in the store, and the two places where the bonds' path is the dimension's (the 2D
+/// gel has the generic bond list besides the structured kernel; the 3D slab has the kernel).
+/// Implemented by Rapier's 2D and 3D vectors, below.
+pub trait FieldVector: SpaceVector {
+    /// The gel's periods in this dimension's box.
+    fn periods(gel: &Gel) -> Self::Periods;
+    /// The store's beads as this dimension reads them.
+    fn beads(store: &BeadStore) -> &dyn BeadView<Self>;
+    /// Adds `f` to bead `id`'s force accumulator.
+    fn add_bead_force(store: &mut BeadStore, id: usize, f: Self);
+    /// `Coupling::accumulate` on the store (statically dispatched: it is the coupling's loop).
+    fn couple(
+        coupling: &mut Coupling<Self>,
+        store: &BeadStore,
+        bodies: &[Body<Self>],
+        out: &mut [Self],
+        periods: Self::Periods,
+    ) -> f64;
+    /// The bonds and the leap-frog in one sweep (`ForceField::advance_gel`).
+    fn bonds_step(field: &mut ForceField<Self>, gel: &mut Gel, energy: bool) -> StepReport;
+    /// The bonds' forces at the current positions into `field.bead_forces` (every bead's
+    /// total, the accumulator and the uniform force added); their energy.
+    fn bonds_evaluate(field: &mut ForceField<Self>, gel: &mut Gel) -> f64;
+}
+
+/// The force terms of one simulation (`V` the dimension's vector; 2D by default).
+pub struct ForceField<V: FieldVector = Vector> {
+    /// The bonds, swept with the leap-frog (or, in 2D, the generic path).
     bonds: Bonds,
     leapfrog: Leapfrog,
     /// Uniform force on every bead (gel gravity; zero without it): the sum of `uniform`.
-    body: Vector,
+    body: V,
     /// The terms that are uniform forces, with their energies' names and their force per bead.
-    uniform: Vec<(&'static str, Vector)>,
-    /// Gel terms other than the bonds (cohesion): generic, on the positions gathered into
-    /// `scratch_pos`, their forces summed in `scratch_force` and added to the accumulator.
+    uniform: Vec<(&'static str, V)>,
+    /// Gel terms other than the bonds (cohesion), 2D only: generic, on the positions gathered
+    /// into `scratch_pos`, their forces summed in `scratch_force` and added to the accumulator.
     gel_terms: Vec<Box<dyn GelForce>>,
     scratch_pos: Vec<Vector>,
     scratch_force: Vec<Vector>,
-    coupling: Coupling,
-    cylinder_terms: Vec<Box<dyn CylinderForce>>,
+    coupling: Coupling<V>,
+    cylinder_terms: Vec<Box<dyn CylinderForce<V>>>,
     /// Every bead's total force, after a `compute` in `Mode::Minimisation`.
-    bead_forces: Vec<Vector>,
+    bead_forces: Vec<V>,
     energies: Energies,
 }
 
-impl ForceField {
+impl ForceField<Vector> {
     /// Every term the parameters ask for: the lattice's bonds (the structured kernel with
     /// `options`, or the generic path: `path`), cohesion and gel gravity if they are on, the coupling, and soft
     /// contact with `contact = "soft"`.
@@ -234,16 +266,57 @@ impl ForceField {
     ) -> Result<ForceField, KernelError> {
         let bonds = Bonds::new(gel, lattice, options, path)?;
         let at = TermBuild { lattice, bond_length: gel.bond_length, bead_mass: gel.bead_mass };
-        let gel_terms = gel.terms.build(&at);
-        let uniform = gel.terms.uniform_forces(gel.bead_mass);
+        Ok(ForceField::assemble(gel, bonds, gel.terms.build(&at), beads, dt))
+    }
+}
+
+impl ForceField<Vector3> {
+    /// Every term of a 3D slab: its bonds on the structured FCC kernel, gel gravity if it is
+    /// on, the coupling, and soft contact with `contact = "soft"`. Cohesion (a term among the
+    /// beads) has no 3D version yet and is refused.
+    pub fn new_fcc(
+        gel: &FieldParams,
+        slab: &FccSlab,
+        beads: &Gel,
+        dt: f64,
+        options: KernelOptions,
+    ) -> Result<ForceField<Vector3>, KernelError> {
+        let params =
+            BondParams { stiffness: gel.stiffness, bond_length: gel.bond_length, lj_length: gel.bond_length };
+        let kernel = LatticeKernel::fcc(slab, params, options)?;
+        if gel.terms.any_among_beads() {
+            return Err(KernelError::Unsupported(
+                "gel terms among beads (cohesion) are 2D only so far".into(),
+            ));
+        }
+        Ok(ForceField::assemble(gel, Bonds::Structured(kernel), Vec::new(), beads, dt))
+    }
+}
+
+impl<V: FieldVector> ForceField<V> {
+    /// The field around its bonds: the uniform forces, the gel terms, the coupling and the
+    /// body-side terms the parameters ask for.
+    fn assemble(
+        gel: &FieldParams,
+        bonds: Bonds,
+        gel_terms: Vec<Box<dyn GelForce>>,
+        beads: &Gel,
+        dt: f64,
+    ) -> ForceField<V> {
+        let uniform: Vec<(&'static str, V)> = gel
+            .terms
+            .uniform_forces(gel.bead_mass)
+            .into_iter()
+            .map(|(name, f)| (name, V::from_xyz([f.x, f.y, 0.0])))
+            .collect();
         // The sum of the uniform forces, starting from the first (so a lone zero gravity gives
         // the bits it always gave).
-        let body = uniform.iter().map(|&(_, f)| f).reduce(|a, b| a + b).unwrap_or(Vector::ZERO);
-        let mut cylinder_terms: Vec<Box<dyn CylinderForce>> = Vec::new();
+        let body = uniform.iter().map(|&(_, f)| f).reduce(|a, b| a + b).unwrap_or(V::ZERO);
+        let mut cylinder_terms: Vec<Box<dyn CylinderForce<V>>> = Vec::new();
         if let Some(cutoff_factor) = gel.soft_contact_cutoff {
-            cylinder_terms.push(Box::new(SoftContact { cutoff_factor, period: beads.period() }));
+            cylinder_terms.push(Box::new(SoftContact::<V> { cutoff_factor, period: V::periods(beads) }));
         }
-        Ok(ForceField {
+        ForceField {
             bonds,
             leapfrog: Leapfrog::new(gel.bead_mass, gel.damping, dt),
             body,
@@ -255,7 +328,7 @@ impl ForceField {
             cylinder_terms,
             bead_forces: Vec::new(),
             energies: Energies::default(),
-        })
+        }
     }
 
     /// Every force at the current positions but the bonds' (in `Mode::Dynamics`; they come in
@@ -266,8 +339,8 @@ impl ForceField {
     pub fn compute(
         &mut self,
         gel: &mut Gel,
-        bodies: &[Body],
-        out: &mut CylinderForces,
+        bodies: &[Body<V>],
+        out: &mut CylinderForces<V>,
         mode: Mode,
     ) -> Result<(), NonFinite> {
         let mut broken = self.gel_term_forces(gel);
@@ -312,28 +385,31 @@ impl ForceField {
     fn cylinder_forces(
         &mut self,
         gel: &mut Gel,
-        bodies: &[Body],
-        out: &mut CylinderForces,
+        bodies: &[Body<V>],
+        out: &mut CylinderForces<V>,
         mode: Mode,
     ) -> f64 {
         let n = bodies.len();
         for v in [&mut out.gel, &mut out.terms, &mut out.total] {
             v.clear();
-            v.resize(n, Vector::ZERO);
+            v.resize(n, V::ZERO);
         }
-        let coupling = self.coupling.accumulate(&gel.store, bodies, &mut out.gel, gel.period);
+        let periods = V::periods(gel);
+        let coupling = V::couple(&mut self.coupling, &gel.store, bodies, &mut out.gel, periods);
         for c in &self.coupling.contacts {
-            gel.store.add_force(c.bead as usize, -c.force_on_cylinder);
+            V::add_bead_force(&mut gel.store, c.bead as usize, -c.force_on_cylinder);
         }
+        out.torque.clear();
+        out.torque.extend_from_slice(&self.coupling.torques);
         self.energies.set("coupling", coupling);
         for term in &mut self.cylinder_terms {
-            let e = term.accumulate(bodies, &mut out.terms);
+            let e = term.accumulate(bodies, &mut out.terms, &mut out.torque);
             self.energies.set(term.name(), e);
         }
         for (i, body) in bodies.iter().enumerate() {
             out.total[i] = match mode {
                 Mode::Dynamics => out.gel[i] + out.terms[i],
-                Mode::Minimisation => out.gel[i] + out.terms[i] - Vector::new(0.0, body.weight),
+                Mode::Minimisation => out.gel[i] + out.terms[i] - V::from_xyz([0.0, body.weight, 0.0]),
             };
         }
         coupling
@@ -341,23 +417,18 @@ impl ForceField {
 
     /// Minimisation only: the bonds into `bead_forces` (every bead's total force), the
     /// energies of the uniform forces and of the weights as dead loads; the bond energy.
-    fn minimisation_terms(&mut self, gel: &mut Gel, bodies: &[Body]) -> f64 {
-        self.bead_forces.resize(gel.len(), Vector::ZERO);
-        let bonds = match &mut self.bonds {
-            Bonds::Structured(kernel) => kernel.evaluate(&mut gel.store, self.body, &mut self.bead_forces),
-            Bonds::Generic(g) => {
-                let e = g.forces(&mut gel.store, self.body);
-                self.bead_forces.copy_from_slice(&g.beads.force);
-                e
-            }
-        };
+    fn minimisation_terms(&mut self, gel: &mut Gel, bodies: &[Body<V>]) -> f64 {
+        self.bead_forces.resize(gel.len(), V::ZERO);
+        let bonds = V::bonds_evaluate(self, gel);
         self.energies.set_gel("bond", bonds);
+        let beads = V::beads(&gel.store);
         for &(name, f) in &self.uniform {
-            if f != Vector::ZERO {
-                self.energies.set_gel(name, -gel.positions().map(|p| f.dot(p)).sum::<f64>());
+            if f != V::ZERO {
+                let work: f64 = (0..gel.len()).map(|i| f.dot(beads.bead_position(i))).sum();
+                self.energies.set_gel(name, -work);
             }
         }
-        self.energies.set("weight", bodies.iter().map(|b| b.weight * b.pos.y).sum());
+        self.energies.set("weight", bodies.iter().map(|b| b.weight * b.pos.y()).sum());
         bonds
     }
 
@@ -365,15 +436,7 @@ impl ForceField {
     /// `compute` (and friction) added, plus gravity, move the beads to x(n+1). `energy` asks
     /// for the bond energy at x(n) (it goes into `energies`).
     pub fn advance_gel(&mut self, gel: &mut Gel, energy: bool) -> StepReport {
-        let report = match &mut self.bonds {
-            Bonds::Structured(kernel) => kernel.step(&mut gel.store, &self.leapfrog, self.body, energy),
-            Bonds::Generic(g) => {
-                let e = g.forces(&mut gel.store, self.body);
-                let (max_displacement, bead) = leapfrog_step(&mut g.beads, self.leapfrog.dt);
-                gel.store.import_from(&g.beads);
-                StepReport { max_displacement, bead, energy: energy.then_some(e) }
-            }
-        };
+        let report = V::bonds_step(self, gel, energy);
         self.coupling.note_displacement(report.max_displacement);
         if let Some(e) = report.energy {
             self.energies.set_gel("bond", e);
@@ -382,7 +445,7 @@ impl ForceField {
     }
 
     /// Every bead's total force at the last `compute` in `Mode::Minimisation`, in id order.
-    pub fn bead_forces(&self) -> &[Vector] {
+    pub fn bead_forces(&self) -> &[V] {
         &self.bead_forces
     }
 
@@ -423,16 +486,100 @@ impl ForceField {
 
     /// The beads within each cylinder's cutoff at the last `compute`, with their forces on it,
     /// grouped by cylinder in cylinder order.
-    pub fn contacts(&self) -> &[Contact] {
+    pub fn contacts(&self) -> &[Contact<V>] {
         &self.coupling.contacts
     }
 
     /// The sum of every term's bound on omega_max^2 (`force::stability`), with the
     /// cylinders loaded on the gel; `bond_part` is the lattice's bond network's share (the
     /// structured kernel holds no bond list to estimate it from).
-    pub fn max_mode_rate(&self, gel: &Gel, bond_part: f64, bodies: &[Body]) -> f64 {
+    pub fn max_mode_rate(&self, gel: &Gel, bond_part: f64, bodies: &[Body<V>]) -> f64 {
         let gel_part: f64 = self.gel_terms.iter().map(|t| t.max_mode_rate(gel)).sum();
         let cylinder_part: f64 = self.cylinder_terms.iter().map(|t| t.max_mode_rate(bodies)).sum();
         bond_part + gel_part + Coupling::max_mode_rate(bodies, gel.mass) + cylinder_part
+    }
+}
+
+impl FieldVector for Vector {
+    fn periods(gel: &Gel) -> Option<f64> {
+        gel.period
+    }
+    fn beads(store: &BeadStore) -> &dyn BeadView<Vector> {
+        store
+    }
+    #[inline]
+    fn add_bead_force(store: &mut BeadStore, id: usize, f: Vector) {
+        store.add_force(id, f);
+    }
+    #[inline]
+    fn couple(
+        coupling: &mut Coupling<Vector>,
+        store: &BeadStore,
+        bodies: &[Body<Vector>],
+        out: &mut [Vector],
+        periods: Option<f64>,
+    ) -> f64 {
+        coupling.accumulate(store, bodies, out, periods)
+    }
+    fn bonds_step(field: &mut ForceField<Vector>, gel: &mut Gel, energy: bool) -> StepReport {
+        match &mut field.bonds {
+            Bonds::Structured(kernel) => kernel.step(&mut gel.store, &field.leapfrog, field.body, energy),
+            Bonds::Generic(g) => {
+                let e = g.forces(&mut gel.store, field.body);
+                let (max_displacement, bead) = leapfrog_step(&mut g.beads, field.leapfrog.dt);
+                gel.store.import_from(&g.beads);
+                StepReport { max_displacement, bead, energy: energy.then_some(e) }
+            }
+        }
+    }
+    fn bonds_evaluate(field: &mut ForceField<Vector>, gel: &mut Gel) -> f64 {
+        match &mut field.bonds {
+            Bonds::Structured(kernel) => kernel.evaluate(&mut gel.store, field.body, &mut field.bead_forces),
+            Bonds::Generic(g) => {
+                let e = g.forces(&mut gel.store, field.body);
+                field.bead_forces.copy_from_slice(&g.beads.force);
+                e
+            }
+        }
+    }
+}
+
+/// The 3D slab's bonds are always the structured kernel's (`ForceField::new_fcc` builds no
+/// other path).
+impl FieldVector for Vector3 {
+    fn periods(gel: &Gel) -> [Option<f64>; 2] {
+        gel.periods_3d()
+    }
+    fn beads(store: &BeadStore) -> &dyn BeadView<Vector3> {
+        store
+    }
+    #[inline]
+    fn add_bead_force(store: &mut BeadStore, id: usize, f: Vector3) {
+        store.add_force_3d(id, f.to_array());
+    }
+    #[inline]
+    fn couple(
+        coupling: &mut Coupling<Vector3>,
+        store: &BeadStore,
+        bodies: &[Body<Vector3>],
+        out: &mut [Vector3],
+        periods: [Option<f64>; 2],
+    ) -> f64 {
+        coupling.accumulate(store, bodies, out, periods)
+    }
+    fn bonds_step(field: &mut ForceField<Vector3>, gel: &mut Gel, energy: bool) -> StepReport {
+        let Bonds::Structured(kernel) = &mut field.bonds else {
+            unreachable!("a 3D field has no generic path")
+        };
+        kernel.step_3d(&mut gel.store, &field.leapfrog, field.body.to_array(), energy)
+    }
+    fn bonds_evaluate(field: &mut ForceField<Vector3>, gel: &mut Gel) -> f64 {
+        let Bonds::Structured(kernel) = &mut field.bonds else {
+            unreachable!("a 3D field has no generic path")
+        };
+        let mut forces = vec![[0.0; 3]; gel.len()];
+        let e = kernel.evaluate_3d(&mut gel.store, field.body.to_array(), &mut forces);
+        field.bead_forces.iter_mut().zip(forces).for_each(|(f, g)| *f = Vector3::from_array(g));
+        e
     }
 }

@@ -33,6 +33,7 @@ pub use field::{BondPath, CylinderForces, Energies, FieldParams, ForceField, Mod
 use rapier2d_f64::math::Vector;
 
 use crate::gel::Gel;
+use crate::geometry::SpaceVector;
 
 /// A force term acting among the gel's beads only.
 pub trait GelForce: Send {
@@ -66,12 +67,14 @@ pub struct Body<V = Vector> {
     pub cutoff: f64,
 }
 
-/// A force term acting on the cylinders: among them (soft contact) or from outside.
-pub trait CylinderForce: Send {
+/// A force term acting on the bodies: among them (soft contact) or from outside (`V` the
+/// dimension's vector; 2D by default).
+pub trait CylinderForce<V: SpaceVector = Vector>: Send {
     /// The name used in energies and error messages.
     fn name(&self) -> &'static str;
-    /// Adds this term's forces on the `bodies` into `force` and returns its energy.
-    fn accumulate(&mut self, bodies: &[Body], force: &mut [Vector]) -> f64;
+    /// Adds this term's forces on the `bodies` into `force`, and their torques about the
+    /// bodies' centres into `torque`, and returns its energy.
+    fn accumulate(&mut self, bodies: &[Body<V>], force: &mut [V], torque: &mut [V::Angular]) -> f64;
     /// An upper bound of this term's share of omega_max^2 for these bodies.
-    fn max_mode_rate(&self, bodies: &[Body]) -> f64;
+    fn max_mode_rate(&self, bodies: &[Body<V>]) -> f64;
 }

@@ -76,31 +76,35 @@ pub fn closest_points<V: SpaceVector>(u1: V, d: V, u2: V) -> (V, V) {
     (u1 * s, d + u2 * t)
 }
 
-/// The soft pair between every two cylinders.
-pub struct SoftContact {
+/// The soft pair between every two bodies (`V` the dimension's vector; 2D by default).
+pub struct SoftContact<V: SpaceVector = Vector> {
     /// Cutoff in units of the summed radii Ri + Rj.
     pub cutoff_factor: f64,
-    /// Period in x, with periodic walls.
-    pub period: Option<f64>,
+    /// The box's periods, with periodic walls.
+    pub period: V::Periods,
 }
 
-impl CylinderForce for SoftContact {
+impl<V: SpaceVector> CylinderForce<V> for SoftContact<V> {
     fn name(&self) -> &'static str {
         "soft contact"
     }
 
-    fn accumulate(&mut self, bodies: &[Body], force: &mut [Vector]) -> f64 {
-        soft_pairs(bodies, force, None, self.cutoff_factor, self.period)
+    fn accumulate(&mut self, bodies: &[Body<V>], force: &mut [V], torque: &mut [V::Angular]) -> f64 {
+        soft_pairs(bodies, force, Some(torque), self.cutoff_factor, self.period)
     }
 
     /// At touching, r = Ri + Rj = s, U'' = 156 / s^2; a disk touches at most six others, so
-    /// by Gershgorin its row of M^-1 H is at most 12 U'' / m (the same at any r >= s).
-    fn max_mode_rate(&self, bodies: &[Body]) -> f64 {
+    /// by Gershgorin its row of M^-1 H is at most 12 U'' / m (the same at any r >= s). (A
+    /// sphere in 3D touches at most twelve: the bound's 12 is then 24, and a rod's turn adds the
+    /// 3x of its lever, as in the coupling.)
+    fn max_mode_rate(&self, bodies: &[Body<V>]) -> f64 {
         let mut worst: f64 = 0.0;
         for (i, a) in bodies.iter().enumerate() {
             for b in &bodies[i + 1..] {
                 let s = a.radius + b.radius;
-                worst = worst.max(12.0 * 156.0 / (s * s) / a.mass.min(b.mass));
+                let contacts = if V::DIM == 2 { 12.0 } else { 24.0 };
+                let turn = if a.half_axis != V::ZERO || b.half_axis != V::ZERO { 3.0 } else { 1.0 };
+                worst = worst.max(turn * contacts * 156.0 / (s * s) / a.mass.min(b.mass));
             }
         }
         worst

@@ -5,7 +5,8 @@
 use rapier2d_f64::math::Vector;
 use rapier3d_f64::math::Vector as Vector3;
 
-use super::lattice::{self, LatticeInfo};
+use super::fcc::FccSlab;
+use super::lattice::{self, LatticeInfo, LatticeKind};
 use super::store;
 use crate::geometry::SpaceVector;
 
@@ -92,6 +93,10 @@ pub struct Gel {
     pub(crate) mass: f64,
     pub(crate) damping: f64,
     pub(crate) period: Option<f64>,
+    /// The period in z of a 3D slab with periodic walls in z (None in 2D).
+    pub(crate) period_z: Option<f64>,
+    /// The lattice as built; for a 3D slab, that of its close-packed layers (triangular),
+    /// with `rows` its rows over all layers.
     pub(crate) lattice: LatticeInfo,
 }
 
@@ -104,8 +109,37 @@ impl Gel {
             mass,
             damping,
             period: l.info.period,
+            period_z: None,
             lattice: l.info.clone(),
         }
+    }
+
+    /// The beads of a built 3D slab, at rest, with their mass and damping; its surface is the
+    /// top layer, in id order (rows in z, beads in x).
+    pub fn from_fcc(slab: &FccSlab, spacing: f64, mass: f64, damping: f64) -> Gel {
+        let top = slab.rows.iter().filter(|r| r.layer + 1 == slab.layers);
+        Gel {
+            store: store::BeadStore::from_fcc(slab, spacing),
+            surface: top.flat_map(|r| r.first..r.first + r.len).collect(),
+            mass,
+            damping,
+            period: slab.period_x,
+            period_z: slab.period_z,
+            lattice: LatticeInfo {
+                kind: LatticeKind::Triangular,
+                spacing,
+                rows: slab.rows.len(),
+                beads: slab.pos.len(),
+                bonds: slab.bonds.len(),
+                top_y: slab.top_y,
+                period: slab.period_x,
+            },
+        }
+    }
+
+    /// The periods in x and z of a 3D slab.
+    pub fn periods_3d(&self) -> [Option<f64>; 2] {
+        [self.period, self.period_z]
     }
 
     /// Number of beads.
@@ -185,10 +219,25 @@ impl Gel {
         self.reference_positions().fold((f64::INFINITY, f64::NEG_INFINITY), fold)
     }
 
+    /// x and z ranges of the unloaded gel's beads (z: (0, 0) in 2D).
+    pub fn spans(&self) -> [(f64, f64); 2] {
+        let z = if self.store.dims() == 3 {
+            let fold = |(lo, hi): (f64, f64), i: usize| {
+                let z = self.store.reference_3d(i)[2];
+                (lo.min(z), hi.max(z))
+            };
+            (0..self.len()).fold((f64::INFINITY, f64::NEG_INFINITY), fold)
+        } else {
+            (0.0, 0.0)
+        };
+        [self.span(), z]
+    }
+
     /// Whether `other` (from a checkpoint) is a gel of the same lattice, beads and walls.
     pub fn check_layout(&self, other: &Gel) -> Result<(), String> {
         self.store.check_layout(&other.store)?;
         if self.surface != other.surface
+            || self.period_z != other.period_z
             || self.mass.to_bits() != other.mass.to_bits()
             || self.damping.to_bits() != other.damping.to_bits()
         {

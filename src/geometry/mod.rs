@@ -5,4 +5,4 @@ mod grid;
 mod space;
 
 pub(crate) use grid::CellGrid;
-pub use space::{separation, SpaceVector};
+pub use space::{separation, Horizontal, SpaceVector};

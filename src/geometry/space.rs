@@ -5,10 +5,12 @@
 //! a free surface).
 
 use std::fmt::Debug;
-use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
+use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 use rapier2d_f64::math::Vector as Vector2;
 use rapier3d_f64::math::Vector as Vector3;
+/// The horizontal plane of 3D, (x, z).
+type DVec2 = Vector2;
 
 /// The vector type of a dimension (see the module doc).
 pub trait SpaceVector:
@@ -35,7 +37,12 @@ pub trait SpaceVector:
         + Sync
         + 'static
         + Add<Output = Self::Angular>
-        + AddAssign;
+        + Sub<Output = Self::Angular>
+        + Mul<f64, Output = Self::Angular>
+        + AddAssign
+        + SubAssign;
+    /// A horizontal vector, the plane friction acts in: x in 2D (a scalar), (x, z) in 3D.
+    type Horizontal: Horizontal;
     /// The box's periods: x in 2D, x and z in 3D (`None`: walls).
     type Periods: Copy + Debug + PartialEq + Default + Send + Sync + 'static;
     /// 2 or 3.
@@ -48,6 +55,16 @@ pub trait SpaceVector:
     fn length_squared(self) -> f64;
     /// The components along (x, y, z), z = 0 in 2D.
     fn xyz(self) -> [f64; 3];
+    /// The vector with components (x, y, z); z is dropped in 2D.
+    fn from_xyz(c: [f64; 3]) -> Self;
+    /// The vertical component.
+    fn y(self) -> f64;
+    /// The horizontal part: x in 2D, (x, z) in 3D.
+    fn horizontal(self) -> Self::Horizontal;
+    /// The vector with horizontal part `h` and vertical component `y`.
+    fn from_parts(h: Self::Horizontal, y: f64) -> Self;
+    /// `a . b` of two angular quantities (a torque and an angular velocity: their power).
+    fn angular_dot(a: Self::Angular, b: Self::Angular) -> f64;
     /// The periods along (x, y, z).
     fn axis_periods(periods: Self::Periods) -> [Option<f64>; 3];
     /// `d` folded to its nearest image.
@@ -58,6 +75,63 @@ pub trait SpaceVector:
 #[inline(always)]
 pub fn separation<V: SpaceVector>(a: V, b: V, periods: V::Periods) -> V {
     V::minimum_image(b - a, periods)
+}
+
+/// A horizontal vector (`SpaceVector::Horizontal`): a scalar in 2D, so 2D friction keeps the
+/// arithmetic of a scalar law (|v| is `abs`, its direction `signum`), and (x, z) in 3D.
+pub trait Horizontal:
+    Copy
+    + Debug
+    + PartialEq
+    + Default
+    + Send
+    + Sync
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Neg<Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    /// The zero vector.
+    const ZERO: Self;
+    /// Its length.
+    fn norm(self) -> f64;
+    /// The unit vector along it (of a non-zero vector).
+    fn direction(self) -> Self;
+    fn dot(self, other: Self) -> f64;
+}
+
+impl Horizontal for f64 {
+    const ZERO: Self = 0.0;
+    #[inline(always)]
+    fn norm(self) -> f64 {
+        self.abs()
+    }
+    #[inline(always)]
+    fn direction(self) -> f64 {
+        self.signum()
+    }
+    #[inline(always)]
+    fn dot(self, other: f64) -> f64 {
+        self * other
+    }
+}
+
+impl Horizontal for DVec2 {
+    const ZERO: Self = DVec2::ZERO;
+    #[inline(always)]
+    fn norm(self) -> f64 {
+        self.length()
+    }
+    #[inline(always)]
+    fn direction(self) -> DVec2 {
+        self / self.length()
+    }
+    #[inline(always)]
+    fn dot(self, other: DVec2) -> f64 {
+        DVec2::dot(self, other)
+    }
 }
 
 /// Folds one component to its nearest image. Most pairs are already nearest images, and
@@ -74,6 +148,7 @@ fn fold(d: &mut f64, period: Option<f64>) {
 
 impl SpaceVector for Vector2 {
     type Angular = f64;
+    type Horizontal = f64;
     type Periods = Option<f64>;
     const DIM: usize = 2;
     const ZERO: Self = Vector2::ZERO;
@@ -93,6 +168,26 @@ impl SpaceVector for Vector2 {
     fn xyz(self) -> [f64; 3] {
         [self.x, self.y, 0.0]
     }
+    #[inline(always)]
+    fn from_xyz([x, y, _]: [f64; 3]) -> Self {
+        Vector2::new(x, y)
+    }
+    #[inline(always)]
+    fn y(self) -> f64 {
+        self.y
+    }
+    #[inline(always)]
+    fn horizontal(self) -> f64 {
+        self.x
+    }
+    #[inline(always)]
+    fn from_parts(h: f64, y: f64) -> Self {
+        Vector2::new(h, y)
+    }
+    #[inline(always)]
+    fn angular_dot(a: f64, b: f64) -> f64 {
+        a * b
+    }
     fn axis_periods(periods: Option<f64>) -> [Option<f64>; 3] {
         [periods, None, None]
     }
@@ -105,6 +200,7 @@ impl SpaceVector for Vector2 {
 
 impl SpaceVector for Vector3 {
     type Angular = Vector3;
+    type Horizontal = DVec2;
     type Periods = [Option<f64>; 2];
     const DIM: usize = 3;
     const ZERO: Self = Vector3::ZERO;
@@ -123,6 +219,26 @@ impl SpaceVector for Vector3 {
     #[inline(always)]
     fn xyz(self) -> [f64; 3] {
         [self.x, self.y, self.z]
+    }
+    #[inline(always)]
+    fn from_xyz(c: [f64; 3]) -> Self {
+        Vector3::from_array(c)
+    }
+    #[inline(always)]
+    fn y(self) -> f64 {
+        self.y
+    }
+    #[inline(always)]
+    fn horizontal(self) -> DVec2 {
+        DVec2::new(self.x, self.z)
+    }
+    #[inline(always)]
+    fn from_parts(h: DVec2, y: f64) -> Self {
+        Vector3::new(h.x, y, h.y)
+    }
+    #[inline(always)]
+    fn angular_dot(a: Vector3, b: Vector3) -> f64 {
+        a.dot(b)
     }
     fn axis_periods([x, z]: [Option<f64>; 2]) -> [Option<f64>; 3] {
         [x, None, z]

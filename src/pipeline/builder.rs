@@ -300,7 +300,7 @@ impl SimulationBuilder {
             dt_bound: b.dt_bound.expect("checked"),
             release_time: p.release_time,
             cluster_gap: p.cluster_gap,
-            gel_span: gel.span(),
+            gel_span: gel.spans(),
             rigid,
         });
         let state = State {

@@ -4,30 +4,33 @@
 
 use std::time::{Duration, Instant};
 
-use rapier2d_f64::math::Vector;
-
 use crate::dynamics::friction::FrictionOutput;
-use crate::dynamics::CylinderState;
+use crate::dynamics::{BodyStateOf, Dim2, Dimension};
+use crate::geometry::SpaceVector;
 
-/// One cylinder in one step: everything the step computed for it.
+/// One body in one step: everything the step computed for it (`D` the dimension, 2D by
+/// default).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct StepRecord {
+pub struct StepRecord<D: Dimension = Dim2> {
     /// Its state at the start of the step (the positions every force of the step comes from).
-    pub state: CylinderState,
+    pub state: BodyStateOf<D>,
     /// The gel's push on it (the coupling).
-    pub gel_force: Vector,
-    /// The cylinder-side terms (soft contact).
-    pub term_force: Vector,
+    pub gel_force: D::V,
+    /// The body-side terms (soft contact).
+    pub term_force: D::V,
     /// Everything the force field applies to it (`gel_force + term_force`; minus the weight
     /// in a minimisation).
-    pub field_force: Vector,
+    pub field_force: D::V,
+    /// The torque of the field's forces about its centre (a rod's; zero for cylinders and
+    /// spheres).
+    pub field_torque: <D::V as SpaceVector>::Angular,
     /// Friction: force, torque, stick state and the static limit.
-    pub friction: FrictionOutput,
+    pub friction: FrictionOutput<D::V>,
     /// The power of friction on it, bead reactions included (<= 0).
     pub friction_power: f64,
 }
 
-impl StepRecord {
+impl<D: Dimension> StepRecord<D> {
     /// Whether static friction holds it (`FrictionOutput::held`).
     pub fn held(&self) -> bool {
         self.friction.held
@@ -37,7 +40,9 @@ impl StepRecord {
     pub fn static_use(&self) -> Option<f64> {
         self.friction.static_use()
     }
+}
 
+impl StepRecord<Dim2> {
     /// Slip ratio: (v_x + omega r_c) / v_x, r_c its contact radius
     /// (`Simulation::contact_radii`); 0 when it rolls without slipping, 1 when it slides
     /// without turning. None at rest or off the gel.

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::compute::OutcomeTracker;
 use crate::dynamics::friction::FrictionMemory;
-use crate::dynamics::{CylinderState, RigidBodies};
+use crate::dynamics::{BodiesOf, CylinderState, Dim2, Dimension, RigidBodies};
 use crate::gel::Gel;
 
 /// What the gel-only relaxation before loading did.
@@ -46,21 +46,37 @@ impl Clock {
     }
 }
 
-/// A simulation's changing state (see the module doc).
-#[derive(Clone, Serialize, Deserialize)]
-pub struct State {
+/// A simulation's changing state (see the module doc); `D` the dimension, 2D by default.
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct State<D: Dimension = Dim2> {
     pub(crate) clock: Clock,
     pub(crate) released: bool,
     pub(crate) outcome: OutcomeTracker,
     pub(crate) gel: Gel,
-    pub(crate) bodies: RigidBodies,
+    pub(crate) bodies: BodiesOf<D>,
     pub(crate) friction: Vec<FrictionMemory>,
     /// Largest bead speed of the last leap-frog step (infinite before the first).
     pub(crate) gel_speed: f64,
     pub(crate) relaxation: Relaxation,
 }
 
-impl State {
+impl<D: Dimension> Clone for State<D> {
+    fn clone(&self) -> Self {
+        Self {
+            clock: self.clock,
+            released: self.released,
+            outcome: self.outcome.clone(),
+            gel: self.gel.clone(),
+            bodies: self.bodies.clone(),
+            friction: self.friction.clone(),
+            gel_speed: self.gel_speed,
+            relaxation: self.relaxation,
+        }
+    }
+}
+
+impl<D: Dimension> State<D> {
     /// The clock.
     pub fn clock(&self) -> &Clock {
         &self.clock
@@ -81,14 +97,9 @@ impl State {
         &self.gel
     }
 
-    /// The cylinders in Rapier.
-    pub fn bodies(&self) -> &RigidBodies {
+    /// The bodies in Rapier.
+    pub fn bodies(&self) -> &BodiesOf<D> {
         &self.bodies
-    }
-
-    /// Every cylinder's state in Rapier now, in id order.
-    pub fn cylinder_states(&self) -> Vec<CylinderState> {
-        self.bodies.states()
     }
 
     /// Whether the cylinders' x has been released (`release_time`).
@@ -109,5 +120,17 @@ impl State {
     /// What the gel-only relaxation before loading did.
     pub fn relaxation(&self) -> Relaxation {
         self.relaxation
+    }
+}
+
+impl State<Dim2> {
+    /// Every cylinder's state in Rapier now, in id order.
+    pub fn cylinder_states(&self) -> Vec<CylinderState> {
+        self.bodies.states()
+    }
+
+    /// The cylinders in Rapier.
+    pub fn rigid_bodies(&self) -> &RigidBodies {
+        &self.bodies
     }
 }

@@ -2,9 +2,10 @@
 //! the gel's normal load N, with a true stick state (`stick_slip`). The normal (sinking)
 //! motion keeps the viscous -zeta v_y, the gel's own dissipation in the paper's model.
 
-use rapier2d_f64::math::Vector;
+use rapier3d_f64::math::Vector as Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::geometry::SpaceVector;
 use crate::plugin::PluginParams;
 
 use super::stick_slip::{check_coefficients, stick_slip};
@@ -44,19 +45,23 @@ impl FrictionParams for Coulomb {
     fn build(&self) -> Box<dyn FrictionModel> {
         Box::new(self.clone())
     }
+
+    fn build_3d(&self) -> Option<Box<dyn FrictionModel<Vector3>>> {
+        Some(Box::new(self.clone()))
+    }
 }
 
-impl FrictionModel for Coulomb {
+impl<V: SpaceVector> FrictionModel<V> for Coulomb {
     fn name(&self) -> &'static str {
         Self::NAME
     }
 
-    fn apply(&self, input: &FrictionInput, _: &mut FrictionMemory, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
+    fn apply(&self, input: &FrictionInput<V>, _: &mut FrictionMemory, _: &mut Vec<(u32, V)>) -> FrictionOutput<V> {
         let kinetic = self.mu_kinetic * input.normal_load();
         let t = stick_slip(input, self.mu_static, |_| kinetic);
         FrictionOutput {
-            force: Vector::new(t.force, normal_damping(input, self.zeta)),
-            torque: 0.0,
+            force: V::from_parts(t.force, normal_damping(input, self.zeta)),
+            torque: Default::default(),
             stick: t.stick,
             held: t.held,
             static_limit: t.limit,

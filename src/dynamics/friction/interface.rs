@@ -12,6 +12,7 @@
 //! -gamma w_j s_j^2 <= 0.
 
 use rapier2d_f64::math::Vector;
+use rapier3d_f64::math::Vector as Vector3;
 
 use serde::{Deserialize, Serialize};
 
@@ -55,6 +56,10 @@ impl FrictionParams for Interface {
     fn build(&self) -> Box<dyn FrictionModel> {
         Box::new(self.clone())
     }
+
+    fn build_3d(&self) -> Option<Box<dyn FrictionModel<Vector3>>> {
+        Some(Box::new(self.clone()))
+    }
 }
 
 impl FrictionModel for Interface {
@@ -68,15 +73,46 @@ impl FrictionModel for Interface {
         if load <= 0.0 || self.gamma == 0.0 {
             return out;
         }
-        let s = input.state;
         for c in input.contacts {
             let arm = input.arm(c.bead);
             let tangent = arm.normalize().perp();
-            let surface = s.vel + s.omega * arm.perp();
+            let surface = input.vel + input.omega * arm.perp();
             let slip = (surface - input.bead_velocity(c.bead)).dot(tangent);
             let f = -self.gamma * (c.force_on_cylinder.length() / load) * slip * tangent;
             out.force += f;
             out.torque += arm.perp_dot(f);
+            bead_reactions.push((c.bead, -f));
+        }
+        out
+    }
+}
+
+/// In 3D the slip is the part of v + omega x r_j - u_j across the arm (the surface's tangent
+/// plane at the bead): the 2D law's (.t) t with t the one tangent, for a tangent plane.
+impl FrictionModel<Vector3> for Interface {
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    fn apply(
+        &self,
+        input: &FrictionInput<Vector3>,
+        _: &mut FrictionMemory,
+        bead_reactions: &mut Vec<(u32, Vector3)>,
+    ) -> FrictionOutput<Vector3> {
+        let load: f64 = input.contacts.iter().map(|c| c.force_on_cylinder.length()).sum();
+        let mut out = FrictionOutput::default();
+        if load <= 0.0 || self.gamma == 0.0 {
+            return out;
+        }
+        for c in input.contacts {
+            let arm = input.arm(c.bead);
+            let normal = arm.normalize();
+            let slip = input.vel + input.omega.cross(arm) - input.bead_velocity(c.bead);
+            let across = slip - normal * slip.dot(normal);
+            let f = across * (-self.gamma * (c.force_on_cylinder.length() / load));
+            out.force += f;
+            out.torque += arm.cross(f);
             bead_reactions.push((c.bead, -f));
         }
         out

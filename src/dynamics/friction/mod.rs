@@ -31,6 +31,9 @@ pub use rolling::Rolling;
 pub use stribeck::stribeck_force;
 pub use table::{FrictionKeys, FrictionPatch, FrictionTable};
 
+use rapier3d_f64::math::Vector as Vector3;
+
+use crate::geometry::SpaceVector;
 use crate::plugin::{read_params, values_of, PluginParams};
 
 /// The registry: one line per model (its file, its parameter struct, its TOML name). It
@@ -74,6 +77,13 @@ macro_rules! friction_models {
             pub fn build(&self) -> Box<dyn FrictionModel> {
                 match self {
                     $(Self::$variant(p) => p.build(),)*
+                }
+            }
+
+            /// The model in 3D, if it has a 3D law (`FrictionParams::build_3d`).
+            pub fn build_3d(&self) -> Option<Box<dyn FrictionModel<Vector3>>> {
+                match self {
+                    $(Self::$variant(p) => p.build_3d(),)*
                 }
             }
 
@@ -151,7 +161,15 @@ impl Friction {
 
     /// The model, wrapped in rolling resistance when there is some.
     pub fn build(&self) -> Box<dyn FrictionModel> {
-        let model = self.model.build();
+        self.wrap(self.model.build())
+    }
+
+    /// The model in 3D (None if it has no 3D law), wrapped as `build` wraps it.
+    pub fn build_3d(&self) -> Option<Box<dyn FrictionModel<Vector3>>> {
+        self.model.build_3d().map(|m| self.wrap(m))
+    }
+
+    fn wrap<V: SpaceVector>(&self, model: Box<dyn FrictionModel<V>>) -> Box<dyn FrictionModel<V>> {
         if self.rolling > 0.0 {
             Box::new(Rolling { inner: model, coefficient: self.rolling })
         } else {

@@ -5,10 +5,11 @@
 //! speed for n > 1), so its magnitude is capped at m |v| / dt, the force that stops the
 //! cylinder in one step: it then never reverses the velocity by itself and stays stable.
 
-use rapier2d_f64::math::Vector;
+use rapier3d_f64::math::Vector as Vector3;
 
 use serde::{Deserialize, Serialize};
 
+use crate::geometry::{Horizontal, SpaceVector};
 use crate::plugin::PluginParams;
 
 use super::{FrictionMemory, check, FrictionContext, FrictionInput, FrictionModel, FrictionOutput, FrictionParams, KeyProblem};
@@ -49,20 +50,27 @@ impl FrictionParams for Power {
     fn build(&self) -> Box<dyn FrictionModel> {
         Box::new(self.clone())
     }
+
+    fn build_3d(&self) -> Option<Box<dyn FrictionModel<Vector3>>> {
+        Some(Box::new(self.clone()))
+    }
 }
 
-impl FrictionModel for Power {
+impl<V: SpaceVector> FrictionModel<V> for Power {
     fn name(&self) -> &'static str {
         Self::NAME
     }
 
-    fn apply(&self, input: &FrictionInput, _: &mut FrictionMemory, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
-        let v = input.state.vel.x;
-        let speed = v.abs();
+    fn apply(&self, input: &FrictionInput<V>, _: &mut FrictionMemory, _: &mut Vec<(u32, V)>) -> FrictionOutput<V> {
+        let v = input.tangential_velocity();
+        let speed = v.norm();
         let law = if speed > 0.0 { self.coefficient * speed.powf(self.exponent) } else { 0.0 };
         let magnitude = law.min(input.mass * speed / input.dt);
+        // At rest the direction is never used: the magnitude is zero (and 2D's signum(0) = 1
+        // keeps the scalar law's bits).
+        let along = if speed > 0.0 || V::DIM == 2 { -v.direction() } else { Horizontal::ZERO };
         FrictionOutput {
-            force: Vector::new(-v.signum() * magnitude, normal_damping(input, self.zeta)),
+            force: V::from_parts(along * magnitude, normal_damping(input, self.zeta)),
             ..Default::default()
         }
     }

@@ -4,29 +4,30 @@
 use rapier2d_f64::math::Vector;
 
 use super::{FrictionInput, FrictionMemory, FrictionModel, FrictionOutput};
+use crate::geometry::SpaceVector;
 
 /// Rolling resistance on top of another model: its output, with the torque -coefficient omega
-/// added.
-pub struct Rolling {
+/// added (in 3D, against the whole angular velocity).
+pub struct Rolling<V: SpaceVector = Vector> {
     /// The model it wraps.
-    pub inner: Box<dyn FrictionModel>,
+    pub inner: Box<dyn FrictionModel<V>>,
     /// c of the torque -c omega (`friction.rolling`).
     pub coefficient: f64,
 }
 
-impl FrictionModel for Rolling {
+impl<V: SpaceVector> FrictionModel<V> for Rolling<V> {
     fn name(&self) -> &'static str {
         self.inner.name()
     }
 
     fn apply(
         &self,
-        input: &FrictionInput,
+        input: &FrictionInput<V>,
         memory: &mut FrictionMemory,
-        bead_reactions: &mut Vec<(u32, Vector)>,
-    ) -> FrictionOutput {
+        bead_reactions: &mut Vec<(u32, V)>,
+    ) -> FrictionOutput<V> {
         let mut out = self.inner.apply(input, memory, bead_reactions);
-        out.torque -= self.coefficient * input.state.omega;
+        out.torque -= input.omega * self.coefficient;
         out
     }
 

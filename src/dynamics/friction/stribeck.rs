@@ -8,9 +8,10 @@
 //! with the same true stick state as `coulomb` (`stick_slip`). The normal motion keeps
 //! -zeta v_y, so the viscous part is -zeta v as a whole.
 
-use rapier2d_f64::math::Vector;
+use rapier3d_f64::math::Vector as Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::geometry::SpaceVector;
 use crate::plugin::PluginParams;
 
 use super::stick_slip::{check_coefficients, stick_slip};
@@ -54,6 +55,10 @@ impl FrictionParams for Stribeck {
     fn build(&self) -> Box<dyn FrictionModel> {
         Box::new(self.clone())
     }
+
+    fn build_3d(&self) -> Option<Box<dyn FrictionModel<Vector3>>> {
+        Some(Box::new(self.clone()))
+    }
 }
 
 /// The Stribeck curve: magnitude of the sliding force at `speed` under normal load `load`.
@@ -62,18 +67,18 @@ pub fn stribeck_force(mu_static: f64, mu_kinetic: f64, v_s: f64, zeta: f64, load
     (mu_kinetic + (mu_static - mu_kinetic) * (-x * x).exp()) * load + zeta * speed
 }
 
-impl FrictionModel for Stribeck {
+impl<V: SpaceVector> FrictionModel<V> for Stribeck {
     fn name(&self) -> &'static str {
         Self::NAME
     }
 
-    fn apply(&self, input: &FrictionInput, _: &mut FrictionMemory, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
+    fn apply(&self, input: &FrictionInput<V>, _: &mut FrictionMemory, _: &mut Vec<(u32, V)>) -> FrictionOutput<V> {
         let load = input.normal_load();
         let curve = |v| stribeck_force(self.mu_static, self.mu_kinetic, self.speed, self.zeta, load, v);
         let t = stick_slip(input, self.mu_static, curve);
         FrictionOutput {
-            force: Vector::new(t.force, normal_damping(input, self.zeta)),
-            torque: 0.0,
+            force: V::from_parts(t.force, normal_damping(input, self.zeta)),
+            torque: Default::default(),
             stick: t.stick,
             held: t.held,
             static_limit: t.limit,

@@ -5,9 +5,10 @@
 //! exactly F / zeta. The drag uses Rapier's stored velocity, one step old: explicit in the
 //! damping, stable for zeta dt / m < 2 (checked when a scenario is read).
 
-use rapier2d_f64::math::Vector;
+use rapier3d_f64::math::Vector as Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::geometry::SpaceVector;
 use crate::plugin::PluginParams;
 
 use super::{FrictionMemory, 
@@ -42,15 +43,19 @@ impl FrictionParams for Viscous {
     fn build(&self) -> Box<dyn FrictionModel> {
         Box::new(self.clone())
     }
+
+    fn build_3d(&self) -> Option<Box<dyn FrictionModel<Vector3>>> {
+        Some(Box::new(self.clone()))
+    }
 }
 
-impl FrictionModel for Viscous {
+impl<V: SpaceVector> FrictionModel<V> for Viscous {
     fn name(&self) -> &'static str {
         Self::NAME
     }
 
-    fn apply(&self, input: &FrictionInput, _: &mut FrictionMemory, _: &mut Vec<(u32, Vector)>) -> FrictionOutput {
-        FrictionOutput { force: -self.zeta * input.state.vel, ..Default::default() }
+    fn apply(&self, input: &FrictionInput<V>, _: &mut FrictionMemory, _: &mut Vec<(u32, V)>) -> FrictionOutput<V> {
+        FrictionOutput { force: input.vel * -self.zeta, ..Default::default() }
     }
 
     fn drift_speed(&self, force: f64, _load: f64) -> Option<f64> {

@@ -61,6 +61,10 @@ impl GelTermSettings for Cohesion {
         (pairs * BYTES_PER_COHESION_PAIR, "cohesion_cutoff")
     }
 
+    fn among_beads(&self) -> bool {
+        self.cohesion
+    }
+
     fn build(&self, at: &TermBuild) -> Option<Box<dyn GelForce>> {
         let l = at.bond_length;
         self.cohesion.then(|| {

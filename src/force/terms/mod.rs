@@ -83,6 +83,11 @@ macro_rules! gel_terms {
                 (total, largest.1)
             }
 
+            /// Whether any term among beads is on.
+            pub fn any_among_beads(&self) -> bool {
+                false $(|| self.$module.among_beads())*
+            }
+
             /// The terms among beads that are on.
             pub fn build(&self, at: &TermBuild) -> Vec<Box<dyn GelForce>> {
                 let mut out = Vec::new();

@@ -34,6 +34,10 @@ pub trait GelTermSettings: PluginParams + 'static {
     fn memory_per_bead(&self, _ctx: &TermContext) -> (f64, &'static str) {
         (0.0, "")
     }
+    /// Whether it is on and a force among the beads (what `build` builds).
+    fn among_beads(&self) -> bool {
+        false
+    }
     /// Its force among the beads, if it is on and is one.
     fn build(&self, _at: &TermBuild) -> Option<Box<dyn GelForce>> {
         None
