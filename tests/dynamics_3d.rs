@@ -22,6 +22,7 @@ fn params(shape: Shape, x: f64, z: f64, angle: f64) -> BodyParams {
         mass: 2.0,
         sigma: 2.0,
         cutoff: 4.0,
+        friction: Default::default(),
     }
 }
 

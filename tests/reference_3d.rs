@@ -1,10 +1,9 @@
 //! Spheres on the FCC slab against the independent LAMMPS runs of the same model
 //! (`assets/reference/lammps-3d`; docs/validation.md, "Three dimensions"): run 1, a lone
 //! sphere with x and z held, settles where LAMMPS's does, with every top-layer bead; run 2, a
-//! free pair, approaches as LAMMPS's does. The 3D pieces are stepped together here as the
-//! stepper's four stages step them in 2D: the coupling's forces at x(n) on beads and spheres,
-//! the soft pair and the spheres' drag as user forces, one Rapier step, the kernel's fused
-//! bonds and leap-frog.
+//! free pair, approaches as LAMMPS's does. Both run on the engine's own 3D simulation
+//! (`Simulation<Dim3>`: the stepper's four stages, the FCC kernel, Rapier's 3D world), built
+//! from parameters as the reference's generator sets its runs up.
 //!
 //! The two programs integrate differently (velocity Verlet in LAMMPS; the damped leap-frog
 //! and Rapier's symplectic Euler here). A settled state is a static equilibrium, which no
@@ -16,17 +15,13 @@ mod common;
 
 use std::collections::BTreeMap;
 
-use cheerios::dynamics::rigid3::{RigidBodies, RigidPipeline, RigidSetup};
-use cheerios::dynamics::{BodyParams, ContactModel, ContactParams, Shape};
+use cheerios::dynamics::friction::{Friction, FrictionConfig, Viscous};
+use cheerios::dynamics::{BodyParams, ContactModel, ContactParams, Dim3, Shape};
 use cheerios::force::bond::rest_length;
-use cheerios::force::coupling::Coupling;
-use cheerios::force::soft_contact::soft_pairs;
-use cheerios::gel::fcc::build_fcc;
-use cheerios::gel::store::BeadStore;
-use cheerios::gel::Walls;
-use cheerios::kernel::{BondParams, KernelOptions, LatticeKernel, Leapfrog};
+use cheerios::force::terms::GelTerms;
+use cheerios::gel::{LatticeKind, Walls};
+use cheerios::pipeline::{GelParams, Simulation, SlabSimulationParams};
 use common::markers;
-use rapier3d_f64::math::Vector;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/reference/lammps-3d");
 
@@ -58,23 +53,14 @@ fn lammps_surface() -> Vec<(usize, [f64; 3])> {
         .collect()
 }
 
-/// One of the reference's runs, set up as its generator sets it up.
+/// One of the reference's runs on the engine.
 struct Run {
-    store: BeadStore,
-    kernel: LatticeKernel,
-    leapfrog: Leapfrog,
-    rigid: RigidPipeline,
-    bodies: RigidBodies,
-    coupling: Coupling<Vector>,
-    periods: [Option<f64>; 2],
-    damping: f64,
-    top_layer: Vec<usize>,
-    /// The gel's force on each sphere at the last step.
-    gel_force: Vec<Vector>,
+    sim: Simulation<Dim3>,
+    periods: [f64; 2],
 }
 
 /// Run `name` ("lone" or "pair") of the reference: its slab, spheres, weight, damping and dt;
-/// every sphere's x and z held if `hold`.
+/// every sphere's x and z held for good if `hold`.
 fn set_up(name: &str, hold: bool) -> Run {
     let g = geometry();
     let r = &g["scenarios"][name];
@@ -83,8 +69,6 @@ fn set_up(name: &str, hold: bool) -> Run {
     let a = rest_length(k, 1.0, 1.0).unwrap();
     assert!((a - f(&g["r0"])).abs() < 1e-15, "the bond's rest length is the reference's");
     let (w, d) = (f(&r["W"]), f(&r["D"]));
-    let slab = build_fcc(a, w, f(&r["H"]), d, Walls::Periodic, Walls::Periodic).unwrap();
-    let bonds = BondParams { stiffness: k, bond_length: 1.0, lj_length: 1.0 };
     let starts: Vec<Vec<f64>> = match name {
         "lone" => vec![r["sphere"].as_array().unwrap().iter().map(f).collect()],
         _ => r["spheres"]
@@ -94,21 +78,42 @@ fn set_up(name: &str, hold: bool) -> Run {
             .map(|p| p.as_array().unwrap().iter().map(f).collect())
             .collect(),
     };
-    let spheres: Vec<BodyParams> = starts
+    // Heights are measured from the reference's top layer (the engine's, checked below).
+    let top_y = f(&r["y_top"]);
+    // LAMMPS's drag on a sphere is -damping m v, on every component: viscous friction with
+    // zeta = damping m (m = 1).
+    let friction = Friction { model: FrictionConfig::Viscous(Viscous { zeta: damping }), rolling: 0.0 };
+    let bodies = starts
         .iter()
         .map(|p| BodyParams {
             shape: Shape::Sphere,
             x: p[0],
             z: p[2],
-            height: p[1] - slab.top_y,
+            height: p[1] - top_y,
             angle: 0.0,
             radius,
             weight,
             mass: 1.0,
             sigma: 2.0 * radius,
             cutoff: 4.0 * radius,
+            friction: friction.clone(),
         })
         .collect();
+    let gel = GelParams {
+        lattice: LatticeKind::Triangular,
+        walls: Walls::Periodic,
+        stiffness: k,
+        bond_length: 1.0,
+        width: w,
+        depth: f(&r["H"]),
+        prestressed: false,
+        damping,
+        bead_mass: 1.0,
+        terms: GelTerms::default(),
+        // The slab is built at the rest length: stress-free, it takes no relaxation step.
+        relax_tolerance: 1e-6,
+        relax_max_steps: 0,
+    };
     // One substep: Rapier's step is then the symplectic Euler the drag is written for.
     let contact = ContactParams {
         model: ContactModel::Soft,
@@ -116,57 +121,40 @@ fn set_up(name: &str, hold: bool) -> Run {
         soft_cutoff_factor: 2.0,
         solver_iterations: 1,
     };
-    let periods = [Some(w), Some(d)];
-    let setup = RigidSetup { bodies: &spheres, contact: &contact, surface_y: slab.top_y, dt, hold, periods };
-    let rigid = RigidPipeline::new(&setup);
-    let bodies = rigid.bodies(&setup);
-    let top_layer = (0..slab.pos.len()).filter(|&i| (slab.pos[i][1] - slab.top_y).abs() < 1e-9).collect();
-    Run {
-        store: BeadStore::from_fcc(&slab, a),
-        kernel: LatticeKernel::fcc(&slab, bonds, KernelOptions::default()).unwrap(),
-        leapfrog: Leapfrog::new(1.0, damping, dt),
-        rigid,
+    let params = SlabSimulationParams {
+        gel,
+        length: d,
+        walls_z: Walls::Periodic,
         bodies,
-        coupling: Coupling::default(),
-        periods,
-        damping,
-        top_layer,
-        gel_force: vec![Vector::ZERO; spheres.len()],
-    }
+        contact,
+        dt,
+        release_time: if hold { f64::INFINITY } else { 0.0 },
+        cluster_gap: 0.5,
+        rest_speed: 1e-6,
+    };
+    let sim = Simulation::new_3d(params).unwrap();
+    assert_eq!(sim.relaxation().steps, 0, "the stress-free slab takes no relaxation step");
+    let built_top = sim.gel().lattice().top_y;
+    assert!((built_top - top_y).abs() < 1e-12, "top layer at {built_top}, the reference's at {top_y}");
+    Run { sim, periods: [w, d] }
 }
 
 impl Run {
-    /// One step, as the stepper's stages: every force at x(n) (the coupling on beads and
-    /// spheres, the soft pair, the spheres' drag), Rapier's step, the kernel's fused step.
-    fn step(&mut self) {
-        let n = self.bodies.len();
-        let sites: Vec<_> = (0..n).map(|i| self.rigid.statics()[i].body(&self.bodies.state(i))).collect();
-        self.gel_force.iter_mut().for_each(|f| *f = Vector::ZERO);
-        self.coupling.accumulate(&self.store, &sites, &mut self.gel_force, self.periods);
-        for c in &self.coupling.contacts {
-            self.store.add_force_3d(c.bead as usize, (-c.force_on_cylinder).to_array());
-        }
-        let mut total = self.gel_force.clone();
-        soft_pairs(&sites, &mut total, None, 2.0, self.periods);
-        for (i, f) in total.into_iter().enumerate() {
-            let drag = self.bodies.state(i).vel * (-self.damping * sites[i].mass);
-            self.rigid.set_force(&mut self.bodies, i, f + drag, Vector::ZERO);
-        }
-        self.rigid.step(&mut self.bodies);
-        let report = self.kernel.step_3d(&mut self.store, &self.leapfrog, [0.0; 3], false);
-        self.coupling.note_displacement(report.max_displacement);
+    fn steps(&mut self, n: usize) {
+        (0..n).for_each(|_| self.sim.step().unwrap());
     }
 
-    fn steps(&mut self, n: usize) {
-        (0..n).for_each(|_| self.step());
+    fn sphere(&self, i: usize) -> cheerios::dynamics::rigid3::BodyState {
+        self.sim.state().bodies().state(i)
     }
 
     /// Each top-layer bead's displacement from its built position.
     fn surface(&self) -> Vec<(usize, [f64; 3])> {
-        self.top_layer
+        let gel = self.sim.gel();
+        gel.surface()
             .iter()
             .map(|&i| {
-                let (now, built) = (self.store.state_3d(i)[0], self.store.reference_3d(i));
+                let (now, built) = (gel.position_3d(i), gel.reference_position_3d(i));
                 (i, [now[0] - built[0], now[1] - built[1], now[2] - built[2]])
             })
             .collect()
@@ -180,12 +168,12 @@ fn a_lone_sphere_settles_where_the_lammps_reference_does() {
     // tolerances that follow.
     let mut run = set_up("lone", true);
     run.steps(2000);
-    let sphere = run.bodies.state(0);
+    let sphere = run.sphere(0);
     let weight = geometry()["weight"].as_f64().unwrap();
     assert!(sphere.vel.y.abs() < 1e-9, "the sphere is still moving: vy = {}", sphere.vel.y);
     // At rest the gel carries the weight; the gel's force is evaluated at the last step's x(n),
     // one step before the final state, a difference of order vy dt times the stiffness.
-    let carried = run.gel_force[0].y;
+    let carried = run.sim.records()[0].gel_force.y;
     assert!((carried - weight).abs() < 1e-6 * weight, "gel force {carried} against weight {weight}");
     // LAMMPS settles at y = 15.515721548634 (summary.txt). The pair table's 2.8e-8 of the force
     // moves an equilibrium whose stiffness is ~13 W / d ~ 200 by ~1.3e-8: 1e-7 is 8 times that.
@@ -230,12 +218,12 @@ fn a_lone_sphere_settles_where_the_lammps_reference_does() {
 fn a_free_pair_approaches_as_the_lammps_pair_does() {
     let reference = lammps_pair();
     let mut run = set_up("pair", false);
-    let (w, d) = (run.periods[0].unwrap(), run.periods[1].unwrap());
+    let [w, d] = run.periods;
     let (mut gap_diff, mut y_landing, mut y_settled) = ((0.0f64, 0.0), (0.0f64, 0.0), (0.0f64, 0.0));
     let mut last_gap = 0.0;
     for &(t, lammps_gap, lammps_y) in reference.iter().skip(1).take(30) {
         run.steps(100);
-        let (a, b) = (run.bodies.state(0).pos, run.bodies.state(1).pos);
+        let (a, b) = (run.sphere(0).pos, run.sphere(1).pos);
         let mut sep = b - a;
         sep.x -= w * (sep.x / w).round();
         sep.z -= d * (sep.z / d).round();

@@ -70,6 +70,8 @@ pub trait RigidWorld: Send + 'static {
     type State: BodyMotion<Self::V>;
     /// Number of bodies.
     fn count(&self) -> usize;
+    /// Whether `bodies` (from a checkpoint) are this world's; `Err` says what differs.
+    fn check_bodies(&self, bodies: &Self::Bodies) -> Result<(), String>;
     /// Body `i` in `state`, as the force terms see it.
     fn body_at(&self, i: usize, state: &Self::State) -> Body<Self::V>;
     /// Every body's state now, into `out`.
@@ -139,6 +141,9 @@ impl RigidWorld for rigid::RigidPipeline {
     fn count(&self) -> usize {
         self.cylinders().len()
     }
+    fn check_bodies(&self, bodies: &Self::Bodies) -> Result<(), String> {
+        self.check(bodies)
+    }
     fn body_at(&self, i: usize, state: &Self::State) -> Body<Vector2> {
         self.cylinders()[i].body(state.pos)
     }
@@ -174,6 +179,9 @@ impl RigidWorld for rigid3::RigidPipeline {
     type State = rigid3::BodyState;
     fn count(&self) -> usize {
         self.statics().len()
+    }
+    fn check_bodies(&self, bodies: &Self::Bodies) -> Result<(), String> {
+        self.check(bodies)
     }
     fn body_at(&self, i: usize, state: &Self::State) -> Body<Vector3> {
         self.statics()[i].body(state)

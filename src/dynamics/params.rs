@@ -89,4 +89,6 @@ pub struct BodyParams {
     pub sigma: f64,
     /// Cutoff of that wall (length units; the energy is shifted to 0 there).
     pub cutoff: f64,
+    /// Friction between the body and the gel, on its horizontal velocity.
+    pub friction: Friction,
 }

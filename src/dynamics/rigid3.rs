@@ -287,6 +287,7 @@ mod tests {
             mass: 1.0,
             sigma: 2.0,
             cutoff: 4.0,
+            friction: Default::default(),
         };
         let contact = ContactParams {
             model: ContactModel::Rapier,

@@ -216,6 +216,8 @@ pub trait FieldVector: SpaceVector {
     fn beads(store: &BeadStore) -> &dyn BeadView<Self>;
     /// Adds `f` to bead `id`'s force accumulator.
     fn add_bead_force(store: &mut BeadStore, id: usize, f: Self);
+    /// Bead `id`'s mobility per component (1 free, 0 held).
+    fn mobility(store: &BeadStore, id: usize) -> Self;
     /// `Coupling::accumulate` on the store (statically dispatched: it is the coupling's loop).
     fn couple(
         coupling: &mut Coupling<Self>,
@@ -511,6 +513,9 @@ impl FieldVector for Vector {
     fn add_bead_force(store: &mut BeadStore, id: usize, f: Vector) {
         store.add_force(id, f);
     }
+    fn mobility(store: &BeadStore, id: usize) -> Vector {
+        store.mobility(id)
+    }
     #[inline]
     fn couple(
         coupling: &mut Coupling<Vector>,
@@ -556,6 +561,9 @@ impl FieldVector for Vector3 {
     #[inline]
     fn add_bead_force(store: &mut BeadStore, id: usize, f: Vector3) {
         store.add_force_3d(id, f.to_array());
+    }
+    fn mobility(store: &BeadStore, id: usize) -> Vector3 {
+        Vector3::from_array(store.mobility_3d(id))
     }
     #[inline]
     fn couple(

@@ -177,7 +177,7 @@ const FCC_STEPS: [[f64; 3]; 6] =
 /// omega_max^2 of the infinite FCC lattice (the 3D front's slab, `gel::fcc`) of beads of
 /// `mass` at spacing `a`, bonded to their 12 nearest neighbours by the bond law of `stiffness`
 /// and `lj_length` (which is also the bonds' rest length, as for the straight bonds of 2D), with the sampling margin: the bound of `band_edge_rate` for the 3D slab
-/// (a negative tension's transverse term left out, as there). Not used by the engine yet.
+/// (a negative tension's transverse term left out, as there).
 pub fn fcc_band_edge_rate(stiffness: f64, lj_length: f64, a: f64, mass: f64) -> f64 {
     let l6 = lj_length.powi(6);
     let (_, du) = bond_energy(stiffness, lj_length, l6, a);

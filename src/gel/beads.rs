@@ -162,6 +162,16 @@ impl Gel {
         self.store.velocity(i)
     }
 
+    /// Position of bead `i` as x, y, z (z = 0 in 2D).
+    pub fn position_3d(&self, i: usize) -> [f64; 3] {
+        self.store.state_3d(i)[0]
+    }
+
+    /// Position of bead `i` in the unloaded, relaxed gel, as x, y, z (z = 0 in 2D).
+    pub fn reference_position_3d(&self, i: usize) -> [f64; 3] {
+        self.store.reference_3d(i)
+    }
+
     /// Position of bead `i` in the unloaded, relaxed gel.
     pub fn reference_position(&self, i: usize) -> Vector {
         self.store.reference(i)

@@ -1,6 +1,6 @@
 //! The gel: a bead network (`beads`: `Gel`, the particle system), its beads held as structure
 //! of arrays (`store`), its lattice (`lattice`), and plain id-ordered arrays for the generic
-//! path (`arrays`). `fcc` builds the 3D front's FCC slab (not used by the engine yet).
+//! path (`arrays`). `fcc` builds the 3D slab (FCC).
 //!
 //! The gel owns its particles. Force terms (`crate::force`) add their forces into the store's
 //! accumulator, the structured kernel (`crate::kernel`) adds the bonds and moves the beads in

@@ -395,6 +395,13 @@ impl BeadStore {
         Vector::new(self.mx.as_slice()[s], self.my.as_slice()[s])
     }
 
+    /// Bead `id`'s mobility per component, as x, y, z (z = 0 in 2D).
+    pub fn mobility_3d(&self, id: usize) -> [f64; 3] {
+        let s = self.slot(id);
+        let get = |a: &Aligned| a.as_slice().get(s).copied().unwrap_or(0.0);
+        [get(&self.mx), get(&self.my), get(&self.mz)]
+    }
+
     /// Bead `id`'s reference (undeformed) position.
     pub fn reference(&self, id: usize) -> Vector {
         let s = self.slot(id);

@@ -25,6 +25,7 @@ pub trait SpaceVector:
     + Sub<Output = Self>
     + Neg<Output = Self>
     + Mul<f64, Output = Self>
+    + Mul<Self, Output = Self>
     + AddAssign
     + SubAssign
 {

@@ -12,9 +12,10 @@ use super::state::{Clock, Relaxation, State};
 use super::stepper::{Stepper, StepperParts};
 use crate::compute::OutcomeTracker;
 use crate::dynamics::friction::FrictionMemory;
-use crate::dynamics::{Cylinder, RigidPipeline, RigidSetup};
+use crate::dynamics::{BodiesOf, Cylinder, Dimension, RigidPipeline, RigidSetup, RigidWorld};
 use crate::force::bond::lattice_bond_rate;
 use crate::force::bond::rest_length;
+use crate::force::field::FieldVector;
 use crate::force::stability::time_step_bound;
 use crate::force::{Body, BondPath, CylinderForces, ForceField, Mode};
 use crate::gel::lattice::{self, Lattice};
@@ -61,6 +62,9 @@ pub enum BuildError {
     /// The structured kernel does not cover this lattice.
     #[error("{0}")]
     Lattice(String),
+    /// A 3D slab or body the engine cannot build (what, and why).
+    #[error("{0}")]
+    Slab(String),
     /// The stability bound is not a finite positive number.
     #[error(
         "the stability bound is not finite: 2 / omega_max = {bound:e} (omega_max^2 = {rate:e}); the \
@@ -245,31 +249,7 @@ impl SimulationBuilder {
         let (tolerance, max_steps) = (self.params.gel.relax_tolerance, self.params.gel.relax_max_steps);
         let gel = self.gel.as_mut().expect("built");
         let field = self.field.as_mut().expect("built");
-        let mut none = CylinderForces::default();
-        let mut steps = 0;
-        let cancel = self.cancel.clone();
-        let relaxation = loop {
-            if steps % CANCEL_EVERY == 0 {
-                Self::check_cancel(&cancel)?;
-            }
-            // Every bead's force now (a non-finite one shows in the residual, which ends the loop).
-            let _ = field.compute(gel, &[], &mut none, Mode::Minimisation);
-            let residual = field
-                .bead_forces()
-                .iter()
-                .zip(gel.mobilities())
-                .map(|(f, m)| (*f * m).length())
-                .fold(0.0, f64::max);
-            if residual < tolerance || steps >= max_steps || !residual.is_finite() {
-                gel.store.zero_velocities();
-                gel.store.set_reference_to_positions();
-                break Relaxation { steps, residual_force: residual, converged: residual < tolerance };
-            }
-            let _ = field.compute(gel, &[], &mut none, Mode::Dynamics);
-            field.advance_gel(gel, false);
-            steps += 1;
-        };
-        self.relaxation = Some(relaxation);
+        self.relaxation = Some(relax_alone(field, gel, (tolerance, max_steps), &self.cancel)?);
         Ok(self)
     }
 
@@ -303,21 +283,7 @@ impl SimulationBuilder {
             gel_span: gel.spans(),
             rigid,
         });
-        let state = State {
-            clock: Clock { step: 0, dt: p.dt, run_origin: None },
-            released: !hold,
-            outcome: OutcomeTracker::new(p.rest_speed),
-            friction: vec![FrictionMemory::default(); p.cylinders.len()],
-            gel_speed: f64::INFINITY,
-            relaxation: b.relaxation.expect("relaxed"),
-            bodies,
-            gel,
-        };
-        let mut sim = Simulation { state, stepper };
-        for (i, r) in sim.stepper.records.iter_mut().enumerate() {
-            r.state = sim.state.bodies.state(i);
-        }
-        Ok(sim)
+        Ok(Simulation::assemble(stepper, bodies, gel, b.relaxation.expect("relaxed"), (hold, p.rest_speed)))
     }
 
     /// Takes the gel-only relaxation as already done (`relaxation` its record): resuming from
@@ -346,5 +312,69 @@ impl SimulationBuilder {
     /// The parameters being built.
     pub fn params(&self) -> &SimulationParams {
         &self.params
+    }
+}
+
+/// Step 3 of either dimension: relaxes the gel alone (no bodies) with its damped dynamics until
+/// the largest force on a mobile bead is below `tolerance` or `max_steps` have run; the result
+/// becomes the unloaded reference. A stress-free lattice is already there and takes no step.
+pub(super) fn relax_alone<V: FieldVector>(
+    field: &mut ForceField<V>,
+    gel: &mut Gel,
+    (tolerance, max_steps): (f64, u64),
+    cancel: &Option<Arc<AtomicBool>>,
+) -> Result<Relaxation, BuildError> {
+    let mut none = CylinderForces::default();
+    let mut steps = 0;
+    loop {
+        if steps % CANCEL_EVERY == 0 {
+            SimulationBuilder::check_cancel(cancel)?;
+        }
+        // Every bead's force now (a non-finite one shows in the residual, which ends the loop).
+        let _ = field.compute(gel, &[], &mut none, Mode::Minimisation);
+        let residual = field
+            .bead_forces()
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (*f * V::mobility(&gel.store, i)).length_squared().sqrt())
+            .fold(0.0, f64::max);
+        if residual < tolerance || steps >= max_steps || !residual.is_finite() {
+            gel.store.zero_velocities();
+            gel.store.set_reference_to_positions();
+            return Ok(Relaxation { steps, residual_force: residual, converged: residual < tolerance });
+        }
+        let _ = field.compute(gel, &[], &mut none, Mode::Dynamics);
+        field.advance_gel(gel, false);
+        steps += 1;
+    }
+}
+
+impl<D: Dimension> Simulation<D> {
+    /// Step 4's last part, in either dimension: the state at step 0 around the built gel and
+    /// bodies (`hold`: the bodies' horizontal motion held until the stepper's release time),
+    /// and the stepper's records of it.
+    pub(super) fn assemble(
+        stepper: Stepper<D>,
+        bodies: BodiesOf<D>,
+        gel: Gel,
+        relaxation: Relaxation,
+        (hold, rest_speed): (bool, f64),
+    ) -> Simulation<D> {
+        let n = stepper.records.len();
+        let state = State {
+            clock: Clock { step: 0, dt: stepper.dt, run_origin: None },
+            released: !hold,
+            outcome: OutcomeTracker::new(rest_speed),
+            friction: vec![FrictionMemory::default(); n],
+            gel_speed: f64::INFINITY,
+            relaxation,
+            bodies,
+            gel,
+        };
+        let mut sim = Simulation { state, stepper };
+        for (i, r) in sim.stepper.records.iter_mut().enumerate() {
+            r.state = D::World::read_state(&sim.state.bodies, i);
+        }
+        sim
     }
 }

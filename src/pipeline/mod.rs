@@ -24,6 +24,8 @@
 //! - `stepper`: `Stepper`, everything rebuilt from the parameters, and the stages;
 //! - `record`: a `StepRecord` per cylinder per step, and stage timings;
 //! - `builder`: `SimulationBuilder`, the simulation made in explicit steps;
+//! - `slab`: a 3D simulation (`Simulation<Dim3>`) made from `SlabSimulationParams`, through the
+//!   same steps;
 //! - `simulation`: `Simulation`, a state and its stepper held together;
 //! - `run`: the run loop, observers and the run report.
 
@@ -32,11 +34,12 @@ pub mod params;
 mod record;
 mod run;
 mod simulation;
+mod slab;
 mod state;
 mod stepper;
 
 pub use builder::{BuildError, SimulationBuilder};
-pub use params::{GelParams, RunPlan, SimulationParams, StopWhen};
+pub use params::{GelParams, RunPlan, SimulationParams, SlabSimulationParams, StopWhen};
 pub use record::{Stage, StageTimes, StepRecord};
 pub use run::{Observation, Observer, RunReport, StopReason};
 pub use simulation::Simulation;

@@ -5,7 +5,7 @@
 //! thresholds). `scenario::params` makes them from a scenario (the one place that does); the
 //! Rust API may also build them directly.
 
-use crate::dynamics::{ContactParams, CylinderParams};
+use crate::dynamics::{BodyParams, ContactParams, CylinderParams};
 use crate::force::terms::GelTerms;
 use crate::force::FieldParams;
 use crate::gel::{LatticeKind, Walls};
@@ -26,6 +26,34 @@ pub struct SimulationParams {
     /// Two cylinders whose gap is below this are in one cluster.
     pub cluster_gap: f64,
     /// Beads and cylinders slower than this are at rest (an arrest needs it).
+    pub rest_speed: f64,
+}
+
+/// Everything a 3D `Simulation<Dim3>` is built from (docs/model.md, "Three dimensions"): the
+/// 2D parameters' meaning, with the slab's extent in z and its walls there, and spheres and
+/// rods for cylinders.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlabSimulationParams {
+    /// The bead network: its bond law, beads and terms as in 2D; `width` the x extent, `depth`
+    /// the thickness, `walls` the walls in x. The slab is FCC with close-packed (triangular)
+    /// layers, so `lattice` must be `Triangular`, and it is built stress-free (`prestressed`
+    /// false).
+    pub gel: GelParams,
+    /// The z extent: beads fill 0 <= z <= length.
+    pub length: f64,
+    /// The walls in z.
+    pub walls_z: Walls,
+    /// The bodies, in id order.
+    pub bodies: Vec<BodyParams>,
+    /// Body-body contact.
+    pub contact: ContactParams,
+    /// Time step of the gel and of Rapier alike.
+    pub dt: f64,
+    /// The bodies' horizontal motion (and rotation) is held until this time.
+    pub release_time: f64,
+    /// Two bodies whose gap is below this are in one cluster.
+    pub cluster_gap: f64,
+    /// Beads and bodies slower than this are at rest.
     pub rest_speed: f64,
 }
 

@@ -9,20 +9,20 @@ use super::record::{StageTimes, StepRecord};
 use super::state::{Relaxation, State};
 use super::stepper::Stepper;
 use crate::compute::cluster_labels;
-use crate::dynamics::{Cylinder, CylinderState};
+use crate::dynamics::{Cylinder, CylinderState, Dim2, Dimension, RigidWorld};
 use crate::error::RunError;
 use crate::force::coupling::Contact;
 use crate::force::{Energies, Mode};
 use crate::gel::Gel;
 
-/// A gel and its cylinders, stepping together. Build one with `Simulation::new` or
-/// `SimulationBuilder`.
-pub struct Simulation {
-    pub(crate) state: State,
-    pub(crate) stepper: Stepper,
+/// A gel and its bodies, stepping together (`D` the dimension, 2D by default). Build a 2D one
+/// with `Simulation::new` or `SimulationBuilder`, a 3D one with `Simulation::new_3d`.
+pub struct Simulation<D: Dimension = Dim2> {
+    pub(crate) state: State<D>,
+    pub(crate) stepper: Stepper<D>,
 }
 
-impl Simulation {
+impl<D: Dimension> Simulation<D> {
     /// Advances by one step: the four stages, then the finiteness checks.
     pub fn step(&mut self) -> Result<(), RunError> {
         self.step_with(None)
@@ -46,24 +46,24 @@ impl Simulation {
     }
 
     /// The changing state.
-    pub fn state(&self) -> &State {
+    pub fn state(&self) -> &State<D> {
         &self.state
     }
 
     /// What advances it.
-    pub fn stepper(&self) -> &Stepper {
+    pub fn stepper(&self) -> &Stepper<D> {
         &self.stepper
     }
 
     /// The changing state now, copied (call between steps: from an observer's `after_step`,
     /// or outside `run`): a checkpoint.
-    pub fn snapshot(&self) -> State {
+    pub fn snapshot(&self) -> State<D> {
         self.state.clone()
     }
 
     /// Continues from `state`, taken from a simulation built from the same parameters; `Err`
     /// names what does not match (and nothing is changed).
-    pub fn restore(&mut self, state: State) -> Result<(), String> {
+    pub fn restore(&mut self, state: State<D>) -> Result<(), String> {
         let dt = self.stepper.dt;
         if state.clock.dt.to_bits() != dt.to_bits() {
             return Err(format!("the checkpoint has dt = {}, the scenario {dt}", state.clock.dt));
@@ -76,7 +76,7 @@ impl Simulation {
             ));
         }
         self.state.gel.check_layout(&state.gel)?;
-        self.stepper.rigid.check(&state.bodies)?;
+        self.stepper.rigid.check_bodies(&state.bodies)?;
         self.state = state;
         // The beads are where the checkpoint left them: spatial queries start afresh, and the
         // records are of another state until the next evaluation.
@@ -127,24 +127,9 @@ impl Simulation {
         &self.state.gel
     }
 
-    /// The cylinders' static properties (radius, mass, weight, sigma, cutoff), in id order.
-    pub fn cylinders(&self) -> &[Cylinder] {
-        self.stepper.cylinders()
-    }
-
-    /// Number of cylinders.
-    pub fn cylinder_count(&self) -> usize {
-        self.stepper.records.len()
-    }
-
-    /// Whether Rapier resolves the cylinders' contacts (`contact = "rapier"`).
-    pub fn rapier_contacts(&self) -> bool {
-        self.stepper.rigid.rapier_contacts()
-    }
-
     /// What the last step computed for each cylinder (after `compute_forces`: for the step
     /// about to be taken): its state then, the forces on it by term, its friction.
-    pub fn records(&self) -> &[StepRecord] {
+    pub fn records(&self) -> &[StepRecord<D>] {
         &self.stepper.records
     }
 
@@ -159,13 +144,8 @@ impl Simulation {
         self.stepper.evaluated
     }
 
-    /// Every cylinder's state in Rapier now.
-    pub fn cylinder_states(&self) -> Vec<CylinderState> {
-        self.state.bodies.states()
-    }
-
     /// The beads each cylinder touches this step, with their forces on it.
-    pub fn contacts(&self) -> &[Contact] {
+    pub fn contacts(&self) -> &[Contact<D::V>] {
         self.stepper.contacts()
     }
 
@@ -193,6 +173,38 @@ impl Simulation {
         self.stepper.cluster_gap
     }
 
+    /// Whether the cylinders' x has been released (`release_time`).
+    pub fn released(&self) -> bool {
+        self.state.released
+    }
+
+    /// Number of bodies.
+    pub fn body_count(&self) -> usize {
+        self.stepper.records.len()
+    }
+}
+
+impl Simulation<Dim2> {
+    /// The cylinders' static properties (radius, mass, weight, sigma, cutoff), in id order.
+    pub fn cylinders(&self) -> &[Cylinder] {
+        self.stepper.cylinders()
+    }
+
+    /// Number of cylinders.
+    pub fn cylinder_count(&self) -> usize {
+        self.stepper.records.len()
+    }
+
+    /// Whether Rapier resolves the cylinders' contacts (`contact = "rapier"`).
+    pub fn rapier_contacts(&self) -> bool {
+        self.stepper.rigid.rapier_contacts()
+    }
+
+    /// Every cylinder's state in Rapier now.
+    pub fn cylinder_states(&self) -> Vec<CylinderState> {
+        self.state.bodies.states()
+    }
+
     /// Each cylinder's radius.
     pub fn radii(&self) -> Vec<f64> {
         self.cylinders().iter().map(|c| c.radius).collect()
@@ -207,11 +219,6 @@ impl Simulation {
     pub(crate) fn clusters_of(&self, states: &[CylinderState]) -> Vec<usize> {
         let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
         cluster_labels(&pos, &self.radii(), self.stepper.cluster_gap, self.state.gel.period)
-    }
-
-    /// Whether the cylinders' x has been released (`release_time`).
-    pub fn released(&self) -> bool {
-        self.state.released
     }
 
     /// Moves cylinder `i` by hand (set-up and tests; the next step starts from it).

@@ -108,6 +108,7 @@ impl Scenario {
         let field = match e {
             BuildError::NoRestLength { .. } => "gel.stiffness",
             BuildError::Lattice(_) => "gel.width",
+            BuildError::Slab(_) => "bodies",
             BuildError::TimeStep { .. } | BuildError::NoBound { .. } => "run.dt",
             BuildError::Cancelled => "build",
         };
