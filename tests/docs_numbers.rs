@@ -15,7 +15,8 @@
 //! - `fpair.*` and `ffive.*`, the Coulomb sweeps of docs/friction.md (85 runs, ~20 s), only
 //!   with `-- --ignored`;
 //! - `reference.*` by `tests/reference.rs` (the LAMMPS comparison), `sphere3d.*` by
-//!   `tests/reference_3d.rs` (the 3D spheres).
+//!   `tests/reference_3d.rs` (the 3D spheres), `limit2d.*` by `tests/two_d_limit.rs` (the 2D
+//!   limit of a rod).
 
 mod common;
 
@@ -313,6 +314,7 @@ fn checked_elsewhere(key: &str) -> bool {
         || key.starts_with("fpair.")
         || key.starts_with("ffive.")
         || key.starts_with("sphere3d.")
+        || key.starts_with("limit2d.")
 }
 
 #[test]
