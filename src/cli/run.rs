@@ -13,9 +13,14 @@ use cheerios::{InputError, RunError, RunReport, Scenario, Simulation};
 /// Validates and prints the resolved scenario; builds the lattice and checks the time step
 /// (the first two build steps), without relaxing the gel or running anything.
 pub fn check(args: &ScenarioArgs) -> ExitCode {
-    let checked = Scenario::load(&args.file, &args.set).and_then(|s| {
-        let b = s.builder()?.check_time_step().map_err(|e| s.build_error(e))?;
-        Ok((s, b))
+    let s = match Scenario::load(&args.file, &args.set) {
+        Ok(s) if s.is_3d() => return check_3d(&s),
+        Ok(s) => s,
+        Err(e) => return bad_input(&e),
+    };
+    let checked = s.builder().and_then(|b| {
+        let b = b.check_time_step().map_err(|e| s.build_error(e))?;
+        Ok((&s, b))
     });
     match checked {
         Ok((s, b)) => {
@@ -26,6 +31,24 @@ pub fn check(args: &ScenarioArgs) -> ExitCode {
                 b.params().cylinders.len(),
                 cheerios::util::number(s.run.dt),
                 b.dt_bound().unwrap_or(f64::NAN)
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => bad_input(&e),
+    }
+}
+
+/// `check` of a 3D scenario: the whole build (the stress-free slab takes no relaxation step).
+fn check_3d(s: &Scenario) -> ExitCode {
+    match s.slab_simulation() {
+        Ok(sim) => {
+            print!("{}", s.resolved().to_toml());
+            eprintln!(
+                "ok: 3D, {} beads, {} bodies, dt = {} (stability bound {:.5})",
+                sim.gel().len(),
+                sim.body_count(),
+                cheerios::util::number(s.run.dt),
+                sim.dt_bound()
             );
             ExitCode::SUCCESS
         }

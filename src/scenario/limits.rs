@@ -90,6 +90,14 @@ pub fn bead_count(s: &Scenario) -> f64 {
     let g = &s.gel;
     let a = spacing(s);
     let eps = 1e-9 * a;
+    if s.is_3d() {
+        // `gel::fcc`: layers a sqrt(2/3) apart, rows a sqrt(3)/2 apart in a layer, a along x.
+        let count = |extent: f64, pitch: f64| ((extent + eps) / pitch).floor() + 1.0;
+        let length = g.length.unwrap_or(0.0);
+        return count(g.depth, a * (2.0f64 / 3.0).sqrt())
+            * count(length, a * 3f64.sqrt() / 2.0)
+            * count(g.width, a);
+    }
     let row_pitch = match g.lattice {
         LatticeKind::Triangular => a * 3f64.sqrt() / 2.0,
         LatticeKind::Square => a,
@@ -127,6 +135,9 @@ pub fn memory_estimate(s: &Scenario) -> f64 {
 
 /// Cylinders the scenario asks for (the list's length, or `count`).
 fn cylinder_count(s: &Scenario) -> usize {
+    if s.is_3d() {
+        return s.bodies.iter().fold(0usize, |n, e| n.saturating_add(e.count.unwrap_or(1)));
+    }
     if s.cylinders.list.is_empty() {
         s.cylinders.count.unwrap_or(0)
     } else {
@@ -182,6 +193,10 @@ fn count_problems(s: &Scenario, fail: &mut impl FnMut(&str, String)) {
             "cylinders.list",
             format!("has {} entries, more than {MAX_CYLINDERS} (the limit of cylinders)", c.list.len()),
         );
+    }
+    let bodies = if s.is_3d() { cylinder_count(s) } else { 0 };
+    if bodies > MAX_CYLINDERS {
+        fail("bodies", format!("place {bodies} bodies, more than {MAX_CYLINDERS} (the limit of bodies)"));
     }
     if s.run.solver_iterations > MAX_SOLVER_ITERATIONS {
         fail(

@@ -12,6 +12,7 @@ mod params;
 mod physical;
 mod schema;
 mod shape;
+mod slab;
 mod validate;
 
 pub use crate::dynamics::ContactModel;
@@ -21,3 +22,4 @@ pub use estimate::{TrajectoryEstimate, LARGE_TRAJECTORY_BYTES, XYZ_BYTES_PER_PAR
 pub use load::default_run_dir;
 pub use overrides::apply_override;
 pub use schema::{CylinderEntry, CylinderSpec, CylindersConfig, GelConfig, RunConfig, Scenario, UnitsConfig};
+pub use slab::{BodyEntry, BodyShape, BodySpec};

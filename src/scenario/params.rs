@@ -11,7 +11,14 @@ impl Scenario {
     /// The engine's parameters, converted once from the typed scenario. It must be valid
     /// (`Scenario::load` validates it; after changing one in code, call `validate`).
     pub fn simulation_params(&self) -> Result<SimulationParams, InputError> {
-        let g = &self.gel;
+        if self.is_3d() {
+            return Err(self.invalid(
+                "dimensions",
+                "this is a 3D scenario: it builds with Scenario::slab_simulation (the Rust API) and \
+                 `cheerios check`; `cheerios run`, sweeps and the Python front run 2D scenarios so far"
+                    .into(),
+            ));
+        }
         let c = &self.cylinders;
         let cylinders = self
             .cylinder_specs()
@@ -31,20 +38,7 @@ impl Scenario {
             })
             .collect();
         Ok(SimulationParams {
-            gel: GelParams {
-                lattice: g.lattice,
-                walls: g.walls,
-                stiffness: g.stiffness,
-                bond_length: g.bond_length,
-                width: g.width,
-                depth: g.depth,
-                prestressed: g.prestressed,
-                damping: g.damping,
-                bead_mass: g.bead_mass,
-                terms: g.terms.clone(),
-                relax_tolerance: g.relax_tolerance,
-                relax_max_steps: g.relax_max_steps,
-            },
+            gel: self.gel_params(),
             cylinders,
             contact: ContactParams {
                 model: c.contact,
@@ -57,6 +51,25 @@ impl Scenario {
             cluster_gap: self.cluster_gap(),
             rest_speed: self.run.rest_speed,
         })
+    }
+
+    /// The gel's parameters (in 3D, `walls` is then the walls in x: `slab_params`).
+    pub(super) fn gel_params(&self) -> GelParams {
+        let g = &self.gel;
+        GelParams {
+            lattice: g.lattice,
+            walls: g.walls,
+            stiffness: g.stiffness,
+            bond_length: g.bond_length,
+            width: g.width,
+            depth: g.depth,
+            prestressed: g.prestressed,
+            damping: g.damping,
+            bead_mass: g.bead_mass,
+            terms: g.terms.clone(),
+            relax_tolerance: g.relax_tolerance,
+            relax_max_steps: g.relax_max_steps,
+        }
     }
 
     /// How long the scenario runs, when it stops, and when its output is written.

@@ -26,10 +26,17 @@ pub struct Scenario {
     /// The file the scenario came from (for messages; not part of the schema).
     #[serde(skip)]
     pub origin: PathBuf,
+    /// 2: cylinders on a 2D gel (the paper's model); 3: spheres and rods on a slab
+    /// (`scenario::slab`).
+    #[serde(skip_serializing_if = "is_two")]
+    pub dimensions: u8,
     /// `[gel]`: the bead network.
     pub gel: GelConfig,
     /// `[cylinders]`: the cylinders and where they are placed.
     pub cylinders: CylindersConfig,
+    /// `[[bodies]]`: the spheres and rods of a 3D scenario.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<super::slab::BodyEntry>,
     /// Friction between a cylinder and the gel (docs/friction.md): `model` and its keys.
     pub friction: FrictionTable,
     /// `[run]`: time step, duration, stop condition.
@@ -62,6 +69,10 @@ pub struct UnitsConfig {
     pub g: f64,
 }
 
+fn is_two(d: &u8) -> bool {
+    *d == 2
+}
+
 fn default_gel_density() -> f64 {
     1000.0
 }
@@ -77,7 +88,9 @@ impl Default for Scenario {
             description: String::new(),
             cheerios_version: String::new(),
             origin: PathBuf::new(),
+            dimensions: 2,
             gel: GelConfig::default(),
+            bodies: Vec::new(),
             cylinders: CylindersConfig::default(),
             friction: FrictionTable::default(),
             run: RunConfig::default(),
@@ -102,8 +115,18 @@ pub struct GelConfig {
     pub depth: f64,
     /// Lattice of the beads: triangular (6 neighbours) or square (4 and the diagonals).
     pub lattice: LatticeKind,
-    /// Side walls: pinned | roller | free | periodic. The bottom row is always pinned.
+    /// Side walls: pinned | roller | free | periodic. The bottom row is always pinned. In 3D,
+    /// the walls in x and z unless `walls_x` or `walls_z` says otherwise.
     pub walls: Walls,
+    /// 3D: the slab's z extent (beads fill 0 <= z <= length).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    /// 3D: the walls in x (default `walls`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub walls_x: Option<Walls>,
+    /// 3D: the walls in z (default `walls`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub walls_z: Option<Walls>,
     /// Build the lattice at spacing L (the paper read literally) instead of the stress-free r0.
     pub prestressed: bool,
     /// Viscous damping b of every bead (eq. 4).
@@ -129,6 +152,9 @@ impl Default for GelConfig {
             depth: 40.0,
             lattice: LatticeKind::Triangular,
             walls: Walls::Pinned,
+            length: None,
+            walls_x: None,
+            walls_z: None,
             prestressed: false,
             damping: 10.0,
             bead_mass: 1.0,
@@ -144,7 +170,9 @@ impl Default for GelConfig {
 fn gel_terms<'de, D: serde::Deserializer<'de>>(d: D) -> Result<GelTerms, D::Error> {
     // Every key of [gel] (its fields and the terms' keys), for the message naming an unknown one.
     let table = toml::Table::try_from(GelConfig::default()).expect("[gel] serialises");
-    let keys: Vec<&str> = table.keys().map(String::as_str).collect();
+    let mut keys: Vec<&str> = table.keys().map(String::as_str).collect();
+    keys.extend(["length", "walls_x", "walls_z"]); // 3D's, absent from the 2D defaults
+    keys.sort_unstable();
     let values = deserialize_flat(d, &keys, GelTerms::check_value)?;
     GelTerms::from_values(&values).map_err(|(k, m)| serde::de::Error::custom(format!("`{k}`: {m}")))
 }
@@ -380,6 +408,7 @@ impl Scenario {
             .collect();
         s.cylinders.count = None;
         s.cylinders.jitter = 0.0;
+        s.bodies = self.resolved_bodies();
         s.run.cluster_gap = Some(self.cluster_gap());
         s
     }

@@ -81,8 +81,16 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     }
     check_gel(s, &mut c);
     check_cylinders(s, &mut c);
+    super::slab::dimension_problems(s, &mut c.0);
     if !c.0.is_empty() {
         return c.0; // geometry below needs sane numbers
+    }
+    if s.is_3d() {
+        super::slab::slab_problems(s, &mut c.0);
+        if c.0.is_empty() {
+            check_run(s, &mut c);
+        }
+        return c.0;
     }
     check_geometry(s, &mut c);
     check_run(s, &mut c);

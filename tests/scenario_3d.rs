@@ -1,0 +1,138 @@
+//! 3D scenarios (`dimensions = 3`): the `[[bodies]]` shorthand places what it says, a resolved
+//! scenario reads back to the same bodies, the build makes the slab and bodies it describes,
+//! and every malformed 3D scenario is refused with the file and the field named, before
+//! anything is allocated; `cheerios check` builds one, `cheerios run` refuses it (not yet a
+//! front of 3D) without creating a run folder.
+
+mod common;
+
+use std::path::Path;
+
+use cheerios::dynamics::Shape;
+use cheerios::Scenario;
+
+/// A periodic 40 x 10 x 40 slab with a 2 x 2 grid of spheres and one rod.
+const VALID: &str = r#"
+dimensions = 3
+
+[gel]
+width = 40.0
+depth = 10.0
+length = 40.0
+walls = "periodic"
+
+[[bodies]]
+shape = "sphere"
+radius = 3.0
+count = 4
+row = 2
+gap = 6.0
+
+[[bodies]]
+shape = "rod"
+length = 6.0
+angle = 30.0
+x = 5.0
+z = 33.0
+
+[run]
+duration = 1.0
+"#;
+
+fn load(text: &str) -> Result<Scenario, String> {
+    Scenario::from_toml_str(text, Path::new("slab.toml"), Some("slab"), &[]).map_err(|e| e.to_string())
+}
+
+#[test]
+fn bodies_are_placed_as_the_shorthand_says_and_read_back_resolved() {
+    let s = load(VALID).unwrap();
+    let specs = s.body_specs();
+    assert_eq!(specs.len(), 5);
+    // The grid: pitch 2R + gap = 12, centred on the slab's middle (20, 20), rows along x.
+    let at: Vec<(f64, f64)> = specs.iter().take(4).map(|b| (b.params.x, b.params.z)).collect();
+    assert_eq!(at, vec![(14.0, 14.0), (26.0, 14.0), (14.0, 26.0), (26.0, 26.0)]);
+    // Weights: rho g R^3 for a sphere (the LAMMPS reference's 92.7045 at the defaults),
+    // rho g R^2 length for a rod.
+    let (g, rho) = (9.81, 0.35);
+    assert!((specs[0].params.weight - rho * g * 27.0).abs() < 1e-12);
+    let rod = &specs[4].params;
+    assert_eq!(rod.shape, Shape::Rod { length: 6.0 });
+    assert!((rod.weight - rho * g * 9.0 * 6.0).abs() < 1e-12);
+    assert!((rod.angle - 30f64.to_radians()).abs() < 1e-15);
+    // The resolved scenario lists every body; read back, it places the same bodies.
+    let again = load(&s.resolved().to_toml()).unwrap();
+    let back: Vec<_> = again.body_specs().into_iter().map(|b| b.params).collect();
+    let first: Vec<_> = specs.into_iter().map(|b| b.params).collect();
+    assert_eq!(back, first);
+}
+
+#[test]
+fn a_3d_scenario_builds_its_slab_and_bodies() {
+    let s = load(VALID).unwrap();
+    let sim = s.slab_simulation().unwrap();
+    assert_eq!(sim.body_count(), 5);
+    // 40 / a periods of a along x, 40 / (a sqrt 3) periods of two rows along z, 13 layers in
+    // a depth of 10 (a sqrt(2/3) apart): the FCC builder's counts.
+    let a = sim.gel().lattice().spacing;
+    let nx = (40.0 / a).round();
+    let nz = 2.0 * (40.0 / (a * 3f64.sqrt())).round();
+    let layers = (10.0 / (a * (2.0f64 / 3.0).sqrt())).floor() + 1.0;
+    assert_eq!(sim.gel().len() as f64, nx * nz * layers);
+    // Each body starts its height above the top layer, where the scenario puts it.
+    let top = sim.gel().lattice().top_y;
+    for (i, b) in s.body_specs().iter().enumerate() {
+        let p = sim.state().bodies().state(i).pos;
+        assert!((p.y - top - b.params.height).abs() < 1e-12 && (p.x - b.params.x).abs() < 1e-12);
+    }
+}
+
+/// Every malformed 3D scenario is refused naming the file and the field.
+#[test]
+fn bad_3d_scenarios_name_the_file_and_the_field() {
+    let slab = "dimensions = 3\n[gel]\nwidth = 40.0\ndepth = 10.0\nlength = 40.0\nwalls = \"pinned\"\n";
+    let cases: Vec<(String, &str)> = vec![
+        ("dimensions = 4\n".into(), "dimensions"),
+        ("[gel]\nlength = 30.0\n".into(), "gel.length"),
+        ("[[bodies]]\nradius = 3.0\n".into(), "bodies"),
+        ("dimensions = 3\n[gel]\nwalls = \"periodic\"\n[[bodies]]\nradius = 3.0\n".into(), "gel.length"),
+        (format!("{slab}[cylinders]\ncount = 2\n[[bodies]]\n"), "cylinders.count"),
+        (format!("{slab}[[bodies]]\nshape = \"rod\"\n"), "bodies[0].length"),
+        (format!("{slab}[[bodies]]\nlength = 4.0\n"), "bodies[0].length"),
+        (format!("{slab}[[bodies]]\nradius = -3.0\n"), "bodies[0].radius"),
+        (format!("{slab}[[bodies]]\nraduis = 3.0\n"), "raduis"),
+        (format!("{slab}[[bodies]]\nshape = \"cube\"\n"), "cube"),
+        (format!("{slab}[[bodies]]\ncount = 0\n"), "bodies[0].count"),
+        (format!("{slab}[[bodies]]\nx = 20.0\n[[bodies]]\nx = 24.0\n"), "bodies[1].x"),
+        (format!("{slab}[[bodies]]\nx = 1.0\n"), "bodies[0].x"),
+        (format!("{slab}[[bodies]]\nz = 39.0\n"), "bodies[0].z"),
+        (format!("{slab}[[bodies]]\ncount = 1000000000000\n"), "bodies"),
+        (format!("{slab}[[bodies]]\nangle = inf\n"), "bodies[0].angle"),
+        (
+            "dimensions = 3\n[gel]\nwidth = 40.0\ndepth = 10.0\nlength = 40.0\nwalls_z = \"periodic\"\n\
+             [[bodies]]\nshape = \"rod\"\nlength = 20.0\nangle = 90.0\n"
+                .into(),
+            "bodies[0].length",
+        ),
+    ];
+    for (text, field) in cases {
+        let err = load(&text).expect_err(&format!("must be refused:\n{text}"));
+        assert!(err.contains("slab.toml") && err.contains(field), "{text}\nmust name {field}: {err}");
+    }
+}
+
+#[test]
+fn cheerios_check_builds_a_3d_scenario_and_run_refuses_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("slab.toml");
+    std::fs::write(&file, VALID).unwrap();
+    let (code, out, err) = common::cheerios(&["check", file.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("ok: 3D") && err.contains("5 bodies"), "{err}");
+    assert!(out.contains("dimensions = 3") && out.contains("[[bodies]]"), "the resolved scenario: {out}");
+    let run_dir = dir.path().join("run");
+    let (code, _, err) =
+        common::cheerios(&["run", file.to_str().unwrap(), "--out", run_dir.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(err.contains("dimensions") && err.contains("slab.toml"), "{err}");
+    assert!(!run_dir.exists(), "a refused run creates no folder");
+}
