@@ -118,7 +118,7 @@ fn a_rod_across_a_periodic_slab_is_the_2d_model() {
         length: period,
         walls_z: Walls::Periodic,
         bodies: vec![rod],
-        contact: p2.contact.clone(),
+        contact: p2.contact,
         dt,
         release_time: f64::INFINITY,
         cluster_gap: p2.cluster_gap,
