@@ -10,16 +10,18 @@
 //! - `integrate`: the damped leap-frog on plain arrays (the generic path: the kernel's
 //!   reference and the benchmark's baseline) and the stability bound;
 //! - `kernel`: the structured lattice kernel (bonds and leap-frog fused, SIMD, bands of rows);
-//! - `dynamics`: the bodies in Rapier (2D cylinders, 3D spheres and rods, one source for
-//!   Rapier's world in both) and the friction models (one file each);
-//! - `pipeline`: the engine's parameters, `SimulationBuilder`, `Simulation` with its step as
-//!   named stages, and the run loop with observers;
+//! - `dynamics`: the dimension as a type (`Dimension`: `Dim2`, `Dim3`), the bodies in Rapier
+//!   (2D cylinders, 3D spheres and rods, one source for Rapier's world in both) and the
+//!   friction models (one file each, one law for both dimensions);
+//! - `pipeline`: the engine's parameters, `SimulationBuilder` (and `Simulation::new_3d`),
+//!   `Simulation<D>` with its step as named stages, and the run loop with observers;
 //! - `compute`: observables (surface profile, gaps, clusters, outcome, predicted contacts);
-//! - `dump`: the writers of the run folder (CSV, extended XYZ, checkpoints; one file each);
-//! - `output`: the run folder itself (`scenario.toml`, `summary.json`), the serde types of
-//!   every file in it (`output::format`), checkpoints and bitwise resume (`output::checkpoint`);
-//! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3);
-//! - `lone`: the lone-cylinder reference a many-cylinder analysis needs, made by running;
+//! - `io`: the run folder: its writers (CSV, extended XYZ, GSD, checkpoints; one file each),
+//!   `scenario.toml` and `summary.json`, the serde types of every file in it (`io::format`),
+//!   checkpoints and bitwise resume (`io::checkpoint`), crash-safe writes;
+//! - `ops`: a run, a resume and a relaxation into a run folder, as the fronts call them;
+//! - `analysis`: reading a run folder back and measuring it (profile fit, Figs. 2C, 2D, 3),
+//!   with the lone-cylinder reference a many-cylinder analysis needs (`analysis::lone`);
 //! - `relax`: static equilibria by FIRE energy minimisation on the same force field;
 //! - `plot`: figures and movies;
 //! - `report`: `cheerios reproduce`, every simulated result of the paper and REPORT.md;

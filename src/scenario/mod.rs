@@ -21,5 +21,7 @@ pub use crate::pipeline::StopWhen;
 pub use estimate::{TrajectoryEstimate, LARGE_TRAJECTORY_BYTES, XYZ_BYTES_PER_PARTICLE};
 pub use load::default_run_dir;
 pub use overrides::apply_override;
-pub use schema::{CylinderEntry, CylinderSpec, CylindersConfig, GelConfig, RunConfig, Scenario, UnitsConfig};
-pub use slab::{BodyEntry, BodyShape, BodySpec};
+pub use schema::{
+    BodyEntry, BodyShape, BodySpec, CylinderEntry, CylinderSpec, CylindersConfig, GelConfig, RunConfig,
+    Scenario, UnitsConfig,
+};

@@ -2,10 +2,10 @@
 //! become messages that name the scenario's fields.
 
 use super::{Scenario, Walls};
-use crate::dynamics::{ContactParams, CylinderParams};
+use crate::dynamics::{ContactParams, CylinderParams, Dim3};
 use crate::error::{InputError, Problem};
 use crate::pipeline::params::{GelParams, RunPlan, SimulationParams};
-use crate::pipeline::{BuildError, Simulation, SimulationBuilder};
+use crate::pipeline::{BuildError, Simulation, SimulationBuilder, SlabSimulationParams};
 
 impl Scenario {
     /// The engine's parameters, converted once from the typed scenario. It must be valid
@@ -134,5 +134,48 @@ impl Scenario {
     /// Whether the gel's walls are periodic.
     pub fn periodic(&self) -> bool {
         self.gel.walls == Walls::Periodic
+    }
+}
+
+/// A 3D scenario's parameters and simulation (`dimensions = 3`).
+impl Scenario {
+    /// The engine's parameters of a 3D scenario (`Scenario::load` validated it).
+    pub fn slab_params(&self) -> SlabSimulationParams {
+        let base = self.gel_params();
+        let (walls_x, walls_z) = self.slab_walls();
+        let c = &self.cylinders;
+        SlabSimulationParams {
+            gel: crate::pipeline::GelParams { walls: walls_x, ..base },
+            length: self.gel.length.unwrap_or(0.0),
+            walls_z,
+            bodies: self.body_specs().into_iter().map(|b| b.params).collect(),
+            contact: ContactParams {
+                model: c.contact,
+                friction: c.contact_friction,
+                soft_cutoff_factor: c.cutoff_factor,
+                solver_iterations: self.run.solver_iterations,
+            },
+            dt: self.run.dt,
+            release_time: c.release_time,
+            cluster_gap: self.cluster_gap(),
+            rest_speed: self.run.rest_speed,
+        }
+    }
+
+    /// The 3D simulation of this scenario (`Simulation::new_3d`); a build error names the
+    /// field it comes from.
+    pub fn slab_simulation(&self) -> Result<Simulation<Dim3>, InputError> {
+        if !self.is_3d() {
+            return Err(self.invalid("dimensions", "a 2D scenario builds with Scenario::simulation".into()));
+        }
+        Simulation::new_3d(self.slab_params()).map_err(|e| self.build_error(e))
+    }
+
+    /// A one-problem `InputError` of this scenario.
+    pub(super) fn invalid(&self, field: &str, message: String) -> InputError {
+        InputError::Invalid {
+            path: self.origin.clone(),
+            problems: vec![Problem { field: field.into(), message }],
+        }
     }
 }

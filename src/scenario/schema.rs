@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 use crate::dynamics::friction::{FrictionPatch, FrictionTable};
-use crate::dynamics::ContactModel;
+use crate::dynamics::{BodyParams, ContactModel, Shape};
 use crate::force::terms::GelTerms;
 use crate::gel::{LatticeKind, Walls};
 use crate::io::OutputTable;
@@ -36,7 +36,7 @@ pub struct Scenario {
     pub cylinders: CylindersConfig,
     /// `[[bodies]]`: the spheres and rods of a 3D scenario.
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub bodies: Vec<super::slab::BodyEntry>,
+    pub bodies: Vec<BodyEntry>,
     /// Friction between a cylinder and the gel (docs/friction.md): `model` and its keys.
     pub friction: FrictionTable,
     /// `[run]`: time step, duration, stop condition.
@@ -416,5 +416,177 @@ impl Scenario {
     /// The scenario as TOML text.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario serialises")
+    }
+}
+
+/// A body's shape in a scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyShape {
+    /// A sphere (a Rapier ball).
+    #[default]
+    Sphere,
+    /// A rod (a Rapier capsule), `length` its axis between the caps' centres.
+    Rod,
+}
+
+/// One `[[bodies]]` entry: a body, or `count` equal ones in a line (`row` per row: a grid);
+/// unset properties come from `[cylinders]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct BodyEntry {
+    /// `sphere` or `rod`.
+    #[serde(default)]
+    pub shape: BodyShape,
+    /// Centre x (of the line or grid, with `count`); default the slab's middle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x: Option<f64>,
+    /// Centre z (of the line or grid); default the slab's middle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub z: Option<f64>,
+    /// Radius R.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// A rod's length: its axis between the centres of its caps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    /// A rod's axis in the horizontal plane, degrees from x towards z.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub angle: f64,
+    /// rho: the weight is rho g R^3 for a sphere, rho g R^2 length for a rod (eq. 6's rho g R^2
+    /// per unit length), unless `weight` is set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Weight, given directly.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub weight: Option<f64>,
+    /// Inertial mass.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// Initial height of the centre above the relaxed surface; default 2R + 0.5.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
+    /// Equal bodies this entry places (default 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub count: Option<usize>,
+    /// Edge-to-edge gap between neighbours of a line or grid; default `[cylinders].gap`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gap: Option<f64>,
+    /// Bodies per row along x: `count` bodies in rows of `row`, rows stacked along z (a
+    /// square grid with `row` = sqrt(count)); default all in one row.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub row: Option<usize>,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// A body with every property resolved (entry `entry` of `[[bodies]]`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodySpec {
+    /// The `[[bodies]]` entry it comes from.
+    pub entry: usize,
+    /// A rod's angle as the scenario gives it, in degrees.
+    pub angle_degrees: f64,
+    /// Its parameters.
+    pub params: BodyParams,
+}
+
+/// What a 3D scenario resolves (`dimensions = 3`: README, "Three-dimensional scenarios").
+impl Scenario {
+    /// Whether this is a 3D scenario.
+    pub fn is_3d(&self) -> bool {
+        self.dimensions == 3
+    }
+
+    /// The slab's walls in x and z.
+    pub fn slab_walls(&self) -> (Walls, Walls) {
+        (self.gel.walls_x.unwrap_or(self.gel.walls), self.gel.walls_z.unwrap_or(self.gel.walls))
+    }
+
+    /// Every body of a 3D scenario, resolved, in entry order (a line or grid row by row, x
+    /// fastest).
+    pub fn body_specs(&self) -> Vec<BodySpec> {
+        let c = &self.cylinders;
+        let centre = (0.5 * self.gel.width, 0.5 * self.gel.length.unwrap_or(0.0));
+        let mut out = Vec::new();
+        for (k, e) in self.bodies.iter().enumerate() {
+            let radius = e.radius.unwrap_or(c.radius);
+            let length = match e.shape {
+                BodyShape::Sphere => 0.0,
+                BodyShape::Rod => e.length.unwrap_or(0.0),
+            };
+            let angle = e.angle.to_radians();
+            let density = e.density.unwrap_or(c.density);
+            let weight = e.weight.or(c.weight).unwrap_or(match e.shape {
+                BodyShape::Sphere => density * c.g * radius.powi(3),
+                BodyShape::Rod => density * c.g * radius * radius * length,
+            });
+            let sigma = c.sigma_factor * radius;
+            let gap = e.gap.unwrap_or(c.gap);
+            // Pitches: the body's extent along x and z, and the gap.
+            let pitch_x = 2.0 * radius + length * angle.cos().abs() + gap;
+            let pitch_z = 2.0 * radius + length * angle.sin().abs() + gap;
+            let n = e.count.unwrap_or(1);
+            let per_row = e.row.unwrap_or(n).clamp(1, n.max(1));
+            let rows = n.div_ceil(per_row);
+            let (x0, z0) = (e.x.unwrap_or(centre.0), e.z.unwrap_or(centre.1));
+            for i in 0..n {
+                let (col, row) = (i % per_row, i / per_row);
+                let in_row = per_row.min(n - row * per_row);
+                out.push(BodySpec {
+                    entry: k,
+                    angle_degrees: e.angle,
+                    params: BodyParams {
+                        shape: match e.shape {
+                            BodyShape::Sphere => Shape::Sphere,
+                            BodyShape::Rod => Shape::Rod { length },
+                        },
+                        x: x0 + pitch_x * (col as f64 - 0.5 * (in_row as f64 - 1.0)),
+                        z: z0 + pitch_z * (row as f64 - 0.5 * (rows as f64 - 1.0)),
+                        height: e.height.or(c.height).unwrap_or(2.0 * radius + 0.5),
+                        angle,
+                        radius,
+                        weight,
+                        mass: e.mass.unwrap_or(c.mass),
+                        sigma,
+                        cutoff: c.cutoff_factor * sigma,
+                        friction: self.friction.friction(),
+                    },
+                });
+            }
+        }
+        out
+    }
+
+    /// Every body of a 3D scenario as its own `[[bodies]]` entry, each property written out (the
+    /// resolved scenario's).
+    pub(super) fn resolved_bodies(&self) -> Vec<BodyEntry> {
+        self.body_specs()
+            .into_iter()
+            .map(|b| {
+                let (shape, length) = match b.params.shape {
+                    Shape::Sphere => (BodyShape::Sphere, None),
+                    Shape::Rod { length } => (BodyShape::Rod, Some(length)),
+                };
+                let p = b.params;
+                BodyEntry {
+                    shape,
+                    x: Some(p.x),
+                    z: Some(p.z),
+                    radius: Some(p.radius),
+                    length,
+                    angle: b.angle_degrees,
+                    density: None,
+                    weight: Some(p.weight),
+                    mass: Some(p.mass),
+                    height: Some(p.height),
+                    count: None,
+                    gap: None,
+                    row: None,
+                }
+            })
+            .collect()
     }
 }

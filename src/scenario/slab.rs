@@ -1,235 +1,17 @@
-//! Three-dimensional scenarios (`dimensions = 3`; docs/model.md, "Three dimensions"): the
-//! `[[bodies]]` entries with their `count`/`gap`/`row` shorthand, each body resolved, the
-//! checks a 3D scenario needs beyond the gel's (a 2D scenario may not use the 3D keys, nor a
-//! 3D one place cylinders), and its conversion into `SlabSimulationParams`.
-//!
-//! A 3D scenario keeps the 2D tables' meaning: `[gel]` with `length` (z) beside `width` (x) and
-//! `depth` (the thickness), walls per axis (`walls` for both, `walls_x`/`walls_z` for one);
-//! `[cylinders]` holds the properties every body shares (radius, density, g, mass,
-//! sigma_factor, cutoff_factor, contact, height, release_time), which each `[[bodies]]` entry
-//! may override; `[friction]` applies to every body, on its horizontal velocity.
+//! The checks of a three-dimensional scenario (`dimensions = 3`; docs/model.md, "Three
+//! dimensions"; its schema is `schema`'s `BodyEntry` and the `[gel]` keys `length`,
+//! `walls_x`, `walls_z`): a 2D scenario may not use the 3D keys, nor a 3D one place
+//! cylinders; every body's numbers in range, every body on the slab, no two overlapping, a
+//! rod shorter than a period it lies along.
 
-use serde::{Deserialize, Serialize};
-
+use super::schema::{BodyShape, BodySpec};
 use super::{Scenario, Walls};
-use crate::dynamics::{BodyParams, ContactParams, Dim3, Shape};
-use crate::error::{InputError, Problem};
+use crate::dynamics::{BodyParams, Shape};
+use crate::error::Problem;
 use crate::force::soft_contact::closest_points;
 use crate::gel::LatticeKind;
-use crate::pipeline::{Simulation, SlabSimulationParams};
 use crate::util::number;
 use rapier3d_f64::math::Vector;
-
-/// A body's shape in a scenario.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum BodyShape {
-    /// A sphere (a Rapier ball).
-    #[default]
-    Sphere,
-    /// A rod (a Rapier capsule), `length` its axis between the caps' centres.
-    Rod,
-}
-
-/// One `[[bodies]]` entry: a body, or `count` equal ones in a line (`row` per row: a grid);
-/// unset properties come from `[cylinders]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct BodyEntry {
-    /// `sphere` or `rod`.
-    #[serde(default)]
-    pub shape: BodyShape,
-    /// Centre x (of the line or grid, with `count`); default the slab's middle.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub x: Option<f64>,
-    /// Centre z (of the line or grid); default the slab's middle.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub z: Option<f64>,
-    /// Radius R.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub radius: Option<f64>,
-    /// A rod's length: its axis between the centres of its caps.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub length: Option<f64>,
-    /// A rod's axis in the horizontal plane, degrees from x towards z.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub angle: f64,
-    /// rho: the weight is rho g R^3 for a sphere, rho g R^2 length for a rod (eq. 6's rho g R^2
-    /// per unit length), unless `weight` is set.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub density: Option<f64>,
-    /// Weight, given directly.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub weight: Option<f64>,
-    /// Inertial mass.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mass: Option<f64>,
-    /// Initial height of the centre above the relaxed surface; default 2R + 0.5.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub height: Option<f64>,
-    /// Equal bodies this entry places (default 1).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub count: Option<usize>,
-    /// Edge-to-edge gap between neighbours of a line or grid; default `[cylinders].gap`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub gap: Option<f64>,
-    /// Bodies per row along x: `count` bodies in rows of `row`, rows stacked along z (a
-    /// square grid with `row` = sqrt(count)); default all in one row.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub row: Option<usize>,
-}
-
-fn is_zero(v: &f64) -> bool {
-    *v == 0.0
-}
-
-/// A body with every property resolved (entry `entry` of `[[bodies]]`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct BodySpec {
-    /// The `[[bodies]]` entry it comes from.
-    pub entry: usize,
-    /// A rod's angle as the scenario gives it, in degrees.
-    pub angle_degrees: f64,
-    /// Its parameters.
-    pub params: BodyParams,
-}
-
-impl Scenario {
-    /// Whether this is a 3D scenario.
-    pub fn is_3d(&self) -> bool {
-        self.dimensions == 3
-    }
-
-    /// The slab's walls in x and z.
-    pub fn slab_walls(&self) -> (Walls, Walls) {
-        (self.gel.walls_x.unwrap_or(self.gel.walls), self.gel.walls_z.unwrap_or(self.gel.walls))
-    }
-
-    /// Every body of a 3D scenario, resolved, in entry order (a line or grid row by row, x
-    /// fastest).
-    pub fn body_specs(&self) -> Vec<BodySpec> {
-        let c = &self.cylinders;
-        let centre = (0.5 * self.gel.width, 0.5 * self.gel.length.unwrap_or(0.0));
-        let mut out = Vec::new();
-        for (k, e) in self.bodies.iter().enumerate() {
-            let radius = e.radius.unwrap_or(c.radius);
-            let length = match e.shape {
-                BodyShape::Sphere => 0.0,
-                BodyShape::Rod => e.length.unwrap_or(0.0),
-            };
-            let angle = e.angle.to_radians();
-            let density = e.density.unwrap_or(c.density);
-            let weight = e.weight.or(c.weight).unwrap_or(match e.shape {
-                BodyShape::Sphere => density * c.g * radius.powi(3),
-                BodyShape::Rod => density * c.g * radius * radius * length,
-            });
-            let sigma = c.sigma_factor * radius;
-            let gap = e.gap.unwrap_or(c.gap);
-            // Pitches: the body's extent along x and z, and the gap.
-            let pitch_x = 2.0 * radius + length * angle.cos().abs() + gap;
-            let pitch_z = 2.0 * radius + length * angle.sin().abs() + gap;
-            let n = e.count.unwrap_or(1);
-            let per_row = e.row.unwrap_or(n).clamp(1, n.max(1));
-            let rows = n.div_ceil(per_row);
-            let (x0, z0) = (e.x.unwrap_or(centre.0), e.z.unwrap_or(centre.1));
-            for i in 0..n {
-                let (col, row) = (i % per_row, i / per_row);
-                let in_row = per_row.min(n - row * per_row);
-                out.push(BodySpec {
-                    entry: k,
-                    angle_degrees: e.angle,
-                    params: BodyParams {
-                        shape: match e.shape {
-                            BodyShape::Sphere => Shape::Sphere,
-                            BodyShape::Rod => Shape::Rod { length },
-                        },
-                        x: x0 + pitch_x * (col as f64 - 0.5 * (in_row as f64 - 1.0)),
-                        z: z0 + pitch_z * (row as f64 - 0.5 * (rows as f64 - 1.0)),
-                        height: e.height.or(c.height).unwrap_or(2.0 * radius + 0.5),
-                        angle,
-                        radius,
-                        weight,
-                        mass: e.mass.unwrap_or(c.mass),
-                        sigma,
-                        cutoff: c.cutoff_factor * sigma,
-                        friction: self.friction.friction(),
-                    },
-                });
-            }
-        }
-        out
-    }
-
-    /// Every body of a 3D scenario as its own `[[bodies]]` entry, each property written out (the
-    /// resolved scenario's).
-    pub(super) fn resolved_bodies(&self) -> Vec<BodyEntry> {
-        self.body_specs()
-            .into_iter()
-            .map(|b| {
-                let (shape, length) = match b.params.shape {
-                    Shape::Sphere => (BodyShape::Sphere, None),
-                    Shape::Rod { length } => (BodyShape::Rod, Some(length)),
-                };
-                let p = b.params;
-                BodyEntry {
-                    shape,
-                    x: Some(p.x),
-                    z: Some(p.z),
-                    radius: Some(p.radius),
-                    length,
-                    angle: b.angle_degrees,
-                    density: None,
-                    weight: Some(p.weight),
-                    mass: Some(p.mass),
-                    height: Some(p.height),
-                    count: None,
-                    gap: None,
-                    row: None,
-                }
-            })
-            .collect()
-    }
-
-    /// The engine's parameters of a 3D scenario (`Scenario::load` validated it).
-    pub fn slab_params(&self) -> SlabSimulationParams {
-        let base = self.gel_params();
-        let (walls_x, walls_z) = self.slab_walls();
-        let c = &self.cylinders;
-        SlabSimulationParams {
-            gel: crate::pipeline::GelParams { walls: walls_x, ..base },
-            length: self.gel.length.unwrap_or(0.0),
-            walls_z,
-            bodies: self.body_specs().into_iter().map(|b| b.params).collect(),
-            contact: ContactParams {
-                model: c.contact,
-                friction: c.contact_friction,
-                soft_cutoff_factor: c.cutoff_factor,
-                solver_iterations: self.run.solver_iterations,
-            },
-            dt: self.run.dt,
-            release_time: c.release_time,
-            cluster_gap: self.cluster_gap(),
-            rest_speed: self.run.rest_speed,
-        }
-    }
-
-    /// The 3D simulation of this scenario (`Simulation::new_3d`); a build error names the
-    /// field it comes from.
-    pub fn slab_simulation(&self) -> Result<Simulation<Dim3>, InputError> {
-        if !self.is_3d() {
-            return Err(self.invalid("dimensions", "a 2D scenario builds with Scenario::simulation".into()));
-        }
-        Simulation::new_3d(self.slab_params()).map_err(|e| self.build_error(e))
-    }
-
-    /// A one-problem `InputError` of this scenario.
-    pub(super) fn invalid(&self, field: &str, message: String) -> InputError {
-        InputError::Invalid {
-            path: self.origin.clone(),
-            problems: vec![Problem { field: field.into(), message }],
-        }
-    }
-}
 
 /// What a scenario's dimension allows: the 3D keys only in 3D, cylinders only in 2D.
 pub(super) fn dimension_problems(s: &Scenario, out: &mut Vec<Problem>) {
@@ -337,16 +119,12 @@ pub(super) fn slab_problems(s: &Scenario, out: &mut Vec<Problem>) {
     placement_problems(s, &specs, out);
 }
 
-/// Every body on the slab, inside its walls; rods shorter than a period they lie along; no two
-/// bodies overlapping (nearest images on periodic axes).
+/// Every body on the slab, inside its walls; rods shorter than a period they lie along; then
+/// the overlaps.
 fn placement_problems(s: &Scenario, specs: &[BodySpec], out: &mut Vec<Problem>) {
     let (walls_x, walls_z) = s.slab_walls();
     let periodic = |w: Walls, extent: f64| (w == Walls::Periodic).then_some(extent);
     let periods = [periodic(walls_x, s.gel.width), periodic(walls_z, s.gel.length.unwrap_or(0.0))];
-    let half_axis = |b: &BodyParams| match b.shape {
-        Shape::Sphere => Vector::ZERO,
-        Shape::Rod { length } => Vector::new(b.angle.cos(), 0.0, b.angle.sin()) * (0.5 * length),
-    };
     for (i, b) in specs.iter().enumerate() {
         let p = &b.params;
         let field = |key: &str| format!("bodies[{}].{key}", b.entry);
@@ -383,6 +161,23 @@ fn placement_problems(s: &Scenario, specs: &[BodySpec], out: &mut Vec<Problem>) 
                 }
             }
         }
+    }
+    overlap_problems(specs, periods, out);
+}
+
+/// A rod's axis from its centre to one end (zero for a sphere).
+fn half_axis(b: &BodyParams) -> Vector {
+    match b.shape {
+        Shape::Sphere => Vector::ZERO,
+        Shape::Rod { length } => Vector::new(b.angle.cos(), 0.0, b.angle.sin()) * (0.5 * length),
+    }
+}
+
+/// No two bodies closer than their radii's sum: the closest points of their axes, by the
+/// nearest image across periodic walls.
+fn overlap_problems(specs: &[BodySpec], periods: [Option<f64>; 2], out: &mut Vec<Problem>) {
+    for (i, b) in specs.iter().enumerate() {
+        let p = &b.params;
         for (j, other) in specs.iter().enumerate().take(i) {
             let q = &other.params;
             let mut d = Vector::new(q.x - p.x, 0.0, q.z - p.z);
@@ -391,11 +186,11 @@ fn placement_problems(s: &Scenario, specs: &[BodySpec], out: &mut Vec<Problem>) 
                     *c -= period * (*c / period).round();
                 }
             }
-            let (a, b2) = closest_points(u, d, half_axis(q));
+            let (a, b2) = closest_points(half_axis(p), d, half_axis(q));
             let distance = (b2 - a).length();
             if distance < p.radius + q.radius {
                 out.push(Problem {
-                    field: field("x"),
+                    field: format!("bodies[{}].x", b.entry),
                     message: format!(
                         "body {i} overlaps body {j}: their axes are {distance:.3} apart, less than their radii's \
                          sum {}",
