@@ -1,6 +1,6 @@
 //! `cheerios bench --dimensions 3`: the gel kernel on an FCC slab (3D) against the same kernel
 //! on a 2D gel of about as many beads, side by side in interleaved rounds, kernel alone (no
-//! coupling or bodies: the 3D engine has none yet). Issue 19's target: at 300k beads on 2
+//! coupling or bodies: the kernel is what the issue's target is about). Issue 19's target: at 300k beads on 2
 //! threads, 3D at >= 45 % of 2D's bead-steps/s, with <= 200 bytes a bead.
 
 use std::fmt::Write as _;

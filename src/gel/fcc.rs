@@ -1,7 +1,7 @@
 //! The FCC slab of the 3D gel (docs/model.md, "Three dimensions"): bead positions, wall
-//! constraints and bond topology, close-packed layers horizontal in ABC stacking. It is the
-//! first part of the 3D front (docs/architecture.md, "Two dimensions and three"): the engine
-//! does not use it yet. Its geometry is checked against the independent LAMMPS reference's
+//! constraints and bond topology, close-packed layers horizontal in ABC stacking, from which
+//! the 3D engine builds its gel (`Gel::from_fcc`; docs/architecture.md, "Two dimensions and
+//! three"). Its geometry is checked against the independent LAMMPS reference's
 //! (`assets/reference/lammps-3d/geometry.json`, tests/lattice_3d.rs).
 //!
 //! Axes: x and z horizontal, y up. Layer j lies at y = j a sqrt(2/3); in it, row k runs

@@ -38,7 +38,7 @@ pub enum BuildError {
     },
     /// dt is above the stability bound of the stiffest terms.
     #[error(
-        "dt = {dt} is above the leap-frog stability bound {} of this gel and its cylinders \
+        "dt = {dt} is above the leap-frog stability bound {} of this gel and its bodies \
          (2 / omega_max, omega_max^2 = {}, the sum of every force term's bound; K = {}, \
          bead mass {}): use dt <= {}",
         crate::util::decimals(*.bound, 5),
