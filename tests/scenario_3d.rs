@@ -107,6 +107,8 @@ fn bad_3d_scenarios_name_the_file_and_the_field() {
         (format!("{slab}[[bodies]]\nz = 39.0\n"), "bodies[0].z"),
         (format!("{slab}[[bodies]]\ncount = 1000000000000\n"), "bodies"),
         (format!("{slab}[[bodies]]\nangle = inf\n"), "bodies[0].angle"),
+        // zeta dt / m = 10 * 0.01 / 0.04 = 2.5: the drag on this light body is unstable.
+        (format!("{slab}[[bodies]]\nmass = 0.04\n"), "friction.zeta"),
         (
             "dimensions = 3\n[gel]\nwidth = 40.0\ndepth = 10.0\nlength = 40.0\nwalls_z = \"periodic\"\n\
              [[bodies]]\nshape = \"rod\"\nlength = 20.0\nangle = 90.0\n"

@@ -412,6 +412,13 @@ fn check_friction(s: &Scenario, c: &mut Checker) {
     // [friction] itself, against the default cylinder (every cylinder reads it unless it has
     // its own table).
     report("friction", s.friction.check(&ctx(cy.mass, cy.radius)));
+    // A 3D scenario's bodies each read [friction] with their own mass and radius (the checks'
+    // stability bounds are per body: the lightest decides).
+    if s.is_3d() {
+        for b in s.body_specs() {
+            report("friction", s.friction.check(&ctx(b.params.mass, b.params.radius)));
+        }
+    }
     for (i, e) in cy.list.iter().enumerate() {
         let Some(patch) = &e.friction else { continue };
         let table = format!("cylinders.list[{i}].friction");
