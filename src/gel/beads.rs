@@ -137,6 +137,12 @@ impl Gel {
         }
     }
 
+    /// The highest surface bead's height now (the relaxed surface the bodies' heights are
+    /// measured from, when called before loading).
+    pub fn surface_top(&self) -> f64 {
+        self.surface.iter().map(|&i| self.store.state_3d(i)[0][1]).fold(f64::NEG_INFINITY, f64::max)
+    }
+
     /// The periods in x and z of a 3D slab.
     pub fn periods_3d(&self) -> [Option<f64>; 2] {
         [self.period, self.period_z]

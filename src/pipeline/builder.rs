@@ -6,7 +6,7 @@ use rapier2d_f64::math::Vector;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use super::params::SimulationParams;
+use super::params::{GelParams, SimulationParams};
 use super::simulation::Simulation;
 use super::state::{Clock, Relaxation, State};
 use super::stepper::{Stepper, StepperParts};
@@ -220,21 +220,7 @@ impl SimulationBuilder {
         let built = self.lattice.take().expect("built");
         let bond_rate = lattice_bond_rate(gel, built, self.params.gel.stiffness, self.params.gel.bond_length);
         let rate = self.field.as_ref().expect("built").max_mode_rate(gel, bond_rate, &bodies);
-        let bound = time_step_bound(rate);
-        if !(bound.is_finite() && bound > 0.0) {
-            return Err(BuildError::NoBound { bound, rate });
-        }
-        let g = &self.params.gel;
-        if self.params.dt > bound {
-            return Err(BuildError::TimeStep {
-                dt: self.params.dt,
-                bound,
-                rate,
-                stiffness: g.stiffness,
-                bead_mass: g.bead_mass,
-            });
-        }
-        self.dt_bound = Some(bound);
+        self.dt_bound = Some(bounded_dt(rate, self.params.dt, &self.params.gel)?);
         Ok(self)
     }
 
@@ -261,7 +247,7 @@ impl SimulationBuilder {
         let p = b.params;
         let gel = b.gel.take().expect("built");
         b.lattice = None;
-        let top = gel.surface.iter().map(|&i| gel.position(i).y).fold(f64::NEG_INFINITY, f64::max);
+        let top = gel.surface_top();
         let hold = p.release_time > 0.0;
         let setup = RigidSetup {
             cylinders: &p.cylinders,
@@ -313,6 +299,25 @@ impl SimulationBuilder {
     pub fn params(&self) -> &SimulationParams {
         &self.params
     }
+}
+
+/// Step 2's verdict in either dimension: the leap-frog's bound 2 / omega_max for omega_max^2 =
+/// `rate` (every term's bound summed), if it is finite and `dt` is within it.
+pub(super) fn bounded_dt(rate: f64, dt: f64, gel: &GelParams) -> Result<f64, BuildError> {
+    let bound = time_step_bound(rate);
+    if !(bound.is_finite() && bound > 0.0) {
+        return Err(BuildError::NoBound { bound, rate });
+    }
+    if dt > bound {
+        return Err(BuildError::TimeStep {
+            dt,
+            bound,
+            rate,
+            stiffness: gel.stiffness,
+            bead_mass: gel.bead_mass,
+        });
+    }
+    Ok(bound)
 }
 
 /// Step 3 of either dimension: relaxes the gel alone (no bodies) with its damped dynamics until

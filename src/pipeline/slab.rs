@@ -7,14 +7,14 @@
 
 use rapier3d_f64::math::Vector;
 
-use super::builder::{relax_alone, BuildError};
+use super::builder::{bounded_dt, relax_alone, BuildError};
 use super::params::SlabSimulationParams;
 use super::simulation::Simulation;
 use super::stepper::{Stepper, StepperParts};
 use crate::dynamics::rigid3::{lying_at, BodyState, RigidPipeline, RigidSetup, StaticBody};
 use crate::dynamics::Dim3;
 use crate::force::bond::rest_length;
-use crate::force::stability::{fcc_band_edge_rate, time_step_bound};
+use crate::force::stability::fcc_band_edge_rate;
 use crate::force::{Body, ForceField};
 use crate::gel::fcc::build_fcc;
 use crate::gel::{Gel, LatticeKind};
@@ -53,7 +53,7 @@ impl Simulation<Dim3> {
                 ))
             })?);
         }
-        let top = gel.surface.iter().map(|&i| gel.store.state_3d(i)[0][1]).fold(f64::NEG_INFINITY, f64::max);
+        let top = gel.surface_top();
         let hold = p.release_time > 0.0;
         let setup = RigidSetup {
             bodies: &p.bodies,
@@ -101,19 +101,5 @@ fn check_time_step(
         })
         .collect();
     let bond_rate = fcc_band_edge_rate(g.stiffness, g.bond_length, a, g.bead_mass);
-    let rate = field.max_mode_rate(gel, bond_rate, &bodies);
-    let bound = time_step_bound(rate);
-    if !(bound.is_finite() && bound > 0.0) {
-        return Err(BuildError::NoBound { bound, rate });
-    }
-    if p.dt > bound {
-        return Err(BuildError::TimeStep {
-            dt: p.dt,
-            bound,
-            rate,
-            stiffness: g.stiffness,
-            bead_mass: g.bead_mass,
-        });
-    }
-    Ok(bound)
+    bounded_dt(field.max_mode_rate(gel, bond_rate, &bodies), p.dt, g)
 }

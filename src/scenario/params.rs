@@ -40,17 +40,23 @@ impl Scenario {
         Ok(SimulationParams {
             gel: self.gel_params(),
             cylinders,
-            contact: ContactParams {
-                model: c.contact,
-                friction: c.contact_friction,
-                soft_cutoff_factor: c.cutoff_factor,
-                solver_iterations: self.run.solver_iterations,
-            },
+            contact: self.contact_params(),
             dt: self.run.dt,
             release_time: c.release_time,
             cluster_gap: self.cluster_gap(),
             rest_speed: self.run.rest_speed,
         })
+    }
+
+    /// Body-body contact, as `[cylinders]` and `[run]` set it (both dimensions).
+    fn contact_params(&self) -> ContactParams {
+        let c = &self.cylinders;
+        ContactParams {
+            model: c.contact,
+            friction: c.contact_friction,
+            soft_cutoff_factor: c.cutoff_factor,
+            solver_iterations: self.run.solver_iterations,
+        }
     }
 
     /// The gel's parameters (in 3D, `walls` is then the walls in x: `slab_params`).
@@ -149,12 +155,7 @@ impl Scenario {
             length: self.gel.length.unwrap_or(0.0),
             walls_z,
             bodies: self.body_specs().into_iter().map(|b| b.params).collect(),
-            contact: ContactParams {
-                model: c.contact,
-                friction: c.contact_friction,
-                soft_cutoff_factor: c.cutoff_factor,
-                solver_iterations: self.run.solver_iterations,
-            },
+            contact: self.contact_params(),
             dt: self.run.dt,
             release_time: c.release_time,
             cluster_gap: self.cluster_gap(),
