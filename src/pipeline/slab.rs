@@ -77,6 +77,18 @@ impl Simulation<Dim3> {
         });
         Ok(Simulation::assemble(stepper, bodies, gel, relaxation, (hold, p.rest_speed)))
     }
+
+    /// The bodies' static properties (shape, radius, mass, weight, sigma, cutoff), in id order.
+    pub fn bodies(&self) -> &[StaticBody] {
+        self.stepper.rigid.statics()
+    }
+
+    /// Every body's state in Rapier now (centre, rotation, velocities), in id order.
+    pub fn body_states(&self) -> Vec<BodyState> {
+        let mut out = Vec::with_capacity(self.body_count());
+        self.state.bodies.states_into(&mut out);
+        out
+    }
 }
 
 /// dt against the leap-frog's bound, 2 / omega_max, with omega_max^2 the FCC band edge's plus
