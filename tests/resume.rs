@@ -6,7 +6,6 @@
 
 mod common;
 
-use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -15,54 +14,7 @@ use cheerios::io::{has_checkpoint, RunFolder, RunStatus, StopFlag, Summary};
 use cheerios::ops::{execute, resume_run, RunControl};
 use cheerios::pipeline::State;
 use cheerios::{Observation, Observer, RunError};
-use common::{bundled, scenario_path};
-
-/// The wall-clock fields of summary.json: the only bytes a resumed run may change.
-const WALL_FIELDS: [&str; 3] = ["wall_seconds", "steps_per_second", "bead_steps_per_second"];
-
-/// Every file of a run folder, summary.json without its wall-clock fields (as parsed JSON).
-fn folder_contents(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let mut bytes = std::fs::read(&path).unwrap();
-        if name == "summary.json" {
-            let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
-            for f in WALL_FIELDS {
-                v.as_object_mut().unwrap().remove(f);
-            }
-            bytes = serde_json::to_vec_pretty(&v).unwrap();
-        }
-        if name == "checksums.json" {
-            // The seal digests summary.json as written, wall-clock fields included.
-            let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
-            v["files"].as_array_mut().unwrap().retain(|f| f["name"] != "summary.json");
-            bytes = serde_json::to_vec_pretty(&v).unwrap();
-        }
-        out.insert(name, bytes);
-    }
-    out
-}
-
-fn assert_same_folders(full: &Path, resumed: &Path) {
-    let (a, b) = (folder_contents(full), folder_contents(resumed));
-    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "the same files");
-    for (name, bytes) in &a {
-        let other = &b[name];
-        if bytes != other {
-            let at =
-                bytes.iter().zip(other).position(|(x, y)| x != y).unwrap_or(bytes.len().min(other.len()));
-            panic!(
-                "{name} differs from the uninterrupted run's at byte {at} ({} vs {} bytes): {} vs {}",
-                bytes.len(),
-                other.len(),
-                full.display(),
-                resumed.display()
-            );
-        }
-    }
-}
+use common::{assert_same_folders, bundled, scenario_path};
 
 /// Raises the stop flag after step `at` (the checkpointer sees it after the next step).
 struct StopAt {

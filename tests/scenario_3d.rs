@@ -123,7 +123,7 @@ fn bad_3d_scenarios_name_the_file_and_the_field() {
 }
 
 #[test]
-fn cheerios_check_builds_a_3d_scenario_and_run_refuses_it() {
+fn cheerios_check_builds_a_3d_scenario() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("slab.toml");
     std::fs::write(&file, VALID).unwrap();
@@ -131,10 +131,4 @@ fn cheerios_check_builds_a_3d_scenario_and_run_refuses_it() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("ok: 3D") && err.contains("5 bodies"), "{err}");
     assert!(out.contains("dimensions = 3") && out.contains("[[bodies]]"), "the resolved scenario: {out}");
-    let run_dir = dir.path().join("run");
-    let (code, _, err) =
-        common::cheerios(&["run", file.to_str().unwrap(), "--out", run_dir.to_str().unwrap()]);
-    assert_ne!(code, 0);
-    assert!(err.contains("dimensions") && err.contains("slab.toml"), "{err}");
-    assert!(!run_dir.exists(), "a refused run creates no folder");
 }

@@ -5,10 +5,25 @@
 use std::path::Path;
 use std::process::ExitCode;
 
+use cheerios::dynamics::Dim3;
 use cheerios::ops::{self, RunControl};
 
 pub fn resume_command(dir: &Path, quiet: bool) -> ExitCode {
     let control = RunControl { stop: Some(super::signals::install()), threads: None };
+    if let Ok(true) = ops::folder_is_3d(dir) {
+        return match ops::prepare_resume_of::<Dim3>(dir, &control) {
+            Ok(ops::Prepared { scenario, mut sim, folder, .. }) => {
+                if !quiet {
+                    eprintln!("resuming {} at step {} (t = {})", dir.display(), sim.step_count(), sim.time());
+                }
+                super::run::run_in(&scenario, &mut sim, &folder, &control, true, quiet)
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(e.exit_code())
+            }
+        };
+    }
     let ops::Prepared { scenario, mut sim, folder, relax } = match ops::prepare_resume(dir, &control) {
         Ok(v) => v,
         Err(e) => {

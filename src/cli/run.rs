@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use super::{ScenarioArgs, BAD_INPUT};
 use cheerios::io::RunFolder;
-use cheerios::ops::{self, RunControl};
+use cheerios::ops::{self, FolderRun, RunControl};
 use cheerios::scenario::default_run_dir;
 use cheerios::{InputError, RunError, RunReport, Scenario, Simulation};
 
@@ -57,10 +57,36 @@ fn check_3d(s: &Scenario) -> ExitCode {
 }
 
 pub fn run_command(args: &ScenarioArgs, out: Option<PathBuf>, force: bool, quiet: bool) -> ExitCode {
-    let (s, mut sim) = match load(args) {
-        Ok(v) => v,
+    let s = match Scenario::load(&args.file, &args.set) {
+        Ok(s) => s,
         Err(e) => return bad_input(&e),
     };
+    if s.is_3d() {
+        let built = s.slab_simulation().map(|mut sim| {
+            if let Some(t) = args.threads {
+                sim.set_threads(usize::from(t));
+            }
+            sim
+        });
+        return match built {
+            Ok(mut sim) => run_new(&s, &mut sim, out, force, quiet),
+            Err(e) => bad_input(&e),
+        };
+    }
+    match args.simulation(&s) {
+        Ok(mut sim) => run_new(&s, &mut sim, out, force, quiet),
+        Err(e) => bad_input(&e),
+    }
+}
+
+/// `run_in` on a new folder (`out`, or the scenario's default).
+fn run_new<D: FolderRun>(
+    s: &Scenario,
+    sim: &mut Simulation<D>,
+    out: Option<PathBuf>,
+    force: bool,
+    quiet: bool,
+) -> ExitCode {
     let dir = out.unwrap_or_else(|| default_run_dir(&s.name));
     let folder = match RunFolder::create(&dir, force) {
         Ok(f) => f,
@@ -73,13 +99,7 @@ pub fn run_command(args: &ScenarioArgs, out: Option<PathBuf>, force: bool, quiet
         eprintln!("{warning}");
     }
     let control = RunControl { stop: Some(super::signals::install()), threads: None };
-    run_in(&s, &mut sim, &folder, &control, false, quiet)
-}
-
-fn load(args: &ScenarioArgs) -> Result<(Scenario, Simulation), InputError> {
-    let s = Scenario::load(&args.file, &args.set)?;
-    let sim = args.simulation(&s)?;
-    Ok((s, sim))
+    run_in(s, sim, &folder, &control, false, quiet)
 }
 
 fn bad_input(e: &InputError) -> ExitCode {
@@ -89,9 +109,9 @@ fn bad_input(e: &InputError) -> ExitCode {
 
 /// Runs `sim` into `folder` (a new run, or `resumed` from a checkpoint) and reports it; the
 /// exit status comes from the error's type (`RunError::exit_code`).
-pub fn run_in(
+pub fn run_in<D: FolderRun>(
     s: &Scenario,
-    sim: &mut Simulation,
+    sim: &mut Simulation<D>,
     folder: &RunFolder,
     control: &RunControl,
     resumed: bool,
@@ -99,7 +119,7 @@ pub fn run_in(
 ) -> ExitCode {
     let bar = progress_bar(s, quiet);
     let started = std::time::Instant::now();
-    let mut progress = |sim: &Simulation| {
+    let mut progress = |sim: &Simulation<D>| {
         let wall = started.elapsed().as_secs_f64().max(1e-9);
         bar.set_position((sim.time() * 100.0).round() as u64);
         bar.set_message(format!("t = {:.1}  {:.0} steps/s", sim.time(), sim.step_count() as f64 / wall));
@@ -159,17 +179,18 @@ fn word<T: serde::Serialize>(value: &T) -> String {
     }
 }
 
-fn print_summary(s: &Scenario, sim: &Simulation, r: &RunReport, folder: &RunFolder) {
+fn print_summary<D: FolderRun>(s: &Scenario, sim: &Simulation<D>, r: &RunReport, folder: &RunFolder) {
     let gaps: Vec<String> = r.final_gaps.iter().map(|g| format!("{g:.3}")).collect();
     let lattice = sim.gel().lattice();
     let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+    let (one, many) = if s.is_3d() { ("body", "bodies") } else { ("cylinder", "cylinders") };
     println!("cheerios {} · {}", cheerios::VERSION, s.name);
     println!(
         "  gel        {} beads ({}, spacing {:.5}), {}",
         sim.gel().len(),
         word(&lattice.kind),
         lattice.spacing,
-        plural(sim.cylinder_count(), "cylinder", "cylinders")
+        plural(sim.body_count(), one, many)
     );
     let reached = r.outcome_time.map(|t| format!(" at t = {t:.2}")).unwrap_or_default();
     println!("  outcome    {} ({}){reached}", r.outcome, plural(r.cluster_count, "cluster", "clusters"));
@@ -179,13 +200,23 @@ fn print_summary(s: &Scenario, sim: &Simulation, r: &RunReport, folder: &RunFold
         word(&s.run.stop_when),
         s.run.duration
     );
-    println!("  final gaps [{}]", gaps.join(", "));
+    if r.final_z.is_empty() {
+        println!("  final gaps [{}]", gaps.join(", "));
+    } else {
+        let centres: Vec<String> =
+            r.final_x.iter().zip(&r.final_z).map(|(x, z)| format!("({x:.3}, {z:.3})")).collect();
+        println!("  final x, z [{}]", centres.join(", "));
+    }
     println!(
         "  simulated  t = {:.2} in {} steps; wall {:.2} s ({:.0} steps/s, {:.3e} bead-steps/s)",
         r.simulated_time, r.steps, r.wall_seconds, r.steps_per_second, r.bead_steps_per_second
     );
     let dir = folder.dir.display();
     println!("  output     {dir}");
+    if s.is_3d() {
+        // `analyze` and `render` read 2D run folders so far.
+        return;
+    }
     println!("next:");
     println!("  cheerios analyze {dir}    measure it (Lc and A, the coalescence law) and draw its figures");
     if s.output.xyz.frames {

@@ -23,6 +23,36 @@ pub fn check(
     step: u64,
     time: f64,
 ) -> Result<(), RunError> {
+    check_beads(gel, step, time)?;
+    let bodies =
+        cylinders.iter().zip(states).map(|(c, s)| Sinking { radius: c.radius, weight: c.weight, y: s.pos.y });
+    check_bodies(bodies, ("cylinder", "cylinders.weight"), step, time)
+}
+
+/// `check` of a 3D slab: its beads, then each body's lowest point (a rod lies flat: its
+/// centre's height less its radius) against the pinned bottom layer, named by `bodies.weight`.
+pub fn check_slab(
+    gel: &Gel,
+    bodies: impl Iterator<Item = Sinking>,
+    step: u64,
+    time: f64,
+) -> Result<(), RunError> {
+    check_beads(gel, step, time)?;
+    check_bodies(bodies, ("body", "bodies.weight"), step, time)
+}
+
+/// What the bottom check needs of a body: its radius, its weight and its centre's height.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sinking {
+    /// Radius.
+    pub radius: f64,
+    /// Weight (for the message).
+    pub weight: f64,
+    /// Height of the centre.
+    pub y: f64,
+}
+
+fn check_beads(gel: &Gel, step: u64, time: f64) -> Result<(), RunError> {
     let through = gel
         .positions()
         .zip(gel.mobilities())
@@ -43,17 +73,28 @@ pub fn check(
             ),
         });
     }
-    for (i, (c, s)) in cylinders.iter().zip(states).enumerate() {
-        if s.pos.y - c.radius < BOTTOM_Y {
+    Ok(())
+}
+
+/// The first body (named `noun`, its weight the field `quantity`) whose lowest point is below
+/// the bottom row.
+fn check_bodies(
+    bodies: impl Iterator<Item = Sinking>,
+    (noun, quantity): (&str, &str),
+    step: u64,
+    time: f64,
+) -> Result<(), RunError> {
+    for (i, b) in bodies.enumerate() {
+        if b.y - b.radius < BOTTOM_Y {
             return Err(RunError::Unphysical {
                 step,
                 time,
-                quantity: "cylinders.weight".into(),
+                quantity: quantity.into(),
                 detail: format!(
-                    "cylinder {i} (weight {:e}, radius {}) sank to the pinned bottom row (centre at y = \
-                     {:.4}): the gel cannot hold that weight; lower cylinders.weight (or density) or make \
-                     the gel deeper or stiffer",
-                    c.weight, c.radius, s.pos.y
+                    "{noun} {i} (weight {:e}, radius {}) sank to the pinned bottom row (centre at y = {:.4}): \
+                     the gel cannot hold that weight; lower {quantity} (or density) or make the gel deeper or \
+                     stiffer",
+                    b.weight, b.radius, b.y
                 ),
             });
         }

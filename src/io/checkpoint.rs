@@ -23,6 +23,7 @@ use super::atomic::write_atomically;
 use super::format::{Checkpoint, FileLength, CHECKPOINT_MAGIC, CHECKSUM_BYTES};
 use super::gsd;
 use super::read::{open_regular, read_bytes, CHECKPOINT_CAP, OUTPUT_CAP};
+use crate::dynamics::Dimension;
 use crate::error::RunError;
 use crate::pipeline::State;
 use crate::relax::RelaxProgress;
@@ -165,9 +166,9 @@ pub fn has_checkpoint(dir: &Path) -> bool {
 /// prefix digest of each of the run's output files `outputs` that exists (the writers flush
 /// whole rows at every output time, so these are whole intervals), and `relax`, the progress
 /// of an interrupted minimisation (`None` for a run).
-pub fn write_checkpoint(
+pub fn write_checkpoint<D: Dimension>(
     dir: &Path,
-    state: &State,
+    state: &State<D>,
     scenario_toml: &str,
     outputs: &[&str],
     digests: &mut PrefixDigests,
@@ -210,19 +211,26 @@ pub fn write_checkpoint(
 /// `format::Checkpoint` by reference, field for field (the same bytes): writing a checkpoint
 /// copies no state.
 #[derive(serde::Serialize)]
-struct CheckpointRef<'a> {
+#[serde(bound = "")]
+struct CheckpointRef<'a, D: Dimension> {
     cheerios_version: &'a str,
     numerics: &'a str,
     run: &'a str,
     scenario_toml: &'a str,
     files: &'a [FileLength],
-    state: &'a State,
+    state: &'a State<D>,
     relax: Option<&'a RelaxProgress>,
 }
 
-/// Reads `dir/checkpoint.bin`; every failure is a `RunError::Resume` naming the file and,
-/// for a mismatch, the field that differs.
+/// Reads `dir/checkpoint.bin` of a 2D run (`read_checkpoint_of`).
 pub fn read_checkpoint(dir: &Path) -> Result<Checkpoint, RunError> {
+    read_checkpoint_of(dir)
+}
+
+/// Reads `dir/checkpoint.bin` of a run in dimension `D`; every failure is a `RunError::Resume`
+/// naming the file and, for a mismatch, the field that differs (a checkpoint of the other
+/// dimension does not decode: it is refused as damaged, after its checksum held).
+pub fn read_checkpoint_of<D: Dimension>(dir: &Path) -> Result<Checkpoint<D>, RunError> {
     let path = dir.join(CHECKPOINT_FILE);
     let bad = |message: String| RunError::Resume { path: path.clone(), message };
     let bytes = read_bytes(&path, CHECKPOINT_CAP).map_err(|e| {
@@ -250,14 +258,14 @@ pub fn read_checkpoint(dir: &Path) -> Result<Checkpoint, RunError> {
             h.hex()
         )));
     }
-    let checkpoint: Checkpoint = postcard::from_bytes(&payload[CHECKPOINT_MAGIC.len()..])
+    let checkpoint: Checkpoint<D> = postcard::from_bytes(&payload[CHECKPOINT_MAGIC.len()..])
         .map_err(|e| bad(format!("damaged ({e}); run again")))?;
     check_identity(&checkpoint).map_err(bad)?;
     Ok(checkpoint)
 }
 
 /// The version, build and run identities of a decoded checkpoint.
-fn check_identity(c: &Checkpoint) -> Result<(), String> {
+fn check_identity<D: Dimension>(c: &Checkpoint<D>) -> Result<(), String> {
     if c.cheerios_version != crate::VERSION {
         return Err(format!(
             "field cheerios_version: written by cheerios {}, this is {}: only the same program promises the \

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 
 use super::atomic::write_text_atomically;
 use super::checkpoint::CHECKPOINT_FILE;
-use super::format::{CylinderSummary, RunStatus, Summary};
+use super::format::{BodySummary, CylinderSummary, RunStatus, Summary};
 use super::lock::FolderLock;
+use crate::dynamics::{Dim3, Dimension, Shape};
 use crate::error::RunError;
 use crate::pipeline::{RunReport, Simulation};
 
@@ -122,7 +123,7 @@ fn replaceable_entries(dir: &Path) -> Result<Vec<PathBuf>, String> {
     // run-folder files (or their temporary copies): that is a run folder too.
     let own_file = |p: &PathBuf| {
         let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        super::writers::ALL_FILES.contains(&name.as_str())
+        super::writers::all_files().contains(&name.as_str())
             || name == super::seal::SEAL_FILE
             || (name.starts_with('.') && name.ends_with(".tmp"))
     };
@@ -141,6 +142,48 @@ fn replaceable_entries(dir: &Path) -> Result<Vec<PathBuf>, String> {
 impl Summary {
     /// The summary of `sim`, run from the scenario called `name`, with the run's result.
     pub fn new(name: &str, sim: &Simulation, result: &Result<RunReport, RunError>) -> Summary {
+        let cylinders = sim
+            .cylinders()
+            .iter()
+            .enumerate()
+            .map(|(id, c)| CylinderSummary {
+                id,
+                radius: c.radius,
+                sigma: c.sigma,
+                weight: c.weight,
+                mass: c.mass,
+            })
+            .collect();
+        Summary { cylinders, ..Self::of(name, sim, result) }
+    }
+
+    /// The summary of a 3D run (`new`, with its spheres and rods).
+    pub fn new_3d(name: &str, sim: &Simulation<Dim3>, result: &Result<RunReport, RunError>) -> Summary {
+        let bodies = sim
+            .bodies()
+            .iter()
+            .enumerate()
+            .map(|(id, b)| {
+                let (shape, length) = match b.shape {
+                    Shape::Sphere => ("sphere", 0.0),
+                    Shape::Rod { length } => ("rod", length),
+                };
+                BodySummary {
+                    id,
+                    shape: shape.into(),
+                    radius: b.radius,
+                    length,
+                    sigma: b.sigma,
+                    weight: b.weight,
+                    mass: b.mass,
+                }
+            })
+            .collect();
+        Summary { bodies, ..Self::of(name, sim, result) }
+    }
+
+    /// What every summary holds, with no bodies listed.
+    fn of<D: Dimension>(name: &str, sim: &Simulation<D>, result: &Result<RunReport, RunError>) -> Summary {
         Summary {
             cheerios_version: crate::VERSION.to_string(),
             scenario: name.to_string(),
@@ -159,18 +202,8 @@ impl Summary {
             gel_relaxation: sim.relaxation(),
             dt: sim.dt(),
             dt_stability_bound: sim.dt_bound(),
-            cylinders: sim
-                .cylinders()
-                .iter()
-                .enumerate()
-                .map(|(id, c)| CylinderSummary {
-                    id,
-                    radius: c.radius,
-                    sigma: c.sigma,
-                    weight: c.weight,
-                    mass: c.mass,
-                })
-                .collect(),
+            cylinders: Vec::new(),
+            bodies: Vec::new(),
             relax: None,
         }
     }

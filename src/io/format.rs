@@ -14,6 +14,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::dynamics::{Dim2, Dimension};
 use crate::gel::LatticeInfo;
 use crate::pipeline::{Relaxation, RunReport, State};
 use crate::relax::RelaxProgress;
@@ -125,6 +126,145 @@ impl SurfaceRow {
     }
 }
 
+/// One row of `bodies.csv` (3D runs): one sphere or rod at one output time. The orientation
+/// is Rapier's unit quaternion (w, x, y, z), taking the body's frame to the world's (a rod's
+/// axis is its local x); the forces and torques are by term, as the step applied them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BodyRow {
+    /// Output time.
+    pub t: f64,
+    /// Body id.
+    pub id: usize,
+    /// Centre.
+    pub x: f64,
+    /// Centre y (height).
+    pub y: f64,
+    /// Centre z.
+    pub z: f64,
+    /// Orientation quaternion, scalar part.
+    pub qw: f64,
+    /// Orientation quaternion, x.
+    pub qx: f64,
+    /// Orientation quaternion, y.
+    pub qy: f64,
+    /// Orientation quaternion, z.
+    pub qz: f64,
+    /// Velocity of the centre.
+    pub vx: f64,
+    /// Velocity of the centre, y.
+    pub vy: f64,
+    /// Velocity of the centre, z.
+    pub vz: f64,
+    /// Angular velocity, x.
+    pub wx: f64,
+    /// Angular velocity, y.
+    pub wy: f64,
+    /// Angular velocity, z.
+    pub wz: f64,
+    /// The gel's force (the coupling), x, y, z.
+    pub f_gel: [f64; 3],
+    /// The body-side terms' force (soft contact), x, y, z.
+    pub f_contact: [f64; 3],
+    /// Friction's force, x, y, z.
+    pub f_friction: [f64; 3],
+    /// The field's torque about the centre (a rod's coupling and contacts), x, y, z.
+    pub t_field: [f64; 3],
+    /// Friction's torque, x, y, z.
+    pub t_friction: [f64; 3],
+    /// Whether static friction holds it.
+    pub held: bool,
+    /// Cluster label (0, 1, ... by least x).
+    pub cluster: usize,
+}
+
+impl BodyRow {
+    /// The columns, in order (README, "Output reference").
+    pub const HEADER: [&'static str; 32] = [
+        "t",
+        "id",
+        "x",
+        "y",
+        "z",
+        "qw",
+        "qx",
+        "qy",
+        "qz",
+        "vx",
+        "vy",
+        "vz",
+        "wx",
+        "wy",
+        "wz",
+        "fx_gel",
+        "fy_gel",
+        "fz_gel",
+        "fx_contact",
+        "fy_contact",
+        "fz_contact",
+        "fx_friction",
+        "fy_friction",
+        "fz_friction",
+        "tx_field",
+        "ty_field",
+        "tz_field",
+        "tx_friction",
+        "ty_friction",
+        "tz_friction",
+        "held",
+        "cluster",
+    ];
+
+    /// The row as the file's text fields.
+    pub fn record(&self) -> Vec<String> {
+        let mut out = vec![number(self.t), self.id.to_string()];
+        let scalars = [self.x, self.y, self.z, self.qw, self.qx, self.qy, self.qz];
+        out.extend(
+            scalars.into_iter().chain([self.vx, self.vy, self.vz, self.wx, self.wy, self.wz]).map(number),
+        );
+        for v in [self.f_gel, self.f_contact, self.f_friction, self.t_field, self.t_friction] {
+            out.extend(v.into_iter().map(number));
+        }
+        out.push(self.held.to_string());
+        out.push(self.cluster.to_string());
+        out
+    }
+}
+
+/// One row of a 3D run's `surface.csv`, the height field: one top-layer bead at one output
+/// time (long format: `pandas.read_csv` loads it whole, `pivot` makes a frame per time).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct HeightRow {
+    /// Output time.
+    pub t: f64,
+    /// Bead id (the same bead in every frame).
+    pub id: usize,
+    /// Bead x.
+    pub x: f64,
+    /// Bead z.
+    pub z: f64,
+    /// Bead y.
+    pub y: f64,
+    /// Height minus the height in the unloaded slab (the dent is negative).
+    pub height: f64,
+}
+
+impl HeightRow {
+    /// The columns, in order.
+    pub const HEADER: [&'static str; 6] = ["t", "id", "x", "z", "y", "height"];
+
+    /// The row as the file's text fields.
+    pub fn record(&self) -> [String; 6] {
+        [
+            number(self.t),
+            self.id.to_string(),
+            number(self.x),
+            number(self.z),
+            number(self.y),
+            number(self.height),
+        ]
+    }
+}
+
 /// The comment line of one frame of `frames.xyz` (extended XYZ).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameHeader {
@@ -151,6 +291,24 @@ impl FrameHeader {
             Self::PROPERTIES,
             self.time,
             self.step
+        )
+    }
+
+    /// The per-atom columns of a 3D frame: a body's orientation is its unit quaternion in
+    /// OVITO's order (x, y, z, w; beads 0 0 0 1), `length` a rod's axis (0 for beads, spheres).
+    pub const PROPERTIES_3D: &'static str =
+        "species:S:1:pos:R:3:radius:R:1:dy:R:1:sigma:R:1:orientation:R:4:length:R:1";
+
+    /// The line of a 3D frame: the box `cell` (x, y, z extents) and which horizontal axes are
+    /// periodic (x, z).
+    pub fn line_3d(cell: [f64; 3], periodic: [bool; 2], time: f64, step: u64) -> String {
+        let [w, h, l] = cell;
+        let flag = |p: bool| if p { "T" } else { "F" };
+        format!(
+            "Lattice=\"{w} 0 0 0 {h} 0 0 0 {l}\" Properties={} Time={time} step={step} pbc=\"{} F {}\"",
+            Self::PROPERTIES_3D,
+            flag(periodic[0]),
+            flag(periodic[1])
         )
     }
 
@@ -223,8 +381,12 @@ pub struct Summary {
     pub dt: f64,
     /// The stability bound dt was checked against.
     pub dt_stability_bound: f64,
-    /// Each cylinder's resolved properties.
+    /// Each cylinder's resolved properties (2D runs).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub cylinders: Vec<CylinderSummary>,
+    /// Each sphere's and rod's resolved properties (3D runs).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<BodySummary>,
     /// What the minimisation did (`cheerios relax`'s run folders only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub relax: Option<crate::relax::RelaxReport>,
@@ -238,6 +400,25 @@ pub struct CylinderSummary {
     /// Radius R.
     pub radius: f64,
     /// Gel-cylinder length scale sigma.
+    pub sigma: f64,
+    /// Weight.
+    pub weight: f64,
+    /// Inertial mass.
+    pub mass: f64,
+}
+
+/// One sphere or rod in `summary.json` (3D runs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BodySummary {
+    /// Body id (the `id` of bodies.csv).
+    pub id: usize,
+    /// `sphere` or `rod`.
+    pub shape: String,
+    /// Radius R.
+    pub radius: f64,
+    /// A rod's axis length (0 for a sphere).
+    pub length: f64,
+    /// Gel-body length scale sigma.
     pub sigma: f64,
     /// Weight.
     pub weight: f64,
@@ -269,7 +450,8 @@ pub struct FileLength {
 
 /// `checkpoint.bin`: everything a run needs to continue from a step as if it had never stopped.
 #[derive(Clone, Serialize, Deserialize)]
-pub struct Checkpoint {
+#[serde(bound = "")]
+pub struct Checkpoint<D: Dimension = Dim2> {
     /// Version of the program that wrote it (a resume refuses another version: the same bits
     /// are only promised by the same program).
     pub cheerios_version: String,
@@ -283,7 +465,7 @@ pub struct Checkpoint {
     /// Each output file's length and digest (a resume checks them, then truncates each file).
     pub files: Vec<FileLength>,
     /// The simulation's state (`pipeline::State`, whole).
-    pub state: State,
+    pub state: State<D>,
     /// The minimisation's progress, when the checkpoint is of an interrupted `relax` (whose
     /// folder is then written again when it ends), not of a run.
     pub relax: Option<RelaxProgress>,

@@ -20,5 +20,5 @@ pub mod writers;
 
 pub use checkpoint::{has_checkpoint, StopFlag, CHECKPOINT_FILE};
 pub use folder::{RunFolder, SCENARIO_FILE};
-pub use format::{CylinderSummary, RunStatus, Summary};
+pub use format::{BodySummary, CylinderSummary, RunStatus, Summary};
 pub use writers::{OutputTable, WriterContext};

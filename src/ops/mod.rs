@@ -10,6 +10,6 @@ mod run;
 mod si;
 
 pub use relax::{continue_relax, interrupted_message, relax_into, relax_into_until, write_relaxed};
-pub use resume::{prepare_resume, resume_run, Prepared};
-pub use run::{continue_run, dumps, execute, RunControl};
+pub use resume::{folder_is_3d, prepare_resume, prepare_resume_of, resume_run, resume_run_of, Prepared};
+pub use run::{continue_run, execute, FolderRun, RunControl};
 pub use si::{summary_si, SUMMARY_SI_FILE};

@@ -3,8 +3,9 @@
 //! `summary.json`, which also records the FIRE report under `relax`. An interrupted
 //! relaxation also leaves `checkpoint.bin` with its progress, and `continue_relax` goes on from it.
 
-use super::run::dumps;
+use super::run::FolderRun;
 use crate::compute::{neighbour_gaps, surface_profile, Outcome};
+use crate::dynamics::Dim2;
 use crate::error::RunError;
 use crate::io::atomic::remove_if_present;
 use crate::io::checkpoint::{write_checkpoint, PrefixDigests};
@@ -50,7 +51,7 @@ pub fn continue_relax(
     progress: RelaxProgress,
 ) -> Result<RelaxReport, RunError> {
     let options = RelaxOptions { force_tolerance: progress.force_tolerance, max_steps: progress.max_steps };
-    for name in crate::io::writers::ALL_FILES.iter().filter(|&&n| n != CHECKPOINT_FILE) {
+    for name in crate::io::writers::all_files().iter().filter(|&&n| n != CHECKPOINT_FILE) {
         remove_if_present(&folder.dir.join(name))?;
     }
     relax_folder(scenario, sim, options, Some(folder), stop, Some(progress))
@@ -93,7 +94,7 @@ pub fn write_relaxed(
     relax: &RelaxReport,
 ) -> Result<(), RunError> {
     folder.write_scenario(&scenario.resolved().to_toml())?;
-    let mut dumps = dumps(folder, scenario, sim, false, None)?;
+    let mut dumps = Dim2::dumps(folder, scenario, sim, false, None)?;
     let states = sim.cylinder_states();
     let clusters = sim.clusters();
     let pos: Vec<_> = states.iter().map(|s| s.pos).collect();
@@ -131,6 +132,7 @@ pub fn write_relaxed(
         cluster_count,
         final_gaps: gaps.clone(),
         final_x: pos.iter().map(|p| p.x).collect(),
+        final_z: Vec::new(),
         static_friction_use: None,
         lone_law: None,
         predicted_contacts: Vec::new(),

@@ -6,13 +6,14 @@
 
 use std::path::Path;
 
-use super::run::{continue_run, RunControl};
+use super::run::{continue_run, FolderRun, RunControl};
+use crate::dynamics::Dim2;
 use crate::error::RunError;
-use crate::io::checkpoint::{prefix_digest, read_checkpoint, run_identity};
+use crate::io::checkpoint::{prefix_digest, read_checkpoint, read_checkpoint_of, run_identity};
 use crate::io::format::FileLength;
 use crate::io::read::{read_text, TOML_CAP};
 use crate::io::writers::refuse_link;
-use crate::io::{RunFolder, CHECKPOINT_FILE};
+use crate::io::{RunFolder, CHECKPOINT_FILE, SCENARIO_FILE};
 use crate::pipeline::{Observer, RunReport, Simulation};
 use crate::relax::RelaxProgress;
 use crate::scenario::Scenario;
@@ -28,7 +29,17 @@ pub fn resume_run(
     extra: &mut [&mut dyn Observer],
     progress: &mut dyn FnMut(&Simulation),
 ) -> Result<RunReport, RunError> {
-    let Prepared { scenario, mut sim, folder, relax } = prepare_resume(dir, control)?;
+    resume_run_of(dir, control, extra, progress)
+}
+
+/// `resume_run` of a run in dimension `D`.
+pub fn resume_run_of<D: FolderRun>(
+    dir: &Path,
+    control: &RunControl,
+    extra: &mut [&mut dyn Observer<D>],
+    progress: &mut dyn FnMut(&Simulation<D>),
+) -> Result<RunReport, RunError> {
+    let Prepared { scenario, mut sim, folder, relax } = prepare_resume_of::<D>(dir, control)?;
     if relax.is_some() {
         return Err(resume_error(
             &dir.join(CHECKPOINT_FILE),
@@ -39,12 +50,12 @@ pub fn resume_run(
     continue_run(&folder, &scenario, &mut sim, control, extra, progress)
 }
 
-/// A run folder ready to go on from its checkpoint.
-pub struct Prepared {
+/// A run folder ready to go on from its checkpoint (`D` the dimension, 2D by default).
+pub struct Prepared<D: FolderRun = Dim2> {
     /// The folder's scenario.
     pub scenario: Scenario,
     /// The simulation, restored to the checkpoint's state.
-    pub sim: Simulation,
+    pub sim: Simulation<D>,
     /// The folder, locked.
     pub folder: RunFolder,
     /// The minimisation's progress when the checkpoint is of an interrupted `relax`
@@ -59,11 +70,25 @@ fn resume_error(path: &Path, message: String) -> RunError {
 /// Everything of a resume up to the run: the scenario, the restored simulation and the
 /// folder, locked (a second process is refused), with its files truncated to the checkpoint.
 pub fn prepare_resume(dir: &Path, control: &RunControl) -> Result<Prepared, RunError> {
+    prepare_resume_of(dir, control)
+}
+
+/// Whether the run folder `dir` holds a 3D run (its `scenario.toml` says `dimensions = 3`);
+/// `Err` when the file cannot be read or parsed (the resume reports that in full).
+pub fn folder_is_3d(dir: &Path) -> Result<bool, RunError> {
+    let path = dir.join(SCENARIO_FILE);
+    let text = read_text(&path, TOML_CAP).map_err(|e| resume_error(&path, format!("cannot read: {e}")))?;
+    let value: toml::Table = text.parse().map_err(|e| resume_error(&path, format!("not TOML: {e}")))?;
+    Ok(value.get("dimensions").and_then(toml::Value::as_integer) == Some(3))
+}
+
+/// `prepare_resume` of a run in dimension `D` (`folder_is_3d` tells which a folder holds).
+pub fn prepare_resume_of<D: FolderRun>(dir: &Path, control: &RunControl) -> Result<Prepared<D>, RunError> {
     if !dir.join(CHECKPOINT_FILE).exists() {
         read_checkpoint(dir)?; // its error says there is none
     }
     let folder = RunFolder::open(dir).map_err(|m| resume_error(dir, m))?;
-    let checkpoint = read_checkpoint(dir)?;
+    let checkpoint = read_checkpoint_of::<D>(dir)?;
     let scenario_path = dir.join("scenario.toml");
     let text = read_text(&scenario_path, TOML_CAP)
         .map_err(|e| resume_error(&scenario_path, format!("cannot read: {e}")))?;
@@ -81,15 +106,8 @@ pub fn prepare_resume(dir: &Path, control: &RunControl) -> Result<Prepared, RunE
     check_files(dir, &checkpoint.files)?;
     let scenario =
         Scenario::load(&scenario_path, &[]).map_err(|e| resume_error(&scenario_path, e.to_string()))?;
-    let mut builder = scenario
-        .builder()
-        .map_err(|e| resume_error(&scenario_path, e.to_string()))?
-        .relaxed_before(checkpoint.state.relaxation());
-    if let Some(t) = control.threads {
-        builder = builder.threads(t);
-    }
-    let mut sim =
-        builder.build().map_err(|e| resume_error(&scenario_path, scenario.build_error(e).to_string()))?;
+    let mut sim = D::rebuild(&scenario, checkpoint.state.relaxation(), control.threads)
+        .map_err(|m| resume_error(&scenario_path, m))?;
     sim.restore(checkpoint.state).map_err(|m| resume_error(&dir.join(CHECKPOINT_FILE), m))?;
     truncate_files(dir, &checkpoint.files)?;
     Ok(Prepared { scenario, sim, folder, relax: checkpoint.relax })

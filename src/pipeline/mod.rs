@@ -27,12 +27,16 @@
 //! - `slab`: a 3D simulation (`Simulation<Dim3>`) made from `SlabSimulationParams`, through the
 //!   same steps;
 //! - `simulation`: `Simulation`, a state and its stepper held together;
-//! - `run`: the run loop, observers and the run report.
+//! - `run`: the run loop, observers and the run report, written once over `RunDimension`;
+//! - `run_2d`, `run_3d`: each dimension's observation, outcome input, sanity checks and final
+//!   layout.
 
 mod builder;
 pub mod params;
 mod record;
 mod run;
+mod run_2d;
+mod run_3d;
 mod simulation;
 mod slab;
 mod state;
@@ -41,7 +45,9 @@ mod stepper;
 pub use builder::{BuildError, SimulationBuilder};
 pub use params::{GelParams, RunPlan, SimulationParams, SlabSimulationParams, StopWhen};
 pub use record::{Stage, StageTimes, StepRecord};
-pub use run::{Observation, Observer, RunReport, StopReason};
+pub use run::{FinalLayout, ObservedAt, Observer, RunDimension, RunReport, StopReason};
+pub use run_2d::Observation;
+pub use run_3d::SlabObservation;
 pub use simulation::Simulation;
 pub use state::{Clock, Relaxation, State};
 pub use stepper::Stepper;

@@ -1,6 +1,5 @@
 //! Running a simulation to its end: output intervals, observers, stop conditions, the report.
 
-use rapier2d_f64::math::Vector;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -8,37 +7,33 @@ use super::params::{RunPlan, StopWhen};
 use super::record::StepRecord;
 use super::simulation::Simulation;
 use super::state::State;
-use crate::compute::prediction::{predict_contacts, ContactPrediction, LoneLaw, OpenPair};
-use crate::compute::{neighbour_gaps, neighbour_pairs, surface_profile, Outcome, OutcomeInput, SurfacePoint};
-use crate::dynamics::Cylinder;
+use crate::compute::prediction::{ContactPrediction, LoneLaw};
+use crate::compute::{Outcome, OutcomeInput};
+use crate::dynamics::{Dim2, Dimension};
 use crate::error::RunError;
-use crate::force::Energies;
 
-/// The state at one output time, with forces evaluated at the same positions: everything a
-/// writer needs, so that none reaches into the simulation.
-pub struct Observation<'a> {
-    /// Simulated time.
-    pub time: f64,
-    /// Steps taken since the simulation was built.
-    pub step: u64,
-    /// The whole state (the beads, Rapier's bodies).
-    pub state: &'a State,
-    /// The cylinders' static properties, in id order.
-    pub cylinders: &'a [Cylinder],
-    /// Each cylinder's record of this step: its state, the forces on it by term, friction.
-    pub records: &'a [StepRecord],
-    /// Each cylinder's contact radius (`Simulation::contact_radii`).
-    pub contact_radii: &'a [Option<f64>],
-    /// The surface profile xi(x) of the top row, in order of x.
-    pub surface: &'a [SurfacePoint],
-    /// The energy of each force term at this step's evaluation (`Simulation::energies`).
-    pub energies: &'a Energies,
-    /// Cluster label of each cylinder (0, 1, ... from the left).
-    pub clusters: &'a [usize],
-    /// Number of clusters.
-    pub cluster_count: usize,
-    /// Edge-to-edge gaps between neighbours in x.
-    pub gaps: &'a [f64],
+/// What the run loop needs of a dimension beyond stepping: its observation at an output time,
+/// what its outcome reads, its sanity checks, and where its bodies end (`run_2d`, `run_3d`).
+pub trait RunDimension: Dimension {
+    /// The state at one output time, as this dimension's writers read it.
+    type Observation<'a>;
+    /// What the outcome tracker reads at this step.
+    fn outcome_input(sim: &Simulation<Self>) -> OutcomeInput;
+    /// This step's observation, given to each observer in turn.
+    fn notify(
+        sim: &Simulation<Self>,
+        at: ObservedAt,
+        observers: &mut [&mut dyn Observer<Self>],
+    ) -> Result<(), RunError>;
+    /// `Err(RunError::Unphysical)` when the state no longer describes a gel (`compute::sanity`).
+    fn check_sanity(sim: &Simulation<Self>) -> Result<(), RunError>;
+    /// Where the bodies are at the end: clusters, gaps, centres.
+    fn final_layout(sim: &Simulation<Self>) -> FinalLayout;
+}
+
+/// Why an observation is made: the outcome so far, and which intervals fall on this step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObservedAt {
     /// The outcome so far (running, complete or arrested).
     pub outcome: Outcome,
     /// Whether this is an output-interval time (rows of the CSV files).
@@ -47,10 +42,24 @@ pub struct Observation<'a> {
     pub is_frame: bool,
 }
 
-/// A hook called at every output interval (and frame); the run's writers are observers too.
-pub trait Observer {
+/// Where a run's bodies end (`RunReport`'s clusters, gaps and centres).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FinalLayout {
+    /// Cluster label of each body.
+    pub clusters: Vec<usize>,
+    /// Edge-to-edge gaps between neighbours in x (2D).
+    pub gaps: Vec<f64>,
+    /// Each body's centre x.
+    pub x: Vec<f64>,
+    /// Each body's centre z (3D; empty in 2D).
+    pub z: Vec<f64>,
+}
+
+/// A hook called at every output interval (and frame); the run's writers are observers too
+/// (`D` the dimension, 2D by default).
+pub trait Observer<D: RunDimension = Dim2> {
     /// Called at each output interval and frame time, with the state at that time.
-    fn observe(&mut self, obs: &Observation) -> Result<(), RunError>;
+    fn observe(&mut self, obs: &D::Observation<'_>) -> Result<(), RunError>;
     /// Called once after the last observation.
     fn finish(&mut self, _report: &RunReport) -> Result<(), RunError> {
         Ok(())
@@ -58,7 +67,7 @@ pub trait Observer {
     /// Called after every step, with the state between two steps (keep it cheap); an error
     /// stops the run there. For observers that must react between output times: the Python
     /// front checks Ctrl-C here, the checkpointer writes the state.
-    fn after_step(&mut self, _state: &State) -> Result<(), RunError> {
+    fn after_step(&mut self, _state: &State<D>) -> Result<(), RunError> {
         Ok(())
     }
 }
@@ -106,6 +115,9 @@ pub struct RunReport {
     pub final_gaps: Vec<f64>,
     /// Each cylinder's centre x at the end, in id order.
     pub final_x: Vec<f64>,
+    /// Each body's centre z at the end, in id order (3D runs; absent in 2D).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub final_z: Vec<f64>,
     /// Arrested runs: the largest fraction of static friction any cylinder uses to stay put
     /// (how close the arrest is to breaking; 1 would be the point of slipping).
     pub static_friction_use: Option<f64>,
@@ -116,14 +128,14 @@ pub struct RunReport {
     pub predicted_contacts: Vec<ContactPrediction>,
 }
 
-impl Simulation {
+impl<D: RunDimension> Simulation<D> {
     /// Runs for `plan.duration` or to its stop condition, calling `observers` at each output
     /// interval (and frame) and `progress` about every 200 steps.
     pub fn run(
         &mut self,
         plan: &RunPlan,
-        observers: &mut [&mut dyn Observer],
-        progress: &mut dyn FnMut(&Simulation),
+        observers: &mut [&mut dyn Observer<D>],
+        progress: &mut dyn FnMut(&Simulation<D>),
     ) -> Result<RunReport, RunError> {
         // A simulation restored from a checkpoint taken inside a run continues that run.
         let clock = &mut self.state.clock;
@@ -137,8 +149,8 @@ impl Simulation {
         &mut self,
         first_step: u64,
         plan: &RunPlan,
-        observers: &mut [&mut dyn Observer],
-        progress: &mut dyn FnMut(&Simulation),
+        observers: &mut [&mut dyn Observer<D>],
+        progress: &mut dyn FnMut(&Simulation<D>),
     ) -> Result<RunReport, RunError> {
         let started = Instant::now();
         let dt = self.dt();
@@ -154,11 +166,10 @@ impl Simulation {
             let is_output = step % output_every == 0 || stop.is_some();
             let is_frame = frame_every.is_some_and(|f| step % f == 0 || stop.is_some());
             if is_output || is_frame {
-                self.notify(observers, outcome, is_output, is_frame)?;
+                D::notify(self, ObservedAt { outcome, is_output, is_frame }, observers)?;
             }
             if is_output {
-                let states: Vec<_> = self.records().iter().map(|r| r.state).collect();
-                crate::compute::sanity::check(self.gel(), self.cylinders(), &states, step, self.time())?;
+                D::check_sanity(self)?;
             }
             if let Some(reason) = stop {
                 break (reason, outcome);
@@ -183,7 +194,7 @@ impl Simulation {
     /// Why the run stops at this step, if it does.
     fn stop_reason(&self, stop_when: StopWhen, outcome: Outcome, last_step: u64) -> Option<StopReason> {
         match (stop_when, outcome) {
-            (StopWhen::Coalesced | StopWhen::Decided, Outcome::Complete) if self.cylinder_count() > 1 => {
+            (StopWhen::Coalesced | StopWhen::Decided, Outcome::Complete) if self.body_count() > 1 => {
                 Some(StopReason::Coalesced)
             }
             (StopWhen::Decided, Outcome::Arrested) => Some(StopReason::Arrested),
@@ -194,8 +205,7 @@ impl Simulation {
 
     /// The report of a run that took `steps` steps in `wall` seconds and stopped now.
     fn report(&self, outcome: Outcome, stop: StopReason, steps: u64, wall: f64) -> RunReport {
-        let pos: Vec<Vector> = self.cylinder_states().iter().map(|s| s.pos).collect();
-        let clusters = self.clusters();
+        let layout = D::final_layout(self);
         RunReport {
             outcome,
             stopped_because: stop,
@@ -205,10 +215,11 @@ impl Simulation {
             wall_seconds: wall,
             steps_per_second: steps as f64 / wall.max(1e-9),
             bead_steps_per_second: steps as f64 * self.gel().len() as f64 / wall.max(1e-9),
-            cluster_count: clusters.iter().max().map_or(0, |m| m + 1),
-            clusters,
-            final_gaps: neighbour_gaps(&pos, &self.radii(), self.gel().period()),
-            final_x: pos.iter().map(|p| p.x).collect(),
+            cluster_count: cluster_count(&layout.clusters),
+            clusters: layout.clusters,
+            final_gaps: layout.gaps,
+            final_x: layout.x,
+            final_z: layout.z,
             static_friction_use: (outcome == Outcome::Arrested)
                 .then(|| self.records().iter().filter_map(StepRecord::static_use).fold(0.0, f64::max)),
             lone_law: None,
@@ -216,96 +227,15 @@ impl Simulation {
         }
     }
 
-    fn notify(
-        &self,
-        observers: &mut [&mut dyn Observer],
-        outcome: Outcome,
-        is_output: bool,
-        is_frame: bool,
-    ) -> Result<(), RunError> {
-        let records = self.records();
-        let states: Vec<_> = records.iter().map(|r| r.state).collect();
-        let clusters = self.clusters_of(&states);
-        let pos: Vec<Vector> = states.iter().map(|s| s.pos).collect();
-        let gaps = neighbour_gaps(&pos, &self.radii(), self.gel().period());
-        let surface = surface_profile(self.gel());
-        let contact_radii = self.contact_radii();
-        let obs = Observation {
-            time: self.time(),
-            step: self.step_count(),
-            state: &self.state,
-            cylinders: self.cylinders(),
-            records,
-            contact_radii: &contact_radii,
-            surface: &surface,
-            energies: self.energies(),
-            cluster_count: clusters.iter().max().map_or(0, |m| m + 1),
-            clusters: &clusters,
-            gaps: &gaps,
-            outcome,
-            is_output,
-            is_frame,
-        };
-        for o in observers.iter_mut() {
-            o.observe(&obs)?;
-        }
-        Ok(())
-    }
-
-    /// When each neighbouring pair not in contact now would touch, by the two-body law of the
-    /// lone profile `law` and each cylinder's drift law (`compute::prediction`); `Err` says why
-    /// there is no lone profile, and each pair then carries that as its note.
-    pub fn predict_contacts(&self, law: Result<&LoneLaw, &str>) -> Vec<ContactPrediction> {
-        let pos: Vec<Vector> = self.cylinder_states().iter().map(|s| s.pos).collect();
-        let cyl = self.cylinders();
-        let cluster_gap = self.cluster_gap();
-        let open: Vec<OpenPair> = neighbour_pairs(&pos, &self.radii(), self.gel().period())
-            .into_iter()
-            .filter(|&(_, gap)| gap >= cluster_gap)
-            .map(|(pair, gap)| OpenPair {
-                pair,
-                gap,
-                weights: pair.map(|i| cyl[i].weight),
-                radii: cyl[pair[0]].radius + cyl[pair[1]].radius,
-            })
-            .collect();
-        let drift = |p: &OpenPair, k: usize, force: f64| {
-            let model = &self.stepper.friction[p.pair[k]];
-            model.drift_speed(force, p.weights[k]).ok_or_else(|| {
-                format!(
-                    "the {} friction model has no drift law (a cylinder sticks or accelerates)",
-                    model.name()
-                )
-            })
-        };
-        match law {
-            Ok(law) => predict_contacts(&open, law, cluster_gap, self.time(), &drift),
-            Err(why) => open
-                .iter()
-                .map(|p| ContactPrediction {
-                    pair: p.pair,
-                    gap: p.gap,
-                    pull: None,
-                    time: None,
-                    note: Some(format!("no lone-cylinder profile: {why}")),
-                })
-                .collect(),
-        }
-    }
-
     /// Updates the outcome tracker with the state at the current step.
     fn update_outcome(&mut self) -> Outcome {
-        let records = &self.stepper.records;
-        let states: Vec<_> = records.iter().map(|r| r.state).collect();
-        let input = OutcomeInput {
-            clusters: self.clusters_of(&states).iter().max().map_or(0, |m| m + 1),
-            all_held: records.iter().all(StepRecord::held),
-            friction_loaded: records.iter().any(|r| r.held() && r.friction.force.x != 0.0),
-            gel_speed: self.state.gel_speed,
-            cylinder_speed: states.iter().map(|s| s.vel.length()).fold(0.0, f64::max),
-            released: self.state.released,
-        };
+        let input = D::outcome_input(self);
         let time = self.time();
         self.state.outcome.update(time, &input)
     }
+}
+
+/// The number of clusters of these labels (0, 1, ...).
+pub(crate) fn cluster_count(labels: &[usize]) -> usize {
+    labels.iter().max().map_or(0, |m| m + 1)
 }

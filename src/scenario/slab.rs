@@ -6,9 +6,10 @@
 
 use super::schema::{BodyShape, BodySpec};
 use super::{Scenario, Walls};
+use crate::compute::body_gap;
 use crate::dynamics::{BodyParams, Shape};
 use crate::error::Problem;
-use crate::force::soft_contact::closest_points;
+use crate::force::Body;
 use crate::gel::LatticeKind;
 use crate::util::number;
 use rapier3d_f64::math::Vector;
@@ -49,6 +50,9 @@ pub(super) fn dimension_problems(s: &Scenario, out: &mut Vec<Problem>) {
             }
             if s.bodies.is_empty() {
                 fail("bodies", "a 3D scenario needs at least one [[bodies]] entry".into());
+            }
+            for file in s.output.unsupported_3d() {
+                fail("output", format!("{file} has no 3D form yet: turn it off in a 3D scenario"));
             }
         }
         d => fail("dimensions", format!("must be 2 or 3, got {d}")),
@@ -146,15 +150,22 @@ fn placement_problems(s: &Scenario, specs: &[BodySpec], out: &mut Vec<Problem>) 
                     ),
                 });
             }
+            // One problem per entry: the bodies of a `count` entry share it.
+            let reported = |out: &Vec<Problem>, key: &str| out.iter().any(|o| o.field == field(key));
             if let Some(period) = period {
-                if 2.0 * (reach + p.cutoff) >= period {
+                let (key, what) = match p.shape {
+                    Shape::Sphere => ("radius", format!("a sphere's coupling reach, 2 × cutoff {:.3}", p.cutoff)),
+                    Shape::Rod { .. } => (
+                        "length",
+                        format!("a rod's span with its coupling reach, 2 × (half length {reach:.3} + cutoff {:.3})", p.cutoff),
+                    ),
+                };
+                if 2.0 * (reach + p.cutoff) >= period && !reported(out, key) {
                     out.push(Problem {
-                        field: field("length"),
+                        field: field(key),
                         message: format!(
-                            "a rod on a slab periodic in {axis} must span less than the period less its cutoff \
-                             on both ends: 2 (half length {:.3} + cutoff {:.3}) < {}",
-                            reach,
-                            p.cutoff,
+                            "on a slab periodic in {axis} (period {}), {what}, must be less than the period \
+                             (make the period longer or the body smaller)",
                             number(period)
                         ),
                     });
@@ -176,24 +187,26 @@ fn half_axis(b: &BodyParams) -> Vector {
 /// No two bodies closer than their radii's sum: the closest points of their axes, by the
 /// nearest image across periodic walls.
 fn overlap_problems(specs: &[BodySpec], periods: [Option<f64>; 2], out: &mut Vec<Problem>) {
+    let axis = |p: &BodyParams| Body {
+        pos: Vector::new(p.x, 0.0, p.z),
+        half_axis: half_axis(p),
+        radius: p.radius,
+        mass: p.mass,
+        weight: p.weight,
+        sigma: p.radius,
+        cutoff: p.radius,
+    };
     for (i, b) in specs.iter().enumerate() {
         let p = &b.params;
         for (j, other) in specs.iter().enumerate().take(i) {
             let q = &other.params;
-            let mut d = Vector::new(q.x - p.x, 0.0, q.z - p.z);
-            for (c, period) in [(&mut d.x, periods[0]), (&mut d.z, periods[1])] {
-                if let Some(period) = period {
-                    *c -= period * (*c / period).round();
-                }
-            }
-            let (a, b2) = closest_points(half_axis(p), d, half_axis(q));
-            let distance = (b2 - a).length();
-            if distance < p.radius + q.radius {
+            let gap = body_gap(&axis(p), &axis(q), periods);
+            if gap < 0.0 {
                 out.push(Problem {
                     field: format!("bodies[{}].x", b.entry),
                     message: format!(
-                        "body {i} overlaps body {j}: their axes are {distance:.3} apart, less than their radii's \
-                         sum {}",
+                        "body {i} overlaps body {j}: their axes are {:.3} apart, less than their radii's sum {}",
+                        gap + p.radius + q.radius,
                         number(p.radius + q.radius)
                     ),
                 });

@@ -1,11 +1,13 @@
 //! The one test-support module of the integration tests: scenarios (from text, bundled, by
 //! path), an observer that records every output interval, a run through the library, and the
-//! one way a test starts the `cheerios` binary.
+//! one way a test starts the `cheerios` binary, and the comparison of two run folders byte for
+//! byte (wall-clock fields aside).
 #![allow(dead_code)]
 
 pub mod markers;
 
 use cheerios::{Observation, Observer, RunError, RunReport, Scenario, Simulation};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -133,4 +135,51 @@ pub fn simd_paths_to_compare() -> Vec<cheerios::kernel::SimdPath> {
         println!("note: this CPU lacks {p}; its path is not compared here");
     }
     paths
+}
+
+/// The wall-clock fields of summary.json: the only bytes a resumed run may change.
+pub const WALL_FIELDS: [&str; 3] = ["wall_seconds", "steps_per_second", "bead_steps_per_second"];
+
+/// Every file of a run folder, summary.json without its wall-clock fields (as parsed JSON).
+pub fn folder_contents(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let mut bytes = std::fs::read(&path).unwrap();
+        if name == "summary.json" {
+            let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+            for f in WALL_FIELDS {
+                v.as_object_mut().unwrap().remove(f);
+            }
+            bytes = serde_json::to_vec_pretty(&v).unwrap();
+        }
+        if name == "checksums.json" {
+            // The seal digests summary.json as written, wall-clock fields included.
+            let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+            v["files"].as_array_mut().unwrap().retain(|f| f["name"] != "summary.json");
+            bytes = serde_json::to_vec_pretty(&v).unwrap();
+        }
+        out.insert(name, bytes);
+    }
+    out
+}
+
+pub fn assert_same_folders(full: &Path, resumed: &Path) {
+    let (a, b) = (folder_contents(full), folder_contents(resumed));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "the same files");
+    for (name, bytes) in &a {
+        let other = &b[name];
+        if bytes != other {
+            let at =
+                bytes.iter().zip(other).position(|(x, y)| x != y).unwrap_or(bytes.len().min(other.len()));
+            panic!(
+                "{name} differs from the uninterrupted run's at byte {at} ({} vs {} bytes): {} vs {}",
+                bytes.len(),
+                other.len(),
+                full.display(),
+                resumed.display()
+            );
+        }
+    }
 }

@@ -13,7 +13,8 @@ use serde::{Deserialize, Serialize};
 use super::{WriterContext, WriterParams};
 use crate::error::RunError;
 use crate::io::checkpoint::{write_checkpoint, PrefixDigests, StopFlag};
-use crate::pipeline::{Observation, Observer, State};
+use crate::dynamics::{Dim3, Dimension};
+use crate::pipeline::{Observation, Observer, SlabObservation, State};
 use crate::plugin::PluginParams;
 
 /// The checkpoint settings (keys of `[output]`).
@@ -64,11 +65,23 @@ impl WriterParams for Checkpoints {
         }
     }
 
+    const FILE_3D: Option<&'static str> = Some(Self::FILE);
+
+    fn create_3d(&self, ctx: &WriterContext) -> Result<Box<dyn Observer<Dim3>>, RunError> {
+        Ok(Box::new(self.checkpointer(ctx)?))
+    }
+
     fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
+        Ok(Box::new(self.checkpointer(ctx)?))
+    }
+}
+
+impl Checkpoints {
+    fn checkpointer(&self, ctx: &WriterContext) -> Result<Checkpointer, RunError> {
         let scenario_path = ctx.dir.join("scenario.toml");
         let scenario_toml = crate::io::read::read_text(&scenario_path, crate::io::read::TOML_CAP)
             .map_err(|e| RunError::Write { file: scenario_path, message: e.to_string() })?;
-        Ok(Box::new(Checkpointer {
+        Ok(Checkpointer {
             dir: ctx.dir.to_path_buf(),
             interval: self.checkpoint_interval,
             // Checked to a year (`check`); `try_` so that an unchecked value cannot panic.
@@ -80,7 +93,7 @@ impl WriterParams for Checkpoints {
             outputs: ctx.outputs.to_vec(),
             scenario_toml,
             digests: PrefixDigests::default(),
-        }))
+        })
     }
 }
 
@@ -102,6 +115,24 @@ impl Observer for Checkpointer {
     }
 
     fn after_step(&mut self, state: &State) -> Result<(), RunError> {
+        self.save_if_due(state)
+    }
+}
+
+impl Observer<Dim3> for Checkpointer {
+    fn observe(&mut self, _obs: &SlabObservation) -> Result<(), RunError> {
+        Ok(())
+    }
+
+    fn after_step(&mut self, state: &State<Dim3>) -> Result<(), RunError> {
+        self.save_if_due(state)
+    }
+}
+
+impl Checkpointer {
+    /// Writes the checkpoint when one is due (an interval, the wall clock, a signal); a signal
+    /// then stops the run.
+    fn save_if_due<D: Dimension>(&mut self, state: &State<D>) -> Result<(), RunError> {
         let signal = self.stop.as_ref().and_then(StopFlag::requested);
         let every = |interval: f64| ((interval / state.clock().dt).round() as u64).max(1);
         let due = signal.is_some()

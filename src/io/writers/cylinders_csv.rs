@@ -1,10 +1,12 @@
-//! `cylinders.csv`: one row per cylinder per output interval.
+//! `cylinders.csv`: one row per cylinder per output interval (3D runs: `bodies.csv`).
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::bodies_csv::BodiesCsv;
 use super::{WriterContext, WriterParams};
+use crate::dynamics::Dim3;
 use crate::error::RunError;
 use crate::io::format::CylinderRow;
 use crate::pipeline::{Observation, Observer};
@@ -27,6 +29,12 @@ impl WriterParams for CylinderRows {
     fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
         let path = ctx.dir.join(Self::FILE);
         Ok(Box::new(if ctx.append { CylindersCsv::append(&path)? } else { CylindersCsv::create(&path)? }))
+    }
+
+    const FILE_3D: Option<&'static str> = Some("bodies.csv");
+
+    fn create_3d(&self, ctx: &WriterContext) -> Result<Box<dyn Observer<Dim3>>, RunError> {
+        Ok(Box::new(BodiesCsv::open(&ctx.dir.join("bodies.csv"), ctx.append)?))
     }
 }
 

@@ -88,7 +88,7 @@ impl WriterParams for GsdFrames {
     fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
         let path = ctx.dir.join(Self::FILE);
         let surface_only = self.gsd_particles == Some(GsdParticles::Surface);
-        let writer = GsdWriter::open(&path, ctx.cell, surface_only, ctx.append)
+        let writer = GsdWriter::open(&path, [ctx.cell[0], ctx.cell[1]], surface_only, ctx.append)
             .map_err(|e| RunError::Write { file: path.clone(), message: e.to_string() })?;
         Ok(Box::new(writer))
     }

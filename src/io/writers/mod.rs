@@ -20,6 +20,7 @@ pub use xyz::ExtendedXyz;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use crate::dynamics::Dim3;
 use crate::error::RunError;
 use crate::pipeline::Observer;
 use crate::plugin::{deserialize_flat, read_params, union, values_of, PluginParams};
@@ -118,6 +119,42 @@ macro_rules! writers {
                 Ok(out)
             }
 
+            /// The 3D forms of the writers these settings turn on, each on a new file in
+            /// `ctx.dir` (those without one are refused by `unsupported_3d` before a run).
+            pub fn writers_3d(&self, ctx: &WriterContext) -> Result<Vec<Box<dyn Observer<Dim3>>>, RunError> {
+                let outputs = self.files_3d();
+                let ctx = &WriterContext { outputs: &outputs, stop: ctx.stop.clone(), ..*ctx };
+                let mut out: Vec<Box<dyn Observer<Dim3>>> = Vec::new();
+                $(
+                    if self.$module.enabled() && <$params>::FILE_3D.is_some() {
+                        out.push(self.$module.create_3d(ctx)?);
+                    }
+                )*
+                Ok(out)
+            }
+
+            /// The files the 3D forms of these settings' writers write.
+            pub fn files_3d(&self) -> Vec<&'static str> {
+                let mut files = Vec::new();
+                $(
+                    if let (true, Some(file)) = (self.$module.enabled(), <$params>::FILE_3D) {
+                        files.push(file);
+                    }
+                )*
+                files
+            }
+
+            /// The files of the writers these settings turn on that have no 3D form.
+            pub fn unsupported_3d(&self) -> Vec<&'static str> {
+                let mut files = Vec::new();
+                $(
+                    if self.$module.enabled() && <$params>::FILE_3D.is_none() {
+                        files.push(<$params>::FILE);
+                    }
+                )*
+                files
+            }
+
             /// The frame interval of the first writer that writes frames, if one is on.
             pub fn frame_interval(&self) -> Option<f64> {
                 let mut frames = None;
@@ -157,10 +194,17 @@ macro_rules! writers {
             }
         }
 
-        /// Every file a writer may write, whatever the settings.
-        pub(crate) const ALL_FILES: &[&str] = &[$(<$params>::FILE),*];
+        /// Every file a writer may write, whatever the settings and the dimension.
+        pub(crate) fn all_files() -> Vec<&'static str> {
+            let mut files = vec![$(<$params>::FILE),*];
+            files.extend([$(<$params>::FILE_3D),*].into_iter().flatten().filter(|f| !files.contains(f)).collect::<Vec<_>>());
+            files
+        }
     };
 }
+
+mod bodies_csv;
+mod height_csv;
 
 writers! {
     cylinders_csv::CylinderRows,

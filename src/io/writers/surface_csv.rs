@@ -1,10 +1,13 @@
-//! `surface.csv`: the top-row beads at each output interval, with xi against the unloaded gel.
+//! `surface.csv`: the top-row beads at each output interval, with xi against the unloaded gel
+//! (3D runs: the height field, `height_csv`).
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::height_csv::HeightCsv;
 use super::{WriterContext, WriterParams};
+use crate::dynamics::Dim3;
 use crate::error::RunError;
 use crate::io::format::SurfaceRow;
 use crate::pipeline::{Observation, Observer};
@@ -27,6 +30,12 @@ impl WriterParams for SurfaceRows {
     fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError> {
         let path = ctx.dir.join(Self::FILE);
         Ok(Box::new(if ctx.append { SurfaceCsv::append(&path)? } else { SurfaceCsv::create(&path)? }))
+    }
+
+    const FILE_3D: Option<&'static str> = Some(Self::FILE);
+
+    fn create_3d(&self, ctx: &WriterContext) -> Result<Box<dyn Observer<Dim3>>, RunError> {
+        Ok(Box::new(HeightCsv::open(&ctx.dir.join(Self::FILE), ctx.append)?))
     }
 }
 

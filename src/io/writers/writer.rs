@@ -5,6 +5,7 @@ use std::fs::File;
 use std::io::Write;
 use std::path::Path;
 
+use crate::dynamics::Dim3;
 use crate::error::RunError;
 use crate::io::checkpoint::StopFlag;
 use crate::pipeline::Observer;
@@ -112,9 +113,9 @@ pub(crate) fn write_error(path: &Path) -> impl Fn(csv::Error) -> RunError + '_ {
 pub struct WriterContext<'a> {
     /// The run folder.
     pub dir: &'a Path,
-    /// The simulation box for formats that record one: the gel's width (or period), and its
-    /// depth plus room for the cylinders above it.
-    pub cell: [f64; 2],
+    /// The simulation box for formats that record one: the gel's width (or period), its
+    /// depth plus room for the bodies above it, and in 3D its length (or z period; 0 in 2D).
+    pub cell: [f64; 3],
     /// Resuming from a checkpoint: write on at the end of the existing files (truncated to the
     /// checkpoint), without headers.
     pub append: bool,
@@ -147,4 +148,11 @@ pub trait WriterParams: PluginParams {
     fn check(&self, _dt: f64, _out: &mut Vec<(&'static str, String)>) {}
     /// The writer, on a new file.
     fn create(&self, ctx: &WriterContext) -> Result<Box<dyn Observer>, RunError>;
+    /// The file its 3D form writes; `None`: it has no 3D form (a 3D scenario that turns it on
+    /// is refused, naming it).
+    const FILE_3D: Option<&'static str> = None;
+    /// Its 3D form, on a new file (called only when `FILE_3D` is set).
+    fn create_3d(&self, ctx: &WriterContext) -> Result<Box<dyn Observer<Dim3>>, RunError> {
+        Err(RunError::Write { file: ctx.dir.join(Self::FILE), message: "this format has no 3D form".into() })
+    }
 }
