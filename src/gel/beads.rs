@@ -173,6 +173,16 @@ impl Gel {
         self.store.state_3d(i)[0]
     }
 
+    /// Velocity of bead `i` as x, y, z (z = 0 in 2D): the leap-frog's half-step velocity.
+    pub fn velocity_3d(&self, i: usize) -> [f64; 3] {
+        self.store.state_3d(i)[1]
+    }
+
+    /// Mobility of bead `i` per component as x, y, z (1 free, 0 held; z = 0 in 2D).
+    pub fn mobility_3d(&self, i: usize) -> [f64; 3] {
+        self.store.mobility_3d(i)
+    }
+
     /// Position of bead `i` in the unloaded, relaxed gel, as x, y, z (z = 0 in 2D).
     pub fn reference_position_3d(&self, i: usize) -> [f64; 3] {
         self.store.reference_3d(i)
