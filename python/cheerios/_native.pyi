@@ -52,6 +52,9 @@ class Scenario:
     def source(self) -> str:
         """The TOML text it was parsed from (before the overrides)."""
     @property
+    def dimensions(self) -> int:
+        """2, or 3 for ``dimensions = 3`` (spheres and rods on a slab)."""
+    @property
     def cylinder_count(self) -> int: ...
     def resolved(self) -> str:
         """The scenario as run, TOML: every default filled in, cylinders one by one (what
@@ -118,7 +121,9 @@ _Observer = Callable[[Observation], Any]
 
 @final
 class Simulation:
-    """A gel and its cylinders stepping together (the library's ``Simulation``).
+    """A gel and its cylinders stepping together (the library's ``Simulation``); in 3D
+    (``dimensions = 3``) an FCC slab and its spheres and rods, the same API with (N, 3) bead
+    arrays and the ``body_*`` accessors (docs/python.md, "Three dimensions").
 
     Every array returned is a fresh copy: valid after the simulation is gone, never changed
     by it, and writing to it changes nothing in it. Stepping releases the GIL; Ctrl-C raises
@@ -140,12 +145,13 @@ class Simulation:
     ) -> Dict[str, Any]:
         """The run loop: for ``duration`` (default the scenario's), or ``until`` a time,
         stopping early by ``stop_when`` (``"never"``, ``"coalesced"``, ``"decided"``), calling
-        ``observer`` at every output ``interval``. Returns the run report (a dict)."""
+        ``observer`` at every output ``interval``. Returns the run report (a dict). 2D only
+        for now (3D raises ``NotImplementedError``: use ``step``)."""
     def run_folder(
         self, out: Optional[_Path] = None, *, force: bool = False, observer: Optional[_Observer] = None
     ) -> str:
         """Runs a fresh simulation into a run folder exactly as ``cheerios run`` does;
-        returns its path."""
+        returns its path. 2D only for now (3D raises ``NotImplementedError``)."""
     def relax(
         self,
         tolerance: Optional[float] = None,
@@ -156,7 +162,8 @@ class Simulation:
         force: bool = False,
     ) -> Dict[str, Any]:
         """The loaded static equilibrium by FIRE (``cheerios relax``); returns the FIRE report;
-        ``write=True`` also writes ``cheerios relax``'s one-frame run folder (``"dir"``)."""
+        ``write=True`` also writes ``cheerios relax``'s one-frame run folder (``"dir"``). 2D
+        only."""
     @property
     def scenario(self) -> Scenario: ...
     @property
@@ -168,10 +175,17 @@ class Simulation:
     @property
     def dt_bound(self) -> float: ...
     @property
+    def dimensions(self) -> int:
+        """2 or 3."""
+    @property
     def bead_count(self) -> int: ...
     def __len__(self) -> int: ...
     @property
-    def cylinder_count(self) -> int: ...
+    def cylinder_count(self) -> int:
+        """2D only."""
+    @property
+    def body_count(self) -> int:
+        """The cylinders in 2D, the spheres and rods in 3D."""
     @property
     def released(self) -> bool: ...
     @property
@@ -187,21 +201,22 @@ class Simulation:
     @property
     def relaxation(self) -> Dict[str, Any]: ...
     @property
-    def cluster_count(self) -> int: ...
+    def cluster_count(self) -> int:
+        """2D only."""
     @property
     def kinetic_energy(self) -> float: ...
     def positions(self) -> _F64:
-        """Bead positions, (N, 2), a copy."""
+        """Bead positions, (N, 2) ((N, 3) in 3D), a copy."""
     def velocities(self) -> _F64:
-        """Bead (half-step) velocities, (N, 2), a copy."""
+        """Bead (half-step) velocities, (N, 2) ((N, 3) in 3D), a copy."""
     def reference_positions(self) -> _F64:
-        """Bead positions in the unloaded gel, (N, 2), a copy."""
+        """Bead positions in the unloaded gel, (N, 2) ((N, 3) in 3D), a copy."""
     def mobilities(self) -> _F64:
-        """Per-component mobility (1 free, 0 held), (N, 2)."""
+        """Per-component mobility (1 free, 0 held), (N, 2) ((N, 3) in 3D)."""
     def surface_ids(self) -> _I64:
-        """Top-row bead ids in order of x."""
+        """Top-row bead ids in order of x (3D: the top layer, in id order)."""
     def surface_profile(self) -> Tuple[_F64, _F64]:
-        """``(x, xi)`` of the top row."""
+        """``(x, xi)`` of the top row. 2D only."""
     def cylinder_positions(self) -> _F64: ...
     def cylinder_velocities(self) -> _F64: ...
     def cylinder_angles(self) -> _F64: ...
@@ -209,14 +224,32 @@ class Simulation:
     def cylinder_states(self) -> Dict[str, _F64]:
         """``{"positions", "velocities", "angles", "omegas"}``."""
     def cylinders(self) -> Dict[str, _F64]:
-        """``{"radius", "mass", "weight", "sigma", "cutoff"}``."""
+        """``{"radius", "mass", "weight", "sigma", "cutoff"}``. The ``cylinder_*`` methods
+        are 2D only (``ValueError`` in 3D)."""
+    def body_positions(self) -> _F64:
+        """Body centres, (M, 3). The ``body_*`` methods and ``bodies`` are 3D only
+        (``ValueError`` in 2D)."""
+    def body_velocities(self) -> _F64:
+        """(M, 3)."""
+    def body_omegas(self) -> _F64:
+        """Angular velocities, (M, 3)."""
+    def body_orientations(self) -> _F64:
+        """Unit quaternions, (M, 4), columns w, x, y, z (scalar first)."""
+    def body_states(self) -> Dict[str, _F64]:
+        """``{"positions", "velocities", "omegas", "orientations"}``."""
+    def bodies(self) -> Dict[str, Any]:
+        """``{"shape"`` (list of ``"sphere"``/``"rod"``), ``"radius", "length", "mass",
+        "weight", "sigma", "cutoff"}``."""
     def gel_forces(self) -> _F64:
-        """The gel's force on each cylinder at the last force evaluation, (M, 2) ((0, 2)
-        before the first step)."""
-    def friction_forces(self) -> _F64: ...
+        """The gel's force on each body at the last force evaluation, (M, 2) ((M, 3) in
+        3D; no rows before the first step)."""
+    def friction_forces(self) -> _F64:
+        """(M, 2) ((M, 3) in 3D)."""
     def held(self) -> npt.NDArray[np.bool_]: ...
-    def clusters(self) -> _I64: ...
-    def gaps(self) -> _F64: ...
+    def clusters(self) -> _I64:
+        """2D only."""
+    def gaps(self) -> _F64:
+        """2D only."""
     def energies(self) -> Dict[str, float]: ...
 
 def analyze(run_dir: _Path, reference: Optional[_Path] = None, write: bool = False) -> Dict[str, Any]:

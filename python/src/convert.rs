@@ -138,3 +138,14 @@ pub fn xy_array<'py>(py: Python<'py>, points: impl Iterator<Item = [f64; 2]>) ->
 pub fn f64_array<'py>(py: Python<'py>, values: impl IntoIterator<Item = f64>) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_vec(py, values.into_iter().collect())
 }
+
+/// An (n, K) float64 array of K-vectors (3D points, quaternions), copied.
+pub fn rows_array<'py, const K: usize>(
+    py: Python<'py>,
+    rows: impl Iterator<Item = [f64; K]>,
+) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = rows.flatten().collect();
+    let n = flat.len() / K;
+    let a = Array2::from_shape_vec((n, K), flat).expect("n rows of K");
+    PyArray2::from_owned_array(py, a)
+}

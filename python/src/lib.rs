@@ -3,6 +3,7 @@
 //! package `cheerios` (python/cheerios/) re-exports it with thin pure-Python helpers.
 
 mod convert;
+mod dimension;
 mod errors;
 mod scenario;
 mod simulation;

@@ -124,6 +124,12 @@ impl PyScenario {
         &self.text
     }
 
+    /// 2 (cylinders on a 2D gel) or 3 (``dimensions = 3``: spheres and rods on a slab).
+    #[getter]
+    fn dimensions(&self) -> u8 {
+        self.scenario.dimensions
+    }
+
     /// Number of cylinders.
     #[getter]
     fn cylinder_count(&self) -> usize {

@@ -1,5 +1,7 @@
-//! `cheerios.Simulation`: the library's `Simulation` behind a mutex, stepped with the GIL
-//! released, read through its accessors into fresh NumPy arrays.
+//! `cheerios.Simulation`: the library's `Simulation` of either dimension (`dimension::Sim`)
+//! behind a mutex, stepped with the GIL released, read through its accessors into fresh
+//! NumPy arrays: bead arrays (N, 2) in 2D, (N, 3) in 3D; the 2D-only and 3D-only methods
+//! refuse the other dimension naming themselves.
 //!
 //! Why copies: the beads' storage is the engine's own and is about to become a padded
 //! structure-of-arrays (issue 9), and a simulation steps with the GIL released while other
@@ -30,6 +32,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::convert::{f64_array, to_py, xy_array};
+use crate::dimension::{bodies_dict, body_arrays, each, BeadField, Sim};
 use crate::errors::{run_error, scenario_error};
 use crate::scenario::PyScenario;
 
@@ -39,12 +42,20 @@ const POLL: Duration = Duration::from_millis(50);
 /// Builds the simulation of `s` on a worker thread with the GIL released, checking signals
 /// every `POLL` meanwhile: Ctrl-C raises the builder's cancel flag (the library knows no
 /// Python), which stops the lattice build or the gel's relaxation at its next check, and the
-/// `KeyboardInterrupt` is raised here.
-fn build_interruptibly(py: Python<'_>, s: &cheerios::Scenario) -> PyResult<Simulation> {
+/// `KeyboardInterrupt` is raised here. A 3D scenario builds with `Scenario::slab_simulation`,
+/// which has no cancel flag: Ctrl-C is raised when its build ends.
+fn build_interruptibly(py: Python<'_>, s: &cheerios::Scenario) -> PyResult<Sim> {
     let cancel = Arc::new(AtomicBool::new(false));
+    let build = || {
+        if s.is_3d() {
+            s.slab_simulation().map(Sim::D3)
+        } else {
+            s.simulation_with(None, Some(cancel.clone())).map(Sim::D2)
+        }
+    };
     let (built, interrupt) = py.detach(|| {
         std::thread::scope(|scope| {
-            let worker = scope.spawn(|| s.simulation_with(None, Some(cancel.clone())));
+            let worker = scope.spawn(build);
             let mut interrupt = None;
             while !worker.is_finished() {
                 std::thread::sleep(Duration::from_millis(10));
@@ -148,14 +159,17 @@ impl Observer for Hook<'_> {
 
 /// What a simulation holds behind its lock.
 struct Inner {
-    sim: Simulation,
+    sim: Sim,
     /// The report of the last `run`.
     report: Option<RunReport>,
     /// Whether `relax` has moved it (FIRE takes no time steps).
     relaxed: bool,
 }
 
-/// A gel and its cylinders, stepping together: the library's ``Simulation``.
+/// A gel and its cylinders, stepping together: the library's ``Simulation``. A 3D scenario
+/// (``dimensions = 3``) gives an FCC slab and its spheres and rods: the same class, bead
+/// arrays (N, 3), the bodies through the ``body_*`` methods; the ``cylinder_*`` methods are
+/// 2D only, and ``run``/``run_folder`` not yet 3D (``step`` is).
 ///
 /// Build one with ``Simulation(scenario)`` or ``scenario.simulation()``; advance it with
 /// ``step(n)`` or ``run(...)`` (both release the GIL; Ctrl-C raises ``KeyboardInterrupt``
@@ -203,11 +217,11 @@ impl PySimulation {
     /// scenario.toml must reproduce it.
     fn check_fresh(&self, what: &str) -> PyResult<()> {
         let inner = self.lock()?;
-        if inner.sim.step_count() > 0 || inner.report.is_some() || inner.relaxed {
+        let steps = each!(&inner.sim, s => s.step_count());
+        if steps > 0 || inner.report.is_some() || inner.relaxed {
             return Err(PyRuntimeError::new_err(format!(
-                "{what} needs a fresh simulation (this one is at step {}): its run folder's \
-                 scenario.toml must reproduce the run",
-                inner.sim.step_count()
+                "{what} needs a fresh simulation (this one is at step {steps}): its run folder's \
+                 scenario.toml must reproduce the run"
             )));
         }
         Ok(())
@@ -220,7 +234,7 @@ impl PySimulation {
         py: Python<'_>,
         observer: Option<&Py<PyAny>>,
         interrupt: Option<StopFlag>,
-        f: impl FnOnce(&mut Simulation, &mut Hook) -> Result<T, RunError> + Send,
+        f: impl FnOnce(&mut Sim, &mut Hook) -> Result<T, RunError> + Send,
     ) -> PyResult<(T, MutexGuard<'_, Inner>)> {
         if let Some(o) = observer {
             if !o.bind(py).is_callable() {
@@ -255,6 +269,15 @@ fn energies_dict<'py>(py: Python<'py>, energies: &Energies) -> PyResult<Bound<'p
         d.set_item(name, e)?;
     }
     Ok(d)
+}
+
+/// The 2D simulation a 2D-only stepping call (`run`, `run_folder`, `relax`) was checked to
+/// hold before it started (so the error here is never seen).
+fn two_d(sim: &mut Sim) -> Result<&mut Simulation, RunError> {
+    match sim {
+        Sim::D2(s) => Ok(s),
+        Sim::D3(_) => Err(RunError::Stopped("2D only".into())),
+    }
 }
 
 fn gaps_of(sim: &Simulation, states: &[CylinderState]) -> Vec<f64> {
@@ -300,10 +323,12 @@ impl PySimulation {
     #[pyo3(signature = (n = 1))]
     fn step(&self, py: Python<'_>, n: u64) -> PyResult<()> {
         self.stepping(py, None, None, |sim, hook| {
-            for _ in 0..n {
-                sim.step()?;
-                hook.poll()?;
-            }
+            each!(sim, s => {
+                for _ in 0..n {
+                    s.step()?;
+                    hook.poll()?;
+                }
+            });
             Ok(())
         })
         .map(|_| ())
@@ -327,12 +352,13 @@ impl PySimulation {
         interval: Option<f64>,
         observer: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let mut plan = self.scenario.get().scenario.run_plan();
-        plan.frame_interval = None;
         let (time, dt) = {
             let inner = self.lock()?;
-            (inner.sim.time(), inner.sim.dt())
+            inner.sim.check_runnable("run")?;
+            each!(&inner.sim, s => (s.time(), s.dt()))
         };
+        let mut plan = self.scenario.get().scenario.run_plan();
+        plan.frame_interval = None;
         match (duration, until) {
             (Some(_), Some(_)) => return Err(PyValueError::new_err("give duration or until, not both")),
             (Some(d), None) => plan.duration = d,
@@ -355,7 +381,7 @@ impl PySimulation {
             plan.output_interval = i;
         }
         let (report, mut inner) = self.stepping(py, observer.as_ref(), None, |sim, hook| {
-            sim.run(&plan, &mut [hook as &mut dyn Observer], &mut |_| {})
+            two_d(sim)?.run(&plan, &mut [hook as &mut dyn Observer], &mut |_| {})
         })?;
         let out = to_py(py, &report)?;
         inner.report = Some(report);
@@ -379,6 +405,7 @@ impl PySimulation {
         observer: Option<Py<PyAny>>,
     ) -> PyResult<String> {
         let scenario = &self.scenario.get().scenario;
+        self.lock()?.sim.check_runnable("run_folder")?;
         self.check_fresh("run_folder")?;
         let dir = out.unwrap_or_else(|| default_run_dir(&scenario.name));
         let folder = create_folder(&dir, force)?;
@@ -390,7 +417,7 @@ impl PySimulation {
             cheerios::ops::execute(
                 &folder,
                 scenario,
-                sim,
+                two_d(sim)?,
                 &control,
                 &mut [hook as &mut dyn Observer],
                 &mut |_| {},
@@ -418,6 +445,7 @@ impl PySimulation {
         force: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let options = RelaxOptions::given(tolerance, max_steps).map_err(PyValueError::new_err)?;
+        self.lock()?.sim.d2("relax")?;
         let scenario = &self.scenario.get().scenario;
         let folder = if write {
             self.check_fresh("relax(write=True)")?;
@@ -426,8 +454,8 @@ impl PySimulation {
         } else {
             None
         };
-        let (report, mut inner) =
-            self.stepping(py, None, None, |sim, _| relax_into(scenario, sim, options, folder.as_ref()))?;
+        let (report, mut inner) = self
+            .stepping(py, None, None, |sim, _| relax_into(scenario, two_d(sim)?, options, folder.as_ref()))?;
         inner.relaxed = true;
         let out = to_py(py, &report)?;
         if let Some(f) = &folder {
@@ -445,53 +473,65 @@ impl PySimulation {
     /// Simulated time.
     #[getter]
     fn time(&self) -> PyResult<f64> {
-        Ok(self.lock()?.sim.time())
+        Ok(each!(&self.lock()?.sim, s => s.time()))
     }
 
     /// Steps taken.
     #[getter]
     fn step_count(&self) -> PyResult<u64> {
-        Ok(self.lock()?.sim.step_count())
+        Ok(each!(&self.lock()?.sim, s => s.step_count()))
     }
 
     /// The time step.
     #[getter]
     fn dt(&self) -> PyResult<f64> {
-        Ok(self.lock()?.sim.dt())
+        Ok(each!(&self.lock()?.sim, s => s.dt()))
     }
 
     /// The stability bound the time step was checked against.
     #[getter]
     fn dt_bound(&self) -> PyResult<f64> {
-        Ok(self.lock()?.sim.dt_bound())
+        Ok(each!(&self.lock()?.sim, s => s.dt_bound()))
+    }
+
+    /// 2 (cylinders on a 2D gel) or 3 (spheres and rods on a 3D slab: ``dimensions = 3``).
+    #[getter]
+    fn dimensions(&self) -> PyResult<u8> {
+        Ok(self.lock()?.sim.dimensions())
     }
 
     /// Number of beads.
     #[getter]
     fn bead_count(&self) -> PyResult<usize> {
-        Ok(self.lock()?.sim.gel().len())
+        Ok(each!(&self.lock()?.sim, s => s.gel().len()))
     }
 
     fn __len__(&self) -> PyResult<usize> {
         self.bead_count()
     }
 
-    /// Number of cylinders.
+    /// Number of cylinders (2D only; ``body_count`` in both dimensions).
     #[getter]
     fn cylinder_count(&self) -> PyResult<usize> {
-        Ok(self.lock()?.sim.cylinder_count())
+        Ok(self.lock()?.sim.d2("cylinder_count")?.cylinder_count())
     }
 
-    /// Whether the cylinders' x has been released (``cylinders.release_time``).
+    /// Number of bodies: the cylinders in 2D, the spheres and rods in 3D.
+    #[getter]
+    fn body_count(&self) -> PyResult<usize> {
+        Ok(each!(&self.lock()?.sim, s => s.body_count()))
+    }
+
+    /// Whether the bodies' horizontal motion has been released (``cylinders.release_time``).
     #[getter]
     fn released(&self) -> PyResult<bool> {
-        Ok(self.lock()?.sim.released())
+        Ok(each!(&self.lock()?.sim, s => s.released()))
     }
 
-    /// The period in x with periodic walls, else None.
+    /// The period in x with periodic walls (in x, in 3D), else None.
     #[getter]
     fn period(&self) -> PyResult<Option<f64>> {
-        Ok(self.lock()?.sim.gel().period())
+        Ok(each!(&self.lock()?.sim, s => s.gel().period()))
     }
 
     /// The outcome of the last ``run`` (``"complete"``, ``"arrested"``, ``"running"``), or
@@ -509,81 +549,86 @@ impl PySimulation {
     }
 
     /// The lattice as built (summary.json's ``lattice``): kind, spacing, rows, beads, bonds,
-    /// top_y, period.
+    /// top_y, period. In 3D, that of the slab's close-packed layers (``rows`` over all layers).
     #[getter]
     fn lattice<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_py(py, self.lock()?.sim.gel().lattice())
+        to_py(py, each!(&self.lock()?.sim, s => s.gel().lattice()))
     }
 
     /// What the gel-only relaxation before loading did: steps, residual_force, converged.
     #[getter]
     fn relaxation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_py(py, &self.lock()?.sim.relaxation())
+        to_py(py, &each!(&self.lock()?.sim, s => s.relaxation()))
     }
 
-    /// Bead positions, (N, 2) float64, bead ids in the lattice's row-major order (bottom row
-    /// first). A copy.
+    /// Bead positions, (N, 2) float64 in 2D, (N, 3) in 3D; bead ids in the lattice's
+    /// row-major order (bottom row, or layer, first). A copy.
     fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(xy_array(py, self.lock()?.sim.gel().positions().map(|v| [v.x, v.y])))
+        Ok(self.lock()?.sim.beads(py, BeadField::Position))
     }
 
-    /// Bead velocities, (N, 2) float64: the leap-frog's half-step velocities. A copy.
-    fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(xy_array(py, self.lock()?.sim.gel().velocities().map(|v| [v.x, v.y])))
-    }
-
-    /// Bead positions in the unloaded, relaxed gel (the surface profile's reference), (N, 2).
+    /// Bead velocities, (N, 2) float64 ((N, 3) in 3D): the leap-frog's half-step velocities.
     /// A copy.
+    fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(self.lock()?.sim.beads(py, BeadField::Velocity))
+    }
+
+    /// Bead positions in the unloaded, relaxed gel (the surface profile's reference), (N, 2)
+    /// ((N, 3) in 3D). A copy.
     fn reference_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(xy_array(py, self.lock()?.sim.gel().reference_positions().map(|v| [v.x, v.y])))
+        Ok(self.lock()?.sim.beads(py, BeadField::Reference))
     }
 
-    /// Per-component mobility of each bead, (N, 2): 1 free, 0 held by a wall or the dish.
+    /// Per-component mobility of each bead, (N, 2) ((N, 3) in 3D): 1 free, 0 held by a wall
+    /// or the dish.
     fn mobilities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(xy_array(py, self.lock()?.sim.gel().mobilities().map(|v| [v.x, v.y])))
+        Ok(self.lock()?.sim.beads(py, BeadField::Mobility))
     }
 
-    /// The top-row (free-surface) bead ids, in order of x, int64.
+    /// The top-row (free-surface) bead ids, int64: in 2D in order of x; in 3D the top layer,
+    /// in id order (rows in z, beads in x along each row).
     fn surface_ids<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i64>>> {
-        Ok(int_array(py, self.lock()?.sim.gel().surface().iter().copied()))
+        Ok(int_array(py, each!(&self.lock()?.sim, s => s.gel().surface().to_vec())))
     }
 
     /// The surface profile ``(x, xi)``: each top-row bead's x and its height minus its height
-    /// in the unloaded gel (surface.csv's columns), float64 arrays in order of x.
+    /// in the unloaded gel (surface.csv's columns), float64 arrays in order of x. 2D only.
     fn surface_profile<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        let profile = cheerios::compute::surface_profile(self.lock()?.sim.gel());
+        let profile = cheerios::compute::surface_profile(self.lock()?.sim.d2("surface_profile")?.gel());
         let x = f64_array(py, profile.iter().map(|p| p.x));
         let xi = f64_array(py, profile.iter().map(|p| p.xi));
         PyTuple::new(py, [x, xi])
     }
 
-    /// Cylinder centres now, (M, 2), in id order.
+    /// Cylinder centres now, (M, 2), in id order. 2D only.
     fn cylinder_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let [pos, ..] = states_arrays(py, &self.lock()?.sim.cylinder_states());
+        let [pos, ..] = states_arrays(py, &self.lock()?.sim.d2("cylinder_positions")?.cylinder_states());
         Ok(pos)
     }
 
-    /// Cylinder centre velocities now, (M, 2).
+    /// Cylinder centre velocities now, (M, 2). 2D only.
     fn cylinder_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let [_, vel, ..] = states_arrays(py, &self.lock()?.sim.cylinder_states());
+        let [_, vel, ..] = states_arrays(py, &self.lock()?.sim.d2("cylinder_velocities")?.cylinder_states());
         Ok(vel)
     }
 
-    /// Cylinder rotation angles now, (M,).
+    /// Cylinder rotation angles now, (M,). 2D only.
     fn cylinder_angles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let [_, _, angle, _] = states_arrays(py, &self.lock()?.sim.cylinder_states());
+        let [_, _, angle, _] = states_arrays(py, &self.lock()?.sim.d2("cylinder_angles")?.cylinder_states());
         Ok(angle)
     }
 
-    /// Cylinder angular velocities now, (M,).
+    /// Cylinder angular velocities now, (M,). 2D only.
     fn cylinder_omegas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let [.., omega] = states_arrays(py, &self.lock()?.sim.cylinder_states());
+        let [.., omega] = states_arrays(py, &self.lock()?.sim.d2("cylinder_omegas")?.cylinder_states());
         Ok(omega)
     }
 
-    /// Every cylinder's state now: ``{"positions", "velocities", "angles", "omegas"}``.
+    /// Every cylinder's state now: ``{"positions", "velocities", "angles", "omegas"}``. 2D
+    /// only.
     fn cylinder_states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let [pos, vel, angle, omega] = states_arrays(py, &self.lock()?.sim.cylinder_states());
+        let [pos, vel, angle, omega] =
+            states_arrays(py, &self.lock()?.sim.d2("cylinder_states")?.cylinder_states());
         let d = PyDict::new(py);
         d.set_item("positions", pos)?;
         d.set_item("velocities", vel)?;
@@ -593,10 +638,10 @@ impl PySimulation {
     }
 
     /// The cylinders' static properties, arrays in id order: ``{"radius", "mass", "weight",
-    /// "sigma", "cutoff"}``.
+    /// "sigma", "cutoff"}``. 2D only.
     fn cylinders<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let inner = self.lock()?;
-        let c = inner.sim.cylinders();
+        let c = inner.sim.d2("cylinders")?.cylinders();
         let d = PyDict::new(py);
         d.set_item("radius", f64_array(py, c.iter().map(|c| c.radius)))?;
         d.set_item("mass", f64_array(py, c.iter().map(|c| c.mass)))?;
@@ -606,65 +651,122 @@ impl PySimulation {
         Ok(d)
     }
 
-    /// The gel's force on each cylinder, (M, 2), at the last force evaluation: after
-    /// ``run`` at the final positions (cylinders.csv's fx_gel, fy_gel), after ``step`` at the
-    /// positions one step back; (0, 2) before the first step.
+    /// Body centres now, (M, 3), in id order. 3D only.
+    fn body_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let [pos, ..] = body_arrays(py, &self.lock()?.sim.d3("body_positions")?.body_states());
+        Ok(pos)
+    }
+
+    /// Body centre velocities now, (M, 3). 3D only.
+    fn body_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let [_, vel, ..] = body_arrays(py, &self.lock()?.sim.d3("body_velocities")?.body_states());
+        Ok(vel)
+    }
+
+    /// Body angular velocities now, (M, 3) (in the world frame, as Rapier holds them). 3D
+    /// only.
+    fn body_omegas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let [_, _, omega, _] = body_arrays(py, &self.lock()?.sim.d3("body_omegas")?.body_states());
+        Ok(omega)
+    }
+
+    /// Body orientations now, (M, 4): unit quaternions with columns **w, x, y, z** (scalar
+    /// first; Rapier's rotation from the body's frame to the world's; a rod's axis is its
+    /// body-frame x axis). 3D only.
+    fn body_orientations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let [.., rotation] = body_arrays(py, &self.lock()?.sim.d3("body_orientations")?.body_states());
+        Ok(rotation)
+    }
+
+    /// Every body's state now: ``{"positions", "velocities", "omegas", "orientations"}``
+    /// ((M, 3), (M, 3), (M, 3), (M, 4) quaternions w, x, y, z). 3D only.
+    fn body_states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let [pos, vel, omega, rotation] = body_arrays(py, &self.lock()?.sim.d3("body_states")?.body_states());
+        let d = PyDict::new(py);
+        d.set_item("positions", pos)?;
+        d.set_item("velocities", vel)?;
+        d.set_item("omegas", omega)?;
+        d.set_item("orientations", rotation)?;
+        Ok(d)
+    }
+
+    /// The bodies' static properties in id order: ``{"shape"`` (a list of ``"sphere"`` or
+    /// ``"rod"``), ``"radius", "length"`` (a rod's axis; 0 for a sphere), ``"mass", "weight",
+    /// "sigma", "cutoff"}`` (float64 arrays). 3D only.
+    fn bodies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        bodies_dict(py, self.lock()?.sim.d3("bodies")?)
+    }
+
+    /// The gel's force on each body, (M, 2) ((M, 3) in 3D), at the last force evaluation:
+    /// after ``run`` at the final positions (cylinders.csv's fx_gel, fy_gel), after ``step``
+    /// at the positions one step back; (0, 2) ((0, 3)) before the first step.
     fn gel_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let sim = &self.lock()?.sim;
-        Ok(xy_array(py, evaluated(sim).iter().map(|r| [r.gel_force.x, r.gel_force.y])))
+        let [gel, _] = self.lock()?.sim.record_forces(py);
+        Ok(gel)
     }
 
-    /// The friction force on each cylinder at the last force evaluation, (M, 2).
+    /// The friction force on each body at the last force evaluation, (M, 2) ((M, 3) in 3D).
     fn friction_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let sim = &self.lock()?.sim;
-        Ok(xy_array(py, evaluated(sim).iter().map(|r| [r.friction.force.x, r.friction.force.y])))
+        let [_, friction] = self.lock()?.sim.record_forces(py);
+        Ok(friction)
     }
 
-    /// Whether static friction holds each cylinder, (M,) bool.
+    /// Whether static friction holds each body, (M,) bool.
     fn held<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
-        Ok(PyArray1::from_vec(py, self.lock()?.sim.records().iter().map(|r| r.held()).collect()))
+        let held = each!(&self.lock()?.sim, s => s.records().iter().map(|r| r.held()).collect());
+        Ok(PyArray1::from_vec(py, held))
     }
 
-    /// Cluster label of each cylinder now (0, 1, ... from the left), int64.
+    /// Cluster label of each cylinder now (0, 1, ... from the left), int64. 2D only.
     fn clusters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i64>>> {
-        Ok(int_array(py, self.lock()?.sim.clusters()))
+        Ok(int_array(py, self.lock()?.sim.d2("clusters")?.clusters()))
     }
 
-    /// Number of clusters now.
+    /// Number of clusters now. 2D only.
     #[getter]
     fn cluster_count(&self) -> PyResult<usize> {
-        Ok(self.lock()?.sim.clusters().iter().max().map_or(0, |m| m + 1))
+        Ok(self.lock()?.sim.d2("cluster_count")?.clusters().iter().max().map_or(0, |m| m + 1))
     }
 
     /// Edge-to-edge gaps between neighbours in x now (M - 1, or M with periodic walls: the
-    /// last across the seam).
+    /// last across the seam). 2D only.
     fn gaps<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let inner = self.lock()?;
-        Ok(f64_array(py, gaps_of(&inner.sim, &inner.sim.cylinder_states())))
+        let sim = inner.sim.d2("gaps")?;
+        Ok(f64_array(py, gaps_of(sim, &sim.cylinder_states())))
     }
 
     /// The energy of each force term at the last evaluation, by name (``bond``, ``coupling``,
     /// ...).
     fn energies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        energies_dict(py, self.lock()?.sim.energies())
+        energies_dict(py, each!(&self.lock()?.sim, s => s.energies()))
     }
 
-    /// The beads' kinetic energy (with the stored half-step velocities).
+    /// The beads' kinetic energy (with the stored half-step velocities; every component).
     #[getter]
     fn kinetic_energy(&self) -> PyResult<f64> {
-        Ok(self.lock()?.sim.gel().kinetic_energy())
+        Ok(self.lock()?.sim.kinetic_energy())
     }
 
     fn __repr__(&self) -> String {
         let name = self.scenario.get().scenario.name.clone();
         match self.lock() {
-            Ok(i) => format!(
-                "<cheerios.Simulation {name:?}: {} beads, {} cylinders, t = {}, step {}>",
-                i.sim.gel().len(),
-                i.sim.cylinder_count(),
-                i.sim.time(),
-                i.sim.step_count()
-            ),
+            Ok(i) => match &i.sim {
+                Sim::D2(s) => format!(
+                    "<cheerios.Simulation {name:?}: {} beads, {} cylinders, t = {}, step {}>",
+                    s.gel().len(),
+                    s.cylinder_count(),
+                    s.time(),
+                    s.step_count()
+                ),
+                Sim::D3(s) => format!(
+                    "<cheerios.Simulation {name:?} (3D): {} beads, {} bodies, t = {}, step {}>",
+                    s.gel().len(),
+                    s.body_count(),
+                    s.time(),
+                    s.step_count()
+                ),
+            },
             Err(_) => format!("<cheerios.Simulation {name:?} (busy)>"),
         }
     }
@@ -744,15 +846,5 @@ impl PyObservation {
             "<cheerios.Observation t = {}, step {}, {} cluster(s), {}>",
             self.time, self.step, self.cluster_count, self.outcome
         )
-    }
-}
-
-/// The records of the last force evaluation: none before the first (the arrays are then (0, 2),
-/// as documented), rather than zeros that read as forces.
-fn evaluated(sim: &cheerios::Simulation) -> &[cheerios::pipeline::StepRecord] {
-    if sim.forces_evaluated() {
-        sim.records()
-    } else {
-        &[]
     }
 }

@@ -1,0 +1,269 @@
+"""The Python front in 3D (``dimensions = 3``: spheres and rods on an FCC slab): the same
+``Simulation`` with (N, 3) bead arrays and the ``body_*`` accessors; the arrays are the
+library's (the slab's surface, the bodies where the scenario puts them, the quaternion
+convention), stepping keeps time and momentum, a lone sphere sinks and comes to rest on the
+gel's push; the 2D-only methods refuse a 3D simulation and the 3D-only ones a 2D one, naming
+themselves; ``run`` and ``run_folder`` refuse 3D (not yet wired) without creating a folder.
+
+Small slabs (3,362 and 8,540 beads) so that every test takes well under a second of stepping.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import cheerios
+
+# A 20 x 5 x 20 slab, pinned walls, one sphere of R = 3 in its middle (3,362 beads).
+LONE = """
+dimensions = 3
+name = "lone-sphere"
+
+[gel]
+width = 20.0
+depth = 5.0
+length = 20.0
+walls = "pinned"
+
+[[bodies]]
+shape = "sphere"
+radius = 3.0
+"""
+
+# engine_3d.rs's slab: a sphere and a rod at 30 degrees under Coulomb friction (8,540 beads).
+PAIR = """
+dimensions = 3
+name = "sphere-and-rod"
+
+[gel]
+width = 30.0
+depth = 8.0
+length = 24.0
+walls = "pinned"
+
+[cylinders]
+radius = 2.0
+
+[friction]
+model = "coulomb"
+
+[[bodies]]
+x = 9.0
+z = 12.0
+
+[[bodies]]
+shape = "rod"
+length = 4.0
+angle = 30.0
+x = 19.0
+z = 12.0
+"""
+
+
+def load(tmp_path, text: str) -> cheerios.Scenario:
+    f = tmp_path / "slab.toml"
+    f.write_text(text)
+    return cheerios.Scenario.load(f)
+
+
+@pytest.fixture
+def lone(tmp_path) -> cheerios.Simulation:
+    return load(tmp_path, LONE).simulation()
+
+
+@pytest.fixture
+def pair(tmp_path) -> cheerios.Simulation:
+    return cheerios.Simulation(load(tmp_path, PAIR))
+
+
+def test_a_3d_simulation_has_3d_arrays(lone):
+    assert lone.dimensions == 3 and lone.scenario.dimensions == 3
+    n = lone.bead_count
+    assert n == len(lone) == lone.lattice["beads"] == 3362
+    for a in (lone.positions(), lone.velocities(), lone.reference_positions(), lone.mobilities()):
+        assert a.shape == (n, 3) and a.dtype == np.float64
+    assert lone.body_count == 1
+    st = lone.body_states()
+    assert set(st) == {"positions", "velocities", "omegas", "orientations"}
+    assert st["positions"].shape == st["velocities"].shape == st["omegas"].shape == (1, 3)
+    assert st["orientations"].shape == (1, 4)
+    # No force evaluation yet: no rows rather than zeros that read as forces.
+    assert lone.gel_forces().shape == lone.friction_forces().shape == (0, 3)
+    assert lone.held().shape == (1,)
+    assert "(3D)" in repr(lone) and "1 bodies" in repr(lone)
+
+
+def test_the_arrays_are_the_library_slab_and_bodies(lone, pair):
+    p = lone.positions()
+    top = lone.lattice["top_y"]
+    # The slab is built stress-free: as built, it is its own reference, bit for bit.
+    assert np.array_equal(p, lone.reference_positions())
+    assert lone.relaxation["steps"] == 0
+    # The surface ids are the top layer: all at the lattice's top_y (exactly: the same floats).
+    ids = lone.surface_ids()
+    assert len(ids) > 0 and np.all(p[ids, 1] == top)
+    assert np.all(p[np.setdiff1d(np.arange(len(p)), ids), 1] < top)
+    # The dish holds the bottom layer in every component; the rest are 0 or 1 per component.
+    bottom = p[:, 1] == p[:, 1].min()
+    assert np.all(lone.mobilities()[bottom] == 0.0)
+    assert set(np.unique(lone.mobilities())) == {0.0, 1.0}
+    # The x-z extent is the slab's: 0..width, 0..length (less a part of a spacing).
+    a = lone.lattice["spacing"]
+    assert p[:, 0].min() == 0.0 and 20.0 - a < p[:, 0].max() <= 20.0
+    assert p[:, 2].min() == 0.0 and 20.0 - a < p[:, 2].max() <= 20.0
+    # The sphere starts at the slab's middle in x and z, 2R + 0.5 above the top layer
+    # (README: height's default), at rest, unrotated.
+    np.testing.assert_allclose(lone.body_positions()[0], [10.0, top + 6.5, 10.0], rtol=0, atol=1e-12)
+    assert np.all(lone.body_velocities() == 0.0) and np.all(lone.body_omegas() == 0.0)
+    assert np.array_equal(lone.body_orientations()[0], [1.0, 0.0, 0.0, 0.0])
+    # The static properties, as the scenario sets them: weight rho g R^3 (sphere), rho g R^2
+    # length (rod), at the defaults rho = 0.35, g = 9.81.
+    b = pair.bodies()
+    assert b["shape"] == ["sphere", "rod"]
+    np.testing.assert_array_equal(b["radius"], [2.0, 2.0])
+    np.testing.assert_array_equal(b["length"], [0.0, 4.0])
+    np.testing.assert_allclose(b["weight"], [0.35 * 9.81 * 8.0, 0.35 * 9.81 * 4.0 * 4.0], rtol=1e-12)
+    assert set(b) == {"shape", "radius", "length", "mass", "weight", "sigma", "cutoff"}
+
+
+def test_orientations_are_unit_quaternions_w_x_y_z(pair):
+    # The rod lies at 30 degrees from x towards z: a turn of -30 degrees about y, whose
+    # quaternion is (w, x, y, z) = (cos 15, 0, -sin 15, 0). In another column order (x, y, z,
+    # w) or sign this fails.
+    q = pair.body_orientations()[1]
+    h = math.radians(15.0)
+    np.testing.assert_allclose(q, [math.cos(h), 0.0, -math.sin(h), 0.0], rtol=0, atol=1e-15)
+    # The same quaternion turns the body's x axis onto the rod's axis (cos 30, 0, sin 30).
+    w, x, y, z = q
+    axis = [1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)]
+    np.testing.assert_allclose(axis, [math.cos(2 * h), 0.0, math.sin(2 * h)], atol=1e-15)
+    pair.step(200)
+    q = pair.body_orientations()
+    # Rapier keeps its rotations normalised; 1e-12 is far above f64 rounding over 200 steps
+    # (observed: exact to the last bit) and far below any real drift.
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, rtol=0, atol=1e-12)
+    # ...and the test is not one of the identity: the rod has turned.
+    assert np.abs(pair.body_omegas()[1]).max() > 1e-6
+    assert np.abs(q[1] - [math.cos(h), 0.0, -math.sin(h), 0.0]).max() > 1e-8
+    # The dict is the arrays.
+    st = pair.body_states()
+    assert np.array_equal(st["orientations"], q) and np.array_equal(st["omegas"], pair.body_omegas())
+    assert pair.gel_forces().shape == pair.friction_forces().shape == (2, 3)
+
+
+def test_stepping_advances_time_and_the_bodies_obey_newton(lone):
+    dt = lone.dt
+    assert 0 < dt < lone.dt_bound
+    lone.step(7)
+    assert lone.step_count == 7 and lone.time == pytest.approx(7 * dt, rel=1e-12)
+    lone.step()
+    assert lone.step_count == 8
+    b = lone.bodies()
+    m, weight = b["mass"][0], b["weight"][0]
+    for _ in range(40):
+        v0 = lone.body_velocities()[0]
+        lone.step(1)
+        v1 = lone.body_velocities()[0]
+        # A lone body's only forces are the gel's, friction and its weight (no other body,
+        # Rapier's gravity off): Rapier's step is v1 = v0 + dt F / m. The records hold the
+        # forces of that step; rounding is ~1e-15 of the weight, 1e-10 leaves room and
+        # catches any force missing or counted twice.
+        f = lone.gel_forces()[0] + lone.friction_forces()[0] - np.array([0.0, weight, 0.0])
+        np.testing.assert_allclose(m * (v1 - v0) / dt, f, rtol=0, atol=1e-10 * weight)
+    assert lone.time == pytest.approx(48 * dt, rel=1e-12)
+
+
+def test_a_lone_sphere_sinks_and_rests_on_the_gel_push(lone):
+    top = lone.lattice["top_y"]
+    weight = lone.bodies()["weight"][0]
+    y = [lone.body_positions()[0, 1]]
+    for _ in range(25):
+        lone.step()
+        y.append(lone.body_positions()[0, 1])
+    # Released at rest under its weight, it moves down every step until the gel's push
+    # exceeds its weight (observed after about 30 steps).
+    assert np.all(np.diff(y) < 0), y
+    lone.step(1000)
+    p = lone.body_positions()[0]
+    # At rest (t = 10.25: many damping times 1/zeta = 0.1) the gel holds the whole weight:
+    # |v| and friction are then ~1e-10, so the gel's vertical push equals the weight to 1e-6.
+    assert abs(lone.body_velocities()[0, 1]) < 1e-6
+    assert lone.gel_forces()[0, 1] == pytest.approx(weight, rel=1e-6)
+    # It sank from where it started but stays above the slab (the gel's wall keeps it out),
+    # and where it rests the top layer is dented, the beads pushed down.
+    assert top < p[1] < y[0]
+    surface_y = lone.positions()[lone.surface_ids(), 1]
+    assert surface_y.min() < top - 1e-3
+    # kinetic_energy counts every component of the bead velocities (z too).
+    v = lone.velocities()
+    bead_mass = lone.scenario.resolved_dict()["gel"]["bead_mass"]
+    assert lone.kinetic_energy == pytest.approx(0.5 * bead_mass * np.sum(v * v), rel=1e-12)
+    assert np.sum(v[:, 2] ** 2) > 0
+    assert set(lone.energies()) >= {"bond", "coupling"}
+
+
+TWO_D_ONLY = [
+    ("cylinder_positions", ()),
+    ("cylinder_velocities", ()),
+    ("cylinder_angles", ()),
+    ("cylinder_omegas", ()),
+    ("cylinder_states", ()),
+    ("cylinders", ()),
+    ("surface_profile", ()),
+    ("clusters", ()),
+    ("gaps", ()),
+    ("relax", ()),
+]
+
+
+@pytest.mark.parametrize("method,args", TWO_D_ONLY, ids=[m for m, _ in TWO_D_ONLY])
+def test_2d_only_methods_refuse_a_3d_simulation(lone, method, args):
+    with pytest.raises(ValueError, match=rf"Simulation\.{method} is 2D only.*dimensions = 3"):
+        getattr(lone, method)(*args)
+
+
+@pytest.mark.parametrize("attr", ["cylinder_count", "cluster_count"])
+def test_2d_only_properties_refuse_a_3d_simulation(lone, attr):
+    with pytest.raises(ValueError, match=rf"Simulation\.{attr} is 2D only"):
+        getattr(lone, attr)
+
+
+def test_run_and_run_folder_are_not_yet_3d(lone, tmp_path):
+    out = tmp_path / "run"
+    with pytest.raises(NotImplementedError, match=r"Simulation\.run: 3D run folders: not yet in the Python front, use step\(\)"):
+        lone.run(duration=1.0)
+    with pytest.raises(NotImplementedError, match=r"Simulation\.run_folder: 3D run folders: not yet"):
+        lone.run_folder(out)
+    with pytest.raises(NotImplementedError, match="use step"):
+        cheerios.run(lone.scenario, out, progress=False)
+    assert not out.exists(), "a refused run creates no folder"
+    # Refused before anything moved: the simulation is still fresh and steps.
+    assert lone.step_count == 0
+    lone.step(2)
+    assert lone.step_count == 2
+
+
+THREE_D_ONLY = ["body_positions", "body_velocities", "body_omegas", "body_orientations", "body_states", "bodies"]
+
+
+@pytest.mark.parametrize("method", THREE_D_ONLY)
+def test_3d_only_methods_refuse_a_2d_simulation(method):
+    sim = cheerios.Scenario.from_toml("[cylinders]\ncount = 1\n").simulation()
+    with pytest.raises(ValueError, match=rf"Simulation\.{method} is 3D only.*2D"):
+        getattr(sim, method)()
+
+
+def test_a_2d_simulation_keeps_its_2d_arrays_and_gains_dimensions():
+    sim = cheerios.Scenario.from_toml("[cylinders]\ncount = 2\ngap = 10.0\n").simulation()
+    assert sim.dimensions == 2 and sim.scenario.dimensions == 2
+    assert sim.body_count == sim.cylinder_count == 2
+    n = sim.bead_count
+    assert sim.positions().shape == sim.velocities().shape == sim.mobilities().shape == (n, 2)
+    assert sim.gel_forces().shape == (0, 2)
+    sim.step(3)
+    assert sim.gel_forces().shape == sim.friction_forces().shape == (2, 2)
+    assert sim.cylinder_positions().shape == (2, 2)
+    assert "cylinders" in repr(sim) and "(3D)" not in repr(sim)
