@@ -82,13 +82,13 @@ class Observation:
     def step(self) -> int: ...
     @property
     def positions(self) -> _F64:
-        """Cylinder centres, (M, 2)."""
+        """Cylinder centres, (M, 2); 3D: body centres, (M, 3)."""
     @property
     def velocities(self) -> _F64:
         """(M, 2)."""
     @property
-    def angles(self) -> _F64:
-        """(M,)."""
+    def angles(self) -> Optional[_F64]:
+        """(M,); 3D: None (see orientations)."""
     @property
     def omegas(self) -> _F64:
         """(M,)."""
@@ -110,10 +110,16 @@ class Observation:
     def outcome(self) -> str:
         """``"running"``, ``"complete"`` or ``"arrested"``."""
     @property
+    def orientations(self) -> Optional[_F64]:
+        """3D: unit quaternions (w, x, y, z), (M, 4); 2D: None."""
+    @property
     def surface_x(self) -> _F64: ...
     @property
+    def surface_z(self) -> Optional[_F64]:
+        """3D: the top layer's z; 2D: None."""
+    @property
     def surface_xi(self) -> _F64:
-        """The surface profile at this time (surface.csv's rows)."""
+        """The surface profile at this time (surface.csv's rows; 3D: the height field)."""
     @property
     def energies(self) -> Dict[str, float]: ...
 

@@ -387,6 +387,12 @@ def run(
     a line on stderr otherwise); ``progress=False`` is silent.
     """
     s = _scenario(scenario, set)
+    if s.dimensions == 3:
+        # read_run reads 2D run folders so far; refused before anything is built or written.
+        raise NotImplementedError(
+            "cheerios.run reads its run folder back, and read_run is 2D only so far: write a 3D run "
+            "folder with Simulation(scenario).run_folder(out) and read its CSV files with pandas"
+        )
     sim = s.simulation()
     duration = float(s.resolved_dict().get("run", {}).get("duration", 0.0))
     bar = _Progress(duration, s.name, progress)

@@ -11,7 +11,7 @@ use cheerios::gel::Gel;
 use cheerios::pipeline::StepRecord;
 use cheerios::Simulation;
 use numpy::PyArray2;
-use pyo3::exceptions::{PyNotImplementedError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -74,15 +74,11 @@ impl Sim {
         }
     }
 
-    /// Refuses `run` and `run_folder` in 3D: the library's 3D run loop is not wired to the
-    /// Python front yet.
-    pub fn check_runnable(&self, method: &str) -> PyResult<()> {
+    /// Cluster label of each body now (in 3D by the closest points of the axes, in the plane).
+    pub fn clusters(&self) -> Vec<usize> {
         match self {
-            Sim::D2(_) => Ok(()),
-            Sim::D3(_) => Err(PyNotImplementedError::new_err(format!(
-                "Simulation.{method}: 3D run folders: not yet in the Python front, use step() \
-                 (dimensions = 3)"
-            ))),
+            Sim::D2(s) => s.clusters(),
+            Sim::D3(s) => s.body_clusters(),
         }
     }
 

@@ -19,10 +19,11 @@ use std::time::{Duration, Instant};
 
 use cheerios::compute::neighbour_gaps;
 use cheerios::dynamics::CylinderState;
+use cheerios::dynamics::Dim3;
 use cheerios::force::Energies;
 use cheerios::io::{RunFolder, StopFlag};
 use cheerios::ops::relax_into;
-use cheerios::pipeline::{State, StopWhen};
+use cheerios::pipeline::{SlabObservation, State, StopWhen};
 use cheerios::relax::RelaxOptions;
 use cheerios::scenario::default_run_dir;
 use cheerios::{Observation, Observer, RunError, RunReport, Simulation};
@@ -31,7 +32,7 @@ use pyo3::exceptions::{PyFileExistsError, PyKeyboardInterrupt, PyOSError, PyRunt
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::convert::{f64_array, to_py, xy_array};
+use crate::convert::{f64_array, rows_array, to_py, xy_array};
 use crate::dimension::{bodies_dict, body_arrays, each, BeadField, Sim};
 use crate::errors::{run_error, scenario_error};
 use crate::scenario::PyScenario;
@@ -138,21 +139,42 @@ impl<'a> Hook<'a> {
     }
 }
 
-impl Observer for Hook<'_> {
-    fn observe(&mut self, obs: &Observation) -> Result<(), RunError> {
-        let Some(callback) = self.callback.filter(|_| obs.is_output) else {
+impl Hook<'_> {
+    /// Calls the observer (if any) at an output time with the observation `make` builds.
+    fn call(
+        &mut self,
+        is_output: bool,
+        make: impl FnOnce(Python<'_>) -> PyResult<PyObservation>,
+    ) -> Result<(), RunError> {
+        let Some(callback) = self.callback.filter(|_| is_output) else {
             return Ok(());
         };
         let called = Python::attach(|py| -> PyResult<()> {
-            let o = Bound::new(py, PyObservation::new(py, obs)?)?;
+            let o = Bound::new(py, make(py)?)?;
             callback.call1(py, (o,))?;
             py.check_signals()
         });
         self.last_poll = Instant::now();
         called.or_else(|e| self.fail(e))
     }
+}
+
+impl Observer for Hook<'_> {
+    fn observe(&mut self, obs: &Observation) -> Result<(), RunError> {
+        self.call(obs.is_output, |py| PyObservation::new(py, obs))
+    }
 
     fn after_step(&mut self, _state: &State) -> Result<(), RunError> {
+        self.poll()
+    }
+}
+
+impl Observer<Dim3> for Hook<'_> {
+    fn observe(&mut self, obs: &SlabObservation) -> Result<(), RunError> {
+        self.call(obs.is_output, |py| PyObservation::new_3d(py, obs))
+    }
+
+    fn after_step(&mut self, _state: &State<Dim3>) -> Result<(), RunError> {
         self.poll()
     }
 }
@@ -354,7 +376,6 @@ impl PySimulation {
     ) -> PyResult<Bound<'py, PyAny>> {
         let (time, dt) = {
             let inner = self.lock()?;
-            inner.sim.check_runnable("run")?;
             each!(&inner.sim, s => (s.time(), s.dt()))
         };
         let mut plan = self.scenario.get().scenario.run_plan();
@@ -380,8 +401,9 @@ impl PySimulation {
             }
             plan.output_interval = i;
         }
-        let (report, mut inner) = self.stepping(py, observer.as_ref(), None, |sim, hook| {
-            two_d(sim)?.run(&plan, &mut [hook as &mut dyn Observer], &mut |_| {})
+        let (report, mut inner) = self.stepping(py, observer.as_ref(), None, |sim, hook| match sim {
+            Sim::D2(s) => s.run(&plan, &mut [hook as &mut dyn Observer], &mut |_| {}),
+            Sim::D3(s) => s.run(&plan, &mut [hook as &mut dyn Observer<Dim3>], &mut |_| {}),
         })?;
         let out = to_py(py, &report)?;
         inner.report = Some(report);
@@ -405,7 +427,6 @@ impl PySimulation {
         observer: Option<Py<PyAny>>,
     ) -> PyResult<String> {
         let scenario = &self.scenario.get().scenario;
-        self.lock()?.sim.check_runnable("run_folder")?;
         self.check_fresh("run_folder")?;
         let dir = out.unwrap_or_else(|| default_run_dir(&scenario.name));
         let folder = create_folder(&dir, force)?;
@@ -413,16 +434,25 @@ impl PySimulation {
         // summary (`cheerios resume` continues it), then KeyboardInterrupt.
         let stop = StopFlag::new();
         let control = cheerios::ops::RunControl { stop: Some(stop.clone()), ..Default::default() };
-        let (report, mut inner) = self.stepping(py, observer.as_ref(), Some(stop), |sim, hook| {
-            cheerios::ops::execute(
-                &folder,
-                scenario,
-                two_d(sim)?,
-                &control,
-                &mut [hook as &mut dyn Observer],
-                &mut |_| {},
-            )
-        })?;
+        let (report, mut inner) =
+            self.stepping(py, observer.as_ref(), Some(stop), |sim, hook| match sim {
+                Sim::D2(s) => cheerios::ops::execute(
+                    &folder,
+                    scenario,
+                    s,
+                    &control,
+                    &mut [hook as &mut dyn Observer],
+                    &mut |_| {},
+                ),
+                Sim::D3(s) => cheerios::ops::execute(
+                    &folder,
+                    scenario,
+                    s,
+                    &control,
+                    &mut [hook as &mut dyn Observer<Dim3>],
+                    &mut |_| {},
+                ),
+            })?;
         inner.report = Some(report);
         Ok(dir.display().to_string())
     }
@@ -717,15 +747,15 @@ impl PySimulation {
         Ok(PyArray1::from_vec(py, held))
     }
 
-    /// Cluster label of each cylinder now (0, 1, ... from the left), int64. 2D only.
+    /// Cluster label of each cylinder (3D: body) now (0, 1, ... from the left), int64.
     fn clusters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i64>>> {
-        Ok(int_array(py, self.lock()?.sim.d2("clusters")?.clusters()))
+        Ok(int_array(py, self.lock()?.sim.clusters()))
     }
 
-    /// Number of clusters now. 2D only.
+    /// Number of clusters now.
     #[getter]
     fn cluster_count(&self) -> PyResult<usize> {
-        Ok(self.lock()?.sim.d2("cluster_count")?.clusters().iter().max().map_or(0, |m| m + 1))
+        Ok(self.lock()?.sim.clusters().iter().max().map_or(0, |m| m + 1))
     }
 
     /// Edge-to-edge gaps between neighbours in x now (M - 1, or M with periodic walls: the
@@ -773,20 +803,25 @@ impl PySimulation {
 }
 
 /// The state at one output time, as an observer sees it (forces evaluated at the same
-/// positions: a row of cylinders.csv). Arrays are copies, in cylinder id order.
+/// positions: a row of cylinders.csv). Arrays are copies, in cylinder id order. In 3D the
+/// bodies' arrays are (M, 3), ``angles`` is None and ``orientations`` the (M, 4) unit
+/// quaternions (w, x, y, z); ``gaps`` is empty; the surface is the top layer's height field
+/// (``surface_x``, ``surface_z``, ``surface_xi``: surface.csv's rows at this time).
 #[pyclass(frozen, get_all, module = "cheerios._native", name = "Observation")]
 pub struct PyObservation {
     /// Simulated time.
     time: f64,
     /// Step number.
     step: u64,
-    /// Cylinder centres, (M, 2).
+    /// Cylinder centres, (M, 2); 3D: (M, 3).
     positions: Py<PyAny>,
-    /// Cylinder centre velocities, (M, 2).
+    /// Cylinder centre velocities, (M, 2); 3D: (M, 3).
     velocities: Py<PyAny>,
-    /// Rotation angles, (M,).
+    /// Rotation angles, (M,); 3D: None.
     angles: Py<PyAny>,
-    /// Angular velocities, (M,).
+    /// 3D: unit quaternions (w, x, y, z), (M, 4); 2D: None.
+    orientations: Py<PyAny>,
+    /// Angular velocities, (M,); 3D: (M, 3).
     omegas: Py<PyAny>,
     /// The gel's force on each cylinder, (M, 2).
     gel_forces: Py<PyAny>,
@@ -800,8 +835,11 @@ pub struct PyObservation {
     gaps: Py<PyAny>,
     /// The outcome so far: "running", "complete" or "arrested".
     outcome: String,
-    /// The surface profile: top-row x and xi (surface.csv's rows at this time).
+    /// The surface profile: top-row x and xi (surface.csv's rows at this time); 3D: the
+    /// top layer's x, z and height.
     surface_x: Py<PyAny>,
+    /// 3D: the top layer's z; 2D: None.
+    surface_z: Py<PyAny>,
     surface_xi: Py<PyAny>,
     /// The energy of each force term, by name.
     energies: Py<PyAny>,
@@ -818,6 +856,7 @@ impl PyObservation {
             positions: positions.unbind(),
             velocities: velocities.unbind(),
             angles: angles.unbind(),
+            orientations: py.None(),
             omegas: omegas.unbind(),
             gel_forces: xy_array(py, obs.records.iter().map(|r| [r.gel_force.x, r.gel_force.y]))
                 .into_any()
@@ -833,7 +872,39 @@ impl PyObservation {
             gaps: f64_array(py, obs.gaps.iter().copied()).into_any().unbind(),
             outcome: obs.outcome.to_string(),
             surface_x: f64_array(py, profile.iter().map(|p| p.x)).into_any().unbind(),
+            surface_z: py.None(),
             surface_xi: f64_array(py, profile.iter().map(|p| p.xi)).into_any().unbind(),
+            energies: energies_dict(py, obs.energies)?.into_any().unbind(),
+        })
+    }
+
+    fn new_3d(py: Python<'_>, obs: &SlabObservation) -> PyResult<PyObservation> {
+        let states: Vec<_> = obs.records.iter().map(|r| r.state).collect();
+        let [positions, velocities, omegas, orientations] = body_arrays(py, &states);
+        let gel = obs.state.gel();
+        let top = gel.surface();
+        let at = |c: usize| f64_array(py, top.iter().map(|&i| gel.position_3d(i)[c])).into_any().unbind();
+        let height = top.iter().map(|&i| gel.position_3d(i)[1] - gel.reference_position_3d(i)[1]);
+        let forces = |f: fn(&cheerios::pipeline::StepRecord<Dim3>) -> [f64; 3]| {
+            rows_array(py, obs.records.iter().map(f)).into_any().unbind()
+        };
+        Ok(PyObservation {
+            time: obs.time,
+            step: obs.step,
+            positions: positions.into_any().unbind(),
+            velocities: velocities.into_any().unbind(),
+            angles: py.None(),
+            orientations: orientations.into_any().unbind(),
+            omegas: omegas.into_any().unbind(),
+            gel_forces: forces(|r| r.gel_force.to_array()),
+            friction_forces: forces(|r| r.friction.force.to_array()),
+            clusters: int_array(py, obs.clusters.iter().copied()).into_any().unbind(),
+            cluster_count: obs.cluster_count,
+            gaps: f64_array(py, []).into_any().unbind(),
+            outcome: obs.outcome.to_string(),
+            surface_x: at(0),
+            surface_z: at(2),
+            surface_xi: f64_array(py, height).into_any().unbind(),
             energies: energies_dict(py, obs.energies)?.into_any().unbind(),
         })
     }

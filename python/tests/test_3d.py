@@ -3,7 +3,8 @@
 library's (the slab's surface, the bodies where the scenario puts them, the quaternion
 convention), stepping keeps time and momentum, a lone sphere sinks and comes to rest on the
 gel's push; the 2D-only methods refuse a 3D simulation and the 3D-only ones a 2D one, naming
-themselves; ``run`` and ``run_folder`` refuse 3D (not yet wired) without creating a folder.
+themselves; ``run`` observes and reports in 3D, ``run_folder`` writes the CLI's 3D run folder
+(ASE reads its frames back as the simulation held them).
 
 Small slabs (3,362 and 8,540 beads) so that every test takes well under a second of stepping.
 """
@@ -213,7 +214,6 @@ TWO_D_ONLY = [
     ("cylinder_states", ()),
     ("cylinders", ()),
     ("surface_profile", ()),
-    ("clusters", ()),
     ("gaps", ()),
     ("relax", ()),
 ]
@@ -225,25 +225,67 @@ def test_2d_only_methods_refuse_a_3d_simulation(lone, method, args):
         getattr(lone, method)(*args)
 
 
-@pytest.mark.parametrize("attr", ["cylinder_count", "cluster_count"])
+@pytest.mark.parametrize("attr", ["cylinder_count"])
 def test_2d_only_properties_refuse_a_3d_simulation(lone, attr):
     with pytest.raises(ValueError, match=rf"Simulation\.{attr} is 2D only"):
         getattr(lone, attr)
 
 
-def test_run_and_run_folder_are_not_yet_3d(lone, tmp_path):
+def test_run_reports_and_observes_in_3d(pair):
+    seen = []
+
+    def record(obs):
+        seen.append((obs.time, obs.positions.copy(), obs.orientations.copy(), obs.surface_z.size))
+
+    report = pair.run(duration=2.0, interval=1.0, observer=record)
+    assert [t for t, *_ in seen] == pytest.approx([0.0, 1.0, 2.0])
+    # The observation is the simulation at that time: the last one is the state now.
+    assert np.array_equal(seen[-1][1], pair.body_positions())
+    assert np.array_equal(seen[-1][2], pair.body_orientations())
+    assert seen[-1][3] == len(pair.surface_ids())
+    assert report["final_x"] == pytest.approx(pair.body_positions()[:, 0].tolist(), abs=0)
+    assert report["final_z"] == pytest.approx(pair.body_positions()[:, 2].tolist(), abs=0)
+    assert pair.cluster_count == 2 and list(pair.clusters()) == [0, 1]
+
+
+def test_a_3d_run_folder_is_the_cli_s_and_ase_reads_its_frames(tmp_path):
+    ase_io = pytest.importorskip("ase.io")
+    text = LONE + "\n[run]\nduration = 2.0\n[output]\ninterval = 1.0\nframes = true\nframe_interval = 1.0\n"
+    scenario = load(tmp_path, text)
+    sim = cheerios.Simulation(scenario)
     out = tmp_path / "run"
-    with pytest.raises(NotImplementedError, match=r"Simulation\.run: 3D run folders: not yet in the Python front, use step\(\)"):
-        lone.run(duration=1.0)
-    with pytest.raises(NotImplementedError, match=r"Simulation\.run_folder: 3D run folders: not yet"):
-        lone.run_folder(out)
-    with pytest.raises(NotImplementedError, match="use step"):
-        cheerios.run(lone.scenario, out, progress=False)
-    assert not out.exists(), "a refused run creates no folder"
-    # Refused before anything moved: the simulation is still fresh and steps.
-    assert lone.step_count == 0
-    lone.step(2)
-    assert lone.step_count == 2
+    assert sim.run_folder(out) == str(out)
+    names = {p.name for p in out.iterdir()}
+    assert {"bodies.csv", "surface.csv", "frames.xyz", "summary.json", "scenario.toml"} <= names
+    assert "cylinders.csv" not in names
+    frames = ase_io.read(out / "frames.xyz", index=":")
+    assert len(frames) == 3, "frames at t = 0, 1, 2"
+    last = frames[-1]
+    n = sim.bead_count
+    assert len(last) == n + 1
+    assert list(last.get_chemical_symbols()[-1:]) == ["S"]
+    # ASE reads back what the simulation held (written with shortest round-trip digits).
+    assert np.array_equal(last.positions[:n], sim.positions())
+    assert np.array_equal(last.positions[n], sim.body_positions()[0])
+    assert np.array_equal(last.arrays["orientation"][n], np.roll(sim.body_orientations()[0], -1))
+    assert last.cell.lengths()[0] == pytest.approx(20.0, abs=1.0)
+    assert list(last.pbc) == [False, False, False]
+    # The height field loads in one call and holds every top-layer bead at each output time.
+    pandas = pytest.importorskip("pandas")
+    heights = pandas.read_csv(out / "surface.csv")
+    assert list(heights.columns) == ["t", "id", "x", "z", "y", "height"]
+    assert heights.groupby("t").size().tolist() == [len(sim.surface_ids())] * 3
+    # The slab is built stress-free and unloaded at t = 0: there the height field is zero, and
+    # later a bead's height is its y less its t = 0 y (to rounding of one subtraction).
+    start = heights[heights["t"] == 0].set_index("id")
+    assert (start["height"] == 0).all()
+    later = heights[heights["t"] == 2].set_index("id")
+    assert np.allclose(later["height"], later["y"] - start["y"], rtol=0, atol=1e-12)
+    bodies = pandas.read_csv(out / "bodies.csv")
+    assert bodies["y"].iloc[-1] == sim.body_positions()[0, 1]
+    with pytest.raises(NotImplementedError, match="read_run is 2D only"):
+        cheerios.run(scenario, tmp_path / "other", progress=False)
+    assert not (tmp_path / "other").exists()
 
 
 THREE_D_ONLY = ["body_positions", "body_velocities", "body_omegas", "body_orientations", "body_states", "bodies"]
