@@ -315,6 +315,7 @@ fn checked_elsewhere(key: &str) -> bool {
         || key.starts_with("ffive.")
         || key.starts_with("sphere3d.")
         || key.starts_with("limit2d.")
+        || key.starts_with("radial.")
 }
 
 #[test]

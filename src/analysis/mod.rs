@@ -9,9 +9,12 @@
 //! - `profile`: contact zone, window, fit, settling depth;
 //! - `reference`: the lone-cylinder reference of a many-cylinder run;
 //! - `coalescence`, `depth`, `history`: the two- and many-cylinder observables (the cluster
-//!   history is read from the run's own cluster labels).
+//!   history is read from the run's own cluster labels);
+//! - `radial`, `bessel`: a 3D run's lone-sphere dent, azimuthally averaged, fitted by the
+//!   exponential and by K0 (A&S's approximations of K0 and K1).
 
 mod analyze;
+pub mod bessel;
 pub mod coalescence;
 pub mod depth;
 mod error;
@@ -20,6 +23,7 @@ pub mod frames;
 pub mod history;
 pub mod lone;
 pub mod profile;
+pub mod radial;
 pub mod reference;
 pub mod run_data;
 

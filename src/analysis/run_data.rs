@@ -118,7 +118,7 @@ impl RunData {
 /// end with one ends with a torn row (a write cut short), which may still parse as numbers
 /// that were never written: it is dropped with a warning. A row that does not parse is an
 /// error, except the file's last, also dropped with a warning.
-fn read_csv<T: for<'de> Deserialize<'de>>(
+pub(crate) fn read_csv<T: for<'de> Deserialize<'de>>(
     path: &Path,
     warnings: &mut Vec<String>,
 ) -> Result<Vec<T>, AnalysisError> {

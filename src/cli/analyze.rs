@@ -6,10 +6,14 @@ use std::process::ExitCode;
 
 use super::{BAD_INPUT, FAILED};
 use cheerios::analysis::lone::analyze_run;
+use cheerios::analysis::radial::analyze_slab;
 use cheerios::analysis::Analysis;
 use cheerios::plot::figures;
 
 pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> ExitCode {
+    if let Ok(true) = cheerios::ops::folder_is_3d(dir) {
+        return analyze_3d(dir, quiet);
+    }
     let a = match analyze_run(dir, reference.as_deref()) {
         Ok(a) => a,
         Err(e) => {
@@ -38,6 +42,44 @@ pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> E
             println!("  figure     {}", p.display());
         }
         println!("  wrote      {}", out.display());
+    }
+    ExitCode::SUCCESS
+}
+
+/// A 3D run folder: the lone sphere's radial profile and both laws (no figures yet).
+fn analyze_3d(dir: &Path, quiet: bool) -> ExitCode {
+    let p = match analyze_slab(dir) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(BAD_INPUT);
+        }
+    };
+    let json =
+        serde_json::to_string_pretty(&serde_json::json!({ "radial_profile": &p })).expect("serialises");
+    let out = dir.join("analysis.json");
+    if let Err(e) = cheerios::io::atomic::write_bytes_atomically(&out, (json + "\n").as_bytes()) {
+        eprintln!("error: cannot write {}: {e}", out.display());
+        return ExitCode::from(FAILED);
+    }
+    if !quiet {
+        println!("analysis of {} (a lone sphere, t = {:.2})", dir.display(), p.time);
+        for f in [&p.exponential, &p.bessel_k0] {
+            println!(
+                "  {:<12} length {:.4} ± {:.4}, A = {:.5} ± {:.5}, R^2 = {:.5}, residual sum {:.3e} ({} rings)",
+                f.law, f.length, f.length_se, f.amplitude, f.amplitude_se, f.r_squared, f.residual_sum, f.points
+            );
+        }
+        let agree = p.window_sensitivity.iter().filter(|w| w.better == p.better).count();
+        println!(
+            "  better       {} over r in [{:.2}, {:.2}] (and in {agree} of {} shifted windows)",
+            p.better,
+            p.window[0],
+            p.window[1],
+            p.window_sensitivity.len()
+        );
+        println!("  contact      r <= {:.2}; settling depth {:.5}", p.contact_radius, p.settling_depth);
+        println!("  wrote        {}", out.display());
     }
     ExitCode::SUCCESS
 }
