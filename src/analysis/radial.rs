@@ -174,32 +174,10 @@ fn radial_profile(
     let image = |d: f64, p: Option<f64>| p.map_or(d, |p| d - p * (d / p).round());
     let r: Vec<f64> =
         top.iter().map(|h| image(h.x - cx, s.periods[0]).hypot(image(h.z - cz, s.periods[1]))).collect();
-    // The contact zone: the beads the sphere's wall pushes on (the 2D rule, `profile`).
-    let force: Vec<f64> = top
-        .iter()
-        .zip(&r)
-        .map(|(h, &r)| wall_energy(s.sphere.sigma, f64::INFINITY, r.hypot(h.y - cy)).1)
-        .collect();
-    let max_force = force.iter().cloned().fold(0.0, f64::max);
-    if max_force <= 0.0 {
-        return Err("no top-layer bead feels the sphere: it is not on the slab".into());
-    }
-    let contact_radius = r
-        .iter()
-        .zip(&force)
-        .filter(|(_, &f)| f > CONTACT_FRACTION * max_force)
-        .map(|(&r, _)| r)
-        .fold(0.0, f64::max);
+    let contact_radius = contact_radius(top, &r, s.sphere.sigma, cy)?;
     let ring_width = 0.5 * spacing;
     let rings = rings(&r, top, ring_width);
-    // The nearest wall (or half a period) along x and z.
-    let wall = (0..2)
-        .map(|c| match s.periods[c] {
-            Some(p) => 0.5 * p,
-            None => (s.centre[2 * c] - s.extents[c][0]).min(s.extents[c][1] - s.centre[2 * c]),
-        })
-        .fold(f64::INFINITY, f64::min);
-    let end = END_FRACTION * wall;
+    let end = END_FRACTION * s.nearest_wall();
     let outside: Vec<&Ring> = rings.iter().filter(|g| g.r > contact_radius && g.r <= end).collect();
     let fits_from = |skip: usize| -> Option<(LawFit, LawFit, [f64; 2])> {
         let (d, xi): (Vec<f64>, Vec<f64>) = outside.iter().skip(skip).map(|g| (g.r, g.height)).unzip();
@@ -238,6 +216,36 @@ fn radial_profile(
         bessel_k0: k0_fit,
         window_sensitivity,
     })
+}
+
+/// The contact zone's radius: the largest r of the beads the sphere's wall (centre height
+/// `cy`) pushes on with more than `CONTACT_FRACTION` of the largest push (the 2D rule).
+fn contact_radius(top: &[&HeightRow], r: &[f64], sigma: f64, cy: f64) -> Result<f64, String> {
+    let force: Vec<f64> =
+        top.iter().zip(r).map(|(h, &r)| wall_energy(sigma, f64::INFINITY, r.hypot(h.y - cy)).1).collect();
+    let max_force = force.iter().cloned().fold(0.0, f64::max);
+    if max_force <= 0.0 {
+        return Err("no top-layer bead feels the sphere: it is not on the slab".into());
+    }
+    Ok(r.iter()
+        .zip(&force)
+        .filter(|(_, &f)| f > CONTACT_FRACTION * max_force)
+        .map(|(&r, _)| r)
+        .fold(0.0, f64::max))
+}
+
+impl SlabDent<'_> {
+    /// The distance to the nearest wall (half a period along a periodic axis), x or z.
+    fn nearest_wall(&self) -> f64 {
+        (0..2)
+            .map(|c| match self.periods[c] {
+                Some(p) => 0.5 * p,
+                None => {
+                    (self.centre[2 * c] - self.extents[c][0]).min(self.extents[c][1] - self.centre[2 * c])
+                }
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
 /// Rings of `width` from the centre, each with its beads' mean r and height (empty rings left
