@@ -141,7 +141,7 @@ pub fn analyze_slab(dir: &Path) -> Result<RadialProfile, AnalysisError> {
         return Err(AnalysisError::new(&dir.join("surface.csv"), &format!("holds no row at t = {}", last.t)));
     }
     let lattice = &summary.lattice;
-    let periods = [lattice.period, lattice.period_z];
+    let periods = [lattice.period, summary.period_z];
     let extent = |c: usize| {
         let v = top.iter().map(|h| if c == 0 { h.x } else { h.z });
         let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));

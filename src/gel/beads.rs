@@ -133,7 +133,6 @@ impl Gel {
                 bonds: slab.bonds.len(),
                 top_y: slab.top_y,
                 period: slab.period_x,
-                period_z: slab.period_z,
             },
         }
     }

@@ -45,9 +45,6 @@ pub struct LatticeInfo {
     pub top_y: f64,
     /// Period in x when the walls are periodic (a whole number of spacings).
     pub period: Option<f64>,
-    /// A 3D slab's period in z when its z walls are periodic (absent in 2D).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub period_z: Option<f64>,
 }
 
 /// One row of beads as the builder laid it out: beads `first .. first + len` (ids are row-major,
@@ -133,7 +130,6 @@ pub fn build(kind: LatticeKind, a: f64, width: f64, depth: f64, walls: Walls) ->
         bonds: bonds.len(),
         top_y: (rows - 1) as f64 * row_pitch,
         period,
-        period_z: None,
     };
     Lattice { pos, mobility, bonds, bond_scale, surface, rows: layout, info }
 }

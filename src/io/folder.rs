@@ -179,7 +179,7 @@ impl Summary {
                 }
             })
             .collect();
-        Summary { bodies, ..Self::of(name, sim, result) }
+        Summary { bodies, period_z: sim.gel().periods_3d()[1], ..Self::of(name, sim, result) }
     }
 
     /// What every summary holds, with no bodies listed.
@@ -204,6 +204,7 @@ impl Summary {
             dt_stability_bound: sim.dt_bound(),
             cylinders: Vec::new(),
             bodies: Vec::new(),
+            period_z: None,
             relax: None,
         }
     }

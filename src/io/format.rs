@@ -387,6 +387,11 @@ pub struct Summary {
     /// Each sphere's and rod's resolved properties (3D runs).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub bodies: Vec<BodySummary>,
+    /// A 3D slab's period in z with periodic z walls (`lattice.period` is x's); absent in 2D.
+    /// Not in `LatticeInfo`: that is part of a checkpoint's state, whose binary encoding
+    /// cannot leave out a field.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period_z: Option<f64>,
     /// What the minimisation did (`cheerios relax`'s run folders only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub relax: Option<crate::relax::RelaxReport>,
