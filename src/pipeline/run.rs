@@ -235,6 +235,17 @@ impl<D: RunDimension> Simulation<D> {
     }
 }
 
+/// Gives `obs` to each observer in turn (a `RunDimension::notify`'s last step).
+pub(crate) fn observe_all<D: RunDimension>(
+    observers: &mut [&mut dyn Observer<D>],
+    obs: &D::Observation<'_>,
+) -> Result<(), RunError> {
+    for o in observers.iter_mut() {
+        o.observe(obs)?;
+    }
+    Ok(())
+}
+
 /// The number of clusters of these labels (0, 1, ...).
 pub(crate) fn cluster_count(labels: &[usize]) -> usize {
     labels.iter().max().map_or(0, |m| m + 1)

@@ -5,7 +5,7 @@
 use rapier2d_f64::math::Vector;
 
 use super::record::StepRecord;
-use super::run::{cluster_count, FinalLayout, ObservedAt, Observer, RunDimension};
+use super::run::{cluster_count, observe_all, FinalLayout, ObservedAt, Observer, RunDimension};
 use super::simulation::Simulation;
 use super::state::State;
 use crate::compute::prediction::{predict_contacts, ContactPrediction, LoneLaw, OpenPair};
@@ -87,10 +87,7 @@ impl RunDimension for Dim2 {
             is_output: at.is_output,
             is_frame: at.is_frame,
         };
-        for o in observers.iter_mut() {
-            o.observe(&obs)?;
-        }
-        Ok(())
+        observe_all(observers, &obs)
     }
 
     fn check_sanity(sim: &Simulation) -> Result<(), RunError> {

@@ -5,7 +5,7 @@
 use rapier3d_f64::math::Vector;
 
 use super::record::StepRecord;
-use super::run::{cluster_count, FinalLayout, ObservedAt, Observer, RunDimension};
+use super::run::{cluster_count, observe_all, FinalLayout, ObservedAt, Observer, RunDimension};
 use super::simulation::Simulation;
 use super::state::State;
 use crate::compute::sanity::{check_slab, Sinking};
@@ -88,10 +88,7 @@ impl RunDimension for Dim3 {
             is_output: at.is_output,
             is_frame: at.is_frame,
         };
-        for o in observers.iter_mut() {
-            o.observe(&obs)?;
-        }
-        Ok(())
+        observe_all(observers, &obs)
     }
 
     fn check_sanity(sim: &Simulation<Dim3>) -> Result<(), RunError> {

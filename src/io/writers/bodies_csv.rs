@@ -18,12 +18,7 @@ impl BodiesCsv {
     /// A new file with its header, or (`append`, resuming) the existing one written on at its
     /// end.
     pub fn open(path: &Path, append: bool) -> Result<Self, RunError> {
-        let mut out = csv::Writer::from_writer(super::create(path, append)?);
-        if !append {
-            out.write_record(BodyRow::HEADER).map_err(super::write_error(path))?;
-            out.flush().map_err(|e| RunError::Write { file: path.to_path_buf(), message: e.to_string() })?;
-        }
-        Ok(Self { out, path: path.to_path_buf() })
+        Ok(Self { out: super::row_file(path, append, &BodyRow::HEADER)?, path: path.to_path_buf() })
     }
 }
 
@@ -61,8 +56,6 @@ impl Observer<Dim3> for BodiesCsv {
             };
             self.out.write_record(row.record()).map_err(&named)?;
         }
-        // Whole rows of the interval reach the file together (a crash leaves whole intervals).
-        self.out.flush().map_err(|e| RunError::Write { file: self.path.clone(), message: e.to_string() })?;
-        Ok(())
+        super::end_rows(&mut self.out, &self.path)
     }
 }

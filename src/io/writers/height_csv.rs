@@ -26,12 +26,7 @@ impl HeightCsv {
     /// A new file with its header, or (`append`, resuming) the existing one written on at its
     /// end.
     pub fn open(path: &Path, append: bool) -> Result<Self, RunError> {
-        let mut out = csv::Writer::from_writer(super::create(path, append)?);
-        if !append {
-            out.write_record(HeightRow::HEADER).map_err(super::write_error(path))?;
-            out.flush().map_err(|e| RunError::Write { file: path.to_path_buf(), message: e.to_string() })?;
-        }
-        Ok(Self { out, path: path.to_path_buf() })
+        Ok(Self { out: super::row_file(path, append, &HeightRow::HEADER)?, path: path.to_path_buf() })
     }
 }
 
@@ -47,8 +42,6 @@ impl Observer<Dim3> for HeightCsv {
             let height = y - gel.reference_position_3d(id)[1];
             self.out.write_record(HeightRow { t: obs.time, id, x, z, y, height }.record()).map_err(&named)?;
         }
-        // Whole rows of the interval reach the file together (a crash leaves whole intervals).
-        self.out.flush().map_err(|e| RunError::Write { file: self.path.clone(), message: e.to_string() })?;
-        Ok(())
+        super::end_rows(&mut self.out, &self.path)
     }
 }

@@ -14,7 +14,7 @@ pub use checkpoints::Checkpointer;
 pub use cylinders_csv::CylindersCsv;
 pub use gsd::{GsdParticles, GsdWriter};
 pub use surface_csv::SurfaceCsv;
-pub(crate) use writer::{create, refuse_link, write_error, WholeWrites};
+pub(crate) use writer::{create, end_rows, refuse_link, row_file, write_error, WholeWrites};
 pub use writer::{WriterContext, WriterParams};
 pub use xyz::ExtendedXyz;
 

@@ -104,6 +104,26 @@ pub(crate) fn refuse_link(path: &Path) -> Result<(), RunError> {
     }
 }
 
+/// A row file: new with its `header`, or (`append`, resuming) the existing one written on at
+/// its end.
+pub(crate) fn row_file(
+    path: &Path,
+    append: bool,
+    header: &[&str],
+) -> Result<csv::Writer<WholeWrites>, RunError> {
+    let mut out = csv::Writer::from_writer(create(path, append)?);
+    if !append {
+        out.write_record(header).map_err(write_error(path))?;
+        end_rows(&mut out, path)?;
+    }
+    Ok(out)
+}
+
+/// Ends an interval's rows: they reach the file together (a crash leaves whole intervals).
+pub(crate) fn end_rows(out: &mut csv::Writer<WholeWrites>, path: &Path) -> Result<(), RunError> {
+    out.flush().map_err(|e| RunError::Write { file: path.to_path_buf(), message: e.to_string() })
+}
+
 /// A write error of the file at `path`, named (`RunError::Write`).
 pub(crate) fn write_error(path: &Path) -> impl Fn(csv::Error) -> RunError + '_ {
     move |e| RunError::Write { file: path.to_path_buf(), message: e.to_string() }
