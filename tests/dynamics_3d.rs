@@ -1,6 +1,7 @@
 //! The 3D bodies in Rapier (`dynamics::rigid3`): a rod lies at its angle, a force and a torque
-//! move a sphere and turn a rod as Rapier's integrator with the capsule's own inertia says
-//! (the inertia from its formula here, not Rapier's), two spheres pressed together across a
+//! move a sphere and turn a rod by symplectic Euler with the capsule's own inertia, with one
+//! substep or Rapier's four (the inertia from its formula here, not Rapier's), a tilt spring
+//! keeps its amplitude, two spheres pressed together across a
 //! periodic seam touch there with equal and opposite contact forces, the hold stops horizontal
 //! motion, and the state survives a round trip through a checkpoint's bytes bit for bit.
 
@@ -26,9 +27,9 @@ fn params(shape: Shape, x: f64, z: f64, angle: f64) -> BodyParams {
     }
 }
 
-fn contact(model: ContactModel) -> ContactParams {
-    // One substep per step: Rapier's integrator is then plain symplectic Euler.
-    ContactParams { model, friction: 0.0, soft_cutoff_factor: 2.0, solver_iterations: 1 }
+/// With `substeps` Rapier substeps per step (Rapier's default is 4).
+fn contact(model: ContactModel, substeps: usize) -> ContactParams {
+    ContactParams { model, friction: 0.0, soft_cutoff_factor: 2.0, solver_iterations: substeps }
 }
 
 struct World {
@@ -37,7 +38,17 @@ struct World {
 }
 
 fn world(bodies: &[BodyParams], model: ContactModel, periods: [Option<f64>; 2], hold: bool) -> World {
-    let contact = contact(model);
+    world_with(bodies, model, periods, hold, 1)
+}
+
+fn world_with(
+    bodies: &[BodyParams],
+    model: ContactModel,
+    periods: [Option<f64>; 2],
+    hold: bool,
+    substeps: usize,
+) -> World {
+    let contact = contact(model, substeps);
     let setup = RigidSetup { bodies, contact: &contact, surface_y: 5.0, dt: 0.01, hold, periods };
     let pipeline = RigidPipeline::new(&setup);
     let bodies = pipeline.bodies(&setup);
@@ -96,14 +107,24 @@ fn capsule_transverse_inertia(mass: f64, radius: f64, length: f64) -> f64 {
     mc * (length * length / 12.0 + r * r / 4.0) + 2.0 * mh * (0.4 * r * r + h * h + 0.75 * h * r)
 }
 
+/// With one substep Rapier's integrator is symplectic Euler; with its default 4 the engine's
+/// kick shift (`world::Stepping::kick_shift`) must make it the same step, where Rapier's own
+/// substeps alone move a body by a dt² n(n+1)/2 - 3/8 a dt² n (3e-3 of it off here).
 #[test]
 fn forces_move_a_sphere_and_torques_turn_a_rod_by_their_inertia() {
+    for substeps in [1, 4] {
+        push_and_turn(substeps);
+    }
+}
+
+fn push_and_turn(substeps: usize) {
     let (length, a0, n) = (6.0, 0.3, 200);
-    let mut w = world(
+    let mut w = world_with(
         &[params(Shape::Sphere, 4.0, 4.0, 0.0), params(Shape::Rod { length }, 12.0, 12.0, a0)],
         ContactModel::Soft,
         [None, None],
         false,
+        substeps,
     );
     let push = Vector::new(0.5, 0.0, -0.25);
     let tau = 0.2;
@@ -111,7 +132,10 @@ fn forces_move_a_sphere_and_torques_turn_a_rod_by_their_inertia() {
     let moved = w.bodies.state(0).pos - Vector::new(4.0, 5.0, 4.0);
     let expected = push * euler_distance(1.0 / 2.0, 0.01, n);
     // 200 steps of sums of exact-ish terms: 1e-12 of a displacement of order 1.
-    assert!((moved - expected).length() < 1e-12, "sphere moved {moved:?}, expected {expected:?}");
+    assert!(
+        (moved - expected).length() < 1e-12,
+        "{substeps} substeps: sphere moved {moved:?}, expected {expected:?}"
+    );
     // The torque on the sphere (its rotation locked, no friction) must not turn it.
     assert_eq!(w.bodies.state(0).omega, Vector::ZERO);
     let u = w.half_axis(1);
@@ -123,7 +147,7 @@ fn forces_move_a_sphere_and_torques_turn_a_rod_by_their_inertia() {
     // caps' 3R/8 offset (9 % off here) or a wrong axis.
     assert!(
         (angle - (a0 - turned)).abs() < 1e-6 * turned,
-        "rod at {angle}, expected {} (turned {turned})",
+        "{substeps} substeps: rod at {angle}, expected {} (turned {turned})",
         a0 - turned
     );
     assert!(turned > 0.02, "the test must turn the rod measurably");
@@ -131,6 +155,40 @@ fn forces_move_a_sphere_and_torques_turn_a_rod_by_their_inertia() {
         u.y.abs() < 1e-12 && (u.length() - 0.5 * length).abs() < 1e-12,
         "the rod stays a horizontal segment"
     );
+}
+
+/// A tilt spring on a free rod (the gel's restoring torque, without the gel's damping),
+/// w = 20, over 50 periods at Rapier's default 4 substeps: the symplectic step keeps the
+/// amplitude within its modified energy's bound (a relative swing of about w dt / 2 = 10 %;
+/// 15 % allowed), where Rapier's substepped kick alone grows it by exp(3/16 w² dt t) = e^23
+/// (a free rod on the gel at the default mass tilted out of the slab by t = 41 that way).
+#[test]
+fn a_rods_tilt_spring_keeps_its_amplitude() {
+    let (length, theta0, omega) = (6.0, 1e-3, 20.0);
+    let mut w = world_with(
+        &[params(Shape::Rod { length }, 0.0, 0.0, 0.0)],
+        ContactModel::Soft,
+        [None, None],
+        false,
+        4,
+    );
+    let inertia = capsule_transverse_inertia(2.0, 1.0, length);
+    let mut s = w.bodies.state(0);
+    s.rotation = rapier3d_f64::math::Rotation::from_rotation_z(theta0);
+    w.bodies.set_state(0, s);
+    let period = (std::f64::consts::TAU / omega / 0.01).round() as usize;
+    let lift = Vector::new(0.0, w.pipeline.statics()[0].weight, 0.0);
+    let mut peak = vec![0.0f64; 50];
+    for step in 0..50 * period {
+        let q = w.bodies.state(0).rotation;
+        let tilt = 2.0 * q.z.atan2(q.w);
+        w.pipeline.set_force(&mut w.bodies, 0, lift, Vector::new(0.0, 0.0, -inertia * omega * omega * tilt));
+        w.pipeline.step(&mut w.bodies);
+        peak[step / period] = peak[step / period].max(tilt.abs());
+    }
+    for (i, p) in peak.iter().enumerate() {
+        assert!((p / theta0 - 1.0).abs() < 0.15, "period {i}: amplitude {p:.3e} against {theta0:.0e}");
+    }
 }
 
 /// Two spheres pushed towards each other across the seam of a slab periodic in x and z: Rapier

@@ -119,3 +119,46 @@ fn beads_and_bodies_exchange_equal_and_opposite_forces_and_moments() {
     assert!(force.length() < 1e-12 * scale, "net force {force:?}");
     assert!(moment.length() < 1e-12 * scale, "net moment {moment:?} (scale {scale})");
 }
+
+/// A free rod at the default mass (1) on a periodic slab, as in `rods-turn.toml`: its tilt
+/// about a horizontal axis is restored by the dent (w ~ 26) and damped only through the gel.
+/// Rapier's 4 substeps alone feed that mode at 3/16 w² dt ~ 1.3 per time unit, which beat the
+/// gel's damping: the tilt grew 3x per 2 time units and the rod left the slab at t = 41. With
+/// the engine's exact kick it must stay a horizontal segment: its axis's height difference
+/// over its length, |u_y| / |u|, stayed below 1e-4 to t = 40 when measured (the settling's
+/// own sway); 1e-3 is 30 times smaller than the tilt the bug had reached by t = 30.
+#[test]
+fn a_free_rod_at_the_default_mass_stays_level() {
+    let toml = r#"
+dimensions = 3
+[gel]
+width = 40.0
+depth = 6.0
+length = 40.0
+walls = "periodic"
+[cylinders]
+radius = 2.0
+density = 0.15
+[[bodies]]
+shape = "rod"
+length = 12.0
+x = 20.0
+z = 25.0
+angle = 30.0
+[friction]
+zeta = 1.0
+[run]
+duration = 40.0
+"#;
+    let s = Scenario::from_toml_str(toml, Path::new("rod.toml"), Some("rod"), &[]).unwrap();
+    let mut sim = s.slab_simulation().unwrap();
+    let mut worst = 0.0f64;
+    for step in 0..4000 {
+        sim.step().unwrap();
+        if step % 10 == 0 {
+            let u = sim.body_states()[0].rotation * Vector::X;
+            worst = worst.max(u.y.abs() / u.length());
+        }
+    }
+    assert!(worst < 1e-3, "the rod tilted: |u_y| / |u| reached {worst:.3e}");
+}

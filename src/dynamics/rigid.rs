@@ -150,7 +150,15 @@ impl RigidPipeline {
             || (s.contact.model == ContactModel::Rapier && s.contact.friction > 0.0);
         let contacts = s.contact.model == ContactModel::Rapier;
         Self {
-            stepping: Stepping::new(s.dt, s.contact.solver_iterations, contacts, s.period, s.cylinders.len()),
+            // Rapier's own substepped kick, which the golden trajectories hold (docs/model.md, "Substeps").
+            stepping: Stepping::new(
+                s.dt,
+                s.contact.solver_iterations,
+                contacts,
+                s.period,
+                s.cylinders.len(),
+                false,
+            ),
             no_rotation: !rotation,
             cylinders: s.cylinders.iter().map(Cylinder::from).collect(),
         }

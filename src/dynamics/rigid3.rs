@@ -180,7 +180,15 @@ impl RigidPipeline {
         let contacts = s.contact.model == ContactModel::Rapier;
         let rubbing = contacts && s.contact.friction > 0.0;
         Self {
-            stepping: Stepping::new(s.dt, s.contact.solver_iterations, contacts, s.periods, s.bodies.len()),
+            // The exact kick: a rod's tilt is too weakly damped for Rapier's (docs/model.md, "Substeps").
+            stepping: Stepping::new(
+                s.dt,
+                s.contact.solver_iterations,
+                contacts,
+                s.periods,
+                s.bodies.len(),
+                true,
+            ),
             turns: s.bodies.iter().map(|b| rubbing || matches!(b.shape, Shape::Rod { .. })).collect(),
             statics: s.bodies.iter().map(StaticBody::from).collect(),
             periods: s.periods,

@@ -254,14 +254,26 @@ pub struct Stepping {
     periods: Periods,
     /// Whether Rapier resolves body-body contacts (false with `contact = "soft"`).
     pub(super) contacts: bool,
+    /// Whether `step` makes Rapier's substeps one symplectic Euler step (`kick_shift`).
+    exact_kick: bool,
     /// This step's user force of each body and its velocity before the step (scratch).
     user_force: Vec<Vector>,
     before: Vec<Vector>,
+    /// Each body's velocity shift of this step (`kick_shift`; scratch).
+    shift: Vec<(Vector, AngVector)>,
 }
 
 impl Stepping {
-    /// Rapier's step of `dt` with `solver_iterations` substeps, for `n` bodies.
-    pub(super) fn new(dt: f64, solver_iterations: usize, contacts: bool, periods: Periods, n: usize) -> Self {
+    /// Rapier's step of `dt` with `solver_iterations` substeps, for `n` bodies; `exact_kick`
+    /// as `kick_shift` says.
+    pub(super) fn new(
+        dt: f64,
+        solver_iterations: usize,
+        contacts: bool,
+        periods: Periods,
+        n: usize,
+        exact_kick: bool,
+    ) -> Self {
         let mut params = IntegrationParameters { dt, ..Default::default() };
         params.num_solver_iterations = solver_iterations;
         Self {
@@ -270,8 +282,42 @@ impl Stepping {
             pipeline: PhysicsPipeline::new(),
             periods,
             contacts,
+            exact_kick: exact_kick && solver_iterations > 1,
             user_force: vec![Vector::ZERO; n],
             before: vec![Vector::ZERO; n],
+            shift: vec![(Vector::ZERO, AngVector::default()); n],
+        }
+    }
+
+    /// The velocity shift that makes Rapier's N substeps of one held force a symplectic Euler
+    /// step (docs/model.md, "Substeps"). Over N substeps of h = dt/N, `v += a h; x += v h`
+    /// gives v + a dt but x + v dt + a dt² (N+1)/(2N): the position receives only part of the
+    /// step's kick, which is not symplectic and feeds a mode of frequency w at the rate
+    /// (N-1)/(4N) w² dt (a free rod's tilt on the gel grew 3x per 2 time units at N = 4).
+    /// Adding `s = a dt (N-1)/(2N)` to the velocity before the step and taking it off after
+    /// gives x + v dt + a dt² and v + a dt exactly: the leap-frog in kick-drift form. `a` is
+    /// Rapier's own: (user force + weight) times the effective inverse mass (zero on a locked
+    /// axis), and the world inverse inertia times the user torque.
+    fn kick_shift(&mut self, b: &RigidBodies) {
+        let n = self.params.num_solver_iterations as f64;
+        let share = self.params.dt * (n - 1.0) / (2.0 * n);
+        for (s, &h) in self.shift.iter_mut().zip(&b.handles) {
+            let rb = &b.bodies[h];
+            let m = rb.mass_properties();
+            let force = rb.user_force() + Vector::NEG_Y * m.effective_mass() * rb.gravity_scale();
+            let linear = force * m.effective_inv_mass;
+            let angular = m.effective_world_inv_inertia * rb.user_torque();
+            *s = (linear * share, angular * share);
+        }
+    }
+
+    /// Adds (`sign` 1) or takes off (-1) this step's `kick_shift`.
+    fn apply_shift(&self, b: &mut RigidBodies, sign: f64) {
+        for (&(linear, angular), &h) in self.shift.iter().zip(&b.handles) {
+            let rb = &mut b.bodies[h];
+            let (v, w) = (rb.linvel() + linear * sign, rb.angvel() + angular * sign);
+            rb.set_linvel(v, false);
+            rb.set_angvel(w, false);
         }
     }
 
@@ -290,6 +336,10 @@ impl Stepping {
                 *v = b.bodies[h].linvel();
             }
         }
+        if self.exact_kick {
+            self.kick_shift(b);
+            self.apply_shift(b, 1.0);
+        }
         self.pipeline.step(
             Vector::NEG_Y,
             &self.params,
@@ -305,6 +355,9 @@ impl Stepping {
             &(),
             &(),
         );
+        if self.exact_kick {
+            self.apply_shift(b, -1.0);
+        }
         if measure {
             let dt = self.params.dt;
             for (i, c) in info.iter().enumerate() {
