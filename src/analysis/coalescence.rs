@@ -12,7 +12,7 @@
 
 use serde::Serialize;
 
-use super::fit::{fit_line, LineFit};
+use super::fit::{fit_line, r_squared, LineFit};
 use rapier2d_f64::math::Vector;
 
 use super::run_data::CylinderFrame;
@@ -63,6 +63,17 @@ pub(crate) fn frame_gap(f: &CylinderFrame, radius: [f64; 2], period: Option<f64>
     pair_gap(Vector::new(a.x, a.y), radius[0], Vector::new(b.x, b.y), radius[1], period)
 }
 
+/// The last index of the law's window that starts at `settled`: the last output time whose
+/// gap is still above `END_GAP` (`settled` itself if none is).
+pub(crate) fn window_end(gaps: &[f64], settled: usize) -> usize {
+    (settled..gaps.len()).take_while(|&k| gaps[k] > END_GAP).last().unwrap_or(settled)
+}
+
+/// The law's ordinate Y = exp(l_inf / Lc) - exp(l / Lc) at gap `l`.
+pub(crate) fn law_y(l_inf: f64, l: f64, lc: f64) -> f64 {
+    (l_inf / lc).exp() - (l / lc).exp()
+}
+
 /// What the coalescence law is computed from.
 pub struct LawInput<'a> {
     /// The run's output times, each with both cylinders.
@@ -95,9 +106,9 @@ pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
     let settled = settled_index(input.frames).ok_or("the cylinders never settled into a horizontal drift")?;
     let gaps: Vec<f64> = input.frames.iter().map(|f| frame_gap(f, input.radius, input.period)).collect();
     let l_inf = gaps[settled];
-    let end = (settled..gaps.len()).take_while(|&k| gaps[k] > END_GAP).last().unwrap_or(settled);
+    let end = window_end(&gaps, settled);
     let series: Vec<(f64, f64, f64)> =
-        input.frames.iter().zip(&gaps).map(|(f, &l)| (f.t, l, (l_inf / lc).exp() - (l / lc).exp())).collect();
+        input.frames.iter().zip(&gaps).map(|(f, &l)| (f.t, l, law_y(l_inf, l, lc))).collect();
     let (t, y): (Vec<f64>, Vec<f64>) = series[settled..=end].iter().map(|&(t, _, y)| (t, y)).unzip();
     let fit = fit_line(&t, &y).ok_or_else(|| {
         format!("too few output times ({}) between settling and a gap of {END_GAP}", t.len())
@@ -110,8 +121,7 @@ pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
     // The same window of output times, Y and the prediction with another window's Lc and A.
     let mut range = [ratio, ratio];
     for &(lc_v, amp_v) in input.window_variants {
-        let y: Vec<f64> =
-            gaps[settled..=end].iter().map(|&l| (l_inf / lc_v).exp() - (l / lc_v).exp()).collect();
+        let y: Vec<f64> = gaps[settled..=end].iter().map(|&l| law_y(l_inf, l, lc_v)).collect();
         if let Some(f) = fit_line(&t, &y) {
             let q = f.slope / prediction(lc_v, amp_v);
             range = [range[0].min(q), range[1].max(q)];
@@ -130,4 +140,87 @@ pub fn coalescence_law(input: &LawInput) -> Result<CoalescenceLaw, String> {
         contact_time: input.frames.iter().zip(&gaps).find(|(_, &g)| g < input.cluster_gap).map(|(f, _)| f.t),
         series,
     })
+}
+
+/// The coalescence law with its decay length free, fitted to gaps against time: the law
+/// `exp(l / Lc) = a + b t` (Y linear in t) as the gap `l(t) = Lc ln(a + b t)`. For each Lc
+/// the best a and b are the line through `exp(l / Lc)` (`fit_line`); Lc is the one whose
+/// gaps have the least squared residual (a golden-section search on log Lc, as for K0).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct FreeLawFit {
+    /// The law's own decay length Lc.
+    pub decay_length: f64,
+    /// Its standard error from `s^2 (J^T J)^-1` over (Lc, a, b) (a fit statistic).
+    pub decay_length_se: f64,
+    /// a: exp(l / Lc) at t = 0.
+    pub intercept: f64,
+    /// -b: the slope of Y = exp(l_inf / Lc) - exp(l / Lc), positive while they approach.
+    pub y_slope: f64,
+    /// R^2 of the gaps.
+    pub r_squared: f64,
+    /// Sum of the squared gap residuals.
+    pub residual_sum: f64,
+    /// Root mean square gap residual.
+    pub rms_residual: f64,
+    /// (t, measured gap minus the law's) at each fitted output time.
+    pub residuals: Vec<(f64, f64)>,
+}
+
+/// `FreeLawFit` of the gaps `l` at times `t` (at least four points, gaps positive), or None.
+pub fn fit_free_law(t: &[f64], l: &[f64]) -> Option<FreeLawFit> {
+    if t.len() < 4 || t.len() != l.len() || l.iter().any(|&g| !(g > 0.0 && g.is_finite())) {
+        return None;
+    }
+    let line = |lc: f64| fit_line(t, &l.iter().map(|&g| (g / lc).exp()).collect::<Vec<f64>>());
+    let model = |lc: f64, f: &LineFit, t: f64| lc * (f.intercept + f.slope * t).ln();
+    let cost = |lc: f64| {
+        line(lc).map_or(f64::INFINITY, |f| {
+            let s: f64 = t.iter().zip(l).map(|(&t, &g)| (g - model(lc, &f, t)).powi(2)).sum();
+            if s.is_finite() {
+                s
+            } else {
+                f64::INFINITY
+            }
+        })
+    };
+    // From well under the smallest gap (exp(l / Lc) steep) to far over the largest (the law
+    // then a straight approach): the same bracket rule as the K0 length's.
+    let top = l.iter().cloned().fold(0.0, f64::max);
+    let (mut lo, mut hi) = ((0.05 * top).ln(), (1000.0 * top).ln());
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    for _ in 0..200 {
+        let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        if cost(m1.exp()) < cost(m2.exp()) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    let lc = (0.5 * (lo + hi)).exp();
+    let f = line(lc)?;
+    let residuals: Vec<(f64, f64)> = t.iter().zip(l).map(|(&t, &g)| (t, g - model(lc, &f, t))).collect();
+    let residual_sum: f64 = residuals.iter().map(|r| r.1 * r.1).sum();
+    residual_sum.is_finite().then(|| FreeLawFit {
+        decay_length: lc,
+        decay_length_se: free_law_se(t, lc, &f, residual_sum),
+        intercept: f.intercept,
+        y_slope: -f.slope,
+        r_squared: r_squared(l, |i| model(lc, &f, t[i])),
+        residual_sum,
+        rms_residual: (residual_sum / t.len() as f64).sqrt(),
+        residuals,
+    })
+}
+
+/// Lc's standard error: the Jacobian of `Lc ln(a + b t)` in (Lc, a, b) is
+/// (ln(a + b t), Lc / (a + b t), Lc t / (a + b t)).
+fn free_law_se(t: &[f64], lc: f64, f: &LineFit, residual_sum: f64) -> f64 {
+    let mut jtj = nalgebra::Matrix3::zeros();
+    for &t in t {
+        let u = f.intercept + f.slope * t;
+        let j = nalgebra::Vector3::new(u.ln(), lc / u, lc * t / u);
+        jtj += j * j.transpose();
+    }
+    let s2 = residual_sum / (t.len() as f64 - 3.0);
+    jtj.try_inverse().map_or(f64::NAN, |m| (m[(0, 0)] * s2).sqrt())
 }

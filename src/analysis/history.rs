@@ -11,7 +11,7 @@ use std::collections::BTreeSet;
 use super::run_data::CylinderFrame;
 
 /// A cluster that formed.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ClusterEvent {
     /// The output time at which it is first seen.
     pub t: f64,
@@ -40,33 +40,43 @@ pub struct ClusterHistory {
 
 /// The partition of cylinders into clusters from the `cluster` column of one frame.
 fn partition(f: &CylinderFrame) -> BTreeSet<Vec<usize>> {
-    let labels = f.rows.iter().map(|r| r.cluster).max().map_or(0, |m| m + 1);
+    partition_of(f.rows.iter().map(|r| (r.id, r.cluster)))
+}
+
+/// The partition of bodies into clusters from (id, cluster label) pairs.
+pub(crate) fn partition_of(labelled: impl Iterator<Item = (usize, usize)> + Clone) -> BTreeSet<Vec<usize>> {
+    let labels = labelled.clone().map(|(_, c)| c).max().map_or(0, |m| m + 1);
     (0..labels)
-        .map(|l| f.rows.iter().filter(|r| r.cluster == l).map(|r| r.id).collect::<Vec<_>>())
+        .map(|l| labelled.clone().filter(|&(_, c)| c == l).map(|(id, _)| id).collect::<Vec<_>>())
         .filter(|m| !m.is_empty())
         .collect()
+}
+
+/// Every cluster of two or more that formed, from the partitions at each output time in order
+/// (those present at the first output time included).
+pub(crate) fn events_of(partitions: &[(f64, BTreeSet<Vec<usize>>)]) -> Vec<ClusterEvent> {
+    let mut events = Vec::new();
+    let mut previous: BTreeSet<Vec<usize>> = BTreeSet::new();
+    for (t, now) in partitions {
+        for members in now.difference(&previous).filter(|m| m.len() > 1) {
+            events.push(ClusterEvent { t: *t, members: members.clone(), size: members.len() });
+        }
+        previous = now.clone();
+    }
+    events
+}
+
+/// (size, first time a cluster of at least that size existed), for sizes 2..=n.
+pub(crate) fn first_times(events: &[ClusterEvent], n: usize) -> Vec<(usize, Option<f64>)> {
+    (2..=n).map(|s| (s, events.iter().find(|e| e.size >= s).map(|e| e.t))).collect()
 }
 
 /// The history of a run from its output times (their `cluster` columns) and the cylinders' radii.
 pub fn cluster_history(frames: &[CylinderFrame], radius: &[f64]) -> ClusterHistory {
     let n = radius.len();
-    let mut events = Vec::new();
-    let mut previous: BTreeSet<Vec<usize>> = BTreeSet::new();
-    for (k, f) in frames.iter().enumerate() {
-        let now = partition(f);
-        if k > 0 {
-            for members in now.difference(&previous).filter(|m| m.len() > 1) {
-                events.push(ClusterEvent { t: f.t, members: members.clone(), size: members.len() });
-            }
-        } else {
-            for members in now.iter().filter(|m| m.len() > 1) {
-                events.push(ClusterEvent { t: f.t, members: members.clone(), size: members.len() });
-            }
-        }
-        previous = now;
-    }
-    let first_time_of_size: Vec<(usize, Option<f64>)> =
-        (2..=n).map(|s| (s, events.iter().find(|e| e.size >= s).map(|e| e.t))).collect();
+    let partitions: Vec<(f64, BTreeSet<Vec<usize>>)> = frames.iter().map(|f| (f.t, partition(f))).collect();
+    let events = events_of(&partitions);
+    let first_time_of_size = first_times(&events, n);
     let first = |s: usize| first_time_of_size.iter().find(|(k, _)| *k == s).and_then(|(_, t)| *t);
     let pairs_before_triplets = match (first(2), first(3)) {
         (_, None) => true,

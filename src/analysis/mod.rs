@@ -11,7 +11,10 @@
 //! - `coalescence`, `depth`, `history`: the two- and many-cylinder observables (the cluster
 //!   history is read from the run's own cluster labels);
 //! - `radial`, `bessel`: a 3D run's lone-sphere dent, azimuthally averaged, fitted by the
-//!   exponential and by K0 (A&S's approximations of K0 and K1).
+//!   exponential and by K0 (A&S's approximations of K0 and K1);
+//! - `slab`, over `slab_data`, `slab_pair`, `slab_rods`: a 3D run folder whole (the lone
+//!   sphere, two spheres' depths and coalescence law, two rods' angle and torques, clusters in
+//!   the plane; docs/analysis-3d.md).
 
 mod analyze;
 pub mod bessel;
@@ -26,6 +29,10 @@ pub mod profile;
 pub mod radial;
 pub mod reference;
 pub mod run_data;
+pub mod slab;
+pub mod slab_data;
+pub mod slab_pair;
+pub mod slab_rods;
 
 pub(crate) use analyze::disks;
 pub use analyze::{analyze, own_profile, Analysis, CylinderDepth};

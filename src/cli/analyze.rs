@@ -6,13 +6,17 @@ use std::process::ExitCode;
 
 use super::{BAD_INPUT, FAILED};
 use cheerios::analysis::lone::analyze_run;
-use cheerios::analysis::radial::analyze_slab;
-use cheerios::analysis::Analysis;
+use cheerios::analysis::radial::{analyze_slab, RadialProfile};
+use cheerios::analysis::slab::analyze_slab_folder;
+use cheerios::analysis::{Analysis, AnalysisError};
 use cheerios::plot::figures;
+use cheerios::plot::rod_angle::draw_rod_angle;
+
+use super::slab_print::print_slab;
 
 pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> ExitCode {
     if let Ok(true) = cheerios::ops::folder_is_3d(dir) {
-        return analyze_3d(dir, quiet);
+        return analyze_3d(dir, reference.as_deref(), quiet);
     }
     let a = match analyze_run(dir, reference.as_deref()) {
         Ok(a) => a,
@@ -46,42 +50,46 @@ pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> E
     ExitCode::SUCCESS
 }
 
-/// A 3D run folder: the lone sphere's radial profile and both laws (no figures yet).
-fn analyze_3d(dir: &Path, quiet: bool) -> ExitCode {
-    let p = match analyze_slab(dir) {
-        Ok(p) => p,
+/// A 3D run folder: `analysis::slab`'s parts, each printed in a few lines, and the rods'
+/// angle figure when there are two rods.
+fn analyze_3d(dir: &Path, reference: Option<&Path>, quiet: bool) -> ExitCode {
+    let analysed = lone_sphere(reference).and_then(|lone| analyze_slab_folder(dir, lone.as_ref()));
+    let a = match analysed {
+        Ok(a) => a,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(BAD_INPUT);
         }
     };
-    let json =
-        serde_json::to_string_pretty(&serde_json::json!({ "radial_profile": &p })).expect("serialises");
+    let json = serde_json::to_string_pretty(&a).expect("an analysis serialises");
     let out = dir.join("analysis.json");
     if let Err(e) = cheerios::io::atomic::write_bytes_atomically(&out, (json + "\n").as_bytes()) {
         eprintln!("error: cannot write {}: {e}", out.display());
         return ExitCode::from(FAILED);
     }
-    if !quiet {
-        println!("analysis of {} (a lone sphere, t = {:.2})", dir.display(), p.time);
-        for f in [&p.exponential, &p.bessel_k0] {
-            println!(
-                "  {:<12} length {:.4} ± {:.4}, A = {:.5} ± {:.5}, R^2 = {:.5}, residual sum {:.3e} ({} rings)",
-                f.law, f.length, f.length_se, f.amplitude, f.amplitude_se, f.r_squared, f.residual_sum, f.points
-            );
+    let mut drawn = Vec::new();
+    if let Some(r) = &a.rods {
+        match draw_rod_angle(r, dir, &a.run) {
+            Ok(d) => drawn.extend(d),
+            Err(e) => {
+                eprintln!("error: drawing the figures of {}: {e}", dir.display());
+                return ExitCode::from(FAILED);
+            }
         }
-        let agree = p.window_sensitivity.iter().filter(|w| w.better == p.better).count();
-        println!(
-            "  better       {} over r in [{:.2}, {:.2}] (and in {agree} of {} shifted windows)",
-            p.better,
-            p.window[0],
-            p.window[1],
-            p.window_sensitivity.len()
-        );
-        println!("  contact      r <= {:.2}; settling depth {:.5}", p.contact_radius, p.settling_depth);
+    }
+    if !quiet {
+        print_slab(dir, &a);
+        for p in drawn {
+            println!("  figure       {}", p.display());
+        }
         println!("  wrote        {}", out.display());
     }
     ExitCode::SUCCESS
+}
+
+/// The lone sphere's profile of `--reference`'s run folder, if given.
+fn lone_sphere(reference: Option<&Path>) -> Result<Option<RadialProfile>, AnalysisError> {
+    reference.map(analyze_slab).transpose()
 }
 
 fn print_analysis(a: &Analysis) {

@@ -10,6 +10,7 @@ pub mod reproduce;
 pub mod resume;
 pub mod run;
 pub mod signals;
+pub mod slab_print;
 pub mod sweep;
 pub mod units;
 

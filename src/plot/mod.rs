@@ -7,6 +7,7 @@ pub mod figure;
 pub mod figures;
 pub mod movie;
 pub mod profile;
+pub mod rod_angle;
 pub mod snapshot;
 pub mod spacetime;
 
