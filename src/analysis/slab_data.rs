@@ -202,12 +202,15 @@ pub fn read_heights(dir: &Path, warnings: &mut Vec<String>) -> Result<Vec<Vec<He
 }
 
 /// The depth of the height field under the point (x, z): minus the mean height of the beads
-/// within `width` of it horizontally (nearest images), the radial profile's innermost ring.
+/// in the innermost non-empty ring of `width` around it (horizontal distance, nearest
+/// images), as the radial profile's settling depth. (A point can be farther than half a
+/// spacing from every bead: a triangular layer's hollows are a / sqrt 3 from their sites.)
 pub fn depth_under(top: &[HeightRow], x: f64, z: f64, periods: [Option<f64>; 2], width: f64) -> Option<f64> {
     let image = |d: f64, p: Option<f64>| p.map_or(d, |p| d - p * (d / p).round());
-    let (sum, k) = top
-        .iter()
-        .filter(|h| image(h.x - x, periods[0]).hypot(image(h.z - z, periods[1])) < width)
-        .fold((0.0, 0usize), |(s, k), h| (s + h.height, k + 1));
-    (k > 0).then(|| -sum / k as f64)
+    let ring =
+        |h: &HeightRow| (image(h.x - x, periods[0]).hypot(image(h.z - z, periods[1])) / width) as usize;
+    let inner = top.iter().map(ring).min()?;
+    let (sum, k) =
+        top.iter().filter(|h| ring(h) == inner).fold((0.0, 0usize), |(s, k), h| (s + h.height, k + 1));
+    Some(-sum / k as f64)
 }

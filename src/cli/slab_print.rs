@@ -10,11 +10,11 @@ use cheerios::analysis::slab_rods::RodPair;
 
 /// Prints every part present, then the notes.
 pub fn print_slab(dir: &Path, a: &SlabAnalysis) {
+    let count = |shape: &str| a.shapes.iter().filter(|s| *s == shape).count();
+    let (spheres, rods) = (count("sphere"), count("rod"));
     println!(
-        "analysis of {} ({} bodies: {}, t = {:.2}, outcome {})",
+        "analysis of {} ({spheres} sphere(s), {rods} rod(s), t = {:.2}, outcome {})",
         dir.display(),
-        a.bodies,
-        a.shapes.join(", "),
         a.final_time,
         a.outcome.as_deref().unwrap_or("?")
     );
