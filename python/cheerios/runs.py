@@ -41,7 +41,18 @@ class Analysis(dict):
     ``profile.window_sensitivity``), ``settling``, ``coalescence`` (two cylinders: the
     Fig. 2D law: ``fit``, ``predicted_slope``, ``slope_ratio``, ``slope_ratio_se``,
     ``slope_ratio_window_range``, ``series`` of (t, l, Y), ``contact_time``),
-    ``depth_vs_gap``, ``clusters`` (the cluster history), ``notes``."""
+    ``depth_vs_gap``, ``clusters`` (the cluster history), ``notes``.
+
+    A 3D run's analysis (docs/analysis-3d.md) has ``bodies``, ``shapes``, ``radial`` (a lone
+    sphere: the rings, the ``exponential`` and ``bessel_k0`` fits, ``better``), ``pair`` (two
+    spheres: depth against gap, the coalescence law), ``rods`` (two rods: the angle between
+    their axes against time, the torques), ``clusters`` and ``notes``; ``headline()`` gives
+    its own numbers."""
+
+    @property
+    def dimensions(self) -> int:
+        """3 for a 3D run's analysis (it has ``shapes``), else 2."""
+        return 3 if "shapes" in self else 2
 
     @property
     def fit(self) -> Dict[str, Any]:
@@ -85,7 +96,10 @@ class Analysis(dict):
 
     def headline(self) -> Dict[str, Any]:
         """The numbers most asked for, flat: run, cylinders, outcome, final time, Lc and A
-        with their standard errors, R^2, the fit window, the coalescence slope ratio."""
+        with their standard errors, R^2, the fit window, the coalescence slope ratio (3D:
+        ``_headline_3d``)."""
+        if self.dimensions == 3:
+            return self._headline_3d()
         fit = self.get("reference", {}).get("profile", {}).get("fit", {})
         window = self.get("reference", {}).get("profile", {}).get("window")
         law = self.get("coalescence") or {}
@@ -103,6 +117,30 @@ class Analysis(dict):
             "slope_ratio": law.get("slope_ratio"),
         }
 
+    def _headline_3d(self) -> Dict[str, Any]:
+        """run, bodies, outcome, final time; a lone sphere's better law and both lengths with
+        their standard errors; two spheres' free-Lc law and whether it holds; two rods' angle
+        range and mean rate."""
+        radial = self.get("radial") or {}
+        law = (self.get("pair") or {}).get("coalescence") or {}
+        rods = self.get("rods") or {}
+        fit = lambda name, key: (radial.get(name) or {}).get(key)  # noqa: E731
+        return {
+            "run": self.get("run"),
+            "bodies": self.get("bodies"),
+            "outcome": self.get("outcome"),
+            "final_time": self.get("final_time"),
+            "better": radial.get("better"),
+            "exponential_length": fit("exponential", "length"),
+            "exponential_length_se": fit("exponential", "length_se"),
+            "bessel_k0_length": fit("bessel_k0", "length"),
+            "bessel_k0_length_se": fit("bessel_k0", "length_se"),
+            "pair_lc": (law.get("free") or {}).get("decay_length"),
+            "pair_law_holds": law.get("holds"),
+            "rod_angle_range": rods.get("angle_range"),
+            "rod_mean_rate": rods.get("mean_rate"),
+        }
+
     def to_pandas(self) -> pd.DataFrame:
         """``headline()`` as a one-row DataFrame (``pd.concat`` them across runs)."""
         return pd.DataFrame([self.headline()])
@@ -110,6 +148,9 @@ class Analysis(dict):
     def __repr__(self) -> str:
         # The whole dict runs to hundreds of thousands of characters (the profile, the series).
         h = self.headline()
+        if self.dimensions == 3:
+            shown = ", ".join(f"{k}={_num(v) if isinstance(v, float) else repr(v)}" for k, v in h.items() if v is not None)
+            return f"Analysis({shown}; keys: {', '.join(self.keys())})"
         parts = [f"run={h['run']!r}", f"cylinders={h['cylinders']}", f"outcome={h['outcome']!r}"]
         if h["lc"] is not None:
             parts.append(f"Lc={_num(h['lc'])} ± {_num(h['lc_se'])}")
@@ -187,15 +228,23 @@ class _Progress:
 
 @dataclass(repr=False)
 class Run:
-    """A run folder read back: ``cylinders.csv`` and ``surface.csv`` as DataFrames,
-    ``summary.json`` as a dict, ``scenario.toml`` as a ``Scenario`` (None for files that are
-    missing, as in a run that failed before writing them)."""
+    """A run folder read back: its row files as DataFrames, ``summary.json`` as a dict,
+    ``scenario.toml`` as a ``Scenario`` (None for files that are missing, as in a run that
+    failed before writing them).
+
+    ``bodies`` is the bodies' rows in either dimension: ``cylinders.csv`` in 2D,
+    ``bodies.csv`` in 3D (positions x, y, z, the quaternion qw, qx, qy, qz, forces by term;
+    README, "Output reference"). ``cylinders`` is ``cylinders.csv`` (empty in 3D).
+    ``surface`` is ``surface.csv``: the top row's profile (x, y, xi) in 2D, the top layer's
+    height field (x, z, y, height per bead) in 3D."""
 
     dir: Path
     summary: Optional[Dict[str, Any]]
     cylinders: pd.DataFrame
     surface: pd.DataFrame
     scenario: Optional[Scenario] = field(repr=False)
+    bodies: pd.DataFrame = field(default_factory=pd.DataFrame, repr=False)
+    dimensions: int = 2
 
     @property
     def frames(self) -> Optional[Path]:
@@ -220,8 +269,8 @@ class Run:
 
     @property
     def times(self) -> List[float]:
-        """The output times (cylinders.csv's ``t`` values)."""
-        return sorted(self.cylinders["t"].unique().tolist())
+        """The output times (the ``t`` values of the bodies' rows)."""
+        return sorted(self.bodies["t"].unique().tolist()) if "t" in self.bodies else []
 
     def surface_at(self, t: Optional[float] = None) -> pd.DataFrame:
         """surface.csv's rows at the output time nearest ``t`` (the last one by default)."""
@@ -230,6 +279,29 @@ class Run:
             return self.surface
         pick = times.max() if t is None else times[abs(times - t).argmin()]
         return self.surface[self.surface["t"] == pick].reset_index(drop=True)
+
+    def height_field(self, t: Optional[float] = None) -> Dict[str, Any]:
+        """A 3D run's height field at the output time nearest ``t`` (the last by default), as
+        NumPy arrays ready for ``matplotlib``'s ``tripcolor``/``tricontourf`` (the top layer is
+        a triangular lattice, not a rectangular grid): ``x``, ``z``, ``height`` (one entry per
+        top-layer bead, in id order) and ``t``. Raises ``ValueError`` on a 2D run."""
+        if self.dimensions != 3:
+            raise ValueError(f"{self.dir}: a 2D run has a surface profile (surface_at), not a height field")
+        rows = self.surface_at(t).sort_values("id")
+        return {
+            "t": float(rows["t"].iloc[0]) if len(rows) else None,
+            "x": rows["x"].to_numpy(),
+            "z": rows["z"].to_numpy(),
+            "height": rows["height"].to_numpy(),
+        }
+
+    def bodies_at(self, t: Optional[float] = None) -> pd.DataFrame:
+        """The bodies' rows at the output time nearest ``t`` (the last one by default)."""
+        times = self.bodies["t"].unique() if "t" in self.bodies else []
+        if len(times) == 0:
+            return self.bodies
+        pick = times.max() if t is None else times[abs(times - t).argmin()]
+        return self.bodies[self.bodies["t"] == pick].reset_index(drop=True)
 
     def analyze(self, reference: Optional[PathLike] = None, write: bool = False) -> Analysis:
         """``analyze(self.dir, reference, write)``."""
@@ -246,8 +318,9 @@ class Run:
             "outcome": summary.get("outcome"),
             "simulated_time": summary.get("simulated_time"),
             "steps": summary.get("steps"),
-            "cylinders": int(self.cylinders["id"].nunique()) if "id" in self.cylinders else None,
-            "outputs": int(self.cylinders["t"].nunique()) if "t" in self.cylinders else 0,
+            "dimensions": self.dimensions,
+            "bodies": int(self.bodies["id"].nunique()) if "id" in self.bodies else None,
+            "outputs": int(self.bodies["t"].nunique()) if "t" in self.bodies else 0,
             "frames": self.frames is not None,
         }
 
@@ -355,8 +428,12 @@ def read_run(path: PathLike, verify: bool = True) -> Run:
     d = Path(path)
     if not d.is_dir():
         raise FileNotFoundError(f"{d}: no such run folder")
+    scenario_path = d / "scenario.toml"
+    scenario = Scenario.load(os.fspath(scenario_path)) if scenario_path.exists() else None
+    dimensions = scenario.dimensions if scenario is not None else 2
+    rows = "bodies.csv" if dimensions == 3 else "cylinders.csv"
     if verify:
-        _native.verify_run(os.fspath(d), ["cylinders.csv", "surface.csv", "summary.json", "scenario.toml"])
+        _native.verify_run(os.fspath(d), [rows, "surface.csv", "summary.json", "scenario.toml"])
 
     def csv(name: str) -> pd.DataFrame:
         p = d / name
@@ -364,9 +441,9 @@ def read_run(path: PathLike, verify: bool = True) -> Run:
 
     summary_path = d / "summary.json"
     summary = json.loads(summary_path.read_text()) if summary_path.exists() else None
-    scenario_path = d / "scenario.toml"
-    scenario = Scenario.load(os.fspath(scenario_path)) if scenario_path.exists() else None
-    return Run(d, summary, csv("cylinders.csv"), csv("surface.csv"), scenario)
+    bodies = csv(rows)
+    cylinders = bodies if dimensions == 2 else pd.DataFrame()
+    return Run(d, summary, cylinders, csv("surface.csv"), scenario, bodies, dimensions)
 
 
 def run(
@@ -387,12 +464,6 @@ def run(
     a line on stderr otherwise); ``progress=False`` is silent.
     """
     s = _scenario(scenario, set)
-    if s.dimensions == 3:
-        # read_run reads 2D run folders so far; refused before anything is built or written.
-        raise NotImplementedError(
-            "cheerios.run reads its run folder back, and read_run is 2D only so far: write a 3D run "
-            "folder with Simulation(scenario).run_folder(out) and read its CSV files with pandas"
-        )
     sim = s.simulation()
     duration = float(s.resolved_dict().get("run", {}).get("duration", 0.0))
     bar = _Progress(duration, s.name, progress)

@@ -1,10 +1,12 @@
 //! Studies of run folders: `analyze` (the library's `lone::analyze_run`, as `cheerios
 //! analyze`) and grid sweeps (the library's `sweep` functions, as `cheerios sweep`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use cheerios::analysis::lone::analyze_run;
+use cheerios::analysis::radial::analyze_slab;
+use cheerios::analysis::slab::analyze_slab_folder;
 use cheerios::plot::figures;
 use cheerios::sweep::{self, Axis};
 use cheerios::InputError;
@@ -30,8 +32,10 @@ pub fn verify_run(py: Python<'_>, run_dir: PathBuf, names: Vec<String>) -> PyRes
 /// the analysis (analysis.json's content) as a dict. A many-cylinder run needs the
 /// lone-cylinder profile of its gel: from ``reference`` (a single-cylinder run folder) or,
 /// by default, settled in-process (a lone run with the GIL released; Ctrl-C is seen when it
-/// ends). With ``write=True`` also writes analysis.json and the figures into the folder, as
-/// the CLI does, and returns their paths under ``"figures"``.
+/// ends). A 3D run folder gets the 3D analysis (`analysis::slab`; ``reference`` a lone
+/// sphere's run folder, used by two spheres' law). With ``write=True`` also writes
+/// analysis.json and the figures into the folder, as the CLI does, and returns their paths
+/// under ``"figures"``.
 #[pyfunction]
 #[pyo3(signature = (run_dir, reference = None, write = false))]
 pub fn analyze<'py>(
@@ -40,14 +44,38 @@ pub fn analyze<'py>(
     reference: Option<PathBuf>,
     write: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let a = py.detach(|| analyze_run(&run_dir, reference.as_deref())).map_err(|e| analysis_error(py, &e))?;
-    let out = to_py(py, &a)?;
+    let reference = reference.as_deref();
+    if let Ok(true) = cheerios::ops::folder_is_3d(&run_dir) {
+        let a = py
+            .detach(|| {
+                reference
+                    .map(analyze_slab)
+                    .transpose()
+                    .and_then(|lone| analyze_slab_folder(&run_dir, lone.as_ref()))
+            })
+            .map_err(|e| analysis_error(py, &e))?;
+        return written(py, &run_dir, &a, write, || figures::draw_for_slab(&a, &run_dir));
+    }
+    let a = py.detach(|| analyze_run(&run_dir, reference)).map_err(|e| analysis_error(py, &e))?;
+    written(py, &run_dir, &a, write, || figures::draw_for_run(&a, &run_dir))
+}
+
+/// `a` as a dict; with `write`, analysis.json and the figures `draw` makes written into the
+/// folder first, their paths under ``"figures"``.
+fn written<'py, T: serde::Serialize + Sync>(
+    py: Python<'py>,
+    run_dir: &Path,
+    a: &T,
+    write: bool,
+    draw: impl FnOnce() -> Result<Vec<PathBuf>, String> + Send,
+) -> PyResult<Bound<'py, PyAny>> {
+    let out = to_py(py, a)?;
     if write {
-        let json = serde_json::to_string_pretty(&a).expect("an analysis serialises");
+        let json = serde_json::to_string_pretty(a).expect("an analysis serialises");
         // Whole or not at all, as the CLI's (a full disk leaves no torn analysis.json).
         cheerios::io::atomic::write_text_atomically(&run_dir.join("analysis.json"), &(json + "\n"))
             .map_err(|e| PyOSError::new_err(e.to_string()))?;
-        let drawn = py.detach(|| figures::draw_for_run(&a, &run_dir)).map_err(|e| {
+        let drawn = py.detach(draw).map_err(|e| {
             PyRuntimeError::new_err(format!("drawing the figures of {}: {e}", run_dir.display()))
         })?;
         let paths: Vec<String> = drawn.iter().map(|p| p.display().to_string()).collect();

@@ -283,9 +283,43 @@ def test_a_3d_run_folder_is_the_cli_s_and_ase_reads_its_frames(tmp_path):
     assert np.allclose(later["height"], later["y"] - start["y"], rtol=0, atol=1e-12)
     bodies = pandas.read_csv(out / "bodies.csv")
     assert bodies["y"].iloc[-1] == sim.body_positions()[0, 1]
-    with pytest.raises(NotImplementedError, match="read_run is 2D only"):
-        cheerios.run(scenario, tmp_path / "other", progress=False)
-    assert not (tmp_path / "other").exists()
+
+
+def test_run_read_run_and_analyze_in_3d(tmp_path, scenarios):
+    """``cheerios.run`` of a 3D scenario is its folder read back: ``bodies`` is bodies.csv,
+    ``height_field`` the last output time's top layer, whose deepest point lies under the
+    sphere (the dent's minimum is within a bead spacing, 1, of its centre: the sphere sits
+    over a hollow of the triangular top layer, a/sqrt 3 = 0.58 from its nearest beads); and
+    ``analyze`` is the CLI's 3D analysis: the law it calls better has the smaller residual
+    sum, and ``write=True`` writes that same analysis to analysis.json."""
+    import json
+
+    # sphere.toml's 40 x 40 slab: the rings outside the contact zone need room to be fitted.
+    sets = ["run.duration=30", "output.interval=10"]
+    run = cheerios.run(scenarios / "sphere.toml", tmp_path / "run", set=sets, progress=False)
+    assert run.dimensions == 3 and run.cylinders.empty
+    assert run.bodies.equals(pd_read(tmp_path / "run" / "bodies.csv"))
+    assert run.times == [0.0, 10.0, 20.0, 30.0]
+    field = run.height_field()
+    assert field["t"] == 30.0 and len(field["x"]) == len(field["z"]) == len(field["height"])
+    deepest = int(np.argmin(field["height"]))
+    body = run.bodies_at().iloc[0]
+    assert math.hypot(field["x"][deepest] - body["x"], field["z"][deepest] - body["z"]) < 1.0
+    assert field["height"][deepest] < 0
+    a = cheerios.analyze(run.dir, write=True)
+    assert a.dimensions == 3 and a["bodies"] == 1 and a["shapes"] == ["sphere"]
+    fits = {f["law"]: f["residual_sum"] for f in (a["radial"]["exponential"], a["radial"]["bessel_k0"])}
+    assert a["radial"]["better"] == min(fits, key=fits.get)
+    assert a.headline()["better"] == a["radial"]["better"]
+    written = json.loads((run.dir / "analysis.json").read_text())
+    assert written["radial"] == {k: v for k, v in a["radial"].items()}
+    with pytest.raises(ValueError, match="height field"):
+        cheerios.run(cheerios.Scenario.from_toml("[cylinders]\ncount = 1\n[run]\nduration = 1.0\n"), tmp_path / "2d", progress=False).height_field()
+
+
+def pd_read(path):
+    pandas = pytest.importorskip("pandas")
+    return pandas.read_csv(path)
 
 
 THREE_D_ONLY = ["body_positions", "body_velocities", "body_omegas", "body_orientations", "body_states", "bodies"]
@@ -309,3 +343,23 @@ def test_a_2d_simulation_keeps_its_2d_arrays_and_gains_dimensions():
     assert sim.gel_forces().shape == sim.friction_forces().shape == (2, 2)
     assert sim.cylinder_positions().shape == (2, 2)
     assert "cylinders" in repr(sim) and "(3D)" not in repr(sim)
+
+
+def test_the_raft_example_plots_the_height_field_of_its_run(tmp_path):
+    """examples/python/raft.py --quick: its figures are PNG files, and what it prints is its
+    run folder's (the outcome of summary.json, the final cluster sizes of the analysis)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    pytest.importorskip("matplotlib")
+    script = Path(__file__).resolve().parents[2] / "examples" / "python" / "raft.py"
+    done = subprocess.run([sys.executable, script, "--quick", "--out", tmp_path], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    for name in ("raft_height_field.png", "raft_clusters.png"):
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    run = cheerios.read_run(tmp_path / "raft")
+    assert run.times[-1] == 10.0 and run.bodies["id"].nunique() == 12
+    sizes = cheerios.analyze(run.dir)["clusters"]["final_sizes"]
+    assert f"sizes {sizes}" in done.stdout
+    assert done.stdout.startswith(str(run.summary["outcome"]))

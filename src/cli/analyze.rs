@@ -10,7 +10,6 @@ use cheerios::analysis::radial::{analyze_slab, RadialProfile};
 use cheerios::analysis::slab::analyze_slab_folder;
 use cheerios::analysis::{Analysis, AnalysisError};
 use cheerios::plot::figures;
-use cheerios::plot::rod_angle::draw_rod_angle;
 
 use super::slab_print::print_slab;
 
@@ -50,8 +49,8 @@ pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> E
     ExitCode::SUCCESS
 }
 
-/// A 3D run folder: `analysis::slab`'s parts, each printed in a few lines, and the rods'
-/// angle figure when there are two rods.
+/// A 3D run folder: `analysis::slab`'s parts, each printed in a few lines, and the figures
+/// that fit them (`figures::draw_for_slab`).
 fn analyze_3d(dir: &Path, reference: Option<&Path>, quiet: bool) -> ExitCode {
     let analysed = lone_sphere(reference).and_then(|lone| analyze_slab_folder(dir, lone.as_ref()));
     let a = match analysed {
@@ -67,16 +66,13 @@ fn analyze_3d(dir: &Path, reference: Option<&Path>, quiet: bool) -> ExitCode {
         eprintln!("error: cannot write {}: {e}", out.display());
         return ExitCode::from(FAILED);
     }
-    let mut drawn = Vec::new();
-    if let Some(r) = &a.rods {
-        match draw_rod_angle(r, dir, &a.run) {
-            Ok(d) => drawn.extend(d),
-            Err(e) => {
-                eprintln!("error: drawing the figures of {}: {e}", dir.display());
-                return ExitCode::from(FAILED);
-            }
+    let drawn = match figures::draw_for_slab(&a, dir) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: drawing the figures of {}: {e}", dir.display());
+            return ExitCode::from(FAILED);
         }
-    }
+    };
     if !quiet {
         print_slab(dir, &a);
         for p in drawn {

@@ -1,6 +1,6 @@
 //! The figures of one analysed run, drawn into its folder: Fig. 2B (the lone-cylinder
 //! profile), Figs. 2C and 2D for two cylinders, Fig. 3 for more, and a snapshot of the last
-//! frame when the run wrote `frames.xyz`.
+//! frame when the run wrote `frames.xyz`; for a 3D run, those of `draw_for_slab`.
 
 use std::path::{Path, PathBuf};
 
@@ -8,10 +8,12 @@ use super::coalescence::CoalescenceFigure;
 use super::depth::DepthFigure;
 use super::figure::save;
 use super::profile::ProfileFigure;
+use super::rod_angle::draw_rod_angle;
 use super::snapshot::Snapshot;
 use super::spacetime::SpacetimeFigure;
 use super::FIGURE_SIZE;
 use crate::analysis::frames::FrameReader;
+use crate::analysis::slab::SlabAnalysis;
 use crate::analysis::Analysis;
 
 /// Draws every figure that fits the run; returns the files written.
@@ -58,6 +60,16 @@ pub fn draw_for_run(a: &Analysis, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let xyz = dir.join("frames.xyz");
     if xyz.is_file() {
         out.extend(snapshot_of_last_frame(&xyz, &dir.join("snapshot"), &a.run)?);
+    }
+    Ok(out)
+}
+
+/// Draws every figure that fits an analysed 3D run into its folder (`cheerios analyze` and
+/// Python's `analyze(write=True)`); returns the files written.
+pub fn draw_for_slab(a: &SlabAnalysis, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut out = Vec::new();
+    if let Some(r) = &a.rods {
+        out.extend(draw_rod_angle(r, dir, &a.run)?);
     }
     Ok(out)
 }
