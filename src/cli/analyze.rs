@@ -46,11 +46,15 @@ pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> E
     ExitCode::SUCCESS
 }
 
-/// A 3D run folder: the lone sphere's radial profile and both laws (no figures yet).
+/// A 3D run folder: the lone sphere's radial profile and both laws, and the 3D figures.
 fn analyze_3d(dir: &Path, quiet: bool) -> ExitCode {
+    let name = dir.file_name().map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned());
     let p = match analyze_slab(dir) {
         Ok(p) => p,
         Err(e) => {
+            // No radial profile (several bodies, a rod): the top view and section still fit.
+            let drawn = cheerios::plot::slab::draw_for_slab_run(dir, None, &name).unwrap_or_default();
+            drawn.iter().filter(|_| !quiet).for_each(|f| println!("  figure       {}", f.display()));
             eprintln!("error: {e}");
             return ExitCode::from(BAD_INPUT);
         }
@@ -62,6 +66,13 @@ fn analyze_3d(dir: &Path, quiet: bool) -> ExitCode {
         eprintln!("error: cannot write {}: {e}", out.display());
         return ExitCode::from(FAILED);
     }
+    let drawn = match cheerios::plot::slab::draw_for_slab_run(dir, Some(&p), &name) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: drawing the figures of {}: {e}", dir.display());
+            return ExitCode::from(FAILED);
+        }
+    };
     if !quiet {
         println!("analysis of {} (a lone sphere, t = {:.2})", dir.display(), p.time);
         for f in [&p.exponential, &p.bessel_k0] {
@@ -79,6 +90,7 @@ fn analyze_3d(dir: &Path, quiet: bool) -> ExitCode {
             p.window_sensitivity.len()
         );
         println!("  contact      r <= {:.2}; settling depth {:.5}", p.contact_radius, p.settling_depth);
+        drawn.iter().for_each(|f| println!("  figure       {}", f.display()));
         println!("  wrote        {}", out.display());
     }
     ExitCode::SUCCESS

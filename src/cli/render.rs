@@ -1,7 +1,8 @@
 //! `cheerios render RUN_DIR --gif movie.gif`: an animated movie of a run from its frames.xyz,
 //! with a progress bar (a bare file name is written into the run folder, a path with a folder
 //! where it says); without --gif, a snapshot of the last frame (snapshot.png/.svg in the run
-//! folder, redrawn each time). An existing --gif file is kept unless --force.
+//! folder, redrawn each time). An existing --gif file is kept unless --force. A 3D run folder
+//! is drawn from surface.csv and bodies.csv: the top view of its height field and bodies.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -10,6 +11,9 @@ use std::process::ExitCode;
 use super::{BAD_INPUT, FAILED};
 use cheerios::plot::figures::snapshot_of_last_frame;
 use cheerios::plot::movie::{render_gif, MovieOptions};
+use cheerios::plot::slab::snapshot_of_slab;
+use cheerios::plot::slab_data::SlabRun;
+use cheerios::plot::slab_movie::render_slab_gif;
 
 /// Fewest frames of a movie: one frame is a still (the snapshot is that).
 pub const MIN_FRAMES: usize = 2;
@@ -25,6 +29,10 @@ pub fn render_command(
         eprintln!("error: --max-frames must be at least {MIN_FRAMES} (a movie has two frames or more), got {max_frames}");
         return ExitCode::from(BAD_INPUT);
     }
+    let name = dir.file_name().map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned());
+    if let Ok(true) = cheerios::ops::folder_is_3d(dir) {
+        return render_3d(dir, gif, max_frames, force, quiet, &name);
+    }
     let xyz = dir.join("frames.xyz");
     if !xyz.is_file() {
         eprintln!(
@@ -33,7 +41,6 @@ pub fn render_command(
         );
         return ExitCode::from(BAD_INPUT);
     }
-    let name = dir.file_name().map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned());
     let Some(gif) = gif else {
         return match snapshot_of_last_frame(&xyz, &dir.join("snapshot"), &name) {
             Ok(files) => {
@@ -48,8 +55,42 @@ pub fn render_command(
         eprintln!("error: {e}");
         return ExitCode::from(if e.contains("--force") { BAD_INPUT } else { FAILED });
     }
-    movie(&xyz, &gif, &name, max_frames, quiet)
+    movie(&gif, max_frames, quiet, &|opts, progress| render_gif(&xyz, &gif, &name, opts, progress))
 }
+
+/// `render` of a 3D run folder: the top view of its height field and bodies (the snapshot at
+/// the last output time, or a movie of every output time), from surface.csv and bodies.csv.
+fn render_3d(
+    dir: &Path,
+    gif: Option<PathBuf>,
+    max_frames: usize,
+    force: bool,
+    quiet: bool,
+    name: &str,
+) -> ExitCode {
+    if let Err(e) = SlabRun::check_files(dir) {
+        eprintln!("error: {e}");
+        return ExitCode::from(BAD_INPUT);
+    }
+    let Some(gif) = gif else {
+        return match snapshot_of_slab(dir, &dir.join("snapshot"), name) {
+            Ok(files) => {
+                files.iter().for_each(|f| println!("wrote {}", f.display()));
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(&e),
+        };
+    };
+    let gif = gif_path(dir, &gif);
+    if let Err(e) = claim(&gif, force) {
+        eprintln!("error: {e}");
+        return ExitCode::from(if e.contains("--force") { BAD_INPUT } else { FAILED });
+    }
+    movie(&gif, max_frames, quiet, &|opts, progress| render_slab_gif(dir, &gif, name, opts, progress))
+}
+
+/// How a movie is drawn: options and progress callback in, frame count out.
+type Render<'a> = &'a dyn Fn(&MovieOptions, &mut dyn FnMut(usize, usize)) -> Result<usize, String>;
 
 /// Where `--gif` writes: a bare file name (`movie.gif`) goes into the run folder, beside the
 /// run it shows; a path with a folder in it (`./movie.gif`, `out/movie.gif`, `/tmp/m.gif`) is
@@ -64,7 +105,7 @@ fn gif_path(dir: &Path, gif: &Path) -> PathBuf {
 }
 
 /// Draws the movie into `gif` (claimed) with a progress bar; a failed movie is removed.
-fn movie(xyz: &Path, gif: &Path, name: &str, max_frames: usize, quiet: bool) -> ExitCode {
+fn movie(gif: &Path, max_frames: usize, quiet: bool, render: Render) -> ExitCode {
     let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(0) };
     bar.set_style(
         ProgressStyle::with_template(
@@ -73,7 +114,7 @@ fn movie(xyz: &Path, gif: &Path, name: &str, max_frames: usize, quiet: bool) -> 
         .expect("a valid template"),
     );
     let opts = MovieOptions { max_frames, ..MovieOptions::default() };
-    let result = render_gif(xyz, gif, name, &opts, &mut |done, total| {
+    let result = render(&opts, &mut |done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     });
@@ -133,10 +174,14 @@ fn sentence(e: &str) -> String {
     format!("cannot write {path}: {message}")
 }
 
-/// A corrupt frames.xyz is bad input; anything else (a full disk) is a failure.
+/// A corrupt frames.xyz (or a 3D run's surface.csv, bodies.csv, summary.json) is bad input;
+/// anything else (a full disk) is a failure.
 fn fail(e: &str) -> ExitCode {
     eprintln!("error: {e}");
-    if e.contains("frames.xyz") {
+    if ["frames.xyz", "surface.csv", "bodies.csv", "summary.json", "checksums.json"]
+        .iter()
+        .any(|f| e.contains(f))
+    {
         ExitCode::from(BAD_INPUT)
     } else {
         ExitCode::from(FAILED)

@@ -80,6 +80,14 @@ pub(crate) fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
     (lo - 0.05 * span)..(hi + 0.05 * span)
 }
 
+/// Decimals that tell apart ticks about a tenth of `span` apart (at least one).
+pub(crate) fn decimals_for(span: f64) -> usize {
+    if !(span.is_finite() && span > 0.0) {
+        return 1;
+    }
+    ((-(span / 10.0).log10()).ceil().max(1.0) as usize).min(12)
+}
+
 /// min and max of an iterator of finite values.
 pub(crate) fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     values

@@ -7,6 +7,12 @@ pub mod figure;
 pub mod figures;
 pub mod movie;
 pub mod profile;
+pub mod slab;
+pub mod slab_data;
+pub mod slab_movie;
+pub mod slab_radial;
+pub mod slab_section;
+pub mod slab_top;
 pub mod snapshot;
 pub mod spacetime;
 
