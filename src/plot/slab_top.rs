@@ -190,6 +190,29 @@ impl TopView<'_> {
     }
 }
 
+impl TopView<'_> {
+    /// The cells as rectangles, each run of one bin along a row of cells merged into one (a
+    /// fraction of the rectangles, and of the SVG's size).
+    fn cell_runs(&self) -> Vec<Rectangle<(f64, f64)>> {
+        let c = self.cells;
+        let bin = |k: usize| self.scale.bin(self.frame.beads[c.nearest[k]].height);
+        let mut out = Vec::new();
+        for j in 0..c.n.1 {
+            let z = c.origin.1 + j as f64 * c.cell;
+            let mut start = 0;
+            for i in 1..=c.n.0 {
+                if i == c.n.0 || bin(j * c.n.0 + i) != bin(j * c.n.0 + start) {
+                    let (x0, x1) = (c.origin.0 + start as f64 * c.cell, c.origin.0 + i as f64 * c.cell);
+                    let fill = HeightScale::bin_colour(bin(j * c.n.0 + start)).filled();
+                    out.push(Rectangle::new([(x0, z), (x1, z + c.cell)], fill));
+                    start = i;
+                }
+            }
+        }
+        out
+    }
+}
+
 impl Figure for TopView<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let (w, h) = root.dim_in_pixel();
@@ -209,14 +232,7 @@ impl Figure for TopView<'_> {
             .label_style(tick_label())
             .draw()
             .map_err(err)?;
-        let c = self.cells;
-        let beads = &self.frame.beads;
-        let cells = c.nearest.iter().enumerate().map(|(k, &b)| {
-            let (i, j) = ((k % c.n.0) as f64, (k / c.n.0) as f64);
-            let lo = (c.origin.0 + i * c.cell, c.origin.1 + j * c.cell);
-            Rectangle::new([lo, (lo.0 + c.cell, lo.1 + c.cell)], self.scale.colour(beads[b].height).filled())
-        });
-        chart.draw_series(cells).map_err(err)?;
+        chart.draw_series(self.cell_runs()).map_err(err)?;
         for b in &self.frame.bodies {
             chart
                 .draw_series(LineSeries::new(capsule(b.segment(0, 2), b.radius), OUTLINE.stroke_width(3)))
