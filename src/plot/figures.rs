@@ -9,6 +9,7 @@ use super::depth::DepthFigure;
 use super::figure::save;
 use super::profile::ProfileFigure;
 use super::rod_angle::draw_rod_angle;
+use super::slab::draw_for_slab_run;
 use super::snapshot::Snapshot;
 use super::spacetime::SpacetimeFigure;
 use super::FIGURE_SIZE;
@@ -67,7 +68,7 @@ pub fn draw_for_run(a: &Analysis, dir: &Path) -> Result<Vec<PathBuf>, String> {
 /// Draws every figure that fits an analysed 3D run into its folder (`cheerios analyze` and
 /// Python's `analyze(write=True)`); returns the files written.
 pub fn draw_for_slab(a: &SlabAnalysis, dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let mut out = Vec::new();
+    let mut out = draw_for_slab_run(dir, a.radial.as_ref(), &a.run)?;
     if let Some(r) = &a.rods {
         out.extend(draw_rod_angle(r, dir, &a.run)?);
     }
