@@ -138,3 +138,48 @@ fn cli_writes_the_table_and_a_figure_and_refuses_bad_grids() {
         );
     }
 }
+
+/// Two spheres on a small periodic slab, 1 apart, under Coulomb friction (3D).
+const SLAB: &str = "dimensions = 3\n[gel]\nwidth = 24.0\ndepth = 4.0\nlength = 20.0\nwalls = \"periodic\"\n\
+    [cylinders]\nradius = 2.0\n[friction]\nmodel = \"coulomb\"\nmu_kinetic = 0.0\n[[bodies]]\ncount = 2\ngap = 1.0\n\
+    x = 12.0\nz = 10.0\n[run]\nduration = 100.0\nstop_when = \"decided\"\n[output]\ninterval = 1.0\n";
+
+/// A 3D scenario sweeps as a 2D one does: each point's folder is `cheerios run`'s with that
+/// point's values set (the same bytes of bodies.csv and the height field), and sweep.csv's
+/// outcome is the point's summary's; without static friction the spheres' dents pull them
+/// into contact (complete), with mu_s = 0.05 friction holds them apart (arrested).
+#[test]
+fn a_3d_scenario_sweeps_into_the_run_folders_of_cheerios_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("slab.toml");
+    std::fs::write(&file, SLAB).unwrap();
+    let out = dir.path().join("sweep");
+    let o = cheerios(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--grid",
+        "friction.mu_static=0,0.05",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = read(&out.join("sweep.csv"));
+    let rows: Vec<Vec<&str>> = table.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let outcomes: Vec<&str> = rows.iter().map(|r| r[3]).collect();
+    assert_eq!(outcomes, ["complete", "arrested"], "{table}");
+    for (row, mu) in rows.iter().zip(["0", "0.05"]) {
+        let point = out.join(row[10]);
+        let alone = dir.path().join(format!("alone-{mu}"));
+        let set = format!("friction.mu_static={mu}");
+        let o = cheerios(&["run", file.to_str().unwrap(), "--set", &set, "--out", alone.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        for f in ["bodies.csv", "surface.csv"] {
+            assert!(
+                read(&point.join(f)) == read(&alone.join(f)),
+                "{f} of the point {mu} differs from cheerios run's"
+            );
+        }
+        let summary: serde_json::Value = serde_json::from_str(&read(&point.join("summary.json"))).unwrap();
+        assert_eq!(summary["outcome"], row[3], "{}", point.display());
+    }
+}

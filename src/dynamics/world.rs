@@ -237,6 +237,12 @@ pub(super) fn contact_groups(contacts: bool) -> InteractionGroups {
     }
 }
 
+/// Whether any collider of `rb` (its periodic ghosts included) has an active contact in
+/// Rapier's narrow phase.
+fn in_contact(b: &RigidBodies, rb: &RigidBody) -> bool {
+    rb.colliders().iter().any(|&c| b.narrow_phase.contact_pairs_with(c).any(|p| p.has_any_active_contact()))
+}
+
 /// The axes locked once a body is free: none, or its rotation when nothing can turn it.
 pub(super) fn free_axes(turns: bool) -> LockedAxes {
     if turns {
@@ -298,11 +304,20 @@ impl Stepping {
     /// gives x + v dt + a dt² and v + a dt exactly: the leap-frog in kick-drift form. `a` is
     /// Rapier's own: (user force + weight) times the effective inverse mass (zero on a locked
     /// axis), and the world inverse inertia times the user torque.
+    ///
+    /// A body with an active contact (Rapier's solver contacts, predictive ones included)
+    /// gets no shift: the contact solver would stop the shifted velocity, and taking the shift
+    /// off after would leave the body moving off its contact by s every step (a raft held by
+    /// static friction then never came to rest). Its contacts dominate its motion anyway.
     fn kick_shift(&mut self, b: &RigidBodies) {
         let n = self.params.num_solver_iterations as f64;
         let share = self.params.dt * (n - 1.0) / (2.0 * n);
         for (s, &h) in self.shift.iter_mut().zip(&b.handles) {
             let rb = &b.bodies[h];
+            if self.contacts && in_contact(b, rb) {
+                *s = (Vector::ZERO, AngVector::default());
+                continue;
+            }
             let m = rb.mass_properties();
             let force = rb.user_force() + Vector::NEG_Y * m.effective_mass() * rb.gravity_scale();
             let linear = force * m.effective_inv_mass;

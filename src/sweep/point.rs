@@ -12,11 +12,12 @@ use std::path::{Path, PathBuf};
 
 use super::lock::{self, Acquired, Holder};
 use super::types::{planned_steps, read_row_at, Monitor, Point};
+use crate::dynamics::{Dim2, Dim3};
 use crate::io::atomic::write_bytes_atomically as write_atomic;
 use crate::io::checkpoint::{has_checkpoint, CHECKPOINT_FILE};
 use crate::io::seal::{digest_file, digest_folder, FileDigest};
 use crate::io::{RunFolder, StopFlag};
-use crate::ops::{resume_run, RunControl};
+use crate::ops::{resume_run_of, FolderRun, RunControl};
 use crate::util::sync_dir;
 use crate::RunError;
 use crate::Simulation;
@@ -198,23 +199,33 @@ fn newest_resumable(partial: &Path, folder: &str) -> std::io::Result<Option<Path
 /// Continues the point's run from the checkpoint in `work`; false when it cannot be resumed
 /// (the folder is then cleared for a fresh run).
 fn resume_into(p: &Point, work: &Path, monitor: &dyn Monitor) -> bool {
-    let control = control();
+    let resumed =
+        if p.scenario.is_3d() { resume_of::<Dim3>(work, monitor) } else { resume_of::<Dim2>(work, monitor) };
+    match resumed {
+        None => {
+            let _ = std::fs::remove_dir_all(work);
+            false
+        }
+        Some(reached) => {
+            monitor.steps(planned_steps(p).saturating_sub(reached));
+            true
+        }
+    }
+}
+
+/// `resume_run_of` in dimension `D`, counting its steps into `monitor`: the step it reached,
+/// or None when the checkpoint cannot be resumed. A run that fails after resuming writes its
+/// own failed summary, as a fresh one does.
+fn resume_of<D: FolderRun>(work: &Path, monitor: &dyn Monitor) -> Option<u64> {
     let mut reported = None;
-    let mut progress = |sim: &Simulation| {
+    let mut progress = |sim: &Simulation<D>| {
         let from = *reported.get_or_insert(sim.step_count());
         monitor.steps(sim.step_count() - from);
         reported = Some(sim.step_count());
     };
-    match resume_run(work, &control, &mut [], &mut progress) {
-        Err(RunError::Resume { .. }) => {
-            let _ = std::fs::remove_dir_all(work);
-            false
-        }
-        // A run that fails after resuming writes its own failed summary, as a fresh one does.
-        _ => {
-            monitor.steps(planned_steps(p).saturating_sub(reported.unwrap_or(0)));
-            true
-        }
+    match resume_run_of::<D>(work, &control(), &mut [], &mut progress) {
+        Err(RunError::Resume { .. }) => None,
+        _ => Some(reported.unwrap_or(0)),
     }
 }
 
@@ -254,29 +265,49 @@ fn clear_earlier_attempts(partial: &Path, folder: &str, keep: &Path) -> std::io:
     Ok(())
 }
 
-/// One run of the point into `work` (a run that cannot start leaves a failed summary).
+/// One run of the point into `work` (a run that cannot start leaves a failed summary), in
+/// the scenario's dimension.
 fn run_into(p: &Point, work: &Path, monitor: &dyn Monitor) {
     let fail = |message: String| {
         let _ = std::fs::create_dir_all(work);
         let text = serde_json::json!({ "status": "failed", "error": message }).to_string();
         let _ = write_atomic(&work.join("summary.json"), text.as_bytes());
     };
-    let mut sim = match p.scenario.simulation_on(kernel_threads()) {
-        Ok(sim) => sim,
-        Err(e) => return fail(e.to_string()),
+    let built = if p.scenario.is_3d() {
+        p.scenario.slab_simulation().map(|mut sim| {
+            if let Some(t) = kernel_threads() {
+                sim.set_threads(t);
+            }
+            run_built(p, work, &mut sim, monitor).map_err(fail)
+        })
+    } else {
+        p.scenario
+            .simulation_on(kernel_threads())
+            .map(|mut sim| run_built(p, work, &mut sim, monitor).map_err(fail))
     };
-    let folder = match RunFolder::create(work, true) {
-        Ok(f) => f,
-        Err(e) => return fail(e),
-    };
+    if let Err(e) = built {
+        fail(e.to_string());
+    }
+}
+
+/// `sim`, built from the point's scenario, run into a new run folder at `work`; Err when the
+/// folder cannot be made.
+fn run_built<D: FolderRun>(
+    p: &Point,
+    work: &Path,
+    sim: &mut Simulation<D>,
+    monitor: &dyn Monitor,
+) -> Result<(), String> {
+    let folder = RunFolder::create(work, true)?;
     let mut reported = 0;
-    let mut progress = |sim: &Simulation| {
+    let mut progress = |sim: &Simulation<D>| {
         monitor.steps(sim.step_count() - reported);
         reported = sim.step_count();
     };
     // A failed run writes its own summary.json (status "failed", the error).
-    let _ = crate::ops::execute(&folder, &p.scenario, &mut sim, &control(), &mut [], &mut progress);
+    let _ = crate::ops::execute(&folder, &p.scenario, sim, &control(), &mut [], &mut progress);
     monitor.steps(planned_steps(p).saturating_sub(reported));
+    Ok(())
 }
 
 /// Records and fsyncs the result in `work`, then renames it into place (module docs).
