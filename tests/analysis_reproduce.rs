@@ -1,4 +1,4 @@
-//! `cheerios reproduce --quick` end to end. It takes about 4-5 minutes on a 2-core machine,
+//! `cheerios reproduce --quick` end to end, the 3D section included. It takes about 4-5 minutes on a 2-core machine,
 //! beyond this suite's budget, so it is ignored here and meant for the CI script:
 //! `cargo test --release --test analysis_reproduce -- --ignored`.
 //!
@@ -95,6 +95,56 @@ fn assert_report_computed_from(r: &Reproduction, text: &str) {
             assert!(found, "{x} (printed in \"{cell}\") is no number of the reproduction's data");
         }
     }
+}
+
+/// The 3D section: every number printed in it is a number of reproduction.json's `three_d`
+/// (at the precision printed), and its verdicts are the data's: the law named has the smaller
+/// residual sum and is the analysis's `better`, "holds" is the pair analysis's `holds`, the
+/// rafts' outcomes are their summaries'.
+fn assert_three_d_section(r: &Reproduction, text: &str, data: &serde_json::Value) {
+    let section = text.split("## Beyond the paper: three dimensions").nth(1).expect("the 3D section");
+    let three_d = &data["reproduction"]["three_d"];
+    let mut values = Vec::new();
+    numbers(three_d, &mut values);
+    for line in section.lines() {
+        for (x, half) in printed_numbers(line) {
+            let found = values.iter().any(|v| (v - x).abs() <= half * (1.0 + 1e-9) + 1e-12 * x.abs());
+            assert!(found, "{x} (printed in \"{line}\") is no number of reproduction.json's three_d");
+        }
+    }
+    let t = &r.three_d;
+    let radial = t.sphere.analysis.radial.as_ref().expect("the lone sphere's profile");
+    let named = if section.contains("follows the exponential") { "exponential" } else { "bessel_k0" };
+    assert!(section.contains("follows the K0 law") || named == "exponential", "{section}");
+    assert_eq!(named, radial.better, "{section}");
+    let (e, k) = (radial.exponential.residual_sum, radial.bessel_k0.residual_sum);
+    assert_eq!(named == "exponential", e <= k, "exponential {e} against K0 {k}: {section}");
+    let dent = t.findings.dent.as_ref().unwrap();
+    assert_eq!(three_d["findings"]["dent"]["exponential"][0].as_f64(), Some(radial.exponential.length));
+    if dent.shifted_windows > 0 {
+        let all = section.contains(&format!("in all {} windows", dent.shifted_windows));
+        assert_eq!(all, dent.shifted_agreeing == dent.shifted_windows, "{section}");
+    }
+    let pair = t.pair.analysis.pair.as_ref().and_then(|p| p.coalescence.as_ref()).expect("the pair's law");
+    assert_eq!(section.contains("The 2D law **holds**"), pair.holds, "{section}");
+    assert_eq!(section.contains("The 2D law **does not hold**"), !pair.holds, "{section}");
+    assert!(t.rods.analysis.rods.is_some(), "the rods' series");
+    for raft in [&t.raft_complete, &t.raft_arrested] {
+        let outcome = raft.analysis.outcome.as_deref().expect("an outcome");
+        assert!(
+            section.contains(&format!("{} ({} spheres): {outcome}", raft.name, raft.analysis.bodies)),
+            "{section}"
+        );
+    }
+    assert!(section.contains("cheerios run scenarios/sphere-pair.toml --out runs/sphere-pair"), "{section}");
+    for name in ["sphere", "sphere-on-pair-gel", "sphere-pair", "rods-turn", "raft-complete", "raft-arrested"]
+    {
+        assert!(out_has_analysis(&t.sphere.dir, name), "runs/{name}/analysis.json");
+    }
+}
+
+fn out_has_analysis(sphere_dir: &std::path::Path, name: &str) -> bool {
+    sphere_dir.parent().unwrap().join(name).join("analysis.json").is_file()
 }
 
 #[test]
@@ -194,6 +244,8 @@ fn reproduce_quick_writes_a_report_computed_from_its_runs() {
         paragraph(&altered)
     );
     assert!(!altered.contains("misses the Fig. 2B one"), "{altered}");
+
+    assert_three_d_section(&r, &text, &data);
 
     let args = ["reproduce", "--quick", "--out", out.to_str().unwrap()];
     let (code, _, err) = common::cheerios(&args);

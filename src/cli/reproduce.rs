@@ -24,7 +24,7 @@ pub fn reproduce_command(out: PathBuf, quick: bool, force: bool, scenarios: Path
     if resume {
         eprintln!("continuing the interrupted reproduction in {}", out.display());
     }
-    for f in cheerios::report::SCENARIOS {
+    for f in cheerios::report::SCENARIOS.iter().chain(&cheerios::report::three_d::SCENARIOS_3D) {
         if !scenarios.join(f).is_file() {
             eprintln!(
                 "error: {}: missing (run from the repository root or pass --scenarios)",

@@ -38,7 +38,7 @@ fn figure(out: &mut String, s: &Study, contains: &str, caption: &str) {
 }
 
 /// "R = 3, K = 2000, rho = 0.35" of a scenario (its first cylinder and its gel).
-fn gel_label(s: &Scenario) -> String {
+pub(crate) fn gel_label(s: &Scenario) -> String {
     let c = &s.cylinders;
     let radius = c.list.first().and_then(|e| e.radius).unwrap_or(c.radius);
     let density = c.list.first().and_then(|e| e.density).unwrap_or(c.density);
@@ -120,6 +120,7 @@ pub fn report(r: &Reproduction) -> String {
     }
     fire_paragraph(&mut o, r);
     sensitivity_table(&mut o, r, &found);
+    o.push_str(&super::three_d::section(&r.three_d.findings));
     o
 }
 

@@ -10,6 +10,7 @@
 //! - `study`: one run of a bundled scenario and its analysis (the unit every study is made of);
 //! - `paper`: the paper's numbers;
 //! - `compare`: the one function that compares a model value with a reference;
+//! - `three_d`: the 3D runs, their findings and REPORT.md's section on them;
 //! - `markdown`: REPORT.md.
 
 pub mod compare;
@@ -18,6 +19,7 @@ pub mod paper;
 pub mod sensitivity;
 pub mod studies;
 mod study;
+pub mod three_d;
 
 pub use study::{run_study, ReproduceOptions, Study, ARRESTED, COMPLETE, FIVE, PAIR, SCENARIOS, SINGLE};
 

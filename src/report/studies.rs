@@ -1,13 +1,14 @@
 //! The paper's simulated results as studies: Fig. 2B (single.toml), Figs. 2C and 2D and
 //! Movie 4 (pair.toml), Fig. 3 and Movie 6 (five.toml), Movies 5 and 6
 //! (arrested.toml, complete.toml), the FIRE check on single.toml, and the
-//! sensitivity study; `reproduce` runs them all in that order.
+//! sensitivity study, then the 3D runs (`three_d`); `reproduce` runs them all in that order.
 
 use serde::Serialize;
 use std::time::Instant;
 
 use super::sensitivity::{sensitivity, SensitivityRow};
 use super::study::{run_study, ReproduceOptions, Study, ARRESTED, COMPLETE, FIVE, PAIR, SINGLE};
+use super::three_d::{three_d, ThreeD};
 use crate::analysis::run_data::{RunData, SurfaceRow};
 use crate::compute::surface_profile;
 use crate::io::RunFolder;
@@ -76,6 +77,8 @@ pub struct Reproduction {
     pub sensitivity: Vec<SensitivityRow>,
     /// (caption, path relative to the report) of each movie.
     pub movies: Vec<(String, String)>,
+    /// Beyond the paper: the 3D runs and what they show.
+    pub three_d: ThreeD,
     /// Wall time of the whole reproduction, in seconds.
     pub wall_seconds: f64,
 }
@@ -120,6 +123,10 @@ pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<R
     }
     log("sensitivity study");
     let sensitivity = sensitivity(opts, log)?;
+    let p = &single.analysis.reference.profile;
+    let cylinder =
+        ([p.fit.decay_length, p.fit.decay_length_se], super::markdown::gel_label(&single.scenario));
+    let three_d = three_d(opts, cylinder, log)?;
     Ok(Reproduction {
         quick: opts.quick,
         single,
@@ -130,6 +137,7 @@ pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<R
         relax,
         sensitivity,
         movies,
+        three_d,
         wall_seconds: started.elapsed().as_secs_f64(),
     })
 }

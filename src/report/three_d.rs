@@ -1,0 +1,638 @@
+//! REPORT.md's "Beyond the paper: three dimensions": the five bundled 3D scenarios run
+//! in-process into `runs/`, their `analysis::slab` analyses, the findings read off them
+//! (`ThreeDFindings`, the only input of the section's text) and the section itself.
+
+use serde::Serialize;
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use super::study::ReproduceOptions;
+use crate::analysis::radial::RadialProfile;
+use crate::analysis::slab::{analyze_slab_folder, SlabAnalysis};
+use crate::analysis::slab_pair::{HOLDS_LC, HOLDS_R2};
+use crate::io::{RunFolder, StopFlag};
+use crate::ops::RunControl;
+use crate::Scenario;
+
+/// The lone sphere (the dent's law).
+pub const SPHERE: &str = "sphere.toml";
+/// Two spheres coalescing.
+pub const SPHERE_PAIR: &str = "sphere-pair.toml";
+/// Two rods 30 degrees apart.
+pub const RODS: &str = "rods-turn.toml";
+/// Twelve spheres forming one raft.
+pub const RAFT_COMPLETE: &str = "raft-complete.toml";
+/// Twelve spheres arrested.
+pub const RAFT_ARRESTED: &str = "raft-arrested.toml";
+/// The 3D scenarios `reproduce` runs.
+pub const SCENARIOS_3D: [&str; 5] = [SPHERE, SPHERE_PAIR, RODS, RAFT_COMPLETE, RAFT_ARRESTED];
+/// The lone sphere on sphere-pair.toml's gel (its slab is 40 x 30, sphere.toml's 40 x 40):
+/// the pair's reference is a sphere on the same slab.
+const ON_PAIR_GEL: &str = "gel.length=30";
+/// `--quick`: the rods stop just past their first swing (the angle peaks near t = 50).
+const QUICK_RODS: &str = "run.duration=60";
+/// `--quick`: raft-arrested.toml stops at t = 60, past its clusters' forming (6, 3, 3 by t ~ 24);
+/// bundled it may run to t = 600 when the arrest is not declared.
+const QUICK_RAFT: &str = "run.duration=60";
+
+/// One 3D run and its analysis.
+#[derive(Debug, Clone, Serialize)]
+pub struct ThreeDRun {
+    /// Its folder under `runs/`.
+    pub name: String,
+    /// The bundled scenario file.
+    pub file: String,
+    /// The overrides applied (`--set`).
+    pub sets: Vec<String>,
+    /// Its run folder.
+    pub dir: PathBuf,
+    /// The scenario as run (every default filled in).
+    pub scenario: Scenario,
+    /// Steps taken.
+    pub steps: u64,
+    /// Wall time of the run loop, in seconds.
+    pub run_wall_seconds: f64,
+    /// The folder's analysis (also its analysis.json).
+    pub analysis: SlabAnalysis,
+}
+
+/// The lone sphere's dent: both laws over the default window and the shifted ones.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Dent {
+    /// The run (folder name) measured.
+    pub run: String,
+    /// Slab width x length x depth.
+    pub slab: [f64; 3],
+    /// Sphere radius.
+    pub radius: f64,
+    /// Exponential Lc and its standard error.
+    pub exponential: [f64; 2],
+    /// K0 length l and its standard error.
+    pub bessel_k0: [f64; 2],
+    /// R^2 of the exponential, of K0.
+    pub r_squared: [f64; 2],
+    /// Residual sums of the exponential, of K0.
+    pub residual_sum: [f64; 2],
+    /// Windows shifted out (`window_sensitivity`).
+    pub shifted_windows: usize,
+    /// Of those, the windows where the same law is better.
+    pub shifted_agreeing: usize,
+    /// Settling depth h(0).
+    pub settling_depth: f64,
+}
+
+/// Two spheres' approach against the 2D coalescence law.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Approach {
+    /// The lone sphere's run used as reference (on the pair's slab).
+    pub reference: String,
+    /// The reference's exponential Lc and its standard error.
+    pub lone_lc: [f64; 2],
+    /// The law's free Lc and its standard error.
+    pub free_lc: [f64; 2],
+    /// R^2 of the free fit.
+    pub r_squared: f64,
+    /// free Lc / lone Lc.
+    pub ratio: Option<f64>,
+    /// The analysis's verdict (R^2 >= `HOLDS_R2` and |ratio - 1| <= `HOLDS_LC`).
+    pub holds: bool,
+    /// `HOLDS_R2`, `HOLDS_LC`.
+    pub thresholds: [f64; 2],
+    /// [first, last] time fitted.
+    pub window: [f64; 2],
+    /// The outcome and when (the run stops at contact).
+    pub outcome: Option<String>,
+    /// Its time.
+    pub outcome_time: Option<f64>,
+}
+
+/// The rods' turn.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Turn {
+    /// (t, angle between the axes in degrees) at the first output, at the largest angle, at the last.
+    pub start: [f64; 2],
+    /// The largest angle and its time.
+    pub max: [f64; 2],
+    /// The last output.
+    pub end: [f64; 2],
+    /// (max - start angle) / (its time - start time): the mean rate of the first swing, degrees per time unit.
+    pub first_rate: f64,
+}
+
+/// One raft scenario's outcome.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Raft {
+    /// The run (folder name).
+    pub run: String,
+    /// Number of spheres.
+    pub bodies: usize,
+    /// complete / arrested / running.
+    pub outcome: Option<String>,
+    /// Its time.
+    pub outcome_time: Option<f64>,
+    /// Final cluster sizes, largest first.
+    pub final_sizes: Vec<usize>,
+    /// The largest share of mu_s N a body uses (arrested runs).
+    pub static_friction_use: Option<f64>,
+}
+
+/// What the section says, read off the analyses (None: that part was not measured, `notes`
+/// says why).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ThreeDFindings {
+    /// The lone sphere's dent.
+    pub dent: Option<Dent>,
+    /// The 2D cylinder's exponential Lc and its standard error (single.toml).
+    pub cylinder_lc: [f64; 2],
+    /// "R = 3, K = 2000, rho = 0.35" of single.toml.
+    pub cylinder_gel: String,
+    /// Two spheres.
+    pub approach: Option<Approach>,
+    /// Two rods.
+    pub turn: Option<Turn>,
+    /// raft-complete, raft-arrested.
+    pub rafts: Vec<Raft>,
+    /// (run, steps, run-loop wall seconds) of each run.
+    pub walls: Vec<(String, u64, f64)>,
+    /// The overrides of each run (run, sets), for the commands.
+    pub commands: Vec<(String, String, Vec<String>)>,
+    /// Whether `--quick` shortened a run.
+    pub quick: bool,
+    /// Why a part is missing.
+    pub notes: Vec<String>,
+}
+
+/// The 3D part of the reproduction (reproduction.json's `three_d`).
+#[derive(Debug, Clone, Serialize)]
+pub struct ThreeD {
+    /// The lone sphere as bundled (40 x 40).
+    pub sphere: ThreeDRun,
+    /// The lone sphere on the pair's slab (40 x 30): the pair's reference.
+    pub sphere_on_pair_gel: ThreeDRun,
+    /// Two spheres.
+    pub pair: ThreeDRun,
+    /// Two rods.
+    pub rods: ThreeDRun,
+    /// Twelve spheres, one raft.
+    pub raft_complete: ThreeDRun,
+    /// Twelve spheres, arrested.
+    pub raft_arrested: ThreeDRun,
+    /// What the section says.
+    pub findings: ThreeDFindings,
+    /// Wall time of the 3D part, in seconds.
+    pub wall_seconds: f64,
+}
+
+/// Runs `file` with `sets` into `runs/NAME/` in-process (the run folder of `cheerios run`) and
+/// analyses it (writing its analysis.json), `lone` as the two spheres' reference.
+fn run_3d(
+    opts: &ReproduceOptions,
+    name: &str,
+    file: &str,
+    sets: &[&str],
+    lone: Option<&RadialProfile>,
+) -> Result<ThreeDRun, String> {
+    if let Some(signal) = opts.stop.as_ref().and_then(StopFlag::requested) {
+        return Err(format!("interrupted by {} before {name}", crate::error::signal_name(signal)));
+    }
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let path = opts.scenarios.join(file);
+    let scenario = Scenario::load(&path, &sets).map_err(|e| e.to_string())?;
+    let mut sim = scenario.slab_simulation().map_err(|e| e.to_string())?;
+    let dir = opts.out.join("runs").join(name);
+    let folder = RunFolder::create(&dir, true)?;
+    let control = RunControl { stop: opts.stop.clone(), threads: None };
+    let run =
+        crate::ops::execute(&folder, &scenario, &mut sim, &control, &mut [], &mut |_| {}).map_err(|e| {
+            format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
+        })?;
+    let analysis = analyze_slab_folder(&dir, lone).map_err(|e| e.to_string())?;
+    let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
+    let analysis_path = dir.join("analysis.json");
+    crate::io::atomic::write_bytes_atomically(&analysis_path, (json + "\n").as_bytes())
+        .map_err(|e| format!("{}: {e}", analysis_path.display()))?;
+    Ok(ThreeDRun {
+        name: name.into(),
+        file: file.into(),
+        sets,
+        dir,
+        scenario: scenario.resolved(),
+        steps: run.steps,
+        run_wall_seconds: run.wall_seconds,
+        analysis,
+    })
+}
+
+/// Runs the five 3D scenarios (and the lone sphere on the pair's slab); `cylinder` is the 2D
+/// single cylinder's (Lc, se, gel label) the dent is set against.
+pub fn three_d(
+    opts: &ReproduceOptions,
+    cylinder: ([f64; 2], String),
+    log: &mut dyn FnMut(&str),
+) -> Result<ThreeD, String> {
+    let started = Instant::now();
+    log("3D: sphere.toml");
+    let sphere = run_3d(opts, "sphere", SPHERE, &[], None)?;
+    log("3D: sphere.toml on sphere-pair.toml's slab");
+    let on_pair = run_3d(opts, "sphere-on-pair-gel", SPHERE, &[ON_PAIR_GEL], None)?;
+    log("3D: sphere-pair.toml");
+    let pair = run_3d(opts, "sphere-pair", SPHERE_PAIR, &[], on_pair.analysis.radial.as_ref())?;
+    log("3D: rods-turn.toml");
+    let rods_sets: &[&str] = if opts.quick { &[QUICK_RODS] } else { &[] };
+    let rods = run_3d(opts, "rods-turn", RODS, rods_sets, None)?;
+    log("3D: raft-complete.toml");
+    let raft_complete = run_3d(opts, "raft-complete", RAFT_COMPLETE, &[], None)?;
+    log("3D: raft-arrested.toml");
+    let raft_sets: &[&str] = if opts.quick { &[QUICK_RAFT] } else { &[] };
+    let raft_arrested = run_3d(opts, "raft-arrested", RAFT_ARRESTED, raft_sets, None)?;
+    let mut t = ThreeD {
+        sphere,
+        sphere_on_pair_gel: on_pair,
+        pair,
+        rods,
+        raft_complete,
+        raft_arrested,
+        findings: ThreeDFindings {
+            dent: None,
+            cylinder_lc: cylinder.0,
+            cylinder_gel: cylinder.1,
+            approach: None,
+            turn: None,
+            rafts: Vec::new(),
+            walls: Vec::new(),
+            commands: Vec::new(),
+            quick: opts.quick,
+            notes: Vec::new(),
+        },
+        wall_seconds: 0.0,
+    };
+    fill_findings(&mut t);
+    t.wall_seconds = started.elapsed().as_secs_f64();
+    Ok(t)
+}
+
+fn runs(t: &ThreeD) -> [&ThreeDRun; 6] {
+    [&t.sphere, &t.sphere_on_pair_gel, &t.pair, &t.rods, &t.raft_complete, &t.raft_arrested]
+}
+
+/// Reads the findings off the analyses.
+fn fill_findings(t: &mut ThreeD) {
+    let mut f = t.findings.clone();
+    f.dent = dent(&t.sphere);
+    f.approach = approach(&t.pair, &t.sphere_on_pair_gel);
+    f.turn = t.rods.analysis.rods.as_ref().and_then(|r| turn(&r.series));
+    f.rafts = [&t.raft_complete, &t.raft_arrested].iter().map(|r| raft(r)).collect();
+    for r in runs(t) {
+        f.walls.push((r.name.clone(), r.steps, r.run_wall_seconds));
+        f.commands.push((r.name.clone(), r.file.clone(), r.sets.clone()));
+        f.notes.extend(r.analysis.notes.iter().map(|n| format!("{}: {n}", r.name)));
+    }
+    t.findings = f;
+}
+
+fn dent(run: &ThreeDRun) -> Option<Dent> {
+    let p = run.analysis.radial.as_ref()?;
+    let g = &run.scenario.gel;
+    let radius = run.scenario.bodies.first().and_then(|b| b.radius).unwrap_or(run.scenario.cylinders.radius);
+    let (e, k) = (&p.exponential, &p.bessel_k0);
+    Some(Dent {
+        run: run.name.clone(),
+        slab: [g.width, g.length.unwrap_or(g.width), g.depth],
+        radius,
+        exponential: [e.length, e.length_se],
+        bessel_k0: [k.length, k.length_se],
+        r_squared: [e.r_squared, k.r_squared],
+        residual_sum: [e.residual_sum, k.residual_sum],
+        shifted_windows: p.window_sensitivity.len(),
+        shifted_agreeing: p.window_sensitivity.iter().filter(|w| w.better == p.better).count(),
+        settling_depth: p.settling_depth,
+    })
+}
+
+fn approach(pair: &ThreeDRun, reference: &ThreeDRun) -> Option<Approach> {
+    let c = pair.analysis.pair.as_ref()?.coalescence.as_ref()?;
+    let lone = reference.analysis.radial.as_ref()?;
+    Some(Approach {
+        reference: reference.name.clone(),
+        lone_lc: [lone.exponential.length, lone.exponential.length_se],
+        free_lc: [c.free.decay_length, c.free.decay_length_se],
+        r_squared: c.free.r_squared,
+        ratio: c.decay_length_ratio,
+        holds: c.holds,
+        thresholds: [HOLDS_R2, HOLDS_LC],
+        window: c.window,
+        outcome: pair.analysis.outcome.clone(),
+        outcome_time: pair.analysis.outcome_time,
+    })
+}
+
+/// The first, largest and last angle of the rods' series.
+pub fn turn(series: &[crate::analysis::slab_rods::RodPoint]) -> Option<Turn> {
+    let (first, last) = (series.first()?, series.last()?);
+    let max = series.iter().fold(first, |m, p| if p.angle > m.angle { p } else { m });
+    let dt = max.t - first.t;
+    Some(Turn {
+        start: [first.t, first.angle],
+        max: [max.t, max.angle],
+        end: [last.t, last.angle],
+        first_rate: if dt > 0.0 { (max.angle - first.angle) / dt } else { 0.0 },
+    })
+}
+
+fn raft(run: &ThreeDRun) -> Raft {
+    let a = &run.analysis;
+    Raft {
+        run: run.name.clone(),
+        bodies: a.bodies,
+        outcome: a.outcome.clone(),
+        outcome_time: a.outcome_time,
+        final_sizes: a.clusters.as_ref().map(|c| c.final_sizes.clone()).unwrap_or_default(),
+        static_friction_use: a.static_friction_use,
+    }
+}
+
+fn law_name(law: &str) -> &str {
+    match law {
+        "exponential" => "the exponential -A exp(-r/Lc)",
+        "bessel_k0" => "the K0 law -A K0(r/l) (a point load on a thin layer)",
+        other => other,
+    }
+}
+
+/// The section "Beyond the paper: three dimensions" of REPORT.md, every number and verdict
+/// read from `f`.
+pub fn section(f: &ThreeDFindings) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "## Beyond the paper: three dimensions\n");
+    let _ = writeln!(
+        o,
+        "Spheres and rods on a periodic FCC gel slab (`dimensions = 3`), run in-process as the 2D studies{}. \
+         Lengths are in bead units; each run's folder under `runs/` holds its `analysis.json` \
+         (docs/analysis-3d.md has the definitions).\n",
+        if f.quick { " (`--quick`: rods-turn.toml and raft-arrested.toml stop at the run.duration of the commands below)" } else { "" }
+    );
+    dent_paragraph(&mut o, f);
+    approach_paragraph(&mut o, f);
+    turn_paragraph(&mut o, f);
+    raft_paragraph(&mut o, f);
+    if !f.notes.is_empty() {
+        let _ = writeln!(o, "Notes of the analyses: {}.\n", f.notes.join("; "));
+    }
+    commands_paragraph(&mut o, f);
+    o
+}
+
+fn dent_paragraph(o: &mut String, f: &ThreeDFindings) {
+    let Some(d) = &f.dent else {
+        let _ = writeln!(o, "**The lone sphere's dent**: not measured (see the notes).\n");
+        return;
+    };
+    // The law with the smaller residual sum (the analysis's `better`, recomputed from the sums).
+    let (b, other) = if d.residual_sum[0] <= d.residual_sum[1] { (0, 1) } else { (1, 0) };
+    let better = ["exponential", "bessel_k0"][b];
+    let [lc, lc_se] = if b == 0 { d.exponential } else { d.bessel_k0 };
+    let symbol = if b == 0 { "Lc" } else { "l" };
+    let windows = if d.shifted_windows == 0 {
+        "and no window with the start moved out fits on this slab".to_string()
+    } else if d.shifted_agreeing == d.shifted_windows {
+        format!("and in all {} windows with the start moved out", d.shifted_windows)
+    } else {
+        format!(
+            "but in only {} of the {} windows with the start moved out",
+            d.shifted_agreeing, d.shifted_windows
+        )
+    };
+    let [cl, cl_se] = f.cylinder_lc;
+    let _ = writeln!(
+        o,
+        "**The lone sphere's dent** ({}, R = {}, slab {} x {} x {}, settling depth {:.4}) follows {} better: \
+         residual sum {:.3e} against {:.3e} for the other law over the default window, {windows}. \
+         Its length is {symbol} = {lc:.2} ± {lc_se:.2} (R^2 = {:.4}; the exponential's Lc = {:.2} ± {:.2}, \
+         the K0 law's l = {:.2} ± {:.2}), against the exponential Lc = {cl:.2} ± {cl_se:.2} of the 2D \
+         cylinder ({}): a different gel, body and geometry, so the two are stated as measured, not \
+         compared.\n",
+        d.run,
+        d.radius,
+        d.slab[0],
+        d.slab[1],
+        d.slab[2],
+        d.settling_depth,
+        law_name(better),
+        d.residual_sum[b],
+        d.residual_sum[other],
+        d.r_squared[b],
+        d.exponential[0],
+        d.exponential[1],
+        d.bessel_k0[0],
+        d.bessel_k0[1],
+        f.cylinder_gel
+    );
+}
+
+fn approach_paragraph(o: &mut String, f: &ThreeDFindings) {
+    let Some(a) = &f.approach else {
+        let _ = writeln!(o, "**Two spheres**: the coalescence law was not fitted (see the notes).\n");
+        return;
+    };
+    let [r2_min, lc_tol] = a.thresholds;
+    let ratio = a.ratio.map_or_else(|| "no ratio".into(), |r| format!("ratio {r:.3}"));
+    let mut why = Vec::new();
+    if a.r_squared < r2_min {
+        why.push(format!("R^2 is below {r2_min}"));
+    }
+    if a.ratio.is_some_and(|r| (r - 1.0).abs() > lc_tol) {
+        why.push(format!("the free Lc differs from the lone sphere's by more than a fraction {lc_tol}"));
+    }
+    // The analysis's `holds`, recomputed from the numbers it is defined by.
+    let holds = why.is_empty();
+    let verdict = if holds {
+        format!("**holds**: R^2 is at least {r2_min} and the free Lc is within a fraction {lc_tol} of the lone sphere's")
+    } else {
+        format!("**does not hold**: {}", why.join(" and "))
+    };
+    let contact = match (&a.outcome, a.outcome_time) {
+        (Some(o), Some(t)) => format!("outcome {o} at t = {t:.1}"),
+        (Some(o), None) => format!("outcome {o}"),
+        _ => "no outcome".into(),
+    };
+    let _ = writeln!(
+        o,
+        "**Two spheres** (sphere-pair.toml, {contact}): fitted from t = {:.1} to {:.1}, the 2D law \
+         exp(l_inf/Lc) - exp(l/Lc) linear in t gives a free Lc = {:.2} ± {:.2} with R^2 = {:.4}, against \
+         the lone sphere's exponential Lc = {:.2} ± {:.2} on the same slab ({}; {ratio}). The 2D law {verdict}.\n",
+        a.window[0],
+        a.window[1],
+        a.free_lc[0],
+        a.free_lc[1],
+        a.r_squared,
+        a.lone_lc[0],
+        a.lone_lc[1],
+        a.reference
+    );
+}
+
+fn turn_paragraph(o: &mut String, f: &ThreeDFindings) {
+    let Some(t) = &f.turn else {
+        let _ = writeln!(o, "**Two rods**: no angle series (see the notes).\n");
+        return;
+    };
+    let turned = t.max[1] - t.start[1];
+    let verb =
+        if turned > 1.0 { "turn away from parallel" } else { "do not turn measurably (under 1 degree)" };
+    let _ = writeln!(
+        o,
+        "**Two rods** (rods-turn.toml) {verb}: the angle between their axes is {:.1} degrees at t = {:.0}, \
+         at most {:.1} at t = {:.0}, and {:.1} at t = {:.0}; over the first swing it grows at \
+         {:.3} degrees per time unit on average. No prediction of this rate from a lone rod's profile is \
+         made: none of these runs measures a lone rod's dent around its ends, and the turn is damped only \
+         by the gel (the drag acts on the centres), so no rotational drag turns a torque into a rate.\n",
+        t.start[1], t.start[0], t.max[1], t.max[0], t.end[1], t.end[0], t.first_rate
+    );
+}
+
+fn raft_paragraph(o: &mut String, f: &ThreeDFindings) {
+    let mut parts = Vec::new();
+    for r in &f.rafts {
+        let outcome = r.outcome.as_deref().unwrap_or("no outcome");
+        let when = r.outcome_time.map_or_else(String::new, |t| format!(" at t = {t:.1}"));
+        let sizes: Vec<String> = r.final_sizes.iter().map(|s| s.to_string()).collect();
+        let friction = r
+            .static_friction_use
+            .map_or_else(String::new, |u| format!(", the largest share of mu_s N used {u:.2}"));
+        parts.push(format!(
+            "{} ({} spheres): {outcome}{when}, {} final cluster(s) of {}{friction}",
+            r.run,
+            r.bodies,
+            r.final_sizes.len(),
+            sizes.join(", ")
+        ));
+    }
+    let differ = match f.rafts.as_slice() {
+        [a, b] if a.outcome != b.outcome => "the same physics from two starts ends differently",
+        [_, _] => "the two starts end alike",
+        _ => "",
+    };
+    let _ = writeln!(
+        o,
+        "**Rafts** (same spheres and Coulomb friction, different starts; {differ}): {}.\n",
+        parts.join("; ")
+    );
+}
+
+fn commands_paragraph(o: &mut String, f: &ThreeDFindings) {
+    let _ = writeln!(o, "Wall time of each run loop (steps, seconds):");
+    for (name, steps, wall) in &f.walls {
+        let _ = writeln!(o, "- {name}: {steps} steps, {wall:.1} s");
+    }
+    let _ = writeln!(o, "\nTo regenerate this section alone:\n\n```");
+    for (name, file, sets) in &f.commands {
+        let set: String = sets.iter().map(|s| format!(" --set {s}")).collect();
+        let _ = writeln!(o, "cheerios run scenarios/{file}{set} --out runs/{name}");
+    }
+    for (name, _, _) in &f.commands {
+        let reference = if name == "sphere-pair" { " --reference runs/sphere-on-pair-gel" } else { "" };
+        let _ = writeln!(o, "cheerios analyze runs/{name}{reference}");
+    }
+    let _ = writeln!(
+        o,
+        "```\n\nand the whole report: `cheerios reproduce{} --out DIR`.",
+        if f.quick { " --quick" } else { "" }
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn findings() -> ThreeDFindings {
+        ThreeDFindings {
+            dent: Some(Dent {
+                run: "sphere".into(),
+                slab: [40.0, 40.0, 8.0],
+                radius: 3.0,
+                exponential: [4.25, 0.11],
+                bessel_k0: [6.75, 0.22],
+                r_squared: [0.9871, 0.9993],
+                residual_sum: [3.5e-3, 2.5e-4],
+                shifted_windows: 3,
+                shifted_agreeing: 3,
+                settling_depth: 1.2345,
+            }),
+            cylinder_lc: [10.1, 0.05],
+            cylinder_gel: "R = 3, K = 2000, rho = 0.35".into(),
+            approach: Some(Approach {
+                reference: "sphere-on-pair-gel".into(),
+                lone_lc: [4.25, 0.11],
+                free_lc: [4.5, 0.3],
+                r_squared: 0.995,
+                ratio: Some(4.5 / 4.25),
+                holds: true,
+                thresholds: [HOLDS_R2, HOLDS_LC],
+                window: [10.0, 150.0],
+                outcome: Some("complete".into()),
+                outcome_time: Some(154.0),
+            }),
+            turn: Some(Turn { start: [0.0, 30.0], max: [50.0, 42.7], end: [200.0, 42.0], first_rate: 0.254 }),
+            rafts: vec![
+                Raft {
+                    run: "raft-complete".into(),
+                    bodies: 12,
+                    outcome: Some("complete".into()),
+                    outcome_time: Some(39.0),
+                    final_sizes: vec![12],
+                    static_friction_use: None,
+                },
+                Raft {
+                    run: "raft-arrested".into(),
+                    bodies: 12,
+                    outcome: Some("arrested".into()),
+                    outcome_time: Some(24.0),
+                    final_sizes: vec![6, 3, 3],
+                    static_friction_use: Some(0.97),
+                },
+            ],
+            walls: vec![("sphere".into(), 4000, 5.0)],
+            commands: vec![("sphere-pair".into(), "sphere-pair.toml".into(), vec![])],
+            quick: false,
+            notes: vec![],
+        }
+    }
+
+    /// The verdicts follow the numbers: swapping the residual sums names the other law,
+    /// a window that disagrees is counted, a poor R^2 or a far Lc breaks the 2D law, a rod
+    /// angle that does not grow is "do not turn", and equal raft outcomes "end alike".
+    #[test]
+    fn the_sections_verdicts_flip_with_the_numbers() {
+        let f = findings();
+        let text = section(&f);
+        assert!(text.contains("follows the K0 law") && text.contains("in all 3 windows"), "{text}");
+        assert!(text.contains("l = 6.75 ± 0.22") && text.contains("Lc = 10.10 ± 0.05"), "{text}");
+        assert!(text.contains("The 2D law **holds**"), "{text}");
+        assert!(text.contains("turn away from parallel") && text.contains("0.254 degrees"), "{text}");
+        assert!(text.contains("ends differently") && text.contains("final cluster(s) of 6, 3, 3"), "{text}");
+        assert!(text.contains("--reference runs/sphere-on-pair-gel"), "{text}");
+
+        let mut g = f.clone();
+        let d = g.dent.as_mut().unwrap();
+        d.residual_sum = [2.5e-4, 3.5e-3];
+        d.shifted_agreeing = 1;
+        let a = g.approach.as_mut().unwrap();
+        a.r_squared = 0.95;
+        a.ratio = Some(2.0);
+        g.turn.as_mut().unwrap().max = [0.0, 30.0];
+        g.rafts[1].outcome = Some("complete".into());
+        let flipped = section(&g);
+        assert!(
+            flipped.contains("follows the exponential") && flipped.contains("Lc = 4.25 ± 0.11"),
+            "{flipped}"
+        );
+        assert!(flipped.contains("but in only 1 of the 3 windows"), "{flipped}");
+        assert!(
+            flipped.contains("**does not hold**: R^2 is below 0.99 and the free Lc differs from the lone sphere's by more than a fraction 0.25"),
+            "{flipped}"
+        );
+        assert!(flipped.contains("do not turn measurably") && flipped.contains("end alike"), "{flipped}");
+        assert!(!flipped.contains("follows the K0") && !flipped.contains("**holds**"), "{flipped}");
+    }
+}
