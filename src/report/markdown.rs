@@ -12,6 +12,7 @@ use super::paper::{
 use super::sensitivity::{findings, SensitivityFindings, SensitivityRow};
 use super::studies::Reproduction;
 use super::study::Study;
+use super::three_d::gel_label;
 use crate::analysis::profile::ProfileAnalysis;
 use crate::Scenario;
 
@@ -35,14 +36,6 @@ fn figure(out: &mut String, s: &Study, contains: &str, caption: &str) {
     if let Some(f) = s.figures.iter().find(|f| f.contains(contains)) {
         let _ = writeln!(out, "![{caption}]({f})\n\n*{caption}*\n");
     }
-}
-
-/// "R = 3, K = 2000, rho = 0.35" of a scenario (its first cylinder and its gel).
-pub(crate) fn gel_label(s: &Scenario) -> String {
-    let c = &s.cylinders;
-    let radius = c.list.first().and_then(|e| e.radius).unwrap_or(c.radius);
-    let density = c.list.first().and_then(|e| e.density).unwrap_or(c.density);
-    format!("R = {radius}, K = {}, rho = {density}", s.gel.stiffness)
 }
 
 fn paper_label(g: &PaperGel) -> String {

@@ -124,8 +124,7 @@ pub fn reproduce(opts: &ReproduceOptions, log: &mut dyn FnMut(&str)) -> Result<R
     log("sensitivity study");
     let sensitivity = sensitivity(opts, log)?;
     let p = &single.analysis.reference.profile;
-    let cylinder =
-        ([p.fit.decay_length, p.fit.decay_length_se], super::markdown::gel_label(&single.scenario));
+    let cylinder = ([p.fit.decay_length, p.fit.decay_length_se], super::three_d::gel_label(&single.scenario));
     let three_d = three_d(opts, cylinder, log)?;
     Ok(Reproduction {
         quick: opts.quick,

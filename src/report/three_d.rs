@@ -184,6 +184,14 @@ pub struct ThreeD {
     pub wall_seconds: f64,
 }
 
+/// "R = 3, K = 2000, rho = 0.35" of a scenario (its first cylinder and its gel).
+pub fn gel_label(s: &Scenario) -> String {
+    let c = &s.cylinders;
+    let radius = c.list.first().and_then(|e| e.radius).unwrap_or(c.radius);
+    let density = c.list.first().and_then(|e| e.density).unwrap_or(c.density);
+    format!("R = {radius}, K = {}, rho = {density}", s.gel.stiffness)
+}
+
 /// Runs `file` with `sets` into `runs/NAME/` in-process (the run folder of `cheerios run`) and
 /// analyses it (writing its analysis.json), `lone` as the two spheres' reference.
 fn run_3d(
