@@ -308,8 +308,8 @@ class Run:
         return analyze(self.dir, reference, write)
 
     def headline(self) -> Dict[str, Any]:
-        """dir, scenario, status, outcome, simulated time, steps, cylinders, outputs and whether
-        frames.xyz exists (from summary.json and cylinders.csv)."""
+        """dir, scenario, status, outcome, simulated time, steps, cylinders (3D: dimensions and
+        bodies), outputs and whether frames.xyz exists (from summary.json and the bodies' rows)."""
         summary = self.summary or {}
         return {
             "dir": str(self.dir),
@@ -318,8 +318,9 @@ class Run:
             "outcome": summary.get("outcome"),
             "simulated_time": summary.get("simulated_time"),
             "steps": summary.get("steps"),
-            "dimensions": self.dimensions,
-            "bodies": int(self.bodies["id"].nunique()) if "id" in self.bodies else None,
+            # 2D keeps its key ("cylinders"); a 3D run says so and counts its bodies.
+            **({"dimensions": 3} if self.dimensions == 3 else {}),
+            "bodies" if self.dimensions == 3 else "cylinders": int(self.bodies["id"].nunique()) if "id" in self.bodies else None,
             "outputs": int(self.bodies["t"].nunique()) if "t" in self.bodies else 0,
             "frames": self.frames is not None,
         }
