@@ -12,7 +12,7 @@
 
 use serde::Serialize;
 
-use super::fit::{fit_line, r_squared, LineFit};
+use super::fit::{fit_line, golden_log_search, r_squared, LineFit};
 use rapier2d_f64::math::Vector;
 
 use super::run_data::CylinderFrame;
@@ -186,17 +186,7 @@ pub fn fit_free_law(t: &[f64], l: &[f64]) -> Option<FreeLawFit> {
     // From well under the smallest gap (exp(l / Lc) steep) to far over the largest (the law
     // then a straight approach): the same bracket rule as the K0 length's.
     let top = l.iter().cloned().fold(0.0, f64::max);
-    let (mut lo, mut hi) = ((0.05 * top).ln(), (1000.0 * top).ln());
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    for _ in 0..200 {
-        let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        if cost(m1.exp()) < cost(m2.exp()) {
-            hi = m2;
-        } else {
-            lo = m1;
-        }
-    }
-    let lc = (0.5 * (lo + hi)).exp();
+    let lc = golden_log_search(&cost, 0.05 * top, 1000.0 * top);
     let f = line(lc)?;
     let residuals: Vec<(f64, f64)> = t.iter().zip(l).map(|(&t, &g)| (t, g - model(lc, &f, t))).collect();
     let residual_sum: f64 = residuals.iter().map(|r| r.1 * r.1).sum();

@@ -52,6 +52,22 @@ pub struct LineFit {
     pub points: usize,
 }
 
+/// The length in [lo, hi] that minimises `cost`, by 200 golden-section steps on its log (the
+/// shared search of the K0 length and of the free-Lc coalescence law).
+pub fn golden_log_search(cost: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+    let (mut lo, mut hi) = (lo.ln(), hi.ln());
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    for _ in 0..200 {
+        let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        if cost(m1.exp()) < cost(m2.exp()) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    (0.5 * (lo + hi)).exp()
+}
+
 /// 1 - SS_res / SS_tot (linear space); 1 for a perfect fit, and 0 when the data are constant.
 pub fn r_squared(y: &[f64], model: impl Fn(usize) -> f64) -> f64 {
     let mean = y.iter().sum::<f64>() / y.len() as f64;

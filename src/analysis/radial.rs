@@ -13,7 +13,7 @@ use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
 
 use super::bessel::{k0, k1};
-use super::fit::{fit_exponential, r_squared};
+use super::fit::{fit_exponential, golden_log_search, r_squared};
 use super::profile::{CONTACT_FRACTION, END_FRACTION, START_SHIFTS};
 use super::run_data::read_csv;
 use super::AnalysisError;
@@ -303,17 +303,7 @@ fn bessel(d: &[f64], xi: &[f64]) -> Option<LawFit> {
         d.iter().zip(xi).map(|(&r, &x)| (x + a * k0(r / l)).powi(2)).sum::<f64>()
     };
     let mean_r = d.iter().sum::<f64>() / d.len() as f64;
-    let (mut lo, mut hi) = ((0.05 * mean_r).ln(), (1000.0 * mean_r).ln());
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    for _ in 0..200 {
-        let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        if cost(m1.exp()) < cost(m2.exp()) {
-            hi = m2;
-        } else {
-            lo = m1;
-        }
-    }
-    let l = (0.5 * (lo + hi)).exp();
+    let l = golden_log_search(&cost, 0.05 * mean_r, 1000.0 * mean_r);
     let a = best_amp(l);
     let mut jtj = Matrix2::zeros();
     for &r in d {
