@@ -53,6 +53,19 @@ pub(crate) trait Lanes: Copy {
     fn to_array(self) -> [f64; LANES];
 }
 
+/// Asks the cache for the line holding `p` ahead of its use (a hint: no fault, no effect on any
+/// value, so every path keeps its bits). Any address may be given.
+#[inline(always)]
+pub(crate) fn prefetch(p: *const f64) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults and reads nothing the program sees.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T1 }>(p as *const i8)
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
 /// The lanes l of a block starting at column `first` with `lo <= first + l < hi`.
 #[inline(always)]
 pub(crate) fn range_bits(first: usize, lo: usize, hi: usize) -> u8 {

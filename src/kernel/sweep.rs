@@ -29,7 +29,7 @@
 
 use rapier2d_f64::math::Vector;
 
-use super::lanes::{range_bits, Lanes, LANES};
+use super::lanes::{prefetch, range_bits, Lanes, LANES};
 use super::plan::{Plan, RowPlan, Stencil};
 use super::schedule::{Action, BandSchedule};
 
@@ -267,16 +267,17 @@ unsafe fn run_band<
     let mut best = Best::NONE;
     match phase {
         Phase::Main => {
-            for action in &sched.main {
+            for (i, action) in sched.main.iter().enumerate() {
+                let ahead = Ahead::of::<T, D>(job, sched.main.get(i + 1));
                 match *action {
                     Action::Bonds(j) => {
-                        let e = sweep_row::<V, T, D, PX, PZ, EN, STEP, false>(j, job, &c, &mut best);
+                        let e = sweep_row::<V, T, D, PX, PZ, EN, STEP, false>(j, job, &c, &ahead, &mut best);
                         if EN {
                             *job.row_energy.add(j) = e;
                         }
                     }
                     Action::Fused(j) => {
-                        let e = sweep_row::<V, T, D, PX, PZ, EN, STEP, true>(j, job, &c, &mut best);
+                        let e = sweep_row::<V, T, D, PX, PZ, EN, STEP, true>(j, job, &c, &ahead, &mut best);
                         if EN {
                             *job.row_energy.add(j) = e;
                         }
@@ -364,6 +365,60 @@ impl<V: Lanes, const T: usize, const D: usize> RowLinks<V, T, D> {
     }
 }
 
+/// The row the band sweeps next, as the addresses its blocks will read, for a 3D sweep: while
+/// block b of this row is swept, block b of the next is asked into L2, a row (some
+/// microseconds) ahead of its use. A 3D wave sweeps one row in each layer, far apart in
+/// memory: more streams than the hardware prefetcher follows, and at 300k beads the kernel
+/// waited on L3 (cachegrind with a 1 MB L2: 3.5 misses a bead-step against 2D's 1.0). Asking
+/// for L1 instead thrashed it (a row's lines are ~30 kB). A hint only: no value changes. 2D
+/// sweeps one long stream per array, which the hardware follows, and asks for nothing.
+struct Ahead {
+    blocks: usize,
+    lines: [*const f64; Ahead::MAX],
+    n: usize,
+}
+
+impl Ahead {
+    /// A 3D row's own arrays (position, velocity, force, mobility: 4 x 3) and its links' other
+    /// ends (6 x 3).
+    const MAX: usize = 12 + 18;
+
+    #[inline(always)]
+    fn of<const T: usize, const D: usize>(job: &Job, next: Option<&Action>) -> Self {
+        let mut ahead = Ahead { blocks: 0, lines: [std::ptr::null(); Ahead::MAX], n: 0 };
+        let Some(Action::Bonds(j) | Action::Fused(j)) = next.copied().filter(|_| D == 3) else {
+            return ahead;
+        };
+        let (row, a) = (&job.plan.rows[j], &job.arrays);
+        ahead.blocks = row.blocks;
+        let mut put = |p: *const f64| {
+            ahead.lines[ahead.n] = p;
+            ahead.n += 1;
+        };
+        for k in 0..D {
+            for array in [a.pos[k], a.vel[k], a.force[k], a.mobility[k]] {
+                put(array.wrapping_add(row.slot));
+            }
+        }
+        for link in &row.links[..row.n_links.min(T)] {
+            for k in 0..D {
+                put(a.pos[k].wrapping_add(link.slot).wrapping_offset(link.offset));
+            }
+        }
+        ahead
+    }
+
+    /// Asks for block `b` of the next row (nothing past its end).
+    #[inline(always)]
+    fn block(&self, b: usize) {
+        if b < self.blocks {
+            for p in &self.lines[..self.n] {
+                prefetch(p.wrapping_add(b * LANES));
+            }
+        }
+    }
+}
+
 /// The bonds row j owns, into its buffers; returns the row's energy if `EN` (lane sums in
 /// column order, then the eight lanes in order). `FUSE`: each block's gather and update right
 /// behind its bonds, so that the update's loads and stores overlap the next block's
@@ -384,6 +439,7 @@ unsafe fn sweep_row<
     j: usize,
     job: &Job,
     c: &Consts<V>,
+    ahead: &Ahead,
     best: &mut Best,
 ) -> f64 {
     let (row, a) = (&job.plan.rows[j], &job.arrays);
@@ -393,17 +449,26 @@ unsafe fn sweep_row<
     let mut acc = V::splat(0.0);
     let mut lanes = (V::splat(-1.0), V::splat(0.0)); // per lane: largest speed^2, its column
     let last = row.blocks - 1;
+    if D == 3 {
+        ahead.block(0);
+    }
     bonds_block::<V, T, D, PX, PZ, EN, true>(row, 0, a, cur, c, &links, &mut acc);
     if FUSE && !PX {
         finalize_block::<V, T, D, STEP, true, false>(row, 0, &g, job, c, &mut lanes);
     }
     for b in 1..last {
+        if D == 3 {
+            ahead.block(b);
+        }
         bonds_block::<V, T, D, PX, PZ, EN, false>(row, b, a, cur, c, &links, &mut acc);
         if FUSE {
             finalize_block::<V, T, D, STEP, false, false>(row, b, &g, job, c, &mut lanes);
         }
     }
     if last > 0 {
+        for b in last..if D == 3 { ahead.blocks } else { 0 } {
+            ahead.block(b);
+        }
         bonds_block::<V, T, D, PX, PZ, EN, true>(row, last, a, cur, c, &links, &mut acc);
         if FUSE {
             finalize_block::<V, T, D, STEP, true, false>(row, last, &g, job, c, &mut lanes);
