@@ -82,16 +82,11 @@ impl Sim {
         }
     }
 
-    /// The beads' kinetic energy with the stored half-step velocities. In 3D with every
-    /// component: `Gel::kinetic_energy` sums x and y only.
+    /// The beads' kinetic energy with the stored half-step velocities, every component.
     pub fn kinetic_energy(&self) -> f64 {
         match self {
             Sim::D2(s) => s.gel().kinetic_energy(),
-            Sim::D3(s) => {
-                let g = s.gel();
-                let v2 = (0..g.len()).map(|i| g.velocity_3d(i).iter().map(|c| c * c).sum::<f64>());
-                0.5 * g.bead_mass() * v2.sum::<f64>()
-            }
+            Sim::D3(s) => s.gel().kinetic_energy(),
         }
     }
 

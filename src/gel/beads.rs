@@ -275,13 +275,57 @@ impl Gel {
         Ok(())
     }
 
-    /// Kinetic energy with the stored (half-step) velocities.
+    /// Kinetic energy with the stored (half-step) velocities, every component (vz on an FCC
+    /// slab). 2D keeps its own sum so that its bits do not move.
     pub fn kinetic_energy(&self) -> f64 {
-        0.5 * self.mass * self.velocities().map(|v| v.length_squared()).sum::<f64>()
+        if self.store.dims() == 2 {
+            return 0.5 * self.mass * self.velocities().map(|v| v.length_squared()).sum::<f64>();
+        }
+        let v2 = (0..self.len()).map(|i| self.velocity_3d(i).iter().map(|c| c * c).sum::<f64>());
+        0.5 * self.mass * v2.sum::<f64>()
     }
 
     /// Memory the beads take, per bead (the store with its padding).
     pub fn bytes_per_bead(&self) -> f64 {
         self.store.bytes_per_bead()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gel::fcc::build_fcc;
+    use crate::gel::Walls;
+
+    /// A uniform velocity (vx, vy, vz) on every bead of an FCC slab: KE = m N |v|^2 / 2. The
+    /// sum runs over N ~ 10^3 terms, so 1e-12 relative is rounding's bound with room; a
+    /// dropped vz (the bug: vz^2 is 16/29 of |v|^2 here) is off by half.
+    #[test]
+    fn kinetic_energy_counts_vz_on_an_fcc_slab() {
+        let slab = build_fcc(1.0, 8.0, 3.0, 7.0, Walls::Periodic, Walls::Periodic).unwrap();
+        let mass = 1.5;
+        let mut gel = Gel::from_fcc(&slab, 1.0, mass, 0.0);
+        let v = [0.3, -0.2, 0.4];
+        for i in 0..gel.len() {
+            gel.store.set_velocity_3d(i, v);
+        }
+        let expected = 0.5 * mass * gel.len() as f64 * (0.09 + 0.04 + 0.16);
+        let ke = gel.kinetic_energy();
+        assert!(gel.len() > 100, "a slab of {} beads", gel.len());
+        assert!((ke - expected).abs() <= 1e-12 * expected, "KE {ke}, expected {expected}");
+    }
+
+    /// The 2D path (kept as it was) on a known uniform velocity: KE = m N |v|^2 / 2 to
+    /// rounding, as above.
+    #[test]
+    fn kinetic_energy_in_2d_is_half_m_n_v2() {
+        let l = lattice::build(LatticeKind::Triangular, 1.0, 9.0, 3.0, Walls::Periodic);
+        let mut gel = Gel::from_lattice(&l, 2.0, 0.0);
+        for i in 0..gel.len() {
+            gel.store.set_velocity(i, Vector::new(0.3, -0.4));
+        }
+        let expected = 0.5 * 2.0 * gel.len() as f64 * 0.25;
+        let ke = gel.kinetic_energy();
+        assert!((ke - expected).abs() <= 1e-12 * expected, "KE {ke}, expected {expected}");
     }
 }
