@@ -109,6 +109,8 @@ fn bad_3d_scenarios_name_the_file_and_the_field() {
         (format!("{slab}[[bodies]]\nangle = inf\n"), "bodies[0].angle"),
         // zeta dt / m = 10 * 0.01 / 0.04 = 2.5: the drag on this light body is unstable.
         (format!("{slab}[[bodies]]\nmass = 0.04\n"), "friction.zeta"),
+        // A mass whose time-step bound would vanish, named as the body's own field.
+        (format!("{slab}[[bodies]]\nmass = 1e-9\n"), "bodies[0].mass"),
         (
             "dimensions = 3\n[gel]\nwidth = 40.0\ndepth = 10.0\nlength = 40.0\nwalls_z = \"periodic\"\n\
              [[bodies]]\nshape = \"rod\"\nlength = 20.0\nangle = 90.0\n"
@@ -131,4 +133,25 @@ fn cheerios_check_builds_a_3d_scenario() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("ok: 3D") && err.contains("5 bodies"), "{err}");
     assert!(out.contains("dimensions = 3") && out.contains("[[bodies]]"), "the resolved scenario: {out}");
+}
+
+/// The drag's stability (zeta dt / m < 2) is checked against each `[[bodies]]` entry's own
+/// mass, not `[cylinders].mass` (only their default): heavy bodies take a drag that would be
+/// unstable on a body of mass 1, and a light one among them is refused, named.
+#[test]
+fn the_drag_check_uses_the_bodies_masses() {
+    let slab = "dimensions = 3\n[gel]\nwidth = 40.0\ndepth = 10.0\nlength = 40.0\nwalls = \"periodic\"\n";
+    // zeta dt / m = 300 * 0.01 / 10 = 0.3 on both bodies (it would be 3 at the default mass 1).
+    let heavy = format!(
+        "{slab}[friction]\nzeta = 300.0\n[[bodies]]\nx = 10.0\nmass = 10.0\n[[bodies]]\nx = 30.0\nmass = 10.0\n"
+    );
+    let s = load(&heavy).unwrap_or_else(|e| panic!("a stable drag refused: {e}"));
+    assert_eq!(s.body_specs().iter().map(|b| b.params.mass).collect::<Vec<_>>(), [10.0, 10.0]);
+    // The second body at mass 1.2: 300 * 0.01 / 1.2 = 2.5, unstable; the first (10) is fine,
+    // so the message must name the second, with the bound for its mass: 2 * 1.2 / 0.01 = 240.
+    let light = heavy.replacen("x = 30.0\nmass = 10.0", "x = 30.0\nmass = 1.2", 1);
+    let err = load(&light).expect_err("an unstable drag on bodies[1]");
+    assert!(err.contains("slab.toml") && err.contains("friction.zeta"), "{err}");
+    assert!(err.contains("bodies[1]") && err.contains("mass 1.2") && err.contains("zeta < 240"), "{err}");
+    assert!(!err.contains("bodies[0]"), "only the failing body is named: {err}");
 }

@@ -19,6 +19,10 @@ use crate::util::number;
 /// after reading this much.
 pub const MAX_SCENARIO_BYTES: u64 = crate::io::read::TOML_CAP;
 
+/// The range of the masses (`gel.bead_mass`, `cylinders.mass`, `bodies[k].mass`; defaults 1): a mass near 0
+/// makes the time-step bound vanish and the message blame `run.dt`.
+pub const MASS_RANGE: (f64, f64) = (1e-6, crate::util::MAX_MAGNITUDE);
+
 /// Most cylinders in a scenario (`cylinders.count`, or entries of `[[cylinders.list]]`).
 pub const MAX_CYLINDERS: usize = 10_000;
 

@@ -4,7 +4,7 @@
 //! cylinders; every body's numbers in range, every body on the slab, no two overlapping, a
 //! rod shorter than a period it lies along.
 
-use super::schema::{BodyShape, BodySpec};
+use super::schema::{BodyEntry, BodyShape, BodySpec};
 use super::{Scenario, Walls};
 use crate::compute::body_gap;
 use crate::dynamics::{BodyParams, Shape};
@@ -73,37 +73,7 @@ pub(super) fn slab_problems(s: &Scenario, out: &mut Vec<Problem>) {
         return;
     }
     for (k, e) in s.bodies.iter().enumerate() {
-        let f = |key: &str| format!("bodies[{k}].{key}");
-        let strict = [("radius", e.radius), ("length", e.length), ("mass", e.mass), ("height", e.height)];
-        let loose = [("density", e.density), ("weight", e.weight), ("gap", e.gap)];
-        for ((key, v), zero_ok) in
-            strict.into_iter().map(|p| (p, false)).chain(loose.into_iter().map(|p| (p, true)))
-        {
-            let Some(v) = v else { continue };
-            if !(v.is_finite() && (v > 0.0 || zero_ok && v == 0.0)) {
-                fail(
-                    f(key),
-                    format!(
-                        "must be a finite number {}, got {}",
-                        if zero_ok { ">= 0" } else { "> 0" },
-                        number(v)
-                    ),
-                );
-            }
-        }
-        match (e.shape, e.length) {
-            (BodyShape::Rod, None) => fail(f("length"), "a rod needs its length (> 0)".into()),
-            (BodyShape::Sphere, Some(_)) => fail(f("length"), "is a rod's key: set shape = \"rod\"".into()),
-            _ => {}
-        }
-        if e.count == Some(0) || e.row == Some(0) {
-            fail(f(if e.count == Some(0) { "count" } else { "row" }), "must be >= 1, got 0".into());
-        }
-        for (key, v) in [("x", e.x), ("z", e.z), ("angle", Some(e.angle))] {
-            if v.is_some_and(|v| !v.is_finite()) {
-                fail(f(key), format!("must be a finite number, got {}", number(v.unwrap())));
-            }
-        }
+        entry_problems(k, e, &mut fail);
     }
     if !out.is_empty() {
         return;
@@ -121,6 +91,47 @@ pub(super) fn slab_problems(s: &Scenario, out: &mut Vec<Problem>) {
         return;
     }
     placement_problems(s, &specs, out);
+}
+
+/// One `[[bodies]]` entry's own numbers: each finite and in range, its keys its shape's.
+fn entry_problems(k: usize, e: &BodyEntry, fail: &mut impl FnMut(String, String)) {
+    let f = |key: &str| format!("bodies[{k}].{key}");
+    let strict = [("radius", e.radius), ("length", e.length), ("mass", e.mass), ("height", e.height)];
+    let loose = [("density", e.density), ("weight", e.weight), ("gap", e.gap)];
+    for ((key, v), zero_ok) in
+        strict.into_iter().map(|p| (p, false)).chain(loose.into_iter().map(|p| (p, true)))
+    {
+        let Some(v) = v else { continue };
+        if !(v.is_finite() && (v > 0.0 || zero_ok && v == 0.0)) {
+            fail(
+                f(key),
+                format!(
+                    "must be a finite number {}, got {}",
+                    if zero_ok { ">= 0" } else { "> 0" },
+                    number(v)
+                ),
+            );
+        }
+    }
+    // The range of `cylinders.mass`: a mass near 0 would make the time-step bound (the
+    // coupling's turn / m) vanish and the message blame run.dt.
+    let (lo, hi) = super::limits::MASS_RANGE;
+    if let Some(m) = e.mass.filter(|m| m.is_finite() && *m > 0.0 && !(lo..=hi).contains(m)) {
+        fail(f("mass"), format!("must be from {lo:e} to {hi:e} (the inertial mass), got {}", number(m)));
+    }
+    match (e.shape, e.length) {
+        (BodyShape::Rod, None) => fail(f("length"), "a rod needs its length (> 0)".into()),
+        (BodyShape::Sphere, Some(_)) => fail(f("length"), "is a rod's key: set shape = \"rod\"".into()),
+        _ => {}
+    }
+    if e.count == Some(0) || e.row == Some(0) {
+        fail(f(if e.count == Some(0) { "count" } else { "row" }), "must be >= 1, got 0".into());
+    }
+    for (key, v) in [("x", e.x), ("z", e.z), ("angle", Some(e.angle))] {
+        if v.is_some_and(|v| !v.is_finite()) {
+            fail(f(key), format!("must be a finite number, got {}", number(v.unwrap())));
+        }
+    }
 }
 
 /// Every body on the slab, inside its walls; rods shorter than a period they lie along; then

@@ -3,6 +3,7 @@
 //! Physics that needs the built gel (a stable bond length, the time-step bound) is checked by
 //! `SimulationBuilder`; `Scenario::simulation` names the field of its errors.
 
+use super::limits::MASS_RANGE;
 use super::{ContactModel, CylinderSpec, Scenario, Walls};
 use crate::dynamics::friction::{FrictionContext, KeyProblem};
 use crate::error::Problem;
@@ -12,10 +13,6 @@ use crate::util::{decimals, number, MAX_MAGNITUDE};
 /// model, whose defaults are 1; outside it the gel's bead count or the wall's stiffness is
 /// absurd, and the message would blame another field.
 const LENGTH_RANGE: (f64, f64) = (1e-6, 1e6);
-
-/// The range of the masses (`gel.bead_mass`, `cylinders.mass`; defaults 1): a mass near 0
-/// makes the time-step bound vanish and the message blame `run.dt`.
-const MASS_RANGE: (f64, f64) = (1e-6, MAX_MAGNITUDE);
 
 /// The range of `run.dt`: far below any unstable step is fine (the step limit refuses a run
 /// too long), far above the largest stable one (about 0.02 by default) is a typo.
@@ -392,40 +389,61 @@ fn for_each_overlap(
 
 /// The `[friction]` table, then each cylinder's own table (named by its list entry), each
 /// checked against that cylinder's mass, inertia and the time step: every model's keys are
-/// range-checked, the selected model's stability too.
+/// range-checked, the selected model's stability too. A 3D scenario's bodies are checked by
+/// `check_friction_3d` instead.
 fn check_friction(s: &Scenario, c: &mut Checker) {
+    if s.is_3d() {
+        check_friction_3d(s, c);
+        return;
+    }
     let cy = &s.cylinders;
-    let mut report = |table: &str, problems: Vec<KeyProblem>| {
-        for k in problems {
-            let field = format!("{table}.{}", k.key);
-            if !c.0.iter().any(|p| p.field == field) {
-                c.fail(&field, k.message);
-            }
-        }
-    };
-    let ctx = |mass: f64, radius: f64| FrictionContext {
-        mass,
-        radius,
-        sigma: cy.sigma_factor * radius,
-        dt: s.run.dt,
-    };
+    let ctx = |mass: f64, radius: f64| friction_context(s, mass, radius);
     // [friction] itself, against the default cylinder (every cylinder reads it unless it has
     // its own table).
-    report("friction", s.friction.check(&ctx(cy.mass, cy.radius)));
-    // A 3D scenario's bodies each read [friction] with their own mass and radius (the checks'
-    // stability bounds are per body: the lightest decides).
-    if s.is_3d() {
-        for b in s.body_specs() {
-            report("friction", s.friction.check(&ctx(b.params.mass, b.params.radius)));
-        }
-    }
+    report_friction(c, "friction", s.friction.check(&ctx(cy.mass, cy.radius)), "");
     for (i, e) in cy.list.iter().enumerate() {
         let Some(patch) = &e.friction else { continue };
         let table = format!("cylinders.list[{i}].friction");
         let ctx = ctx(e.mass.unwrap_or(cy.mass), e.radius.unwrap_or(cy.radius));
         match s.friction.with(patch) {
-            Ok(own) => report(&table, own.check(&ctx)),
-            Err(k) => report(&table, vec![k]),
+            Ok(own) => report_friction(c, &table, own.check(&ctx), ""),
+            Err(k) => report_friction(c, &table, vec![k], ""),
+        }
+    }
+}
+
+/// A 3D scenario's `[friction]`, against each `[[bodies]]` entry's own mass and radius (not
+/// `[cylinders].mass`, which is only their default), lightest first: a key is reported once,
+/// for the lightest entry it fails for, which is the binding one for the drags (zeta dt / m,
+/// gamma's (1 + 2 sigma_factor^2) / m); `rolling` goes with m R^2, so there it is an entry it
+/// fails for, not necessarily the worst.
+fn check_friction_3d(s: &Scenario, c: &mut Checker) {
+    let mut entries: Vec<(usize, f64, f64)> = Vec::new();
+    for b in s.body_specs() {
+        if entries.last().is_none_or(|e| e.0 != b.entry) {
+            entries.push((b.entry, b.params.mass, b.params.radius));
+        }
+    }
+    entries.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.2.total_cmp(&b.2)));
+    for (entry, mass, radius) in entries {
+        let whose = format!(" (for bodies[{entry}], mass {})", number(mass));
+        let problems = s.friction.check(&friction_context(s, mass, radius));
+        report_friction(c, "friction", problems, &whose);
+    }
+}
+
+/// What a friction model's checks need of one body (2D cylinder or 3D body).
+fn friction_context(s: &Scenario, mass: f64, radius: f64) -> FrictionContext {
+    FrictionContext { mass, radius, sigma: s.cylinders.sigma_factor * radius, dt: s.run.dt }
+}
+
+/// A friction table's problems under `table.<key>`, each field once, `whose` appended to the
+/// message.
+fn report_friction(c: &mut Checker, table: &str, problems: Vec<KeyProblem>, whose: &str) {
+    for k in problems {
+        let field = format!("{table}.{}", k.key);
+        if !c.0.iter().any(|p| p.field == field) {
+            c.fail(&field, format!("{}{whose}", k.message));
         }
     }
 }
