@@ -1,10 +1,12 @@
 //! Bad input never panics, never allocates without bound, and is refused with its field named.
 //!
 //! Three property-based harnesses (proptest) mutate the bundled scenarios structurally (drop,
-//! duplicate and retype keys; numbers to 0, negative, huge, NaN; tables to arrays), byte-wise
-//! (flips, insertions, deletions, truncation, invalid UTF-8) and through random `--set`
-//! strings, and call the library's check path in process: `Scenario::load` /
-//! `from_toml_str`, then the lattice and time-step check of `cheerios check` for small gels.
+//! duplicate and retype keys, in tables and in arrays of tables such as `[[bodies]]`; numbers
+//! to 0, negative, huge, NaN; tables to arrays), byte-wise (flips, insertions, deletions,
+//! truncation, invalid UTF-8) and through random `--set` strings, and call the library's check
+//! path in process: `Scenario::load` / `from_toml_str`, then for small gels what `cheerios
+//! check` builds: the lattice and time-step check in 2D, the whole simulation in 3D. A fourth
+//! mutates the 3D scenarios (`sphere.toml`, `rods-turn.toml`) on slabs small enough to build.
 //! Each case asserts: no panic (`catch_unwind`), an error that names a field (or, for text
 //! that is not TOML, the file), and a heap peak below `CASE_HEAP_LIMIT` (a counting global
 //! allocator: this test binary's every allocation is counted).
@@ -91,7 +93,8 @@ fn bundled() -> Vec<(String, String)> {
 
 /// How a case ended.
 enum Verdict {
-    Accepted,
+    /// Valid; `built` when small enough for the build of `cheerios check` too.
+    Accepted { built: bool },
     /// Refused with a field named.
     Field,
     /// Refused as text that is not TOML (or not UTF-8, or too large): the file is named.
@@ -99,7 +102,8 @@ enum Verdict {
 }
 
 /// The check path of `cheerios check`, in process: load and validate, then (small gels) the
-/// lattice and the time-step bound. Panics are caught and fail the case, and so do an error
+/// lattice and the time-step bound in 2D, the whole simulation in 3D (`check_3d`: the slab,
+/// its kernel, the bodies in Rapier). Panics are caught and fail the case, and so do an error
 /// without a field, an error that does not name its file, and a heap peak above the limit.
 fn check_case(
     run: impl FnOnce() -> Result<Scenario, InputError>,
@@ -108,10 +112,13 @@ fn check_case(
     let (outcome, heap) = peak_growth(|| {
         catch_unwind(AssertUnwindSafe(|| {
             let s = run()?;
-            if limits::bead_count(&s) < CHECK_BEADS {
+            let small = limits::bead_count(&s) < CHECK_BEADS;
+            if small && s.is_3d() {
+                s.slab_simulation()?;
+            } else if small {
                 s.builder()?.check_time_step().map_err(|e| s.build_error(e))?;
             }
-            Ok::<_, InputError>(s)
+            Ok::<_, InputError>(small)
         }))
     });
     prop_assert!(heap < CASE_HEAP_LIMIT, "case allocated {heap} bytes at its peak");
@@ -121,7 +128,7 @@ fn check_case(
         TestCaseError::fail(format!("panicked: {what:?}"))
     })?;
     let e = match result {
-        Ok(_) => return Ok(Verdict::Accepted),
+        Ok(built) => return Ok(Verdict::Accepted { built }),
         Err(e) => e,
     };
     let message = e.to_string();
@@ -145,23 +152,39 @@ fn check_case(
     }
 }
 
-/// Every dotted path to a value of the table (tables included), for picking one to mutate.
+/// Every dotted path to a value of the table (tables included, and the keys of each table of
+/// an array of tables, `bodies.0.radius`), for picking one to mutate.
 fn paths(table: &toml::Table, prefix: &str, out: &mut Vec<String>) {
     for (k, v) in table {
         let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
         out.push(path.clone());
-        if let toml::Value::Table(t) = v {
-            paths(t, &path, out);
+        match v {
+            toml::Value::Table(t) => paths(t, &path, out),
+            toml::Value::Array(a) => {
+                for (i, t) in a.iter().enumerate().filter_map(|(i, v)| Some((i, v.as_table()?))) {
+                    paths(t, &format!("{path}.{i}"), out);
+                }
+            }
+            _ => {}
         }
     }
 }
 
+/// The table holding `path`'s last key (a number after an array's key is its index).
 fn value_at<'a>(table: &'a mut toml::Table, path: &str) -> Option<(&'a mut toml::Table, String)> {
     let mut parts: Vec<&str> = path.split('.').collect();
     let last = parts.pop()?.to_string();
     let mut node = table;
-    for p in parts {
-        node = node.get_mut(p)?.as_table_mut()?;
+    let mut parts = parts.into_iter().peekable();
+    while let Some(p) = parts.next() {
+        let v = node.get_mut(p)?;
+        node = match parts.peek().and_then(|i| i.parse::<usize>().ok()) {
+            Some(i) => {
+                parts.next();
+                v.as_array_mut()?.get_mut(i)?.as_table_mut()?
+            }
+            None => v.as_table_mut()?,
+        };
     }
     Some((node, last))
 }
@@ -233,8 +256,11 @@ fn mutate(text: &str, pick: usize, op: &Op) -> (String, String) {
         Op::Duplicate => {
             let (table_path, key) = path.rsplit_once('.').map_or(("", path.as_str()), |(a, b)| (a, b));
             let v = node.get(&last).unwrap().clone();
-            if !table_path.is_empty() {
-                appended = format!("\n[{table_path}]\n");
+            // In an array of tables (`bodies.0`), a new entry holding the key alone.
+            match table_path.rsplit_once('.') {
+                Some((array, i)) if i.parse::<usize>().is_ok() => appended = format!("\n[[{array}]]\n"),
+                _ if !table_path.is_empty() => appended = format!("\n[{table_path}]\n"),
+                _ => {}
             }
             let one: toml::Table = [(key.to_string(), v)].into_iter().collect();
             appended.push_str(&toml::to_string(&one).unwrap_or_default());
@@ -266,7 +292,7 @@ fn structural_mutations_of_the_bundled_scenarios() {
         let (text, path) = mutate(&bases[base].1, pick, &op);
         let verdict = check_case(|| Scenario::from_toml_str(&text, origin, Some("fuzz"), &[]), "fuzz.toml")?;
         match verdict {
-            Verdict::Accepted => accepted.set(accepted.get() + 1),
+            Verdict::Accepted { .. } => accepted.set(accepted.get() + 1),
             Verdict::Field => refused.set(refused.get() + 1),
             // Only a duplicated key makes text that is not TOML.
             Verdict::NotToml => prop_assert!(matches!(op, Op::Duplicate), "{op:?} of {path} is not TOML"),
@@ -278,6 +304,63 @@ fn structural_mutations_of_the_bundled_scenarios() {
     let (accepted, refused) = (accepted.get(), refused.get());
     println!("structural: {accepted} accepted, {refused} refused with a field");
     assert!(accepted > 50 && refused > 300, "accepted {accepted}, refused {refused}");
+}
+
+/// The bundled 3D scenarios on slabs small enough to build in each case (below `CHECK_BEADS`;
+/// the bundled sizes, 15-18k beads, are only validated by the harnesses above): `sphere.toml`
+/// 26 x 4 x 26 (a period above twice its coupling reach, 24), `rods-turn.toml` 32 x 2 x 32
+/// (above twice a rod's reach, 2 (6 + 8)).
+fn small_3d() -> Vec<String> {
+    let shrink = |file: &str, [width, depth, length]: [f64; 3]| {
+        let mut t: toml::Table =
+            toml::from_str(&std::fs::read_to_string(scenario_dir().join(file)).unwrap()).unwrap();
+        let gel = t.get_mut("gel").and_then(|g| g.as_table_mut()).unwrap();
+        for (k, v) in [("width", width), ("depth", depth), ("length", length)] {
+            gel.insert(k.into(), toml::Value::Float(v));
+        }
+        toml::to_string(&t).unwrap()
+    };
+    vec![shrink("sphere.toml", [26.0, 4.0, 26.0]), shrink("rods-turn.toml", [32.0, 2.0, 32.0])]
+}
+
+/// Cases of the 3D harness: most build a slab of a few thousand beads (milliseconds each).
+const CASES_3D: u32 = 300;
+
+#[test]
+fn structural_mutations_of_the_3d_scenarios() {
+    let _guard = serial();
+    let bases = small_3d();
+    for b in &bases {
+        // Unmutated, each base is valid and builds (else the harness would test refusals only).
+        let s = Scenario::from_toml_str(b, Path::new("fuzz3d.toml"), Some("fuzz3d"), &[]).unwrap();
+        assert!(s.is_3d() && limits::bead_count(&s) < CHECK_BEADS, "{b}");
+        s.slab_simulation().unwrap();
+    }
+    let (built, refused) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
+    let started = std::time::Instant::now();
+    let mut r = runner(CASES_3D);
+    r.run(&(0..bases.len(), any::<usize>(), op_strategy()), |(base, pick, op)| {
+        let (text, path) = mutate(&bases[base], pick, &op);
+        let verdict = check_case(
+            || Scenario::from_toml_str(&text, Path::new("fuzz3d.toml"), Some("fuzz3d"), &[]),
+            "fuzz3d.toml",
+        )?;
+        match verdict {
+            Verdict::Accepted { built: true } => built.set(built.get() + 1),
+            Verdict::Accepted { built: false } => {}
+            Verdict::Field => refused.set(refused.get() + 1),
+            Verdict::NotToml => prop_assert!(matches!(op, Op::Duplicate), "{op:?} of {path} is not TOML"),
+        }
+        Ok(())
+    })
+    .unwrap();
+    let (built, refused) = (built.get(), refused.get());
+    println!(
+        "3D structural: {built} built, {refused} refused with a field, {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    // Both sides were exercised: a mutation of a dropped or harmless key still builds.
+    assert!(built > 20 && refused > 60, "built {built}, refused {refused}");
 }
 
 #[test]
@@ -336,6 +419,12 @@ const KEYS: &[&str] = &[
     "run.solver_iterations",
     "run.stop_when",
     "friction.model",
+    "friction.zeta",
+    "dimensions",
+    "gel.length",
+    "gel.walls_z",
+    "bodies",
+    "cylinders.mass",
     "output.interval",
     "output.frames",
     "gel.nope",
@@ -373,7 +462,9 @@ const VALUES: &[&str] = &[
 #[test]
 fn random_set_items() {
     let _guard = serial();
-    let bases = bundled();
+    // The small 3D slabs too, so that a `--set` of a 3D key reaches the 3D build.
+    let mut bases = bundled();
+    bases.extend(small_3d().into_iter().map(|t| ("small 3D".to_string(), t)));
     let item = prop_oneof![
         (0..KEYS.len(), 0..VALUES.len()).prop_map(|(k, v)| format!("{}={}", KEYS[k], VALUES[v])),
         (0..KEYS.len(), any::<f64>()).prop_map(|(k, v)| format!("{}={v:e}", KEYS[k])),
