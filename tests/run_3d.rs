@@ -201,3 +201,51 @@ fn the_cli_runs_3d_scenarios_and_refuses_2d_only_outputs() {
     assert!(stderr.contains("field `output`") && stderr.contains("frames.gsd"), "{stderr}");
     assert!(!bad.exists(), "no folder for a refused scenario");
 }
+
+/// One body in 3D asks no coalescence question: `summary.json` says `not_applicable` with no
+/// time, `cheerios run` and `cheerios analyze` print why; a 2D run of one cylinder keeps
+/// `complete (1 cluster) at t = 0.00`, as its files always said.
+#[test]
+fn one_body_in_3d_has_no_outcome_to_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("lone-3d.toml");
+    std::fs::write(&file, PAIR.replace("count = 2", "count = 1").replace("duration = 6.0", "duration = 1.0"))
+        .unwrap();
+    let out = tmp.path().join("lone");
+    let (code, stdout, stderr) =
+        common::cheerios(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let why = "not applicable (one body: no coalescence question)";
+    assert!(stdout.contains(&format!("outcome    {why}\n")), "{stdout}");
+    assert!(!stdout.contains("cluster"), "{stdout}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"], "not_applicable", "{summary}");
+    assert!(summary["outcome_time"].is_null(), "{summary}");
+    assert_eq!(summary["cluster_count"], 1, "the clusters themselves are still counted");
+    let (code, stdout, stderr) = common::cheerios(&["analyze", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains(&format!("outcome {why})")), "{stdout}");
+    let analysis: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap();
+    assert_eq!(analysis["outcome"], "not_applicable", "{analysis}");
+
+    let single = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/single.toml");
+    let out2 = tmp.path().join("single");
+    let (code, stdout, stderr) = common::cheerios(&[
+        "run",
+        single.to_str().unwrap(),
+        "--out",
+        out2.to_str().unwrap(),
+        "--set",
+        "run.duration=1",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("outcome    complete (1 cluster) at t = 0.00\n"), "{stdout}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out2.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        (summary["outcome"].as_str(), summary["outcome_time"].as_f64()),
+        (Some("complete"), Some(0.0))
+    );
+}

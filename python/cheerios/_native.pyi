@@ -108,7 +108,7 @@ class Observation:
         """Edge-to-edge gaps between neighbours in x."""
     @property
     def outcome(self) -> str:
-        """``"running"``, ``"complete"`` or ``"arrested"``."""
+        """``"running"``, ``"complete"`` or ``"arrested"`` (``"not_applicable"``: 3D, one body)."""
     @property
     def orientations(self) -> Optional[_F64]:
         """3D: unit quaternions (w, x, y, z), (M, 4); 2D: None."""

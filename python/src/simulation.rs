@@ -564,8 +564,8 @@ impl PySimulation {
         Ok(each!(&self.lock()?.sim, s => s.gel().period()))
     }
 
-    /// The outcome of the last ``run`` (``"complete"``, ``"arrested"``, ``"running"``), or
-    /// None before any run (``step`` alone does not track it).
+    /// The outcome of the last ``run`` (``"complete"``, ``"arrested"``, ``"running"``; 3D with
+    /// one body ``"not_applicable"``), or None before any run (``step`` alone does not track it).
     #[getter]
     fn outcome(&self) -> PyResult<Option<String>> {
         Ok(self.lock()?.report.as_ref().map(|r| r.outcome.to_string()))
@@ -833,7 +833,7 @@ pub struct PyObservation {
     cluster_count: usize,
     /// Edge-to-edge gaps between neighbours in x.
     gaps: Py<PyAny>,
-    /// The outcome so far: "running", "complete" or "arrested".
+    /// The outcome so far: "running", "complete" or "arrested" ("not_applicable": 3D, one body).
     outcome: String,
     /// The surface profile: top-row x and xi (surface.csv's rows at this time); 3D: the
     /// top layer's x, z and height.

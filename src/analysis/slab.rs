@@ -41,7 +41,8 @@ pub struct SlabAnalysis {
     pub shapes: Vec<String>,
     /// The last complete output time of bodies.csv.
     pub final_time: f64,
-    /// The outcome from summary.json (`complete`, `arrested`, `running`).
+    /// The outcome from summary.json (`complete`, `arrested`, `running`; `not_applicable` for
+    /// one body).
     pub outcome: Option<String>,
     /// When the outcome was reached.
     pub outcome_time: Option<f64>,

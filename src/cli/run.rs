@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use super::{ScenarioArgs, BAD_INPUT};
+use cheerios::compute::Outcome;
 use cheerios::io::RunFolder;
 use cheerios::ops::{self, FolderRun, RunControl};
 use cheerios::scenario::default_run_dir;
@@ -193,7 +194,12 @@ fn print_summary<D: FolderRun>(s: &Scenario, sim: &Simulation<D>, r: &RunReport,
         plural(sim.body_count(), one, many)
     );
     let reached = r.outcome_time.map(|t| format!(" at t = {t:.2}")).unwrap_or_default();
-    println!("  outcome    {} ({}){reached}", r.outcome, plural(r.cluster_count, "cluster", "clusters"));
+    // One body in 3D: its one cluster answers no question, so it is not printed.
+    let clusters = match r.outcome {
+        Outcome::NotApplicable => String::new(),
+        _ => format!(" ({})", plural(r.cluster_count, "cluster", "clusters")),
+    };
+    println!("  outcome    {}{clusters}{reached}", r.outcome.describe());
     println!(
         "  stopped    {} (run.stop_when = {}, run.duration = {})",
         word(&r.stopped_because),

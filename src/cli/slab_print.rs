@@ -7,16 +7,21 @@ use cheerios::analysis::radial::RadialProfile;
 use cheerios::analysis::slab::SlabAnalysis;
 use cheerios::analysis::slab_pair::SpherePair;
 use cheerios::analysis::slab_rods::RodPair;
+use cheerios::compute::Outcome;
 
 /// Prints every part present, then the notes.
 pub fn print_slab(dir: &Path, a: &SlabAnalysis) {
     let count = |shape: &str| a.shapes.iter().filter(|s| *s == shape).count();
     let (spheres, rods) = (count("sphere"), count("rod"));
+    // The words `cheerios run` printed (not_applicable says why).
+    let outcome = match a.outcome.as_deref() {
+        Some(o) => serde_json::from_value::<Outcome>(o.into()).map_or(o.to_string(), |o| o.describe()),
+        None => "?".into(),
+    };
     println!(
-        "analysis of {} ({spheres} sphere(s), {rods} rod(s), t = {:.2}, outcome {})",
+        "analysis of {} ({spheres} sphere(s), {rods} rod(s), t = {:.2}, outcome {outcome})",
         dir.display(),
         a.final_time,
-        a.outcome.as_deref().unwrap_or("?")
     );
     if let Some(p) = &a.radial {
         print_radial(p);

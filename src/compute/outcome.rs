@@ -6,7 +6,9 @@
 //!   load (the gel pulls and friction resists), and the gel and the cylinders at rest;
 //! - `running`: anything else. With drag-only friction a run that has not coalesced is always
 //!   `running` (nothing ever stops exactly); the run reports when each open pair is predicted
-//!   to touch instead (`compute::prediction`).
+//!   to touch instead (`compute::prediction`);
+//! - `not_applicable`: a 3D run of one body, which asks no coalescence question. A 2D run of
+//!   one cylinder keeps `complete` (its files are unchanged).
 
 use serde::{Deserialize, Serialize};
 
@@ -20,6 +22,20 @@ pub enum Outcome {
     Complete,
     /// Several clusters, each cylinder held by static friction, everything at rest.
     Arrested,
+    /// One body in 3D: no coalescence question (last, so that the checkpoints' encoding of
+    /// the others is unchanged).
+    NotApplicable,
+}
+
+impl Outcome {
+    /// How the run's summary prints it (the serde word but for `not_applicable`, which says
+    /// why).
+    pub fn describe(&self) -> String {
+        match self {
+            Outcome::NotApplicable => "not applicable (one body: no coalescence question)".into(),
+            other => other.to_string(),
+        }
+    }
 }
 
 impl std::fmt::Display for Outcome {
@@ -28,6 +44,7 @@ impl std::fmt::Display for Outcome {
             Outcome::Running => "running",
             Outcome::Complete => "complete",
             Outcome::Arrested => "arrested",
+            Outcome::NotApplicable => "not_applicable",
         })
     }
 }
@@ -48,6 +65,8 @@ pub struct OutcomeInput {
     pub cylinder_speed: f64,
     /// False while the cylinders' x is still held by the scenario (`release_time`).
     pub released: bool,
+    /// A 3D run of one body (`Outcome::NotApplicable`); false in 2D.
+    pub lone_body: bool,
 }
 
 /// The outcome over a run: decided step by step, with the time it was first reached (a
@@ -70,7 +89,9 @@ impl OutcomeTracker {
     /// Updates with the state at time t.
     pub fn update(&mut self, t: f64, s: &OutcomeInput) -> Outcome {
         let at_rest = s.gel_speed <= self.rest_speed && s.cylinder_speed <= self.rest_speed;
-        let outcome = if s.clusters <= 1 {
+        let outcome = if s.lone_body {
+            Outcome::NotApplicable
+        } else if s.clusters <= 1 {
             Outcome::Complete
         } else if s.released && s.all_held && s.friction_loaded && at_rest {
             Outcome::Arrested
@@ -78,7 +99,8 @@ impl OutcomeTracker {
             Outcome::Running
         };
         if outcome != self.current {
-            self.decided_at = (outcome != Outcome::Running).then_some(t);
+            let decided = matches!(outcome, Outcome::Complete | Outcome::Arrested);
+            self.decided_at = decided.then_some(t);
             self.current = outcome;
         }
         outcome
@@ -97,6 +119,7 @@ mod tests {
             gel_speed: speed,
             cylinder_speed: speed,
             released: true,
+            lone_body: false,
         }
     }
 
@@ -120,5 +143,23 @@ mod tests {
         );
         assert_eq!(t.update(5.0, &input(1, false, false, 1.0)), Outcome::Complete);
         assert_eq!(t.decided_at, Some(5.0));
+    }
+
+    /// One body in 3D is not applicable from the first step, never decided, whatever its
+    /// clusters (one) say; its encoding is a fourth variant, the others' unchanged.
+    #[test]
+    fn one_body_in_3d_is_not_applicable() {
+        let mut t = OutcomeTracker::new(1e-9);
+        let lone = OutcomeInput { lone_body: true, ..input(1, false, false, 1.0) };
+        assert_eq!(t.update(0.0, &lone), Outcome::NotApplicable);
+        assert_eq!(t.update(1.0, &lone), Outcome::NotApplicable);
+        assert_eq!(t.decided_at, None);
+        assert_eq!(serde_json::to_string(&Outcome::NotApplicable).unwrap(), "\"not_applicable\"");
+        let codes: Vec<Vec<u8>> =
+            [Outcome::Running, Outcome::Complete, Outcome::Arrested, Outcome::NotApplicable]
+                .iter()
+                .map(|o| postcard::to_allocvec(o).unwrap())
+                .collect();
+        assert_eq!(codes, [[0], [1], [2], [3]]);
     }
 }

@@ -60,6 +60,7 @@ impl RunDimension for Dim2 {
             gel_speed: sim.state.gel_speed,
             cylinder_speed: states.iter().map(|s| s.vel.length()).fold(0.0, f64::max),
             released: sim.state.released,
+            lone_body: false,
         }
     }
 

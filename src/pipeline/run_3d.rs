@@ -66,6 +66,7 @@ impl RunDimension for Dim3 {
             gel_speed: sim.state.gel_speed,
             cylinder_speed: records.iter().map(|r| r.state.vel.length()).fold(0.0, f64::max),
             released: sim.state.released,
+            lone_body: sim.body_count() == 1,
         }
     }
 
