@@ -65,8 +65,9 @@ class Scenario:
         """The scenario as parsed (overrides applied), TOML."""
     def to_dict(self) -> Dict[str, Any]: ...
     def check(self) -> Dict[str, Any]:
-        """Builds the lattice and checks the time step (``cheerios check``):
-        ``{"beads", "cylinders", "dt", "dt_bound"}``."""
+        """Builds the lattice and checks the time step (``cheerios check``; 3D: the whole
+        build): ``{"dimensions", "beads", "cylinders", "dt", "dt_bound"}``, in 3D ``"bodies"``
+        for ``"cylinders"``."""
     def _repr_html_(self) -> str:
         """Name, description, origin and overrides as an HTML table (Jupyter)."""
     def simulation(self) -> "Simulation":

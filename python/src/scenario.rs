@@ -159,15 +159,27 @@ impl PyScenario {
     }
 
     /// What ``cheerios check`` checks beyond the schema: builds the lattice and checks the
-    /// time step against its stability bound. Returns ``{"beads", "cylinders", "dt",
-    /// "dt_bound"}``; raises ``ScenarioError`` (field ``run.dt`` or ``gel.stiffness``).
+    /// time step against its stability bound (a 3D scenario: the whole build, the slab and its
+    /// bodies, with the GIL released). Returns ``{"dimensions", "beads", "cylinders", "dt",
+    /// "dt_bound"}``, in 3D ``"bodies"`` for ``"cylinders"``; raises ``ScenarioError`` (field
+    /// ``run.dt``, ``gel.stiffness`` or, in 3D, ``bodies``).
     fn check<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = &self.scenario;
+        let d = PyDict::new(py);
+        d.set_item("dimensions", s.dimensions)?;
+        if s.is_3d() {
+            // The 2D builder would check a 2D gel of the 3D scenario's sizes, without its bodies.
+            let sim = py.detach(|| s.slab_simulation()).map_err(|e| scenario_error(py, &e))?;
+            d.set_item("beads", sim.gel().len())?;
+            d.set_item("bodies", sim.body_count())?;
+            d.set_item("dt", s.run.dt)?;
+            d.set_item("dt_bound", sim.dt_bound())?;
+            return Ok(d);
+        }
         let b = s
             .builder()
             .and_then(|b| b.check_time_step().map_err(|e| s.build_error(e)))
             .map_err(|e| scenario_error(py, &e))?;
-        let d = PyDict::new(py);
         d.set_item("beads", b.gel().map_or(0, |g| g.len()))?;
         d.set_item("cylinders", b.params().cylinders.len())?;
         d.set_item("dt", s.run.dt)?;

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 import cheerios
+from conftest import run_cli
 
 # A 20 x 5 x 20 slab, pinned walls, one sphere of R = 3 in its middle (3,362 beads).
 LONE = """
@@ -363,3 +364,29 @@ def test_the_raft_example_plots_the_height_field_of_its_run(tmp_path):
     sizes = cheerios.analyze(run.dir)["clusters"]["final_sizes"]
     assert f"sizes {sizes}" in done.stdout
     assert done.stdout.startswith(str(run.summary["outcome"]))
+
+
+def test_check_of_a_3d_scenario_reports_its_slab_bodies_and_bound(cli, tmp_path):
+    """``Scenario.check()`` of a 3D scenario builds what ``cheerios check`` builds (the slab and
+    its bodies) and reports its facts: the CLI's bead count and bound, printed to 5 decimals
+    (so the bound agrees to 5e-6), the bodies, no cylinders; a 3D scenario the build refuses
+    raises ``ScenarioError`` naming the field; 2D keeps its keys and says ``dimensions`` 2."""
+    import re
+
+    f = tmp_path / "lone.toml"
+    f.write_text(LONE)
+    info = cheerios.Scenario.load(f).check()
+    assert info["dimensions"] == 3 and info["bodies"] == 1 and "cylinders" not in info
+    assert info["beads"] == 3362 and info["dt"] == 0.01 and info["dt_bound"] > info["dt"]
+    done = run_cli(cli, "check", f, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    m = re.search(r"ok: 3D, (\d+) beads, (\d+) bodies, dt = \S+ \(stability bound ([0-9.]+)\)", done.stderr)
+    assert m, done.stderr
+    assert (int(m[1]), int(m[2])) == (info["beads"], info["bodies"])
+    assert abs(float(m[3]) - info["dt_bound"]) <= 5e-6
+    # A time step above the bound: refused by the build, as cheerios check refuses it.
+    with pytest.raises(cheerios.ScenarioError) as e:
+        cheerios.Scenario.load(f, set=[f"run.dt={2 * info['dt_bound']}"]).check()
+    assert any(field == "run.dt" for field, _ in e.value.problems), e.value.problems
+    two = cheerios.Scenario.from_toml("[cylinders]\ncount = 1\n").check()
+    assert two["dimensions"] == 2 and two["cylinders"] == 1 and "bodies" not in two
