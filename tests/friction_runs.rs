@@ -176,6 +176,25 @@ fn bad_friction_input_names_the_file_and_field() {
     assert!(e.contains("cylinders.list[0].friction") && e.contains("mu"), "{e}");
 }
 
+/// A list entry without a friction table of its own reads `[friction]` with its own mass: the
+/// drag's stability (zeta dt / m < 2) is checked against that mass, not only the default's.
+#[test]
+fn a_light_list_cylinder_is_checked_against_the_shared_drag() {
+    // zeta dt / m = 150 * 0.01 / 1 = 1.5 at the default mass 1: stable.
+    let two = |mass: f64| {
+        format!(
+            "[run]\ndt = 0.01\n[friction]\nzeta = 150.0\n[[cylinders.list]]\nx = 40.0\n\
+             [[cylinders.list]]\nx = 80.0\nmass = {mass:?}\n"
+        )
+    };
+    let ok = two(2.0);
+    Scenario::from_toml_str(&ok, Path::new("ok.toml"), None, &[]).unwrap_or_else(|e| panic!("{e}"));
+    // 150 * 0.01 / 0.5 = 3: unstable on the second cylinder, whose bound is 2 * 0.5 / 0.01 = 100.
+    let e = error_of(&two(0.5), &[]);
+    assert!(e.contains("friction.zeta") && e.contains("cylinders.list[1]") && e.contains("mass 0.5"), "{e}");
+    assert!(e.contains("zeta < 100"), "{e}");
+}
+
 #[test]
 fn cli_refuses_a_bad_friction_model_with_exit_code_2() {
     let dir = tempfile::tempdir().unwrap();

@@ -402,9 +402,18 @@ fn check_friction(s: &Scenario, c: &mut Checker) {
     // its own table).
     report_friction(c, "friction", s.friction.check(&ctx(cy.mass, cy.radius)), "");
     for (i, e) in cy.list.iter().enumerate() {
-        let Some(patch) = &e.friction else { continue };
+        let (mass, radius) = (e.mass.unwrap_or(cy.mass), e.radius.unwrap_or(cy.radius));
+        let ctx = ctx(mass, radius);
+        let Some(patch) = &e.friction else {
+            // It reads [friction] with a mass or radius of its own: a drag stable on the
+            // default cylinder can be unstable on a lighter one.
+            if e.mass.is_some() || e.radius.is_some() {
+                let whose = format!(" (for cylinders.list[{i}], mass {})", number(mass));
+                report_friction(c, "friction", s.friction.check(&ctx), &whose);
+            }
+            continue;
+        };
         let table = format!("cylinders.list[{i}].friction");
-        let ctx = ctx(e.mass.unwrap_or(cy.mass), e.radius.unwrap_or(cy.radius));
         match s.friction.with(patch) {
             Ok(own) => report_friction(c, &table, own.check(&ctx), ""),
             Err(k) => report_friction(c, &table, vec![k], ""),
