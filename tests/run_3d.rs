@@ -218,19 +218,17 @@ fn one_body_in_3d_has_no_outcome_to_report() {
     let why = "not applicable (one body: no coalescence question)";
     assert!(stdout.contains(&format!("outcome    {why}\n")), "{stdout}");
     assert!(!stdout.contains("cluster"), "{stdout}");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = common::read_json(&out.join("summary.json"));
     assert_eq!(summary["outcome"], "not_applicable", "{summary}");
     assert!(summary["outcome_time"].is_null(), "{summary}");
     assert_eq!(summary["cluster_count"], 1, "the clusters themselves are still counted");
     let (code, stdout, stderr) = common::cheerios(&["analyze", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains(&format!("outcome {why})")), "{stdout}");
-    let analysis: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap();
+    let analysis = common::read_json(&out.join("analysis.json"));
     assert_eq!(analysis["outcome"], "not_applicable", "{analysis}");
 
-    let single = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/single.toml");
+    let single = common::scenario_path("single.toml");
     let out2 = tmp.path().join("single");
     let (code, stdout, stderr) = common::cheerios(&[
         "run",
@@ -242,8 +240,7 @@ fn one_body_in_3d_has_no_outcome_to_report() {
     ]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("outcome    complete (1 cluster) at t = 0.00\n"), "{stdout}");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out2.join("summary.json")).unwrap()).unwrap();
+    let summary = common::read_json(&out2.join("summary.json"));
     assert_eq!(
         (summary["outcome"].as_str(), summary["outcome_time"].as_f64()),
         (Some("complete"), Some(0.0))

@@ -16,6 +16,12 @@ pub fn scenario_path(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(name)
 }
 
+/// A JSON file of a run folder (`summary.json`, `analysis.json`), parsed.
+pub fn read_json(path: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 /// A scenario from TOML text, as `cheerios run` would read it.
 pub fn scenario(text: &str) -> Scenario {
     Scenario::from_toml_str(text, Path::new("test.toml"), Some("test"), &[]).expect("a valid test scenario")
