@@ -238,6 +238,11 @@ fn take_over(path: &Path, judged: &str, holder: &Holder) -> std::io::Result<Take
     let moved = std::fs::read_to_string(&aside).unwrap_or_default();
     if moved == judged {
         std::fs::remove_file(&aside)?;
+        // A holder killed between linking its lock into place and removing its staged copy
+        // (`create_with_text`) left that copy behind: it goes with the lock.
+        if let Some(dead) = Holder::parse(judged) {
+            let _ = std::fs::remove_file(path.with_extension(format!("new.{}", dead.attempt)));
+        }
         return Ok(TakeOver::Removed);
     }
     // Back into place unless a third process has created a lock in the instant between.
