@@ -72,6 +72,27 @@ fn printed_numbers(text: &str) -> Vec<(f64, f64)> {
     out
 }
 
+/// The target of every markdown image link `![caption](path)` in `text`.
+fn image_links(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("![") {
+        rest = &rest[at + 2..];
+        let Some(close) = rest.find("](") else { break };
+        let target = &rest[close + 2..];
+        let Some(end) = target.find(')') else { break };
+        out.push(target[..end].to_string());
+        rest = &target[end..];
+    }
+    out
+}
+
+#[test]
+fn image_links_are_found_anywhere_in_a_line() {
+    let text = "a ![one](figures/a.png) b ![two (x)](movies/b.gif)\n![three](c.png)\n[not](d.png)";
+    assert_eq!(image_links(text), ["figures/a.png", "movies/b.gif", "c.png"]);
+}
+
 /// The third column (this model) of every row of the paper-against-model table.
 fn model_column(report: &str) -> Vec<String> {
     let table = report.split("## The paper against this model").nth(1).expect("the table");
@@ -190,11 +211,23 @@ fn reproduce_quick_writes_a_report_computed_from_its_runs() {
     for heading in ["## The paper against this model", "## Sensitivity to what the paper leaves unstated"] {
         assert!(text.contains(heading), "{heading} missing");
     }
-    for line in text.lines().filter(|l| l.starts_with("![")) {
-        let path = &line[line.find("](").unwrap() + 2..line.len() - 1];
-        let (w, h) = common::png_size(&out.join(path));
-        assert!(w >= 800 && h >= 300, "{path}: {w}x{h}");
+    // Every image REPORT.md embeds is a file of the report folder, not empty: a PNG of a
+    // readable size or an animated GIF; the 3D section embeds its five figures and the movie.
+    let images = image_links(&text);
+    for path in &images {
+        let file = out.join(path);
+        let len = std::fs::metadata(&file).unwrap_or_else(|e| panic!("{path}: {e}")).len();
+        assert!(len > 0, "{path} is empty");
+        if path.ends_with(".gif") {
+            assert!(std::fs::read(&file).unwrap().starts_with(b"GIF89a"), "{path}: not a GIF");
+        } else {
+            let (w, h) = common::png_size(&file);
+            assert!(w >= 800 && h >= 300, "{path}: {w}x{h}");
+        }
     }
+    let three_d = text.split("## Beyond the paper: three dimensions").nth(1).unwrap_or("");
+    assert_eq!(image_links(three_d).len(), 6, "the 3D section's images: {:?}", image_links(three_d));
+    assert!(three_d.contains("](movies/raft-arrested.gif)"));
     for movie in ["pair", "arrested", "complete", "five"] {
         assert!(std::fs::metadata(out.join(format!("movies/{movie}.gif"))).unwrap().len() > 1000);
     }

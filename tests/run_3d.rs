@@ -1,7 +1,7 @@
 //! 3D run folders: `cheerios run` of a scenario with `dimensions = 3` writes `bodies.csv`, the
 //! height field `surface.csv`, `frames.xyz`, `summary.json` and checkpoints, each holding what
 //! the simulation held; a 3D run stopped and resumed ends with the uninterrupted run's bytes;
-//! 2D-only outputs are refused by name.
+//! 2D-only outputs are refused by name; a continued reproduction resumes and reuses its 3D runs.
 
 mod common;
 
@@ -9,8 +9,10 @@ use std::path::Path;
 
 use cheerios::dynamics::Dim3;
 use cheerios::io::{has_checkpoint, RunFolder, StopFlag};
-use cheerios::ops::{execute, resume_run_of, RunControl};
+use cheerios::ops::{execute, resume_run_of, Continued, RunControl};
 use cheerios::pipeline::{SlabObservation, State};
+use cheerios::report::three_d::run_3d;
+use cheerios::report::ReproduceOptions;
 use cheerios::{Observer, RunError, Scenario};
 use common::assert_same_folders;
 
@@ -245,4 +247,63 @@ fn one_body_in_3d_has_no_outcome_to_report() {
         (summary["outcome"].as_str(), summary["outcome_time"].as_f64()),
         (Some("complete"), Some(0.0))
     );
+}
+
+/// Continuing an interrupted `cheerios reproduce` continues its 3D runs (`report::three_d::run_3d`,
+/// `opts.resume`): a run stopped part-way by the stop flag (through `ops::execute`, as the report
+/// runs it) is resumed and ends with the uninterrupted run's files, analysis.json and figures
+/// included; run again, the finished run is reused (no file of the run rewritten); other
+/// overrides, or a reproduction not continued, run it anew.
+#[test]
+fn a_continued_reproduction_resumes_and_reuses_its_3d_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenarios = tmp.path().join("scenarios");
+    std::fs::create_dir_all(&scenarios).unwrap();
+    std::fs::write(scenarios.join("pair-3d.toml"), PAIR).unwrap();
+    let opts = |out: &str, resume: bool| ReproduceOptions {
+        out: tmp.path().join(out),
+        quick: true,
+        scenarios: scenarios.clone(),
+        stop: None,
+        resume,
+    };
+    let run = |out: &str, resume: bool, sets: &[&str]| {
+        run_3d(&opts(out, resume), "pair", "pair-3d.toml", sets, None).expect("the 3D run")
+    };
+    let full = run("full", false, &[]);
+    assert_eq!(full.continued, Continued::New);
+    assert!(full.figures.iter().any(|f| f == "figures/pair-fig3d_topview.png"), "{:?}", full.figures);
+
+    let dir = tmp.path().join("cut/runs/pair");
+    std::fs::create_dir_all(dir.parent().unwrap()).unwrap();
+    let s = Scenario::load(&scenarios.join("pair-3d.toml"), &[]).unwrap();
+    let folder = RunFolder::create(&dir, false).unwrap();
+    let flag = StopFlag::new();
+    let control = RunControl { stop: Some(flag.clone()), threads: None };
+    let mut stop = StopAt { at: 237, flag };
+    execute(&folder, &s, &mut s.slab_simulation().unwrap(), &control, &mut [&mut stop], &mut |_| {})
+        .expect_err("the stop flag stops the run");
+    drop(folder);
+    assert!(has_checkpoint(&dir));
+    let resumed = run("cut", true, &[]);
+    assert_eq!(resumed.continued, Continued::Resumed);
+    assert_eq!(resumed.steps, full.steps);
+    assert_same_folders(&full.dir, &dir);
+    let json = |r: &cheerios::report::three_d::ThreeDRun| serde_json::to_string(&r.analysis).unwrap();
+    assert_eq!(json(&resumed), json(&full));
+
+    let run_files = ["bodies.csv", "surface.csv", "summary.json", "scenario.toml", "checksums.json"];
+    let stamps = || run_files.map(|f| std::fs::metadata(dir.join(f)).unwrap().modified().unwrap());
+    let before = stamps();
+    let reused = run("cut", true, &[]);
+    assert_eq!(reused.continued, Continued::Reused);
+    assert_eq!(stamps(), before, "a reused run's files are not written again");
+    assert_eq!((reused.steps, json(&reused)), (full.steps, json(&full)));
+    assert_same_folders(&full.dir, &dir);
+
+    let other = run("cut", true, &["run.duration=3"]);
+    assert_eq!(other.continued, Continued::New);
+    assert!(other.steps < full.steps);
+    assert_eq!(run("cut", false, &[]).continued, Continued::New);
+    assert_same_folders(&full.dir, &dir);
 }

@@ -6,10 +6,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::analysis::Analysis;
-use crate::io::read::{read_text, TOML_CAP};
-use crate::io::{has_checkpoint, RunFolder, RunStatus, StopFlag};
-use crate::ops::{resume_run, RunControl};
-use crate::pipeline::RunReport;
+use crate::io::StopFlag;
+use crate::ops::{run_or_continue, RunControl};
 use crate::plot::figures::draw_for_run;
 use crate::Scenario;
 
@@ -84,7 +82,8 @@ pub fn run_study(
     let mut sim = scenario.simulation().map_err(|e| e.to_string())?;
     let dir = opts.out.join("runs").join(name);
     let started = Instant::now();
-    let run = run_or_continue(opts, &scenario, &mut sim, &dir).map_err(|e| {
+    let control = RunControl { stop: opts.stop.clone(), threads: None };
+    let (run, _) = run_or_continue(&dir, &scenario, &mut sim, &control, opts.resume).map_err(|e| {
         format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
     })?;
     let analysis = crate::analysis::lone::analyze_run(&dir, None).map_err(|e| e.to_string())?;
@@ -116,31 +115,4 @@ pub fn run_study(
         wall_seconds,
         figures: copied,
     })
-}
-
-/// The run of a study into `dir`: a new one, or, continuing an interrupted reproduction
-/// (`opts.resume`) with `dir` holding this same resolved scenario, the finished run's report
-/// (reused) or the run resumed from its checkpoint (which checks every file against it).
-fn run_or_continue(
-    opts: &ReproduceOptions,
-    scenario: &Scenario,
-    sim: &mut crate::Simulation,
-    dir: &std::path::Path,
-) -> Result<RunReport, String> {
-    let control = RunControl { stop: opts.stop.clone(), threads: None };
-    // The folder's scenario.toml is a header (comments) and the resolved scenario.
-    let same = read_text(&dir.join("scenario.toml"), TOML_CAP)
-        .is_ok_and(|t| t.ends_with(&scenario.resolved().to_toml()));
-    if opts.resume && same {
-        if let Some(summary) = RunFolder::read_summary(dir)? {
-            if let (RunStatus::Finished, Some(report)) = (summary.status, summary.report) {
-                return Ok(report);
-            }
-        }
-        if has_checkpoint(dir) {
-            return resume_run(dir, &control, &mut [], &mut |_| {}).map_err(|e| e.to_string());
-        }
-    }
-    let folder = RunFolder::create(dir, true)?;
-    crate::ops::execute(&folder, scenario, sim, &control, &mut [], &mut |_| {}).map_err(|e| e.to_string())
 }

@@ -11,8 +11,11 @@ use super::study::ReproduceOptions;
 use crate::analysis::radial::RadialProfile;
 use crate::analysis::slab::{analyze_slab_folder, SlabAnalysis};
 use crate::analysis::slab_pair::{HOLDS_LC, HOLDS_R2};
-use crate::io::{RunFolder, StopFlag};
-use crate::ops::RunControl;
+use crate::io::StopFlag;
+use crate::ops::{run_or_continue, Continued, RunControl};
+use crate::plot::figures::draw_for_slab;
+use crate::plot::movie::MovieOptions;
+use crate::plot::slab_movie::render_slab_gif;
 use crate::Scenario;
 
 /// The lone sphere (the dent's law).
@@ -51,10 +54,15 @@ pub struct ThreeDRun {
     pub scenario: Scenario,
     /// Steps taken.
     pub steps: u64,
-    /// Wall time of the run loop, in seconds.
+    /// Wall time of the run loop, in seconds (its RunReport's; a reused run's from its
+    /// summary.json).
     pub run_wall_seconds: f64,
+    /// Whether the run was made anew, reused or resumed (continuing a reproduction).
+    pub continued: Continued,
     /// The folder's analysis (also its analysis.json).
     pub analysis: SlabAnalysis,
+    /// Its figures copied into the report's `figures/` (paths relative to the report).
+    pub figures: Vec<String>,
 }
 
 /// The lone sphere's dent: both laws over the default window and the shifted ones.
@@ -161,6 +169,33 @@ pub struct ThreeDFindings {
     pub quick: bool,
     /// Why a part is missing.
     pub notes: Vec<String>,
+    /// The figures shown, each after its paragraph.
+    pub figures: Vec<SectionFigure>,
+}
+
+/// The paragraph of the section a figure goes with.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Part {
+    /// The lone sphere's dent.
+    Dent,
+    /// Two spheres.
+    Approach,
+    /// Two rods.
+    Turn,
+    /// The rafts.
+    Rafts,
+}
+
+/// One figure (or movie) of the section.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SectionFigure {
+    /// The paragraph it follows.
+    pub part: Part,
+    /// Its caption.
+    pub caption: String,
+    /// Its path relative to the report.
+    pub path: String,
 }
 
 /// The 3D part of the reproduction (reproduction.json's `three_d`).
@@ -192,9 +227,14 @@ pub fn gel_label(s: &Scenario) -> String {
     format!("R = {radius}, K = {}, rho = {density}", s.gel.stiffness)
 }
 
-/// Runs `file` with `sets` into `runs/NAME/` in-process (the run folder of `cheerios run`) and
-/// analyses it (writing its analysis.json), `lone` as the two spheres' reference.
-fn run_3d(
+/// Runs `file` with `sets` into `runs/NAME/` in-process (the run folder of `cheerios run`),
+/// analyses it (writing its analysis.json), `lone` as the two spheres' reference, draws its
+/// figures into it and copies their PNGs into the report's `figures/` as `NAME-FIGURE.png`.
+/// Continuing an interrupted reproduction (`opts.resume`), a finished run of the same resolved
+/// scenario is reused and an interrupted one resumed from its checkpoint
+/// (`ops::run_or_continue`, as the 2D studies); the analysis and figures are made again from
+/// the folder either way.
+pub fn run_3d(
     opts: &ReproduceOptions,
     name: &str,
     file: &str,
@@ -209,10 +249,9 @@ fn run_3d(
     let scenario = Scenario::load(&path, &sets).map_err(|e| e.to_string())?;
     let mut sim = scenario.slab_simulation().map_err(|e| e.to_string())?;
     let dir = opts.out.join("runs").join(name);
-    let folder = RunFolder::create(&dir, true)?;
     let control = RunControl { stop: opts.stop.clone(), threads: None };
-    let run =
-        crate::ops::execute(&folder, &scenario, &mut sim, &control, &mut [], &mut |_| {}).map_err(|e| {
+    let (run, continued) =
+        run_or_continue(&dir, &scenario, &mut sim, &control, opts.resume).map_err(|e| {
             format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
         })?;
     let analysis = analyze_slab_folder(&dir, lone).map_err(|e| e.to_string())?;
@@ -220,6 +259,7 @@ fn run_3d(
     let analysis_path = dir.join("analysis.json");
     crate::io::atomic::write_bytes_atomically(&analysis_path, (json + "\n").as_bytes())
         .map_err(|e| format!("{}: {e}", analysis_path.display()))?;
+    let figures = copy_figures(opts, name, &draw_for_slab(&analysis, &dir)?)?;
     Ok(ThreeDRun {
         name: name.into(),
         file: file.into(),
@@ -228,8 +268,24 @@ fn run_3d(
         scenario: scenario.resolved(),
         steps: run.steps,
         run_wall_seconds: run.wall_seconds,
+        continued,
         analysis,
+        figures,
     })
+}
+
+/// Copies the PNGs of `drawn` into the report's `figures/` as `NAME-FILE`; returns their paths
+/// relative to the report.
+fn copy_figures(opts: &ReproduceOptions, name: &str, drawn: &[PathBuf]) -> Result<Vec<String>, String> {
+    let folder = opts.out.join("figures");
+    std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+    let mut copied = Vec::new();
+    for f in drawn.iter().filter(|f| f.extension().is_some_and(|e| e == "png")) {
+        let rel = format!("figures/{name}-{}", f.file_name().unwrap_or_default().to_string_lossy());
+        std::fs::copy(f, opts.out.join(&rel)).map_err(|e| format!("{}: {e}", f.display()))?;
+        copied.push(rel);
+    }
+    Ok(copied)
 }
 
 /// Runs the five 3D scenarios (and the lone sphere on the pair's slab); `cylinder` is the 2D
@@ -272,10 +328,14 @@ pub fn three_d(
             commands: Vec::new(),
             quick: opts.quick,
             notes: Vec::new(),
+            figures: Vec::new(),
         },
         wall_seconds: 0.0,
     };
     fill_findings(&mut t);
+    log("3D: rendering raft-arrested.toml's movie");
+    let movie = raft_movie(opts, &t.raft_arrested)?;
+    t.findings.figures.push(movie);
     t.wall_seconds = started.elapsed().as_secs_f64();
     Ok(t)
 }
@@ -296,7 +356,41 @@ fn fill_findings(t: &mut ThreeD) {
         f.commands.push((r.name.clone(), r.file.clone(), r.sets.clone()));
         f.notes.extend(r.analysis.notes.iter().map(|n| format!("{}: {n}", r.name)));
     }
+    f.figures = section_figures(t);
     t.findings = f;
+}
+
+/// The figures the section shows, each from its run's copied figures (none when the run drew
+/// no such figure: a part not measured).
+fn section_figures(t: &ThreeD) -> Vec<SectionFigure> {
+    let picks = [
+        (Part::Dent, &t.sphere, "fig3d_radial", "The lone sphere's dent (sphere.toml): the azimuthally averaged height against the distance r from its centre, with the exponential and K0 fits over the window"),
+        (Part::Approach, &t.pair, "fig3d_topview", "Two spheres (sphere-pair.toml) from above at the end of the run: the height field and the bodies"),
+        (Part::Turn, &t.rods, "rod_angle", "Two rods (rods-turn.toml): the angle between their axes and each rod's heading against time"),
+        (Part::Rafts, &t.raft_complete, "fig3d_topview", "raft-complete.toml from above at the end of the run: the height field and the bodies"),
+        (Part::Rafts, &t.raft_arrested, "fig3d_topview", "raft-arrested.toml from above at the end of the run: the height field and the bodies"),
+    ];
+    let mut out = Vec::new();
+    for (part, run, stem, caption) in picks {
+        if let Some(path) = run.figures.iter().find(|f| f.contains(stem)) {
+            out.push(SectionFigure { part, caption: caption.into(), path: path.clone() });
+        }
+    }
+    out
+}
+
+/// The movie of raft-arrested's height field with the bodies moving (every output time),
+/// rendered into the report's `movies/`.
+fn raft_movie(opts: &ReproduceOptions, run: &ThreeDRun) -> Result<SectionFigure, String> {
+    let rel = format!("movies/{}.gif", run.name);
+    let gif = opts.out.join(&rel);
+    std::fs::create_dir_all(opts.out.join("movies")).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    render_slab_gif(&run.dir, &gif, &run.name, &MovieOptions::default(), &mut |_, _| {})?;
+    Ok(SectionFigure {
+        part: Part::Rafts,
+        caption: "Movie: raft-arrested.toml's height field from above with the spheres moving, one frame per output time".into(),
+        path: rel,
+    })
 }
 
 fn dent(run: &ThreeDRun) -> Option<Dent> {
@@ -381,14 +475,25 @@ pub fn section(f: &ThreeDFindings) -> String {
         if f.quick { " (`--quick`: rods-turn.toml and raft-arrested.toml stop at the run.duration of the commands below)" } else { "" }
     );
     dent_paragraph(&mut o, f);
+    figures(&mut o, f, Part::Dent);
     approach_paragraph(&mut o, f);
+    figures(&mut o, f, Part::Approach);
     turn_paragraph(&mut o, f);
+    figures(&mut o, f, Part::Turn);
     raft_paragraph(&mut o, f);
+    figures(&mut o, f, Part::Rafts);
     if !f.notes.is_empty() {
         let _ = writeln!(o, "Notes of the analyses: {}.\n", f.notes.join("; "));
     }
     commands_paragraph(&mut o, f);
     o
+}
+
+/// The figures of `part`, each as an image with its caption below.
+fn figures(o: &mut String, f: &ThreeDFindings, part: Part) {
+    for fig in f.figures.iter().filter(|g| g.part == part) {
+        let _ = writeln!(o, "![{}]({})\n\n*{}*\n", fig.caption, fig.path, fig.caption);
+    }
 }
 
 fn dent_paragraph(o: &mut String, f: &ThreeDFindings) {
@@ -604,6 +709,18 @@ mod tests {
             commands: vec![("sphere-pair".into(), "sphere-pair.toml".into(), vec![])],
             quick: false,
             notes: vec![],
+            figures: vec![
+                SectionFigure {
+                    part: Part::Dent,
+                    caption: "dent".into(),
+                    path: "figures/sphere-fig3d_radial.png".into(),
+                },
+                SectionFigure {
+                    part: Part::Rafts,
+                    caption: "movie".into(),
+                    path: "movies/raft-arrested.gif".into(),
+                },
+            ],
         }
     }
 
@@ -620,6 +737,11 @@ mod tests {
         assert!(text.contains("turn away from parallel") && text.contains("0.254 degrees"), "{text}");
         assert!(text.contains("ends differently") && text.contains("final cluster(s) of 6, 3, 3"), "{text}");
         assert!(text.contains("--reference runs/sphere-on-pair-gel"), "{text}");
+        // Each figure after its own paragraph.
+        let at = |needle: &str| text.find(needle).unwrap_or_else(|| panic!("{needle} missing: {text}"));
+        assert!(at("**The lone sphere's dent**") < at("![dent](figures/sphere-fig3d_radial.png)"));
+        assert!(at("![dent](") < at("**Two spheres**"));
+        assert!(at("**Rafts**") < at("![movie](movies/raft-arrested.gif)"));
 
         let mut g = f.clone();
         let d = g.dent.as_mut().unwrap();
