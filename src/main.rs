@@ -94,9 +94,12 @@ enum Command {
     Bench(cli::bench::BenchArgs),
     /// A physical gel and rods (SI) in the model's units: K, H, R, rho and the scales back
     Units(cli::units::UnitsArgs),
-    /// Draw a run from its frames.xyz: a snapshot of the last frame, or a movie with --gif
+    /// Draw a run from its frames.xyz: a snapshot of the last frame, or a movie with --gif. A 3D
+    /// run folder is drawn from surface.csv and bodies.csv: the top view of its height field
+    /// (snapshot.png/.svg) and the cross-section through body --body (section.png/.svg), or a
+    /// movie of the top view with --gif
     Render {
-        /// The run folder (it must hold frames.xyz: run with --set output.frames=true)
+        /// The run folder (2D: it must hold frames.xyz, run with --set output.frames=true)
         run_dir: PathBuf,
         /// Write an animated GIF here
         #[arg(long)]
@@ -104,6 +107,10 @@ enum Command {
         /// At most this many frames in the movie (evenly spaced)
         #[arg(long, default_value_t = 200, allow_negative_numbers = true)]
         max_frames: usize,
+        /// 3D runs: the body (its index, bodies.csv's id column) the cross-section goes through,
+        /// along x at its z [default: 0]; not with --gif
+        #[arg(long, value_name = "K")]
+        body: Option<usize>,
         /// Replace the --gif file if it exists
         #[arg(long)]
         force: bool,
@@ -136,8 +143,8 @@ fn main() -> ExitCode {
         Command::Reproduce { quick, out, force, scenarios } => {
             cli::reproduce::reproduce_command(out, quick, force, scenarios)
         }
-        Command::Render { run_dir, gif, max_frames, force, quiet } => {
-            cli::render::render_command(&run_dir, gif, max_frames, force, quiet)
+        Command::Render { run_dir, gif, max_frames, body, force, quiet } => {
+            cli::render::render_command(&run_dir, gif, max_frames, body, force, quiet)
         }
         Command::Resume { run_dir, quiet } => cli::resume::resume_command(&run_dir, quiet),
         Command::Sweep(args) => cli::sweep::sweep_command(&args),

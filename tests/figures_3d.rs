@@ -320,3 +320,50 @@ fn check_rod_outline(dir: &Path) {
         assert!(!img.red_near(mirrored), "outline at the mirrored tip {mirrored:?}");
     }
 }
+
+/// `cheerios render --body K` of a 3D run: the section goes through body K's row (the data the
+/// figure is drawn from: body 1's row is at its z, not body 0's, and holds other heights);
+/// a body the run does not have is refused (exit 2, naming --body and the bodies 0 to 1),
+/// as is --body with --gif or on a folder that is not 3D.
+#[test]
+fn the_cross_section_goes_through_the_body_asked_for() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("two");
+    let second = "[[bodies]]\nshape = \"sphere\"\nradius = 2.0\nx = 21.0\nz = 6.0\n\n[run]";
+    run(&SPHERE.replace("[run]", second), &dir);
+    let run = cheerios::plot::slab_data::SlabRun::read(&dir).unwrap();
+    let section = |k| cheerios::plot::slab::section_of(&run, k, "two").unwrap();
+    let (s0, s1) = (section(0), section(1));
+    let ((row0, z0), (row1, z1)) = (s0.row(), s1.row());
+    let centre = |k: usize| run.frame_at(None).bodies[k].centre;
+    assert!((z0 - centre(0)[2]).abs() < run.spacing && (z1 - centre(1)[2]).abs() < run.spacing, "{z0} {z1}");
+    assert!((z0 - z1).abs() > 5.0, "two rows: {z0} {z1}");
+    let heights = |row: &[&cheerios::io::format::HeightRow]| row.iter().map(|h| h.height).collect::<Vec<_>>();
+    assert_ne!(heights(&row0), heights(&row1));
+    // Each row is deepest under its own body.
+    for (row, k) in [(&row0, 0), (&row1, 1)] {
+        let low = row.iter().min_by(|a, b| a.height.total_cmp(&b.height)).unwrap();
+        assert!((low.x - centre(k)[0]).abs() < 2.0, "body {k}: deepest at x = {}", low.x);
+    }
+    let e = cheerios::plot::slab::section_of(&run, 2, "two").err().unwrap();
+    assert!(e.contains("0 to 1"), "{e}");
+
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = common::cheerios(&["render", d, "--body", "1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("snapshot.png") && out.contains("section.png"), "{out}");
+    assert!(common::png_size(&dir.join("section.png")).0 >= FIGURE_SIZE.0);
+    std::fs::remove_file(dir.join("section.png")).unwrap();
+    for (args, wanted) in [
+        (vec!["render", d, "--body", "2"], "0 to 1"),
+        (vec!["render", d, "--body", "1", "--gif", "m.gif"], "--gif"),
+        (vec!["render", tmp.path().to_str().unwrap(), "--body", "0"], "3D"),
+    ] {
+        let (code, _, err) = common::cheerios(&args);
+        assert!(
+            code == 2 && err.contains("--body") && err.contains(wanted) && !err.contains("panicked"),
+            "{args:?}: {code} {err}"
+        );
+    }
+    assert!(!dir.join("section.png").exists() && !dir.join("m.gif").exists());
+}

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use super::{BAD_INPUT, FAILED};
 use cheerios::plot::figures::snapshot_of_last_frame;
 use cheerios::plot::movie::{render_gif, MovieOptions};
-use cheerios::plot::slab::snapshot_of_slab;
+use cheerios::plot::slab::{draw_section, section_of, top_view};
 use cheerios::plot::slab_data::SlabRun;
 use cheerios::plot::slab_movie::render_slab_gif;
 
@@ -22,6 +22,7 @@ pub fn render_command(
     dir: &Path,
     gif: Option<PathBuf>,
     max_frames: usize,
+    body: Option<usize>,
     force: bool,
     quiet: bool,
 ) -> ExitCode {
@@ -31,7 +32,14 @@ pub fn render_command(
     }
     let name = dir.file_name().map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned());
     if let Ok(true) = cheerios::ops::folder_is_3d(dir) {
-        return render_3d(dir, gif, max_frames, force, quiet, &name);
+        return render_3d(dir, gif, max_frames, body, force, quiet, &name);
+    }
+    if body.is_some() {
+        eprintln!(
+            "error: --body: {} is not a 3D run folder; --body picks the body a 3D run's cross-section goes through",
+            dir.display()
+        );
+        return ExitCode::from(BAD_INPUT);
     }
     let xyz = dir.join("frames.xyz");
     if !xyz.is_file() {
@@ -59,11 +67,13 @@ pub fn render_command(
 }
 
 /// `render` of a 3D run folder: the top view of its height field and bodies (the snapshot at
-/// the last output time, or a movie of every output time), from surface.csv and bodies.csv.
+/// the last output time with the cross-section through body `body`, or a movie of every
+/// output time), from surface.csv and bodies.csv.
 fn render_3d(
     dir: &Path,
     gif: Option<PathBuf>,
     max_frames: usize,
+    body: Option<usize>,
     force: bool,
     quiet: bool,
     name: &str,
@@ -73,20 +83,53 @@ fn render_3d(
         return ExitCode::from(BAD_INPUT);
     }
     let Some(gif) = gif else {
-        return match snapshot_of_slab(dir, &dir.join("snapshot"), name) {
-            Ok(files) => {
-                files.iter().for_each(|f| println!("wrote {}", f.display()));
-                ExitCode::SUCCESS
-            }
-            Err(e) => fail(&e),
-        };
+        return snapshot_3d(dir, body, name);
     };
+    if let Some(k) = body {
+        eprintln!(
+            "error: --body {k}: the cross-section is drawn with the snapshot (render without --gif); the movie \
+             is the top view"
+        );
+        return ExitCode::from(BAD_INPUT);
+    }
     let gif = gif_path(dir, &gif);
     if let Err(e) = claim(&gif, force) {
         eprintln!("error: {e}");
         return ExitCode::from(if e.contains("--force") { BAD_INPUT } else { FAILED });
     }
     movie(&gif, max_frames, quiet, &|opts, progress| render_slab_gif(dir, &gif, name, opts, progress))
+}
+
+/// The snapshot of a 3D run (snapshot.png/.svg, the top view) and its cross-section through
+/// body `body` (section.png/.svg; default 0, none for a run without bodies), both at the last
+/// output time. A body the run does not have is refused before anything is drawn.
+fn snapshot_3d(dir: &Path, body: Option<usize>, name: &str) -> ExitCode {
+    let run = match SlabRun::read(dir) {
+        Ok(run) => run,
+        Err(e) => return fail(&e),
+    };
+    let k = body.unwrap_or(0);
+    let section = body.is_some() || !run.frame_at(None).bodies.is_empty();
+    if section {
+        if let Err(e) = section_of(&run, k, name) {
+            eprintln!("error: --{e} (--body takes a body's index, the id column of bodies.csv)");
+            return ExitCode::from(BAD_INPUT);
+        }
+    }
+    let mut drawn = top_view(&run, None, &dir.join("snapshot"), name);
+    if section {
+        drawn = drawn.and_then(|mut files| {
+            files.extend(draw_section(&run, k, &dir.join("section"), name)?);
+            Ok(files)
+        });
+    }
+    match drawn {
+        Ok(files) => {
+            files.iter().for_each(|f| println!("wrote {}", f.display()));
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(&e),
+    }
 }
 
 /// How a movie is drawn: options and progress callback in, frame count out.

@@ -1,7 +1,7 @@
 //! The figures of a 3D run folder, drawn into it: the top view of the height field with the
 //! bodies (`fig3d_topview`), a cross-section through the first body (`fig3d_section`) and,
 //! for a lone sphere analysed, its radial profile with both laws (`fig3d_radial`); and the
-//! snapshot `cheerios render` draws.
+//! snapshot and the cross-section through any body that `cheerios render` draws.
 
 use std::path::{Path, PathBuf};
 
@@ -22,16 +22,8 @@ pub fn draw_for_slab_run(
 ) -> Result<Vec<PathBuf>, String> {
     let run = SlabRun::read(dir)?;
     let mut out = top_view(&run, None, &dir.join("fig3d_topview"), name)?;
-    let frame = run.frame_at(None);
-    if !frame.bodies.is_empty() {
-        let section = Section {
-            frame,
-            body: 0,
-            spacing: run.spacing,
-            surface_y: run.surface_y,
-            title: format!("cross-section through body {} ({name}), t = {:.1}", frame.bodies[0].id, frame.t),
-        };
-        out.extend(save(&section, &dir.join("fig3d_section"), FIGURE_SIZE)?);
+    if !run.frame_at(None).bodies.is_empty() {
+        out.extend(save(&section_of(&run, 0, name)?, &dir.join("fig3d_section"), FIGURE_SIZE)?);
     }
     if let Some(p) = radial {
         let fig = RadialFigure {
@@ -41,6 +33,32 @@ pub fn draw_for_slab_run(
         out.extend(save(&fig, &dir.join("fig3d_radial"), FIGURE_SIZE)?);
     }
     Ok(out)
+}
+
+/// The cross-section through body `body` (its index in bodies.csv) at the last output time:
+/// along x, through the top-layer row nearest the body's z. `Err` when the run has no such
+/// body, naming the bodies it has.
+pub fn section_of<'a>(run: &'a SlabRun, body: usize, name: &str) -> Result<Section<'a>, String> {
+    let frame = run.frame_at(None);
+    let Some(b) = frame.bodies.get(body) else {
+        return Err(match frame.bodies.len() {
+            0 => format!("body {body}: the run has no bodies"),
+            n => format!("body {body}: the run has {n} bodies, numbered 0 to {}", n - 1),
+        });
+    };
+    Ok(Section {
+        frame,
+        body,
+        spacing: run.spacing,
+        surface_y: run.surface_y,
+        title: format!("cross-section through body {} ({name}), t = {:.1}", b.id, frame.t),
+    })
+}
+
+/// `cheerios render`'s cross-section of a 3D run through body `body` at its last output time
+/// (PNG and SVG at `stem`; `section_of`'s error for a body it does not have).
+pub fn draw_section(run: &SlabRun, body: usize, stem: &Path, name: &str) -> Result<Vec<PathBuf>, String> {
+    save(&section_of(run, body, name)?, stem, FIGURE_SIZE)
 }
 
 /// The top view (PNG and SVG at `stem`) of the output time nearest `t`, or the last.
