@@ -14,8 +14,8 @@ impl Scenario {
         if self.is_3d() {
             return Err(self.invalid(
                 "dimensions",
-                "this is a 3D scenario: it builds with Scenario::slab_simulation; `cheerios check`, \
-                 `cheerios run` and `cheerios resume` run it, sweeps and the relaxation take 2D scenarios so far"
+                "this is a 3D scenario: it builds with Scenario::slab_simulation; `cheerios check`, `run`, \
+                 `resume` and `sweep` take it, the relaxation (`relax`) takes 2D scenarios so far"
                     .into(),
             ));
         }
