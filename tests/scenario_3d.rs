@@ -155,3 +155,19 @@ fn the_drag_check_uses_the_bodies_masses() {
     assert!(err.contains("bodies[1]") && err.contains("mass 1.2") && err.contains("zeta < 240"), "{err}");
     assert!(!err.contains("bodies[0]"), "only the failing body is named: {err}");
 }
+
+/// The rolling drag's bound uses the body's own least moment of inertia, as Rapier gives it: a
+/// sphere's 2 m R^2 / 5, not the 2D disk's m R^2 / 2. A coefficient between the two bounds was
+/// accepted on a sphere whose rotation it makes unstable.
+#[test]
+fn the_rolling_check_uses_a_spheres_inertia() {
+    let slab = "dimensions = 3\n[gel]\nwidth = 40.0\ndepth = 10.0\nlength = 40.0\nwalls = \"periodic\"\n";
+    // m = 1, R = 2, dt = 0.01: the sphere's I = 1.6 bounds rolling < 2 I / dt = 320; a disk's
+    // I = 2 would have allowed up to 400.
+    let with = |rolling: f64| {
+        format!("{slab}[friction]\nrolling = {rolling:.1}\n[[bodies]]\nx = 20.0\nradius = 2.0\nmass = 1.0\n")
+    };
+    load(&with(300.0)).unwrap_or_else(|e| panic!("a stable rolling drag refused: {e}"));
+    let err = load(&with(360.0)).expect_err("rolling dt / I = 2.25 on the sphere");
+    assert!(err.contains("friction.rolling") && err.contains("rolling < 320"), "{err}");
+}

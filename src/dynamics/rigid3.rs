@@ -208,11 +208,7 @@ impl RigidPipeline {
             let body = world::gel_body(centre, spec.mass, spec.weight, axes)
                 .rotation(lying_at(spec.angle).to_scaled_axis());
             let collider = |offset: Vector, mass: f64| {
-                let shape = match spec.shape {
-                    Shape::Sphere => ColliderBuilder::ball(spec.radius),
-                    Shape::Rod { length } => ColliderBuilder::capsule_x(0.5 * length, spec.radius),
-                };
-                world::gel_collider(shape, offset, mass, s.contact.friction, groups)
+                world::gel_collider(shape_of(spec), offset, mass, s.contact.friction, groups)
             };
             sets.insert(body, collider, spec.mass, &ghosts);
         }
@@ -275,9 +271,56 @@ fn held_axes() -> LockedAxes {
     LockedAxes::TRANSLATION_LOCKED_X | LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED
 }
 
+/// A body's collider shape: a ball, or a capsule along its local x axis.
+fn shape_of(spec: &BodyParams) -> ColliderBuilder {
+    match spec.shape {
+        Shape::Sphere => ColliderBuilder::ball(spec.radius),
+        Shape::Rod { length } => ColliderBuilder::capsule_x(0.5 * length, spec.radius),
+    }
+}
+
+impl BodyParams {
+    /// The body's smallest principal moment of inertia, from the mass properties Rapier gives
+    /// its collider (the ghosts across a seam are massless): 2 m R^2 / 5 for a sphere, a rod's
+    /// about its axis. The rolling drag's stability bound goes with it.
+    pub fn least_inertia(&self) -> f64 {
+        let i = shape_of(self).mass(self.mass).build().mass_properties().principal_inertia();
+        i.x.min(i.y).min(i.z)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The least moment of inertia against the solids' formulas: a ball's 2 m R^2 / 5, and a
+    /// capsule's about its axis, its mass shared by volume between the cylinder (m R^2 / 2)
+    /// and the two half balls (2 m R^2 / 5). To rounding (1e-12).
+    #[test]
+    fn least_inertia_is_the_solids() {
+        let body = |shape: Shape, radius: f64, mass: f64| BodyParams {
+            shape,
+            x: 0.0,
+            z: 0.0,
+            height: 0.0,
+            angle: 0.3,
+            radius,
+            weight: 1.0,
+            mass,
+            sigma: 2.0 * radius,
+            cutoff: 4.0 * radius,
+            friction: Default::default(),
+        };
+        let sphere = body(Shape::Sphere, 2.0, 3.0).least_inertia();
+        assert!((sphere / (0.4 * 3.0 * 4.0) - 1.0).abs() < 1e-12, "{sphere}");
+        let (r, l, m) = (1.5_f64, 6.0_f64, 2.0_f64);
+        let (cylinder, balls) =
+            (std::f64::consts::PI * r * r * l, 4.0 / 3.0 * std::f64::consts::PI * r.powi(3));
+        let rho = m / (cylinder + balls);
+        let axis = rho * (cylinder * r * r / 2.0 + balls * 0.4 * r * r);
+        let rod = body(Shape::Rod { length: l }, r, m).least_inertia();
+        assert!((rod / axis - 1.0).abs() < 1e-12, "{rod} against {axis}");
+    }
 
     /// A rod turning next to the seams of a slab periodic in x and z: its 8 ghosts stay one
     /// period away in the world frame, however far it has turned (attached to the body, they

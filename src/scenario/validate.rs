@@ -424,26 +424,28 @@ fn check_friction(s: &Scenario, c: &mut Checker) {
 /// A 3D scenario's `[friction]`, against each `[[bodies]]` entry's own mass and radius (not
 /// `[cylinders].mass`, which is only their default), lightest first: a key is reported once,
 /// for the lightest entry it fails for, which is the binding one for the drags (zeta dt / m,
-/// gamma's (1 + 2 sigma_factor^2) / m); `rolling` goes with m R^2, so there it is an entry it
-/// fails for, not necessarily the worst.
+/// gamma's (1 + 2 sigma_factor^2) / m); `rolling` goes with the body's least moment of inertia
+/// (a sphere's 2 m R^2 / 5, a rod's about its axis), so there it is an entry it fails for, not
+/// necessarily the worst.
 fn check_friction_3d(s: &Scenario, c: &mut Checker) {
-    let mut entries: Vec<(usize, f64, f64)> = Vec::new();
+    let mut entries: Vec<(usize, FrictionContext)> = Vec::new();
     for b in s.body_specs() {
         if entries.last().is_none_or(|e| e.0 != b.entry) {
-            entries.push((b.entry, b.params.mass, b.params.radius));
+            let ctx = friction_context(s, b.params.mass, b.params.radius);
+            entries.push((b.entry, FrictionContext { inertia: b.params.least_inertia(), ..ctx }));
         }
     }
-    entries.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.2.total_cmp(&b.2)));
-    for (entry, mass, radius) in entries {
-        let whose = format!(" (for bodies[{entry}], mass {})", number(mass));
-        let problems = s.friction.check(&friction_context(s, mass, radius));
-        report_friction(c, "friction", problems, &whose);
+    entries.sort_by(|a, b| a.1.mass.total_cmp(&b.1.mass).then(a.1.radius.total_cmp(&b.1.radius)));
+    for (entry, ctx) in entries {
+        let whose = format!(" (for bodies[{entry}], mass {})", number(ctx.mass));
+        report_friction(c, "friction", s.friction.check(&ctx), &whose);
     }
 }
 
-/// What a friction model's checks need of one body (2D cylinder or 3D body).
+/// What a friction model's checks need of one 2D cylinder (a disk; a 3D body replaces the
+/// inertia with its own).
 fn friction_context(s: &Scenario, mass: f64, radius: f64) -> FrictionContext {
-    FrictionContext { mass, radius, sigma: s.cylinders.sigma_factor * radius, dt: s.run.dt }
+    FrictionContext::disk(mass, radius, s.cylinders.sigma_factor * radius, s.run.dt)
 }
 
 /// A friction table's problems under `table.<key>`, each field once, `whose` appended to the

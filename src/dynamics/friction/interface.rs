@@ -48,7 +48,7 @@ impl FrictionParams for Interface {
         if selected {
             // The load-weighted contact sits near r = sigma (5.96 for sigma = 6); the drag acts
             // on the slip v + omega r, whose inertia is 1/m + r^2/I, so sigma stands in for r.
-            let per_inertia = 1.0 / ctx.mass + ctx.sigma * ctx.sigma / ctx.inertia();
+            let per_inertia = 1.0 / ctx.mass + ctx.sigma * ctx.sigma / ctx.inertia;
             check::stable_rate("gamma", self.gamma, per_inertia, ctx.dt, "gamma dt (1/m + sigma^2/I)", out);
         }
     }

@@ -150,12 +150,15 @@ pub struct FrictionContext {
     pub sigma: f64,
     /// The time step.
     pub dt: f64,
+    /// The body's smallest moment of inertia: m R^2 / 2 for a 2D cylinder (a disk),
+    /// `BodyParams::least_inertia` for a 3D body.
+    pub inertia: f64,
 }
 
 impl FrictionContext {
-    /// Moment of inertia of the disk, m R^2 / 2.
-    pub fn inertia(&self) -> f64 {
-        0.5 * self.mass * self.radius * self.radius
+    /// A 2D cylinder's: a disk of inertia m R^2 / 2.
+    pub fn disk(mass: f64, radius: f64, sigma: f64, dt: f64) -> Self {
+        FrictionContext { mass, radius, sigma, dt, inertia: 0.5 * mass * radius * radius }
     }
 }
 

@@ -155,8 +155,8 @@ impl FrictionTable {
             }
         }
         check::non_negative(ROLLING, self.rolling, &mut out);
-        let what = "rolling dt / I (I = m R^2 / 2)";
-        check::stable_rate(ROLLING, self.rolling, 1.0 / ctx.inertia(), ctx.dt, what, &mut out);
+        let what = "rolling dt / I (I the body's least moment of inertia: m R^2 / 2 for a 2D disk, 2 m R^2 / 5 for a sphere)";
+        check::stable_rate(ROLLING, self.rolling, 1.0 / ctx.inertia, ctx.dt, what, &mut out);
         out
     }
 }
