@@ -2,7 +2,7 @@
 //! its figures drawn; the scenarios `reproduce` runs.
 
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::analysis::Analysis;
@@ -64,6 +64,32 @@ pub struct Study {
     pub figures: Vec<String>,
 }
 
+/// Writes a run folder's `analysis.json`, as `cheerios analyze` does (atomically).
+pub(super) fn write_analysis(dir: &Path, analysis: &impl Serialize) -> Result<(), String> {
+    let json = serde_json::to_string_pretty(analysis).expect("an analysis serialises");
+    let path = dir.join("analysis.json");
+    crate::io::atomic::write_bytes_atomically(&path, (json + "\n").as_bytes())
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Copies the PNGs of `drawn` into the report's `figures/` as `NAME-FILE`; returns their paths
+/// relative to the report.
+pub(super) fn copy_figures(
+    opts: &ReproduceOptions,
+    name: &str,
+    drawn: &[PathBuf],
+) -> Result<Vec<String>, String> {
+    let folder = opts.out.join("figures");
+    std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+    let mut copied = Vec::new();
+    for f in drawn.iter().filter(|f| f.extension().is_some_and(|e| e == "png")) {
+        let rel = format!("figures/{name}-{}", f.file_name().unwrap_or_default().to_string_lossy());
+        std::fs::copy(f, opts.out.join(&rel)).map_err(|e| format!("{}: {e}", f.display()))?;
+        copied.push(rel);
+    }
+    Ok(copied)
+}
+
 /// Loads `file` from the scenarios folder with `sets` applied, runs it in-process into
 /// `runs/NAME/` (the run folder of `cheerios run`), analyses it (writing `analysis.json`
 /// there as `cheerios analyze` does) and, with `figures`, draws and copies its figures.
@@ -87,21 +113,9 @@ pub fn run_study(
         format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
     })?;
     let analysis = crate::analysis::lone::analyze_run(&dir, None).map_err(|e| e.to_string())?;
-    let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
-    let analysis_path = dir.join("analysis.json");
-    crate::io::atomic::write_bytes_atomically(&analysis_path, (json + "\n").as_bytes())
-        .map_err(|e| format!("{}: {e}", analysis_path.display()))?;
-    let mut copied = Vec::new();
-    if figures {
-        std::fs::create_dir_all(opts.out.join("figures")).map_err(|e| e.to_string())?;
-        for f in draw_for_run(&analysis, &dir)? {
-            if f.extension().is_some_and(|e| e == "png") {
-                let rel = format!("figures/{name}-{}", f.file_name().unwrap().to_string_lossy());
-                std::fs::copy(&f, opts.out.join(&rel)).map_err(|e| format!("{}: {e}", f.display()))?;
-                copied.push(rel);
-            }
-        }
-    }
+    write_analysis(&dir, &analysis)?;
+    let copied =
+        if figures { copy_figures(opts, name, &draw_for_run(&analysis, &dir)?)? } else { Vec::new() };
     let wall_seconds = started.elapsed().as_secs_f64();
     Ok(Study {
         name: name.into(),

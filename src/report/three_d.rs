@@ -7,7 +7,7 @@ use std::fmt::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use super::study::ReproduceOptions;
+use super::study::{copy_figures, write_analysis, ReproduceOptions};
 use crate::analysis::radial::RadialProfile;
 use crate::analysis::slab::{analyze_slab_folder, SlabAnalysis};
 use crate::analysis::slab_pair::{HOLDS_LC, HOLDS_R2};
@@ -255,10 +255,7 @@ pub fn run_3d(
             format!("{} ({name}) failed: {e} (output so far in {})", path.display(), dir.display())
         })?;
     let analysis = analyze_slab_folder(&dir, lone).map_err(|e| e.to_string())?;
-    let json = serde_json::to_string_pretty(&analysis).expect("an analysis serialises");
-    let analysis_path = dir.join("analysis.json");
-    crate::io::atomic::write_bytes_atomically(&analysis_path, (json + "\n").as_bytes())
-        .map_err(|e| format!("{}: {e}", analysis_path.display()))?;
+    write_analysis(&dir, &analysis)?;
     let figures = copy_figures(opts, name, &draw_for_slab(&analysis, &dir)?)?;
     Ok(ThreeDRun {
         name: name.into(),
@@ -272,20 +269,6 @@ pub fn run_3d(
         analysis,
         figures,
     })
-}
-
-/// Copies the PNGs of `drawn` into the report's `figures/` as `NAME-FILE`; returns their paths
-/// relative to the report.
-fn copy_figures(opts: &ReproduceOptions, name: &str, drawn: &[PathBuf]) -> Result<Vec<String>, String> {
-    let folder = opts.out.join("figures");
-    std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
-    let mut copied = Vec::new();
-    for f in drawn.iter().filter(|f| f.extension().is_some_and(|e| e == "png")) {
-        let rel = format!("figures/{name}-{}", f.file_name().unwrap_or_default().to_string_lossy());
-        std::fs::copy(f, opts.out.join(&rel)).map_err(|e| format!("{}: {e}", f.display()))?;
-        copied.push(rel);
-    }
-    Ok(copied)
 }
 
 /// Runs the five 3D scenarios (and the lone sphere on the pair's slab); `cylinder` is the 2D
