@@ -149,7 +149,12 @@ fn assert_three_d_section(r: &Reproduction, text: &str, data: &serde_json::Value
     let pair = t.pair.analysis.pair.as_ref().and_then(|p| p.coalescence.as_ref()).expect("the pair's law");
     assert_eq!(section.contains("The 2D law **holds**"), pair.holds, "{section}");
     assert_eq!(section.contains("The 2D law **does not hold**"), !pair.holds, "{section}");
-    assert!(t.rods.analysis.rods.is_some(), "the rods' series");
+    let rods = t.rods.analysis.rods.as_ref().expect("the rods' series");
+    // The rod alone is the reference: the neighbour's predicted push and the measured shift
+    // agree in sign (a sign error between bodies.csv's ty_field and rod_dent::push fails it).
+    let alone = rods.alone.as_ref().expect("the rods-turn analysis against rod-alone");
+    assert!(alone.predicted_shift * alone.measured_shift > 0.0, "{alone:?}");
+    assert!(section.contains("Alone (rod-alone.toml"), "{section}");
     for raft in [&t.raft_complete, &t.raft_arrested] {
         let outcome = raft.analysis.outcome.as_deref().expect("an outcome");
         assert!(
@@ -158,8 +163,15 @@ fn assert_three_d_section(r: &Reproduction, text: &str, data: &serde_json::Value
         );
     }
     assert!(section.contains("cheerios run scenarios/sphere-pair.toml --out runs/sphere-pair"), "{section}");
-    for name in ["sphere", "sphere-on-pair-gel", "sphere-pair", "rods-turn", "raft-complete", "raft-arrested"]
-    {
+    for name in [
+        "sphere",
+        "sphere-on-pair-gel",
+        "sphere-pair",
+        "rod-alone",
+        "rods-turn",
+        "raft-complete",
+        "raft-arrested",
+    ] {
         assert!(out_has_analysis(&t.sphere.dir, name), "runs/{name}/analysis.json");
     }
 }

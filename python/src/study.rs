@@ -5,8 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use cheerios::analysis::lone::analyze_run;
-use cheerios::analysis::radial::analyze_slab;
-use cheerios::analysis::slab::analyze_slab_folder;
+use cheerios::analysis::slab::{analyze_slab_folder, SlabReference};
 use cheerios::plot::figures;
 use cheerios::sweep::{self, Axis};
 use cheerios::InputError;
@@ -33,7 +32,8 @@ pub fn verify_run(py: Python<'_>, run_dir: PathBuf, names: Vec<String>) -> PyRes
 /// lone-cylinder profile of its gel: from ``reference`` (a single-cylinder run folder) or,
 /// by default, settled in-process (a lone run with the GIL released; Ctrl-C is seen when it
 /// ends). A 3D run folder gets the 3D analysis (`analysis::slab`; ``reference`` a lone
-/// sphere's run folder, used by two spheres' law). With ``write=True`` also writes
+/// sphere's run folder, used by two spheres' law, or a lone rod's, which two rods' turn is
+/// set against). With ``write=True`` also writes
 /// analysis.json and the figures into the folder, as the CLI does, and returns their paths
 /// under ``"figures"``.
 #[pyfunction]
@@ -49,7 +49,7 @@ pub fn analyze<'py>(
         let a = py
             .detach(|| {
                 reference
-                    .map(analyze_slab)
+                    .map(SlabReference::read)
                     .transpose()
                     .and_then(|lone| analyze_slab_folder(&run_dir, lone.as_ref()))
             })

@@ -28,6 +28,7 @@ pub mod lone;
 pub mod profile;
 pub mod radial;
 pub mod reference;
+pub mod rod_dent;
 pub mod run_data;
 pub mod slab;
 pub mod slab_data;

@@ -11,9 +11,10 @@ use serde::Serialize;
 
 use super::history::{events_of, first_times, partition_of, ClusterEvent};
 use super::radial::{analyze_slab, RadialProfile};
+use super::rod_dent::LoneRod;
 use super::slab_data::{read_heights, SlabData};
 use super::slab_pair::{sphere_pair, SpherePair};
-use super::slab_rods::{rod_pair, RodPair};
+use super::slab_rods::{rod_alone, rod_pair, RodPair};
 use super::AnalysisError;
 
 /// The clusters of a run with two or more bodies, from the run's own `cluster` column
@@ -60,9 +61,50 @@ pub struct SlabAnalysis {
     pub notes: Vec<String>,
 }
 
-/// Reads and analyses the 3D run folder `dir`; `lone` is the lone sphere's profile (from
-/// `--reference`) that two spheres' law and depths are compared with.
-pub fn analyze_slab_folder(dir: &Path, lone: Option<&RadialProfile>) -> Result<SlabAnalysis, AnalysisError> {
+/// A 3D run of one body on the gel of a run of two (`--reference`): a lone sphere's profile,
+/// which two spheres' law and depths are compared with, or a lone rod, which two rods' turn
+/// is set against.
+pub enum SlabReference {
+    /// A lone sphere's radial profile.
+    Sphere(Box<RadialProfile>),
+    /// A lone rod's run and dent.
+    Rod(Box<LoneRod>),
+}
+
+impl SlabReference {
+    /// Reads the run folder `dir` of one sphere or one rod.
+    pub fn read(dir: &Path) -> Result<SlabReference, AnalysisError> {
+        let data = SlabData::read(dir)?;
+        match data.bodies().iter().map(|b| b.shape.as_str()).collect::<Vec<_>>().as_slice() {
+            ["rod"] => Ok(SlabReference::Rod(Box::new(LoneRod::read(dir)?))),
+            _ => Ok(SlabReference::Sphere(Box::new(analyze_slab(dir)?))),
+        }
+    }
+
+    /// The lone sphere's profile, if this is one.
+    pub fn sphere(&self) -> Option<&RadialProfile> {
+        match self {
+            SlabReference::Sphere(p) => Some(p),
+            SlabReference::Rod(_) => None,
+        }
+    }
+
+    /// The lone rod, if this is one.
+    pub fn rod(&self) -> Option<&LoneRod> {
+        match self {
+            SlabReference::Rod(r) => Some(r),
+            SlabReference::Sphere(_) => None,
+        }
+    }
+}
+
+/// Reads and analyses the 3D run folder `dir`; `reference` is the lone body (from
+/// `--reference`) that two spheres or two rods are compared with.
+pub fn analyze_slab_folder(
+    dir: &Path,
+    reference: Option<&SlabReference>,
+) -> Result<SlabAnalysis, AnalysisError> {
+    let lone = reference.and_then(SlabReference::sphere);
     let data = SlabData::read(dir)?;
     let mut notes = data.warnings.clone();
     let shapes: Vec<String> = data.bodies().iter().map(|b| b.shape.clone()).collect();
@@ -77,7 +119,7 @@ pub fn analyze_slab_folder(dir: &Path, lone: Option<&RadialProfile>) -> Result<S
     let pair = if shapes.len() == 2 && spheres.len() == 2 {
         if lone.is_none() {
             notes.push(
-                "two spheres: no lone-sphere reference (--reference LONE_RUN), so the coalescence law's Lc is not \
+                "two spheres: no lone-sphere reference (--reference LONE_SPHERE_RUN), so the coalescence law's Lc is not \
                  compared with the lone sphere's and the depths are not scaled by its settling depth"
                     .into(),
             );
@@ -88,7 +130,18 @@ pub fn analyze_slab_folder(dir: &Path, lone: Option<&RadialProfile>) -> Result<S
         None
     };
     let rods = match rod_ids.as_slice() {
-        &[a, b] => Some(rod_pair(&data, [a, b], &mut notes)),
+        &[a, b] => {
+            let mut rods = rod_pair(&data, [a, b], &mut notes);
+            match reference.and_then(SlabReference::rod) {
+                Some(lone) => rods.alone = rod_alone(&data, &rods, lone, &mut notes),
+                None => notes.push(
+                    "two rods: no lone-rod reference (--reference LONE_ROD_RUN), so the turn is not set against \
+                     the rod alone and the neighbour's push is not predicted"
+                        .into(),
+                ),
+            }
+            Some(rods)
+        }
         _ => None,
     };
     let clusters = (shapes.len() >= 2).then(|| slab_clusters(&data));

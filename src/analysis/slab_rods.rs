@@ -7,7 +7,8 @@
 
 use serde::Serialize;
 
-use super::slab_data::{axis, SlabData, SlabRow};
+use super::rod_dent::{push, LoneRod};
+use super::slab_data::{axis, SlabData, SlabFrame, SlabRow};
 
 /// Past this tilt (degrees) of an axis out of the horizontal plane the rods are no longer
 /// lying on the slab and their angle in the plane is a projection; a note says so.
@@ -50,6 +51,41 @@ pub struct RodPair {
     pub closest_gap: [f64; 2],
     /// The largest tilt of either axis, degrees, and its time.
     pub max_tilt: [f64; 2],
+    /// One of the rods run alone from its start (`--reference`), and the neighbour's
+    /// predicted push: `None` without a lone-rod reference.
+    pub alone: Option<RodAlone>,
+}
+
+/// One of the two rods run alone on the same gel from the same start: what it does without
+/// its neighbour (the lattice's own pull on a rod's heading), and the superposed dent's
+/// prediction of what the neighbour adds (docs/analysis-3d.md, "The rod alone").
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RodAlone {
+    /// The reference run's folder.
+    pub run: String,
+    /// Which of the pair's rods it is (the one starting at its pose).
+    pub id: usize,
+    /// (t, heading in degrees) of the lone rod at each output time.
+    pub headings: Vec<[f64; 2]>,
+    /// Its smallest and largest heading after t = 0, degrees.
+    pub heading_range: [f64; 2],
+    /// Mean heading over the output times after t = 0 up to the shorter run's end: [alone,
+    /// in the pair], degrees.
+    pub mean_heading: [f64; 2],
+    /// In the pair less alone, degrees.
+    pub measured_shift: f64,
+    /// The lone rod's vertical gel torque against its heading, least squares over the output
+    /// times after t = 0: `ty = k (heading - heading0)`, as [k per degree, heading0, R²].
+    pub stiffness: [f64; 3],
+    /// (t, torque) the neighbour's dent (the lone rod's, laid at the neighbour's pose) is
+    /// predicted to put on this rod at each output time after t = 0 of the pair
+    /// (`rod_dent::push`).
+    pub predicted_torque: Vec<[f64; 2]>,
+    /// Their mean.
+    pub predicted_mean_torque: f64,
+    /// The heading shift that torque predicts against the lone rod's stiffness: `-mean / k`,
+    /// degrees (a negative torque turns the heading up).
+    pub predicted_shift: f64,
 }
 
 /// An angle in degrees folded into (-90, 90].
@@ -110,7 +146,110 @@ pub fn rod_pair(data: &SlabData, ids: [usize; 2], notes: &mut Vec<String>) -> Ro
         closest_gap: [closest.gap, closest.t],
         max_tilt: [tilt(tilted), tilted.t],
         series,
+        alone: None,
     }
+}
+
+/// The rod of `pair` that `lone` (a run of one rod on the same gel) starts as, compared with
+/// it alone; `None`, with a note, when the lone rod starts at neither rod's pose or on
+/// another gel.
+pub fn rod_alone(
+    data: &SlabData,
+    pair: &RodPair,
+    lone: &LoneRod,
+    notes: &mut Vec<String>,
+) -> Option<RodAlone> {
+    let ldata = &lone.data;
+    let (id, other) = matching_rod(data, pair, ldata, notes)?;
+    let b = &data.bodies()[id];
+    let end = data.frames[data.frames.len() - 1].t.min(ldata.frames[ldata.frames.len() - 1].t);
+    let headings: Vec<[f64; 2]> =
+        ldata.frames.iter().map(|f| [f.t, heading_and_tilt(&f.rows[0]).0]).collect();
+    let after: Vec<&SlabFrame> = ldata.frames.iter().filter(|f| f.t > 0.0 && f.t <= end).collect();
+    let pair_after: Vec<&SlabFrame> = data.frames.iter().filter(|f| f.t > 0.0 && f.t <= end).collect();
+    if after.len() < 3 || pair_after.is_empty() {
+        notes.push(
+            "rods: the lone-rod reference has fewer than three output times after t = 0: not compared".into(),
+        );
+        return None;
+    }
+    let lone_h: Vec<f64> = after.iter().map(|f| heading_and_tilt(&f.rows[0]).0).collect();
+    let lone_t: Vec<f64> = after.iter().map(|f| f.rows[0].ty_field).collect();
+    let pair_h: Vec<f64> = pair_after.iter().map(|f| heading_and_tilt(&f.rows[id]).0).collect();
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (k_deg, h0, r2) = line_fit(&lone_h, &lone_t);
+    let predicted: Vec<[f64; 2]> = pair_after
+        .iter()
+        .filter_map(|f| {
+            push(&lone.dent, &f.rows[other], &f.rows[id], b.weight, b.length, data.periods())
+                .map(|(_, t)| [f.t, t])
+        })
+        .collect();
+    if predicted.len() < pair_after.len() {
+        notes.push("rods: the neighbour's axis leaves the lone rod's sampled slab at some output times: their predicted torque is left out".into());
+    }
+    let predicted_mean = mean(&predicted.iter().map(|p| p[1]).collect::<Vec<_>>());
+    let lo = lone_h.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = lone_h.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Some(RodAlone {
+        run: ldata.dir.display().to_string(),
+        id,
+        headings,
+        heading_range: [lo, hi],
+        mean_heading: [mean(&lone_h), mean(&pair_h)],
+        measured_shift: mean(&pair_h) - mean(&lone_h),
+        stiffness: [k_deg, h0, r2],
+        predicted_torque: predicted,
+        predicted_mean_torque: predicted_mean,
+        predicted_shift: -predicted_mean / k_deg,
+    })
+}
+
+/// The pair's rod that `ldata`'s lone rod starts as, and the other: `None`, with a note,
+/// when it starts at neither rod's pose, or is another rod on another gel.
+fn matching_rod(
+    data: &SlabData,
+    pair: &RodPair,
+    ldata: &SlabData,
+    notes: &mut Vec<String>,
+) -> Option<(usize, usize)> {
+    let start = &ldata.frames[0].rows[0];
+    let matches = |r: &SlabRow| {
+        let (h, l) = (heading_and_tilt(r).0, heading_and_tilt(start).0);
+        (r.x - start.x).abs() < 1e-9 && (r.z - start.z).abs() < 1e-9 && fold(h - l).abs() < 1e-6
+    };
+    let Some(k) = (0..2).find(|&k| matches(&data.frames[0].rows[pair.ids[k]])) else {
+        notes.push(format!(
+            "rods: the lone-rod reference {} starts at (x, z) = ({}, {}), at neither rod's start: not compared",
+            ldata.dir.display(),
+            start.x,
+            start.z
+        ));
+        return None;
+    };
+    let (id, other) = (pair.ids[k], pair.ids[1 - k]);
+    let (b, lb) = (&data.bodies()[id], &ldata.bodies()[0]);
+    let same_gel =
+        serde_json::to_value(&data.summary.lattice).ok() == serde_json::to_value(&ldata.summary.lattice).ok();
+    if !same_gel || (b.radius, b.length, b.weight) != (lb.radius, lb.length, lb.weight) {
+        notes.push(format!(
+            "rods: the lone-rod reference {} has another gel or another rod: not compared",
+            ldata.dir.display()
+        ));
+        return None;
+    }
+    Some((id, other))
+}
+
+/// The least-squares line y = k (x - x0): (k, x0, R²).
+fn line_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|v| (v - mx).powi(2)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let syy: f64 = y.iter().map(|v| (v - my).powi(2)).sum();
+    let k = sxy / sxx;
+    (k, mx - my / k, if syy > 0.0 { k * sxy / syy } else { 0.0 })
 }
 
 /// The angle's rate by central differences (one-sided at the ends; 0 for a single frame).

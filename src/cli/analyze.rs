@@ -6,9 +6,8 @@ use std::process::ExitCode;
 
 use super::{BAD_INPUT, FAILED};
 use cheerios::analysis::lone::analyze_run;
-use cheerios::analysis::radial::{analyze_slab, RadialProfile};
-use cheerios::analysis::slab::analyze_slab_folder;
-use cheerios::analysis::{Analysis, AnalysisError};
+use cheerios::analysis::slab::{analyze_slab_folder, SlabReference};
+use cheerios::analysis::Analysis;
 use cheerios::plot::figures;
 
 use super::slab_print::print_slab;
@@ -52,7 +51,10 @@ pub fn analyze_command(dir: &Path, reference: Option<PathBuf>, quiet: bool) -> E
 /// A 3D run folder: `analysis::slab`'s parts, each printed in a few lines, and the figures
 /// that fit them (`figures::draw_for_slab`).
 fn analyze_3d(dir: &Path, reference: Option<&Path>, quiet: bool) -> ExitCode {
-    let analysed = lone_sphere(reference).and_then(|lone| analyze_slab_folder(dir, lone.as_ref()));
+    let analysed = reference
+        .map(SlabReference::read)
+        .transpose()
+        .and_then(|lone| analyze_slab_folder(dir, lone.as_ref()));
     let a = match analysed {
         Ok(a) => a,
         Err(e) => {
@@ -81,11 +83,6 @@ fn analyze_3d(dir: &Path, reference: Option<&Path>, quiet: bool) -> ExitCode {
         println!("  wrote        {}", out.display());
     }
     ExitCode::SUCCESS
-}
-
-/// The lone sphere's profile of `--reference`'s run folder, if given.
-fn lone_sphere(reference: Option<&Path>) -> Result<Option<RadialProfile>, AnalysisError> {
-    reference.map(analyze_slab).transpose()
 }
 
 fn print_analysis(a: &Analysis) {

@@ -1,5 +1,6 @@
 //! The angle between two rods' axes in the horizontal plane against time (the reading is in
-//! `analysis::slab_rods`), with each rod's heading, so which rod turns shows.
+//! `analysis::slab_rods`), with each rod's heading, so which rod turns shows, and the heading
+//! of the rod run alone when the analysis has one, so what the neighbour adds shows.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -31,7 +32,13 @@ impl Figure for RodAngleFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let s = &self.rods.series;
         let (t0, t1) = bounds(s.iter().map(|p| p.t));
-        let (y0, y1) = bounds(s.iter().flat_map(|p| [p.angle, p.headings[0], p.headings[1]]));
+        let alone = self.rods.alone.as_ref();
+        let alone_headings = alone.map_or(&[][..], |a| &a.headings[..]);
+        let (y0, y1) = bounds(
+            s.iter()
+                .flat_map(|p| [p.angle, p.headings[0], p.headings[1]])
+                .chain(alone_headings.iter().map(|h| h[1])),
+        );
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, caption())
             .margin(20)
@@ -48,7 +55,7 @@ impl Figure for RodAngleFigure<'_> {
             .draw()
             .map_err(err)?;
         let ids = self.rods.ids;
-        let lines: [Line; 3] = [
+        let mut lines: Vec<Line> = vec![
             (
                 format!("angle: rod {} less rod {}", ids[1], ids[0]),
                 s.iter().map(|p| (p.t, p.angle)).collect(),
@@ -57,6 +64,10 @@ impl Figure for RodAngleFigure<'_> {
             (format!("heading of rod {}", ids[0]), s.iter().map(|p| (p.t, p.headings[0])).collect(), 2),
             (format!("heading of rod {}", ids[1]), s.iter().map(|p| (p.t, p.headings[1])).collect(), 2),
         ];
+        if let Some(a) = alone {
+            let points = alone_headings.iter().filter(|h| h[0] <= t1).map(|h| (h[0], h[1])).collect();
+            lines.push((format!("heading of rod {} alone (--reference)", a.id), points, 2));
+        }
         for (k, (label, points, width)) in lines.into_iter().enumerate() {
             let colour = series_colour(k);
             chart

@@ -8,9 +8,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use super::study::{copy_figures, write_analysis, ReproduceOptions};
-use crate::analysis::radial::RadialProfile;
-use crate::analysis::slab::{analyze_slab_folder, SlabAnalysis};
+use crate::analysis::slab::{analyze_slab_folder, SlabAnalysis, SlabReference};
 use crate::analysis::slab_pair::{HOLDS_LC, HOLDS_R2};
+use crate::analysis::slab_rods::RodPair;
 use crate::io::StopFlag;
 use crate::ops::{run_or_continue, Continued, RunControl};
 use crate::plot::figures::draw_for_slab;
@@ -24,16 +24,19 @@ pub const SPHERE: &str = "sphere.toml";
 pub const SPHERE_PAIR: &str = "sphere-pair.toml";
 /// Two rods 30 degrees apart.
 pub const RODS: &str = "rods-turn.toml";
+/// The second of the two rods alone: the rods' reference.
+pub const ROD_ALONE: &str = "rod-alone.toml";
 /// Twelve spheres forming one raft.
 pub const RAFT_COMPLETE: &str = "raft-complete.toml";
 /// Twelve spheres arrested.
 pub const RAFT_ARRESTED: &str = "raft-arrested.toml";
 /// The 3D scenarios `reproduce` runs.
-pub const SCENARIOS_3D: [&str; 5] = [SPHERE, SPHERE_PAIR, RODS, RAFT_COMPLETE, RAFT_ARRESTED];
+pub const SCENARIOS_3D: [&str; 6] = [SPHERE, SPHERE_PAIR, RODS, ROD_ALONE, RAFT_COMPLETE, RAFT_ARRESTED];
 /// The lone sphere on sphere-pair.toml's gel (its slab is 40 x 30, sphere.toml's 40 x 40):
 /// the pair's reference is a sphere on the same slab.
 const ON_PAIR_GEL: &str = "gel.length=30";
-/// `--quick`: the rods stop just past their first swing (the angle peaks near t = 50).
+/// `--quick`: the rods (and the rod alone) stop just past their first swing (the angle peaks
+/// near t = 50).
 const QUICK_RODS: &str = "run.duration=60";
 /// `--quick`: raft-arrested.toml stops at t = 60, past its clusters' forming (6, 3, 3 by t ~ 24);
 /// bundled it may run to t = 600 when the arrest is not declared.
@@ -126,6 +129,33 @@ pub struct Turn {
     pub end: [f64; 2],
     /// (max - start angle) / (its time - start time): the mean rate of the first swing, degrees per time unit.
     pub first_rate: f64,
+    /// One of the rods run alone (`analysis::slab_rods::RodAlone`, without its series).
+    pub alone: Option<TurnAlone>,
+}
+
+/// The rod alone against the rod in the pair (`analysis::slab_rods::RodAlone`).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TurnAlone {
+    /// The lone rod's run.
+    pub run: String,
+    /// Which of the pair's rods it is.
+    pub id: usize,
+    /// Its start heading, degrees.
+    pub start: f64,
+    /// Its smallest and largest heading after t = 0.
+    pub heading_range: [f64; 2],
+    /// Mean heading [alone, in the pair].
+    pub mean_heading: [f64; 2],
+    /// In the pair less alone.
+    pub measured_shift: f64,
+    /// [k per degree, heading0, R²] of the lone rod's torque against its heading.
+    pub stiffness: [f64; 3],
+    /// The neighbour's predicted mean torque.
+    pub predicted_mean_torque: f64,
+    /// The heading shift it predicts, degrees.
+    pub predicted_shift: f64,
+    /// The predicted shift as a percentage of the measured one.
+    pub predicted_percent: f64,
 }
 
 /// One raft scenario's outcome.
@@ -209,6 +239,8 @@ pub struct ThreeD {
     pub pair: ThreeDRun,
     /// Two rods.
     pub rods: ThreeDRun,
+    /// The second rod alone: the rods' reference.
+    pub rod_alone: ThreeDRun,
     /// Twelve spheres, one raft.
     pub raft_complete: ThreeDRun,
     /// Twelve spheres, arrested.
@@ -239,7 +271,7 @@ pub fn run_3d(
     name: &str,
     file: &str,
     sets: &[&str],
-    lone: Option<&RadialProfile>,
+    lone: Option<&SlabReference>,
 ) -> Result<ThreeDRun, String> {
     if let Some(signal) = opts.stop.as_ref().and_then(StopFlag::requested) {
         return Err(format!("interrupted by {} before {name}", crate::error::signal_name(signal)));
@@ -284,10 +316,14 @@ pub fn three_d(
     log("3D: sphere.toml on sphere-pair.toml's slab");
     let on_pair = run_3d(opts, "sphere-on-pair-gel", SPHERE, &[ON_PAIR_GEL], None)?;
     log("3D: sphere-pair.toml");
-    let pair = run_3d(opts, "sphere-pair", SPHERE_PAIR, &[], on_pair.analysis.radial.as_ref())?;
-    log("3D: rods-turn.toml");
+    let lone_sphere = on_pair.analysis.radial.clone().map(|p| SlabReference::Sphere(Box::new(p)));
+    let pair = run_3d(opts, "sphere-pair", SPHERE_PAIR, &[], lone_sphere.as_ref())?;
     let rods_sets: &[&str] = if opts.quick { &[QUICK_RODS] } else { &[] };
-    let rods = run_3d(opts, "rods-turn", RODS, rods_sets, None)?;
+    log("3D: rod-alone.toml");
+    let rod_alone = run_3d(opts, "rod-alone", ROD_ALONE, rods_sets, None)?;
+    log("3D: rods-turn.toml");
+    let lone_rod = SlabReference::read(&rod_alone.dir).map_err(|e| e.to_string())?;
+    let rods = run_3d(opts, "rods-turn", RODS, rods_sets, Some(&lone_rod))?;
     log("3D: raft-complete.toml");
     let raft_complete = run_3d(opts, "raft-complete", RAFT_COMPLETE, &[], None)?;
     log("3D: raft-arrested.toml");
@@ -298,6 +334,7 @@ pub fn three_d(
         sphere_on_pair_gel: on_pair,
         pair,
         rods,
+        rod_alone,
         raft_complete,
         raft_arrested,
         findings: ThreeDFindings {
@@ -323,8 +360,8 @@ pub fn three_d(
     Ok(t)
 }
 
-fn runs(t: &ThreeD) -> [&ThreeDRun; 6] {
-    [&t.sphere, &t.sphere_on_pair_gel, &t.pair, &t.rods, &t.raft_complete, &t.raft_arrested]
+fn runs(t: &ThreeD) -> [&ThreeDRun; 7] {
+    [&t.sphere, &t.sphere_on_pair_gel, &t.pair, &t.rod_alone, &t.rods, &t.raft_complete, &t.raft_arrested]
 }
 
 /// Reads the findings off the analyses.
@@ -332,7 +369,7 @@ fn fill_findings(t: &mut ThreeD) {
     let mut f = t.findings.clone();
     f.dent = dent(&t.sphere);
     f.approach = approach(&t.pair, &t.sphere_on_pair_gel);
-    f.turn = t.rods.analysis.rods.as_ref().and_then(|r| turn(&r.series));
+    f.turn = t.rods.analysis.rods.as_ref().and_then(|r| turn(r, &t.rod_alone.name));
     f.rafts = [&t.raft_complete, &t.raft_arrested].iter().map(|r| raft(r)).collect();
     for r in runs(t) {
         f.walls.push((r.name.clone(), r.steps, r.run_wall_seconds));
@@ -412,8 +449,10 @@ fn approach(pair: &ThreeDRun, reference: &ThreeDRun) -> Option<Approach> {
     })
 }
 
-/// The first, largest and last angle of the rods' series.
-pub fn turn(series: &[crate::analysis::slab_rods::RodPoint]) -> Option<Turn> {
+/// The first, largest and last angle of the rods' series, and the rod alone (the run
+/// `alone_run`) if the analysis has it.
+pub fn turn(rods: &RodPair, alone_run: &str) -> Option<Turn> {
+    let series = &rods.series;
     let (first, last) = (series.first()?, series.last()?);
     let max = series.iter().fold(first, |m, p| if p.angle > m.angle { p } else { m });
     let dt = max.t - first.t;
@@ -422,6 +461,18 @@ pub fn turn(series: &[crate::analysis::slab_rods::RodPoint]) -> Option<Turn> {
         max: [max.t, max.angle],
         end: [last.t, last.angle],
         first_rate: if dt > 0.0 { (max.angle - first.angle) / dt } else { 0.0 },
+        alone: rods.alone.as_ref().map(|a| TurnAlone {
+            run: alone_run.into(),
+            id: a.id,
+            start: a.headings.first().map_or(f64::NAN, |h| h[1]),
+            heading_range: a.heading_range,
+            mean_heading: a.mean_heading,
+            measured_shift: a.measured_shift,
+            stiffness: a.stiffness,
+            predicted_mean_torque: a.predicted_mean_torque,
+            predicted_shift: a.predicted_shift,
+            predicted_percent: 100.0 * a.predicted_shift / a.measured_shift,
+        }),
     })
 }
 
@@ -455,7 +506,7 @@ pub fn section(f: &ThreeDFindings) -> String {
         "Spheres and rods on a periodic FCC gel slab (`dimensions = 3`), run in-process as the 2D studies{}. \
          Lengths are in bead units; each run's folder under `runs/` holds its `analysis.json` \
          (docs/analysis-3d.md has the definitions).\n",
-        if f.quick { " (`--quick`: rods-turn.toml and raft-arrested.toml stop at the run.duration of the commands below)" } else { "" }
+        if f.quick { " (`--quick`: rod-alone.toml, rods-turn.toml and raft-arrested.toml stop at the run.duration of the commands below)" } else { "" }
     );
     dent_paragraph(&mut o, f);
     figures(&mut o, f, Part::Dent);
@@ -576,14 +627,50 @@ fn turn_paragraph(o: &mut String, f: &ThreeDFindings) {
     let turned = t.max[1] - t.start[1];
     let verb =
         if turned > 1.0 { "turn away from parallel" } else { "do not turn measurably (under 1 degree)" };
-    let _ = writeln!(
+    let _ = write!(
         o,
         "**Two rods** (rods-turn.toml) {verb}: the angle between their axes is {:.1} degrees at t = {:.0}, \
          at most {:.1} at t = {:.0}, and {:.1} at t = {:.0}; over the first swing it grows at \
-         {:.3} degrees per time unit on average. No prediction of this rate from a lone rod's profile is \
-         made: none of these runs measures a lone rod's dent around its ends, and the turn is damped only \
-         by the gel (the drag acts on the centres), so no rotational drag turns a torque into a rate.\n",
+         {:.3} degrees per time unit on average. ",
         t.start[1], t.start[0], t.max[1], t.max[0], t.end[1], t.end[0], t.first_rate
+    );
+    let Some(a) = &t.alone else {
+        let _ = writeln!(
+            o,
+            "No lone-rod reference was analysed, so how much of the turn is the neighbour's is not measured.\n"
+        );
+        return;
+    };
+    alone_sentences(o, a);
+}
+
+/// What the rod alone does, and what the neighbour's superposed dent predicts it adds.
+fn alone_sentences(o: &mut String, a: &TurnAlone) {
+    let [k, h0, r2] = a.stiffness;
+    let own = (a.heading_range[1] - a.start).max(a.start - a.heading_range[0]);
+    let alone_turns = if own > 1.0 { "turns as well" } else { "does not turn (under 1 degree)" };
+    let _ = writeln!(
+        o,
+        "Alone ({}.toml: rod {} on the same gel from the same start, {:.1} degrees, without its neighbour) the rod \
+         {alone_turns}: its heading ranges over {:.1} to {:.1} degrees about a mean of {:.2}, a pull on its heading \
+         that is the lattice's, not the neighbour's (its gel torque follows k (heading - {h0:.2}) with k = {k:.2e} \
+         per degree, R^2 = {r2:.2}). In the pair its mean heading is {:.2}: the neighbour shifts it by {:.2} \
+         degrees. Laying the lone rod's dent at the neighbour's pose and pushing the rod down its slope (its \
+         weight per unit length, the two dents superposed) predicts a mean torque of {:.2e}, which against the \
+         lone rod's k shifts the heading by {:.2} degrees: {:.0} % of the measured shift. No rate is predicted: \
+         the turn is damped only by the gel (the drag acts on the centres), so no rotational drag turns a \
+         torque into a rate.\n",
+        a.run,
+        a.id,
+        a.start,
+        a.heading_range[0],
+        a.heading_range[1],
+        a.mean_heading[0],
+        a.mean_heading[1],
+        a.measured_shift,
+        a.predicted_mean_torque,
+        a.predicted_shift,
+        a.predicted_percent
     );
 }
 
@@ -627,7 +714,11 @@ fn commands_paragraph(o: &mut String, f: &ThreeDFindings) {
         let _ = writeln!(o, "cheerios run scenarios/{file}{set} --out runs/{name}");
     }
     for (name, _, _) in &f.commands {
-        let reference = if name == "sphere-pair" { " --reference runs/sphere-on-pair-gel" } else { "" };
+        let reference = match name.as_str() {
+            "sphere-pair" => " --reference runs/sphere-on-pair-gel",
+            "rods-turn" => " --reference runs/rod-alone",
+            _ => "",
+        };
         let _ = writeln!(o, "cheerios analyze runs/{name}{reference}");
     }
     let _ = writeln!(
@@ -669,7 +760,24 @@ mod tests {
                 outcome: Some("complete".into()),
                 outcome_time: Some(154.0),
             }),
-            turn: Some(Turn { start: [0.0, 30.0], max: [50.0, 42.7], end: [200.0, 42.0], first_rate: 0.254 }),
+            turn: Some(Turn {
+                start: [0.0, 30.0],
+                max: [50.0, 42.7],
+                end: [200.0, 42.0],
+                first_rate: 0.254,
+                alone: Some(TurnAlone {
+                    run: "rod-alone".into(),
+                    id: 1,
+                    start: 30.0,
+                    heading_range: [29.98, 38.77],
+                    mean_heading: [34.06, 36.35],
+                    measured_shift: 2.29,
+                    stiffness: [1.39e-3, 33.86, 0.76],
+                    predicted_mean_torque: -1.77e-3,
+                    predicted_shift: 1.28,
+                    predicted_percent: 100.0 * 1.28 / 2.29,
+                }),
+            }),
             rafts: vec![
                 Raft {
                     run: "raft-complete".into(),
@@ -718,6 +826,8 @@ mod tests {
         assert!(text.contains("l = 6.75 ± 0.22") && text.contains("Lc = 10.10 ± 0.05"), "{text}");
         assert!(text.contains("The 2D law **holds**"), "{text}");
         assert!(text.contains("turn away from parallel") && text.contains("0.254 degrees"), "{text}");
+        assert!(text.contains("the rod turns as well") && text.contains("shifts it by 2.29"), "{text}");
+        assert!(text.contains("by 1.28 degrees: 56 % of the measured shift"), "{text}");
         assert!(text.contains("ends differently") && text.contains("final cluster(s) of 6, 3, 3"), "{text}");
         assert!(text.contains("--reference runs/sphere-on-pair-gel"), "{text}");
         // Each figure after its own paragraph.
@@ -734,6 +844,7 @@ mod tests {
         a.r_squared = 0.95;
         a.ratio = Some(2.0);
         g.turn.as_mut().unwrap().max = [0.0, 30.0];
+        g.turn.as_mut().unwrap().alone.as_mut().unwrap().heading_range = [29.9, 30.4];
         g.rafts[1].outcome = Some("complete".into());
         let flipped = section(&g);
         assert!(
@@ -746,6 +857,7 @@ mod tests {
             "{flipped}"
         );
         assert!(flipped.contains("do not turn measurably") && flipped.contains("end alike"), "{flipped}");
+        assert!(flipped.contains("the rod does not turn (under 1 degree)"), "{flipped}");
         assert!(!flipped.contains("follows the K0") && !flipped.contains("**holds**"), "{flipped}");
     }
 }
