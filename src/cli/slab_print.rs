@@ -100,4 +100,24 @@ fn print_rods(r: &RodPair) {
         "  rods         closest gap {:.4} at t = {:.1}; largest tilt {:.3} degrees at t = {:.1}",
         r.closest_gap[0], r.closest_gap[1], r.max_tilt[0], r.max_tilt[1]
     );
+    if let Some(a) = &r.alone {
+        println!(
+            "  alone        rod {} alone ({}): heading {:.3} to {:.3}, mean {:.3} alone and {:.3} in the pair \
+             (shift {:.3} degrees); torque {:.4e} per degree about {:.3} (R^2 {:.3})",
+            a.id,
+            a.run,
+            a.heading_range[0],
+            a.heading_range[1],
+            a.mean_heading[0],
+            a.mean_heading[1],
+            a.measured_shift,
+            a.stiffness[0],
+            a.stiffness[1],
+            a.stiffness[2]
+        );
+        println!(
+            "  predicted    the neighbour's dent, superposed: mean torque {:.4e}, shift {:.3} degrees",
+            a.predicted_mean_torque, a.predicted_shift
+        );
+    }
 }
