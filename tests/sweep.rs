@@ -183,3 +183,51 @@ fn a_3d_scenario_sweeps_into_the_run_folders_of_cheerios_run() {
         assert_eq!(summary["outcome"], row[3], "{}", point.display());
     }
 }
+
+/// SLAB without static friction.
+const FREE: &str = "friction.mu_static=0";
+
+/// A body's field is a grid axis too: `bodies.0.gap` names the first `[[bodies]]` entry's gap.
+/// Without static friction the spheres started farther apart sit on a shallower slope of each other's dent, so they
+/// take longer to touch (the dent decays with distance: a sweep that set nothing, or set
+/// another entry, gives equal times); the point's bodies.csv is `cheerios run --set`'s.
+#[test]
+fn a_bodys_field_is_a_grid_axis() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("slab.toml");
+    std::fs::write(&file, SLAB).unwrap();
+    let out = dir.path().join("sweep");
+    let o = cheerios(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--grid",
+        "bodies.0.gap=1,3",
+        "--set",
+        FREE,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = read(&out.join("sweep.csv"));
+    let rows: Vec<Vec<&str>> = table.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.iter().map(|r| r[3]).collect::<Vec<_>>(), ["complete", "complete"], "{table}");
+    let times: Vec<f64> = rows.iter().map(|r| r[6].parse().unwrap()).collect();
+    assert!(times[1] > 1.5 * times[0], "gap 3 touches later than gap 1: {times:?}\n{table}");
+    let alone = dir.path().join("alone");
+    let o = cheerios(&[
+        "run",
+        file.to_str().unwrap(),
+        "--set",
+        "bodies.0.gap=3",
+        "--set",
+        FREE,
+        "--out",
+        alone.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(read(&out.join(rows[1][10]).join("bodies.csv")) == read(&alone.join("bodies.csv")));
+    let o = cheerios(&["check", file.to_str().unwrap(), "--set", "bodies.1.gap=3"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("`bodies` is a list of tables of 1 entries (0 to 0)"), "{err}");
+}

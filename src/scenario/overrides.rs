@@ -2,7 +2,9 @@
 
 /// Sets the dotted `key` of `table` to `value`, parsed as one TOML value (bare words are
 /// strings). One `KEY=VALUE` per `--set`: the value is a single one-line TOML value, so
-/// trailing TOML (`500\n[foo]`) is refused, and so is a bare word with `=` in it.
+/// trailing TOML (`500\n[foo]`) is refused, and so is a bare word with `=` in it. A number
+/// after a list of tables names its entry from 0 (`bodies.1.angle=45`,
+/// `cylinders.list.0.x=30`): an entry the list lacks is refused, not made.
 pub fn apply_override(table: &mut toml::Table, item: &str) -> Result<(), String> {
     let (key, raw) =
         item.split_once('=').ok_or_else(|| "expected KEY=VALUE, e.g. gel.stiffness=500".to_string())?;
@@ -15,14 +17,42 @@ pub fn apply_override(table: &mut toml::Table, item: &str) -> Result<(), String>
         return Err(format!("`{key}` has the character {bad:?}: a key is words joined by dots"));
     }
     let value = parse_value(raw)?;
-    let mut parts: Vec<&str> = key.split('.').collect();
-    let last = parts.pop().expect("split yields at least one part");
+    let parts: Vec<&str> = key.split('.').collect();
+    let (last, path) = parts.split_last().expect("split yields at least one part");
     let mut node = table;
-    for part in parts {
+    let mut k = 0;
+    while k < path.len() {
+        let part = path[k];
         let entry = node.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if let toml::Value::Array(list) = entry {
+            let index = path.get(k + 1).copied().unwrap_or(last);
+            let (n, named) = (list.len(), format!("`{part}` is a list of tables"));
+            let i: usize = index.parse().map_err(|_| {
+                format!("{named}: name an entry by its number from 0, as {part}.0.{index}, so `{key}` cannot be set")
+            })?;
+            if k + 1 == path.len() {
+                return Err(format!("{named}: set an entry's keys one by one (--set {key}.KEY=VALUE)"));
+            }
+            node = list
+                .get_mut(i)
+                .ok_or_else(|| {
+                    format!("{named} of {n} entries (0 to {}), so `{key}` cannot be set", n as i64 - 1)
+                })?
+                .as_table_mut()
+                .ok_or_else(|| format!("`{part}.{i}` is a value, not a table, so `{key}` cannot be set"))?;
+            k += 2;
+            continue;
+        }
         node = entry
             .as_table_mut()
             .ok_or_else(|| format!("`{part}` is a value, not a table, so `{key}` cannot be set"))?;
+        k += 1;
+    }
+    let last = *last;
+    if node.get(last).is_some_and(toml::Value::is_array) && key_names_entries(node, last) {
+        return Err(format!(
+            "`{key}` is a list of tables: set an entry's keys one by one (--set {key}.0.KEY=VALUE)"
+        ));
     }
     if node.get(last).is_some_and(toml::Value::is_table) && !value.is_table() {
         return Err(format!(
@@ -32,6 +62,11 @@ pub fn apply_override(table: &mut toml::Table, item: &str) -> Result<(), String>
     }
     node.insert(last.to_string(), value);
     Ok(())
+}
+
+/// Whether `node[key]` is a list of tables (a list of numbers, such as a grid, is a value).
+fn key_names_entries(node: &toml::Table, key: &str) -> bool {
+    node.get(key).and_then(toml::Value::as_array).is_some_and(|a| a.iter().any(toml::Value::is_table))
 }
 
 /// One TOML value, or a bare word taken as a string (`coalesced`, `/some/path`).
@@ -117,5 +152,29 @@ mod tests {
         apply_override(&mut t, "name=/abs/path").unwrap();
         assert_eq!(t["name"].as_str(), Some("/abs/path"));
         assert_eq!(t["gel"]["stiffness"].as_float(), Some(2000.0), "nothing refused was applied");
+    }
+
+    /// A list of tables' entries are named by number (`[[bodies]]`, `[[cylinders.list]]`):
+    /// the entry named is set and no other; a number past the list, a word where the number
+    /// belongs or a whole entry is refused, naming the list, and nothing is made.
+    #[test]
+    fn sets_an_entry_of_a_list_of_tables_by_its_number() {
+        let text = "[[bodies]]\nshape = \"rod\"\nangle = 0.0\n[[bodies]]\nshape = \"rod\"\nangle = 30.0\n\
+                    [cylinders]\n[[cylinders.list]]\nx = 10.0\n";
+        let mut t: toml::Table = toml::from_str(text).unwrap();
+        apply_override(&mut t, "bodies.1.angle=45").unwrap();
+        apply_override(&mut t, "cylinders.list.0.x=12.5").unwrap();
+        apply_override(&mut t, "bodies.0.radius=1.5").unwrap();
+        let bodies = t["bodies"].as_array().unwrap();
+        assert_eq!((bodies[0]["angle"].as_float(), bodies[1]["angle"].as_integer()), (Some(0.0), Some(45)));
+        assert_eq!(bodies[0]["radius"].as_float(), Some(1.5));
+        assert_eq!(t["cylinders"]["list"][0]["x"].as_float(), Some(12.5));
+        let err = apply_override(&mut t, "bodies.2.angle=1").unwrap_err();
+        assert!(err.contains("list of tables of 2 entries (0 to 1)"), "{err}");
+        let err = apply_override(&mut t, "bodies.angle=1").unwrap_err();
+        assert!(err.contains("name an entry by its number from 0, as bodies.0.angle"), "{err}");
+        assert!(apply_override(&mut t, "bodies.1=1").unwrap_err().contains("one by one"));
+        assert!(apply_override(&mut t, "bodies=1").unwrap_err().contains("bodies.0.KEY=VALUE"));
+        assert_eq!(t["bodies"].as_array().unwrap().len(), 2, "no entry was made");
     }
 }
