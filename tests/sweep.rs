@@ -229,5 +229,8 @@ fn a_bodys_field_is_a_grid_axis() {
     let o = cheerios(&["check", file.to_str().unwrap(), "--set", "bodies.1.gap=3"]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("`bodies` is a list of tables of 1 entries (0 to 0)"), "{err}");
+    assert!(
+        err.contains("`bodies` is a list of tables of 1 entry (0), so `bodies.1.gap` cannot be set"),
+        "{err}"
+    );
 }

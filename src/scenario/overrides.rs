@@ -36,7 +36,11 @@ pub fn apply_override(table: &mut toml::Table, item: &str) -> Result<(), String>
             node = list
                 .get_mut(i)
                 .ok_or_else(|| {
-                    format!("{named} of {n} entries (0 to {}), so `{key}` cannot be set", n as i64 - 1)
+                    let entries = match n {
+                        1 => "1 entry (0)".to_string(),
+                        _ => format!("{n} entries (0 to {})", n as i64 - 1),
+                    };
+                    format!("{named} of {entries}, so `{key}` cannot be set")
                 })?
                 .as_table_mut()
                 .ok_or_else(|| format!("`{part}.{i}` is a value, not a table, so `{key}` cannot be set"))?;
