@@ -19,6 +19,31 @@ pub fn apply_override(table: &mut toml::Table, item: &str) -> Result<(), String>
     let value = parse_value(raw)?;
     let parts: Vec<&str> = key.split('.').collect();
     let (last, path) = parts.split_last().expect("split yields at least one part");
+    let node = entry_table(table, path, key)?;
+    let last = *last;
+    if node.get(last).is_some_and(toml::Value::is_array) && key_names_entries(node, last) {
+        return Err(format!(
+            "`{key}` is a list of tables: set an entry's keys one by one (--set {key}.0.KEY=VALUE)"
+        ));
+    }
+    if node.get(last).is_some_and(toml::Value::is_table) && !value.is_table() {
+        return Err(format!(
+            "`{key}` is a table: set its keys one by one (--set {key}.KEY=VALUE), not a {}",
+            value.type_str()
+        ));
+    }
+    node.insert(last.to_string(), value);
+    Ok(())
+}
+
+/// The table `path` names inside `table`, tables made where missing; a number after a list of
+/// tables names its entry, which must exist.
+fn entry_table<'t>(
+    table: &'t mut toml::Table,
+    path: &[&str],
+    key: &str,
+) -> Result<&'t mut toml::Table, String> {
+    let last = key.rsplit('.').next().unwrap_or(key);
     let mut node = table;
     let mut k = 0;
     while k < path.len() {
@@ -52,20 +77,7 @@ pub fn apply_override(table: &mut toml::Table, item: &str) -> Result<(), String>
             .ok_or_else(|| format!("`{part}` is a value, not a table, so `{key}` cannot be set"))?;
         k += 1;
     }
-    let last = *last;
-    if node.get(last).is_some_and(toml::Value::is_array) && key_names_entries(node, last) {
-        return Err(format!(
-            "`{key}` is a list of tables: set an entry's keys one by one (--set {key}.0.KEY=VALUE)"
-        ));
-    }
-    if node.get(last).is_some_and(toml::Value::is_table) && !value.is_table() {
-        return Err(format!(
-            "`{key}` is a table: set its keys one by one (--set {key}.KEY=VALUE), not a {}",
-            value.type_str()
-        ));
-    }
-    node.insert(last.to_string(), value);
-    Ok(())
+    Ok(node)
 }
 
 /// Whether `node[key]` is a list of tables (a list of numbers, such as a grid, is a value).
