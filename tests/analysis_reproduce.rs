@@ -238,7 +238,7 @@ fn reproduce_quick_writes_a_report_computed_from_its_runs() {
         }
     }
     let three_d = text.split("## Beyond the paper: three dimensions").nth(1).unwrap_or("");
-    assert_eq!(image_links(three_d).len(), 6, "the 3D section's images: {:?}", image_links(three_d));
+    assert_eq!(image_links(three_d).len(), 7, "the 3D section's images: {:?}", image_links(three_d));
     assert!(three_d.contains("](movies/raft-arrested.gif)"));
     for movie in ["pair", "arrested", "complete", "five"] {
         assert!(std::fs::metadata(out.join(format!("movies/{movie}.gif"))).unwrap().len() > 1000);

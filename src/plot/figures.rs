@@ -10,6 +10,7 @@ use super::figure::save;
 use super::profile::ProfileFigure;
 use super::rod_angle::draw_rod_angle;
 use super::slab::draw_for_slab_run;
+use super::slab_depth::draw_pair_depth;
 use super::snapshot::Snapshot;
 use super::spacetime::SpacetimeFigure;
 use super::FIGURE_SIZE;
@@ -69,6 +70,9 @@ pub fn draw_for_run(a: &Analysis, dir: &Path) -> Result<Vec<PathBuf>, String> {
 /// Python's `analyze(write=True)`); returns the files written.
 pub fn draw_for_slab(a: &SlabAnalysis, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let mut out = draw_for_slab_run(dir, a.radial.as_ref(), &a.run)?;
+    if let Some(p) = &a.pair {
+        out.extend(draw_pair_depth(p, dir, &a.run)?);
+    }
     if let Some(r) = &a.rods {
         out.extend(draw_rod_angle(r, dir, &a.run)?);
     }

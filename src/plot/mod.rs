@@ -10,6 +10,7 @@ pub mod profile;
 pub mod rod_angle;
 pub mod slab;
 pub mod slab_data;
+pub mod slab_depth;
 pub mod slab_movie;
 pub mod slab_radial;
 pub mod slab_section;

@@ -386,6 +386,7 @@ fn section_figures(t: &ThreeD) -> Vec<SectionFigure> {
     let picks = [
         (Part::Dent, &t.sphere, "fig3d_radial", "The lone sphere's dent (sphere.toml): the azimuthally averaged height against the distance r from its centre, with the exponential and K0 fits over the window"),
         (Part::Approach, &t.pair, "fig3d_topview", "Two spheres (sphere-pair.toml) from above at the end of the run: the height field and the bodies"),
+        (Part::Approach, &t.pair, "fig3d_depth", "Two spheres (sphere-pair.toml): each one's depth under its centre against the gap between them, with the lone sphere's settling depth on the same slab (the 3D Fig. 2C)"),
         (Part::Turn, &t.rods, "rod_angle", "Two rods (rods-turn.toml): the angle between their axes and each rod's heading against time"),
         (Part::Rafts, &t.raft_complete, "fig3d_topview", "raft-complete.toml from above at the end of the run: the height field and the bodies"),
         (Part::Rafts, &t.raft_arrested, "fig3d_topview", "raft-arrested.toml from above at the end of the run: the height field and the bodies"),
