@@ -53,7 +53,8 @@ enum Command {
         /// The run folder
         run_dir: PathBuf,
         /// Single-cylinder run folder on the same gel giving Lc and A for a many-cylinder run
-        /// (default: settle a lone cylinder in-process)
+        /// (default: settle a lone cylinder in-process); for a 3D run, a lone sphere's run on
+        /// the same slab (two spheres) or a lone rod's from one rod's start (two rods)
         #[arg(long)]
         reference: Option<PathBuf>,
         #[arg(long, short)]

@@ -65,7 +65,8 @@ pub struct RodAlone {
     pub run: String,
     /// Which of the pair's rods it is (the one starting at its pose).
     pub id: usize,
-    /// (t, heading in degrees) of the lone rod at each output time.
+    /// (t, heading in degrees) of the lone rod at each output time, unwrapped about its start
+    /// (within 90 degrees of it).
     pub headings: Vec<[f64; 2]>,
     /// Its smallest and largest heading after t = 0, degrees.
     pub heading_range: [f64; 2],
@@ -163,8 +164,10 @@ pub fn rod_alone(
     let (id, other) = matching_rod(data, pair, ldata, notes)?;
     let b = &data.bodies()[id];
     let end = data.frames[data.frames.len() - 1].t.min(ldata.frames[ldata.frames.len() - 1].t);
-    let headings: Vec<[f64; 2]> =
-        ldata.frames.iter().map(|f| [f.t, heading_and_tilt(&f.rows[0]).0]).collect();
+    // Headings unwrapped about the start's (folded ones would jump by 180 degrees at +-90).
+    let start = heading_and_tilt(&ldata.frames[0].rows[0]).0;
+    let heading = |r: &SlabRow| start + fold(heading_and_tilt(r).0 - start);
+    let headings: Vec<[f64; 2]> = ldata.frames.iter().map(|f| [f.t, heading(&f.rows[0])]).collect();
     let after: Vec<&SlabFrame> = ldata.frames.iter().filter(|f| f.t > 0.0 && f.t <= end).collect();
     let pair_after: Vec<&SlabFrame> = data.frames.iter().filter(|f| f.t > 0.0 && f.t <= end).collect();
     if after.len() < 3 || pair_after.is_empty() {
@@ -173,9 +176,9 @@ pub fn rod_alone(
         );
         return None;
     }
-    let lone_h: Vec<f64> = after.iter().map(|f| heading_and_tilt(&f.rows[0]).0).collect();
+    let lone_h: Vec<f64> = after.iter().map(|f| heading(&f.rows[0])).collect();
     let lone_t: Vec<f64> = after.iter().map(|f| f.rows[0].ty_field).collect();
-    let pair_h: Vec<f64> = pair_after.iter().map(|f| heading_and_tilt(&f.rows[id]).0).collect();
+    let pair_h: Vec<f64> = pair_after.iter().map(|f| heading(&f.rows[id])).collect();
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let (k_deg, h0, r2) = line_fit(&lone_h, &lone_t);
     let predicted: Vec<[f64; 2]> = pair_after
