@@ -318,6 +318,23 @@ def test_run_read_run_and_analyze_in_3d(tmp_path, scenarios):
         cheerios.run(cheerios.Scenario.from_toml("[cylinders]\ncount = 1\n[run]\nduration = 1.0\n"), tmp_path / "2d", progress=False).height_field()
 
 
+def test_analyze_sets_two_rods_against_the_rod_alone(tmp_path, scenarios):
+    """``analyze(reference=...)`` of two rods takes a lone rod's run, as the CLI's
+    ``--reference``: the rod that starts at the lone rod's pose (rods-turn.toml's second, id 1)
+    is compared with it, at every output time after t = 0, and the neighbour's dent, laid at
+    the first rod's pose, pushes the nearer end in: a negative torque, turning the heading up
+    (the sign of bodies.csv's ty_field)."""
+    sets = ["run.duration=20", "output.interval=5"]
+    pair = cheerios.run(scenarios / "rods-turn.toml", tmp_path / "pair", set=sets, progress=False)
+    alone = cheerios.run(scenarios / "rod-alone.toml", tmp_path / "alone", set=sets, progress=False)
+    a = cheerios.analyze(pair.dir, reference=alone.dir)
+    r = a["rods"]["alone"]
+    assert r["id"] == 1 and len(r["headings"]) == 5 and len(r["predicted_torque"]) == 4
+    assert [t for t, _ in r["predicted_torque"]] == [5.0, 10.0, 15.0, 20.0]
+    assert r["predicted_mean_torque"] < 0 < r["predicted_shift"]
+    assert cheerios.analyze(pair.dir)["rods"]["alone"] is None
+
+
 def pd_read(path):
     pandas = pytest.importorskip("pandas")
     return pandas.read_csv(path)
