@@ -250,7 +250,7 @@ impl SlabDent<'_> {
 
 /// Rings of `width` from the centre, each with its beads' mean r and height (empty rings left
 /// out).
-fn rings(r: &[f64], top: &[&HeightRow], width: f64) -> Vec<Ring> {
+pub(crate) fn rings(r: &[f64], top: &[&HeightRow], width: f64) -> Vec<Ring> {
     let n = r.iter().map(|&r| (r / width) as usize).max().map_or(0, |m| m + 1);
     let mut sums = vec![(0.0, 0.0, 0.0, 0usize); n];
     for (&r, h) in r.iter().zip(top) {
@@ -269,7 +269,7 @@ fn rings(r: &[f64], top: &[&HeightRow], width: f64) -> Vec<Ring> {
 }
 
 /// The exponential law (`fit::fit_exponential`) as a `LawFit`.
-fn exponential(d: &[f64], xi: &[f64]) -> Option<LawFit> {
+pub(crate) fn exponential(d: &[f64], xi: &[f64]) -> Option<LawFit> {
     let f = fit_exponential(d, xi)?;
     let residual_sum = d.iter().zip(xi).map(|(&d, &x)| (x - f.eval(d)).powi(2)).sum();
     Some(LawFit {

@@ -9,9 +9,15 @@ use std::path::Path;
 
 use nalgebra::{SMatrix, SVector};
 
+use serde::Serialize;
+
+use super::profile::{CONTACT_FRACTION, END_FRACTION};
+use super::radial::{exponential, rings, LawFit, Ring};
 use super::slab_data::{axis, read_heights, SlabData, SlabRow};
 use super::AnalysisError;
+use crate::force::coupling::wall_energy;
 use crate::io::format::HeightRow;
+use crate::io::BodySummary;
 
 /// Radius of the disc of top-layer beads a slope is fitted over: two and a half bead spacings
 /// of the triangular top layer, about 22 beads, enough for a cubic's ten coefficients with
@@ -146,12 +152,95 @@ pub fn push(
     Some((force, torque))
 }
 
+/// The dent across a lone rod's middle (docs/analysis-3d.md, "A lone rod's dent"): the
+/// top-layer beads within a quarter of its axis length of its centre along the axis, binned by
+/// their distance from the axis, and the cylinder's exponential fitted outside the contact
+/// zone, as a lone sphere's rings are (`analysis::radial`), to compare the two on one gel.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RodProfile {
+    /// Output time (the last).
+    pub time: f64,
+    /// The middle taken: |along| <= this.
+    pub middle: f64,
+    /// Width of the bins (half the lattice spacing).
+    pub bin_width: f64,
+    /// The bins, `r` the mean distance from the axis.
+    pub bins: Vec<Ring>,
+    /// The contact zone's half width: the farthest bead the rod pushes on with more than
+    /// `CONTACT_FRACTION` of the largest push.
+    pub contact_half_width: f64,
+    /// [first, last] distance fitted (`END_FRACTION` of half the slab's shorter side).
+    pub window: [f64; 2],
+    /// xi = -A exp(-d / Lc) over the window.
+    pub exponential: LawFit,
+    /// Minus the innermost bin's height.
+    pub settling_depth: f64,
+}
+
+/// The dent across the rod `rod` (`body` its summary) in the top layer `top`.
+pub fn rod_profile(
+    top: &[HeightRow],
+    rod: &SlabRow,
+    body: &BodySummary,
+    periods: [Option<f64>; 2],
+    spacing: f64,
+) -> Result<RodProfile, String> {
+    let h = heading(rod);
+    let middle = 0.25 * body.length;
+    let mut near: Vec<&HeightRow> = Vec::new();
+    let (mut d, mut push) = (Vec::new(), Vec::new());
+    for b in top {
+        let [a, c] = turned(offset(b.x, b.z, rod.x, rod.z, periods), -h);
+        if a.abs() <= middle {
+            near.push(b);
+            d.push(c.abs());
+            push.push(wall_energy(body.sigma, f64::INFINITY, c.hypot(b.y - rod.y)).1);
+        }
+    }
+    let max_push = push.iter().copied().fold(0.0, f64::max);
+    if max_push <= 0.0 {
+        return Err("no top-layer bead feels the rod: it is not on the slab".into());
+    }
+    let contact = d
+        .iter()
+        .zip(&push)
+        .filter(|(_, &f)| f > CONTACT_FRACTION * max_push)
+        .map(|(&d, _)| d)
+        .fold(0.0, f64::max);
+    let extent = |f: fn(&HeightRow) -> f64| {
+        let (lo, hi) =
+            top.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), v| (l.min(v), u.max(v)));
+        hi - lo
+    };
+    let sides = [periods[0].unwrap_or(extent(|b| b.x)), periods[1].unwrap_or(extent(|b| b.z))];
+    let end = END_FRACTION * 0.5 * sides[0].min(sides[1]);
+    let bin_width = 0.5 * spacing;
+    let bins = rings(&d, &near, bin_width);
+    let (x, xi): (Vec<f64>, Vec<f64>) =
+        bins.iter().filter(|g| g.r > contact && g.r <= end).map(|g| (g.r, g.height)).unzip();
+    let exponential = exponential(&x, &xi).ok_or_else(|| {
+        format!("too few bins between the contact zone (d <= {contact:.2}) and {end:.2} to fit: make the slab wider")
+    })?;
+    Ok(RodProfile {
+        time: rod.t,
+        middle,
+        bin_width,
+        window: [x[0], end],
+        exponential,
+        contact_half_width: contact,
+        settling_depth: -bins.first().map_or(f64::NAN, |g| g.height),
+        bins,
+    })
+}
+
 /// A run of one rod, read as the reference of two rods on the same gel.
 pub struct LoneRod {
     /// The run.
     pub data: SlabData,
     /// Its dent at the last output time.
     pub dent: RodDent,
+    /// The dent across its middle.
+    pub profile: Result<RodProfile, String>,
 }
 
 impl LoneRod {
@@ -178,7 +267,9 @@ impl LoneRod {
             .find(|f| f.first().is_some_and(|h| (h.t - last.t).abs() <= 1e-9 * last.t.abs().max(1.0)))
             .ok_or_else(|| AnalysisError::new(dir, &format!("surface.csv has no frame at t = {}", last.t)))?;
         let dent = RodDent::new(top, &last.rows[0], data.periods());
-        Ok(LoneRod { data, dent })
+        let profile =
+            rod_profile(top, &last.rows[0], &data.bodies()[0], data.periods(), data.summary.lattice.spacing);
+        Ok(LoneRod { data, dent, profile })
     }
 }
 
@@ -264,6 +355,40 @@ mod tests {
             );
         }
         assert!(dent.slope(30.0, 0.0).is_none(), "past the slab there are no beads");
+    }
+
+    /// A dent h = -A exp(-d / Lc) across a rod (d the distance from its axis, the same along
+    /// it) is fitted back to its Lc: the bins' mean distances are not the exact d of each bead,
+    /// but exp is convex, so within a bin of width 0.5 and Lc = 1.5 the bias of a mean is
+    /// (0.5)^2 / 12 / (2 Lc^2) ~ 0.5 % of the height, and 1 % of Lc bounds the fit's. The
+    /// contact zone is where the rod's wall pushes (sigma = 2 at height 2.5: d below ~1).
+    #[test]
+    fn a_rods_exponential_dent_is_fitted_back() {
+        let (amp, lc) = (0.01, 1.5);
+        let rod = SlabRow { y: 2.5, ..rod_at(20.0, 20.0, 30.0) };
+        let h = 30f64.to_radians();
+        let top = layer(|x, z| {
+            let d = (-(x - 20.0) * h.sin() + (z - 20.0) * h.cos()).abs();
+            -amp * (-d / lc).exp()
+        });
+        let body = BodySummary {
+            id: 0,
+            shape: "rod".into(),
+            radius: 2.0,
+            length: 12.0,
+            sigma: 2.0,
+            weight: 1.0,
+            mass: 1.0,
+        };
+        let p = rod_profile(&top, &rod, &body, [None, None], 1.0).unwrap();
+        assert!((p.exponential.length - lc).abs() < 0.01 * lc, "{:?}", p.exponential);
+        // The window ends at END_FRACTION of half the layer's shorter side (39.0 in z).
+        assert!(
+            p.contact_half_width < p.window[0] && (p.window[1] - 0.25 * 38.97).abs() < 0.01,
+            "{:?}",
+            p.window
+        );
+        assert_eq!(p.middle, 3.0);
     }
 
     /// On a uniform slope the push is the rod's weight times the slope, downhill, and no

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use super::history::{events_of, first_times, partition_of, ClusterEvent};
 use super::radial::{analyze_slab, RadialProfile};
-use super::rod_dent::LoneRod;
+use super::rod_dent::{LoneRod, RodProfile};
 use super::slab_data::{read_heights, SlabData};
 use super::slab_pair::{sphere_pair, SpherePair};
 use super::slab_rods::{rod_alone, rod_pair, RodPair};
@@ -51,6 +51,8 @@ pub struct SlabAnalysis {
     pub static_friction_use: Option<f64>,
     /// One sphere: its radial profile.
     pub radial: Option<RadialProfile>,
+    /// A lone rod's dent across its middle (one rod only).
+    pub rod_profile: Option<RodProfile>,
     /// Two spheres: depth against gap and the coalescence law.
     pub pair: Option<SpherePair>,
     /// Two rods: their angle, its rate, the torques by term, the closest gap.
@@ -116,6 +118,13 @@ pub fn analyze_slab_folder(
         }
         _ => None,
     };
+    let rod_profile = match shapes.len() {
+        1 if rod_ids.len() == 1 => {
+            let profile = LoneRod::read(dir).map_err(|e| e.to_string()).and_then(|r| r.profile);
+            keep(profile, "the dent across the rod", &mut notes)
+        }
+        _ => None,
+    };
     let pair = if shapes.len() == 2 && spheres.len() == 2 {
         if lone.is_none() {
             notes.push(
@@ -130,18 +139,7 @@ pub fn analyze_slab_folder(
         None
     };
     let rods = match rod_ids.as_slice() {
-        &[a, b] => {
-            let mut rods = rod_pair(&data, [a, b], &mut notes);
-            match reference.and_then(SlabReference::rod) {
-                Some(lone) => rods.alone = rod_alone(&data, &rods, lone, &mut notes),
-                None => notes.push(
-                    "two rods: no lone-rod reference (--reference LONE_ROD_RUN), so the turn is not set against \
-                     the rod alone and the neighbour's push is not predicted"
-                        .into(),
-                ),
-            }
-            Some(rods)
-        }
+        &[a, b] => Some(two_rods(&data, [a, b], reference.and_then(SlabReference::rod), &mut notes)),
         _ => None,
     };
     let clusters = (shapes.len() >= 2).then(|| slab_clusters(&data));
@@ -155,11 +153,26 @@ pub fn analyze_slab_folder(
         static_friction_use: report.and_then(|r| r.static_friction_use),
         shapes,
         radial,
+        rod_profile,
         pair,
         rods,
         clusters,
         notes,
     })
+}
+
+/// Two rods' analysis, set against the rod alone when `lone` is given.
+fn two_rods(data: &SlabData, ids: [usize; 2], lone: Option<&LoneRod>, notes: &mut Vec<String>) -> RodPair {
+    let mut rods = rod_pair(data, ids, notes);
+    match lone {
+        Some(lone) => rods.alone = rod_alone(data, &rods, lone, notes),
+        None => notes.push(
+            "two rods: no lone-rod reference (--reference LONE_ROD_RUN), so the turn is not set against the rod \
+             alone and the neighbour's push is not predicted"
+                .into(),
+        ),
+    }
+    rods
 }
 
 /// The cluster history from the `cluster` column of every output time.

@@ -35,6 +35,9 @@ pub const SCENARIOS_3D: [&str; 6] = [SPHERE, SPHERE_PAIR, RODS, ROD_ALONE, RAFT_
 /// The lone sphere on sphere-pair.toml's gel (its slab is 40 x 30, sphere.toml's 40 x 40):
 /// the pair's reference is a sphere on the same slab.
 const ON_PAIR_GEL: &str = "gel.length=30";
+/// The lone sphere on rods-turn.toml's gel (sphere.toml's slab 6 deep, not 8) with the rods'
+/// radius and density: a sphere's dent set against the rod's on one gel.
+const ON_RODS_GEL: [&str; 3] = ["gel.depth=6", "bodies.0.radius=2", "cylinders.density=0.15"];
 /// `--quick`: the rods (and the rod alone) stop just past their first swing (the angle peaks
 /// near t = 50).
 const QUICK_RODS: &str = "run.duration=60";
@@ -91,6 +94,25 @@ pub struct Dent {
     pub shifted_agreeing: usize,
     /// Settling depth h(0).
     pub settling_depth: f64,
+}
+
+/// A sphere's dent against a rod's on one gel (the rods' slab): both exponential lengths.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct DentAgainstRod {
+    /// The sphere's run (sphere.toml on the rods' slab, the rods' radius and density).
+    pub sphere_run: String,
+    /// The rod's run.
+    pub rod_run: String,
+    /// Slab width x length x depth.
+    pub slab: [f64; 3],
+    /// The sphere's exponential Lc and its standard error.
+    pub sphere_lc: [f64; 2],
+    /// The rod's (across its middle) and its standard error.
+    pub rod_lc: [f64; 2],
+    /// R^2 of the sphere's, of the rod's.
+    pub r_squared: [f64; 2],
+    /// |sphere - rod| / sqrt(se_sphere^2 + se_rod^2).
+    pub difference_in_se: f64,
 }
 
 /// Two spheres' approach against the 2D coalescence law.
@@ -181,6 +203,8 @@ pub struct Raft {
 pub struct ThreeDFindings {
     /// The lone sphere's dent.
     pub dent: Option<Dent>,
+    /// A sphere's dent against a rod's on the rods' slab.
+    pub dent_against_rod: Option<DentAgainstRod>,
     /// The 2D cylinder's exponential Lc and its standard error (single.toml).
     pub cylinder_lc: [f64; 2],
     /// "R = 3, K = 2000, rho = 0.35" of single.toml.
@@ -241,6 +265,8 @@ pub struct ThreeD {
     pub rods: ThreeDRun,
     /// The second rod alone: the rods' reference.
     pub rod_alone: ThreeDRun,
+    /// A lone sphere of the rods' radius on the rods' slab.
+    pub sphere_on_rods_gel: ThreeDRun,
     /// Twelve spheres, one raft.
     pub raft_complete: ThreeDRun,
     /// Twelve spheres, arrested.
@@ -321,6 +347,8 @@ pub fn three_d(
     let rods_sets: &[&str] = if opts.quick { &[QUICK_RODS] } else { &[] };
     log("3D: rod-alone.toml");
     let rod_alone = run_3d(opts, "rod-alone", ROD_ALONE, rods_sets, None)?;
+    log("3D: sphere.toml on rods-turn.toml's slab");
+    let on_rods = run_3d(opts, "sphere-on-rods-gel", SPHERE, &ON_RODS_GEL, None)?;
     log("3D: rods-turn.toml");
     let lone_rod = SlabReference::read(&rod_alone.dir).map_err(|e| e.to_string())?;
     let rods = run_3d(opts, "rods-turn", RODS, rods_sets, Some(&lone_rod))?;
@@ -335,10 +363,12 @@ pub fn three_d(
         pair,
         rods,
         rod_alone,
+        sphere_on_rods_gel: on_rods,
         raft_complete,
         raft_arrested,
         findings: ThreeDFindings {
             dent: None,
+            dent_against_rod: None,
             cylinder_lc: cylinder.0,
             cylinder_gel: cylinder.1,
             approach: None,
@@ -360,14 +390,24 @@ pub fn three_d(
     Ok(t)
 }
 
-fn runs(t: &ThreeD) -> [&ThreeDRun; 7] {
-    [&t.sphere, &t.sphere_on_pair_gel, &t.pair, &t.rod_alone, &t.rods, &t.raft_complete, &t.raft_arrested]
+fn runs(t: &ThreeD) -> [&ThreeDRun; 8] {
+    [
+        &t.sphere,
+        &t.sphere_on_pair_gel,
+        &t.pair,
+        &t.rod_alone,
+        &t.sphere_on_rods_gel,
+        &t.rods,
+        &t.raft_complete,
+        &t.raft_arrested,
+    ]
 }
 
 /// Reads the findings off the analyses.
 fn fill_findings(t: &mut ThreeD) {
     let mut f = t.findings.clone();
     f.dent = dent(&t.sphere);
+    f.dent_against_rod = dent_against_rod(&t.sphere_on_rods_gel, &t.rod_alone);
     f.approach = approach(&t.pair, &t.sphere_on_pair_gel);
     f.turn = t.rods.analysis.rods.as_ref().and_then(|r| turn(r, &t.rod_alone.name));
     f.rafts = [&t.raft_complete, &t.raft_arrested].iter().map(|r| raft(r)).collect();
@@ -430,6 +470,21 @@ fn dent(run: &ThreeDRun) -> Option<Dent> {
         shifted_windows: p.window_sensitivity.len(),
         shifted_agreeing: p.window_sensitivity.iter().filter(|w| w.better == p.better).count(),
         settling_depth: p.settling_depth,
+    })
+}
+
+fn dent_against_rod(sphere: &ThreeDRun, rod: &ThreeDRun) -> Option<DentAgainstRod> {
+    let (p, q) = (sphere.analysis.radial.as_ref()?, rod.analysis.rod_profile.as_ref()?);
+    let g = &rod.scenario.gel;
+    let (e, r) = (&p.exponential, &q.exponential);
+    Some(DentAgainstRod {
+        sphere_run: sphere.name.clone(),
+        rod_run: rod.name.clone(),
+        slab: [g.width, g.length.unwrap_or(g.width), g.depth],
+        sphere_lc: [e.length, e.length_se],
+        rod_lc: [r.length, r.length_se],
+        r_squared: [e.r_squared, r.r_squared],
+        difference_in_se: (e.length - r.length).abs() / e.length_se.hypot(r.length_se),
     })
 }
 
@@ -510,6 +565,7 @@ pub fn section(f: &ThreeDFindings) -> String {
         if f.quick { " (`--quick`: rod-alone.toml, rods-turn.toml and raft-arrested.toml stop at the run.duration of the commands below)" } else { "" }
     );
     dent_paragraph(&mut o, f);
+    against_rod_sentence(&mut o, f);
     figures(&mut o, f, Part::Dent);
     approach_paragraph(&mut o, f);
     figures(&mut o, f, Part::Approach);
@@ -617,6 +673,37 @@ fn approach_paragraph(o: &mut String, f: &ThreeDFindings) {
         a.lone_lc[0],
         a.lone_lc[1],
         a.reference
+    );
+}
+
+/// The sphere's dent against the rod's on the rods' slab.
+fn against_rod_sentence(o: &mut String, f: &ThreeDFindings) {
+    let Some(d) = &f.dent_against_rod else {
+        let _ = writeln!(o, "A sphere's dent against a rod's on one gel: not measured (see the notes).\n");
+        return;
+    };
+    let verdict = if d.difference_in_se <= 2.0 {
+        "the two agree within two standard errors of their difference: on one gel a sphere's dent decays over the length a rod's does"
+    } else {
+        "they differ by more than two standard errors of their difference: on one gel a sphere's dent and a rod's decay over different lengths"
+    };
+    let _ = writeln!(
+        o,
+        "**Against a rod's dent on one gel** (the rods' slab, {} x {} x {}): a lone sphere of the rods' radius \
+         ({}) has the exponential Lc = {:.2} ± {:.2} (R^2 = {:.4}), and the lone rod ({}) across the middle half \
+         of its axis Lc = {:.2} ± {:.2} (R^2 = {:.4}); they differ by {:.1} standard errors, so {verdict}.\n",
+        d.slab[0],
+        d.slab[1],
+        d.slab[2],
+        d.sphere_run,
+        d.sphere_lc[0],
+        d.sphere_lc[1],
+        d.r_squared[0],
+        d.rod_run,
+        d.rod_lc[0],
+        d.rod_lc[1],
+        d.r_squared[1],
+        d.difference_in_se
     );
 }
 
@@ -747,6 +834,15 @@ mod tests {
                 shifted_agreeing: 3,
                 settling_depth: 1.2345,
             }),
+            dent_against_rod: Some(DentAgainstRod {
+                sphere_run: "sphere-on-rods-gel".into(),
+                rod_run: "rod-alone".into(),
+                slab: [40.0, 40.0, 6.0],
+                sphere_lc: [1.20, 0.04],
+                rod_lc: [1.14, 0.07],
+                r_squared: [0.9966, 0.9886],
+                difference_in_se: 0.06 / 0.04f64.hypot(0.07),
+            }),
             cylinder_lc: [10.1, 0.05],
             cylinder_gel: "R = 3, K = 2000, rho = 0.35".into(),
             approach: Some(Approach {
@@ -828,6 +924,7 @@ mod tests {
         assert!(text.contains("The 2D law **holds**"), "{text}");
         assert!(text.contains("turn away from parallel") && text.contains("0.254 degrees"), "{text}");
         assert!(text.contains("the rod turns as well") && text.contains("shifts it by 2.29"), "{text}");
+        assert!(text.contains("differ by 0.7 standard errors, so the two agree"), "{text}");
         assert!(text.contains("by 1.28 degrees: 56 % of the measured shift"), "{text}");
         assert!(text.contains("ends differently") && text.contains("final cluster(s) of 6, 3, 3"), "{text}");
         assert!(text.contains("--reference runs/sphere-on-pair-gel"), "{text}");
@@ -846,6 +943,7 @@ mod tests {
         a.ratio = Some(2.0);
         g.turn.as_mut().unwrap().max = [0.0, 30.0];
         g.turn.as_mut().unwrap().alone.as_mut().unwrap().heading_range = [29.9, 30.4];
+        g.dent_against_rod.as_mut().unwrap().difference_in_se = 3.0;
         g.rafts[1].outcome = Some("complete".into());
         let flipped = section(&g);
         assert!(
@@ -859,6 +957,7 @@ mod tests {
         );
         assert!(flipped.contains("do not turn measurably") && flipped.contains("end alike"), "{flipped}");
         assert!(flipped.contains("the rod does not turn (under 1 degree)"), "{flipped}");
+        assert!(flipped.contains("they differ by more than two standard errors"), "{flipped}");
         assert!(!flipped.contains("follows the K0") && !flipped.contains("**holds**"), "{flipped}");
     }
 }
