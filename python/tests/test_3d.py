@@ -331,7 +331,10 @@ def test_analyze_sets_two_rods_against_the_rod_alone(tmp_path, scenarios):
     r = a["rods"]["alone"]
     assert r["id"] == 1 and len(r["headings"]) == 5 and len(r["predicted_torque"]) == 4
     assert [t for t, _ in r["predicted_torque"]] == [5.0, 10.0, 15.0, 20.0]
-    assert r["predicted_mean_torque"] < 0 < r["predicted_shift"]
+    assert r["predicted_mean_torque"] < 0
+    # The shift is the mean torque over the lone rod's stiffness (whose sign a run of 20 time
+    # units, inside the first swing, does not settle: the bundled runs' is positive).
+    assert r["predicted_shift"] == pytest.approx(-r["predicted_mean_torque"] / r["stiffness"][0], rel=1e-12)
     assert cheerios.analyze(pair.dir)["rods"]["alone"] is None
 
 
