@@ -7,6 +7,7 @@
 
 use serde::Serialize;
 
+use super::fit::fit_line;
 use super::rod_dent::{push, LoneRod};
 use super::slab_data::{axis, SlabData, SlabFrame, SlabRow};
 
@@ -180,7 +181,11 @@ pub fn rod_alone(
     let lone_t: Vec<f64> = after.iter().map(|f| f.rows[0].ty_field).collect();
     let pair_h: Vec<f64> = pair_after.iter().map(|f| heading(&f.rows[id])).collect();
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    let (k_deg, h0, r2) = line_fit(&lone_h, &lone_t);
+    let Some(line) = fit_line(&lone_h, &lone_t) else {
+        notes.push("rods: the lone rod's torque against its heading has no line to fit: not compared".into());
+        return None;
+    };
+    let (k_deg, h0, r2) = (line.slope, -line.intercept / line.slope, line.r_squared);
     let predicted: Vec<[f64; 2]> = pair_after
         .iter()
         .filter_map(|f| {
@@ -242,17 +247,6 @@ fn matching_rod(
         return None;
     }
     Some((id, other))
-}
-
-/// The least-squares line y = k (x - x0): (k, x0, R²).
-fn line_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
-    let n = x.len() as f64;
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxx: f64 = x.iter().map(|v| (v - mx).powi(2)).sum();
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let syy: f64 = y.iter().map(|v| (v - my).powi(2)).sum();
-    let k = sxy / sxx;
-    (k, mx - my / k, if syy > 0.0 { k * sxy / syy } else { 0.0 })
 }
 
 /// The angle's rate by central differences (one-sided at the ends; 0 for a single frame).
