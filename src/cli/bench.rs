@@ -80,11 +80,12 @@ impl Row {
     }
 
     /// The kernel's divider bound in bead-steps/s: every thread's divider busy with nothing
-    /// but the bonds' square roots and divisions (`pair` seconds per lane each).
-    fn divider_bound(&self, pair: f64) -> Option<f64> {
-        let cores = cheerios::util::cores();
+    /// but the bonds' square roots and divisions, at the cost per lane measured with as many
+    /// threads running at once.
+    fn divider_bound(&self, divider: &Divider) -> Option<f64> {
         let lanes = self.bond_lanes? as f64;
-        Some(self.threads.min(cores) as f64 * self.beads as f64 / (lanes * pair))
+        let (threads, pair) = divider.pair(self.threads)?;
+        Some(threads as f64 * self.beads as f64 / (lanes * pair))
     }
 
     /// Wall time per step outside the gel kernel: coupling, friction, Rapier, checks.
@@ -95,10 +96,32 @@ impl Row {
 }
 
 /// The divider's cost on the SIMD path the structured kernel uses: seconds per lane of one
-/// square root and one division (`kernel::divider`).
+/// square root and one division on each thread, for every thread count measured, up to the
+/// cores there are (`kernel::divider`).
 struct Divider {
     path: SimdPath,
-    pair: f64,
+    pairs: Vec<(usize, f64)>,
+}
+
+impl Divider {
+    fn measure(path: SimdPath, threads: &[usize]) -> Result<Divider, String> {
+        let cores = cheerios::util::cores();
+        let mut counts: Vec<usize> = threads.iter().map(|&t| t.min(cores)).collect();
+        counts.sort_unstable();
+        counts.dedup();
+        let pairs = (counts.into_iter())
+            .map(|t| bond_pair_seconds(path, 0.5, t).map(|p| (t, p)))
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(|| format!("the {} path is not available", path.name()))?;
+        Ok(Divider { path, pairs })
+    }
+
+    /// The threads that run at once for a kernel of `threads` threads (no more than the
+    /// cores), and the seconds per lane each of them takes then.
+    fn pair(&self, threads: usize) -> Option<(usize, f64)> {
+        let t = threads.min(cheerios::util::cores());
+        self.pairs.iter().find(|p| p.0 == t).copied()
+    }
 }
 
 /// Runs the benchmark.
@@ -132,9 +155,7 @@ pub fn bench_command(args: &BenchArgs) -> ExitCode {
 fn run(args: &BenchArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     let path = SimdPath::resolve(None).map_err(|e| e.to_string())?;
-    let pair =
-        bond_pair_seconds(path, 0.5).ok_or_else(|| format!("the {} path is not available", path.name()))?;
-    let divider = Divider { path, pair };
+    let divider = Divider::measure(path, &args.threads)?;
     let mut rows = Vec::new();
     for &beads in &args.beads {
         let width = (beads as f64 / (0.4 * BEADS_PER_AREA)).sqrt().round();
@@ -256,7 +277,7 @@ fn table(rows: &[Row], divider: &Divider) -> String {
         let base = baseline_of(rows, r).expect("every gel has its baseline");
         let t = &r.times;
         let share = |d: Duration| format!("{:.1} %", 100.0 * d.as_secs_f64() / t.total().as_secs_f64());
-        let bound = r.divider_bound(divider.pair);
+        let bound = r.divider_bound(divider);
         let _ = writeln!(
             out,
             "| {} | {} | {}{} | {:.3e} | {:.0} | {:.2} | {:.3e} | {:.2} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} |",
@@ -285,11 +306,26 @@ fn table(rows: &[Row], divider: &Divider) -> String {
 
 /// The divider's measured cost, and what the bound assumes.
 fn divider_line(d: &Divider) -> String {
+    let per_thread: Vec<String> = (d.pairs.iter())
+        .map(|&(t, p)| format!("{:.3} ns on each of {t} thread{}", p * 1e9, if t == 1 { "" } else { "s" }))
+        .collect();
+    let shared = match (d.pair(1), d.pairs.iter().rfind(|p| p.0 > 1)) {
+        (Some((_, one)), Some(&(t, many))) => format!(
+            " With {t} threads at once the divider does {:.2}x one thread's work{}.",
+            t as f64 * one / many,
+            if t as f64 * one / many < 1.5 {
+                " (the CPUs share a divider: hardware threads of one core)"
+            } else {
+                ""
+            }
+        ),
+        _ => String::new(),
+    };
     format!(
-        "Divider ({} path, one thread): one square root and one division cost {:.3} ns per lane; the bound is \
-         threads x beads / (bond lanes per step x that), every lane of every block counted (padding included).\n",
+        "Divider ({} path): one square root and one division cost {} per lane, the threads running at once.{shared} \
+         The bound is threads x beads / (bond lanes per step x that), every lane of every block counted (padding included).\n",
         d.path.name(),
-        d.pair * 1e9
+        per_thread.join(", ")
     )
 }
 
@@ -309,7 +345,7 @@ fn csv(rows: &[Row], divider: &Divider) -> String {
             r.baseline,
             r.step.as_secs_f64(),
             r.gel.as_secs_f64(),
-            r.divider_bound(divider.pair).map_or(String::new(), |b| format!("{b:e}")),
+            r.divider_bound(divider).map_or(String::new(), |b| format!("{b:e}")),
             r.fixed_per_step().as_secs_f64(),
             f(t.field),
             f(t.friction),

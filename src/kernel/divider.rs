@@ -52,13 +52,16 @@ fn pairs_on(path: SimdPath, rounds: u64) -> f64 {
 }
 
 /// Seconds per lane of one square root and one division on `path` (None if the CPU lacks
-/// it): the best of five runs of about `seconds / 5` each, on one thread.
-pub fn bond_pair_seconds(path: SimdPath, seconds: f64) -> Option<f64> {
+/// it), on each of `threads` threads running the chains at once: the best of five runs of
+/// about `seconds / 5` each, a run timed by its slowest thread. Two threads whose CPUs share
+/// one divider (the two hardware threads of one core, which a VM may present as two cores)
+/// take twice one thread's time per lane, so the kernel's bound on them is one core's.
+pub fn bond_pair_seconds(path: SimdPath, seconds: f64, threads: usize) -> Option<f64> {
     if !path.is_available() {
         return None;
     }
     let lanes_per_round = (CHAINS * LANES) as f64;
-    // Size a run from a short calibration.
+    // Size a run from a short calibration on one thread.
     let mut rounds = 1000u64;
     loop {
         let t = Instant::now();
@@ -70,14 +73,24 @@ pub fn bond_pair_seconds(path: SimdPath, seconds: f64) -> Option<f64> {
         }
         rounds *= 8;
     }
-    let best = (0..5)
-        .map(|_| {
-            let t = Instant::now();
-            std::hint::black_box(pairs_on(path, std::hint::black_box(rounds)));
-            t.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min);
+    let best = (0..5).map(|_| concurrent_run(path, rounds, threads.max(1))).fold(f64::INFINITY, f64::min);
     Some(best / (rounds as f64 * lanes_per_round))
+}
+
+/// Wall seconds of `rounds` rounds on each of `threads` threads started together.
+fn concurrent_run(path: SimdPath, rounds: u64, threads: usize) -> f64 {
+    let start = std::sync::Barrier::new(threads);
+    let run = || {
+        start.wait();
+        let t = Instant::now();
+        std::hint::black_box(pairs_on(path, std::hint::black_box(rounds)));
+        t.elapsed().as_secs_f64()
+    };
+    std::thread::scope(|s| {
+        let others: Vec<_> = (1..threads).map(|_| s.spawn(run)).collect();
+        let mine = run();
+        others.into_iter().map(|h| h.join().unwrap_or(f64::INFINITY)).fold(mine, f64::max)
+    })
 }
 
 #[cfg(test)]
