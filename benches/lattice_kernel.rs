@@ -86,8 +86,12 @@ impl Fused {
             store.set_position(i, p);
         }
         let params = BondParams { stiffness: K, bond_length: 1.0, lj_length: 1.0 };
-        let kernel =
-            LatticeKernel::new(&l, params, KernelOptions { threads, simd: Some(simd), threading }).unwrap();
+        let kernel = LatticeKernel::new(
+            &l,
+            params,
+            KernelOptions { threads, simd: Some(simd), threading, tune_threads: false },
+        )
+        .unwrap();
         Fused { store, kernel, lf: Leapfrog::new(1.0, 10.0, DT) }
     }
 

@@ -10,9 +10,19 @@ use cheerios::pipeline::SimulationBuilder;
 use common::bundled;
 
 fn bits_after(steps: usize, configure: impl FnOnce(SimulationBuilder) -> SimulationBuilder) -> Vec<u64> {
+    bits_stepping(steps, configure, |_, _| ())
+}
+
+/// `bits_after`, calling `before_step(sim, n)` before every step n.
+fn bits_stepping(
+    steps: usize,
+    configure: impl FnOnce(SimulationBuilder) -> SimulationBuilder,
+    mut before_step: impl FnMut(&mut cheerios::pipeline::Simulation, usize),
+) -> Vec<u64> {
     let s = bundled("pair.toml", &["gel.width=400", "gel.depth=80"]);
     let mut sim = configure(s.builder().unwrap()).build().unwrap();
-    for _ in 0..steps {
+    for n in 0..steps {
+        before_step(&mut sim, n);
         sim.step().unwrap();
     }
     let mut bits: Vec<u64> = sim.gel().positions().flat_map(|p| [p.x.to_bits(), p.y.to_bits()]).collect();
@@ -33,6 +43,27 @@ fn one_and_two_threads_give_identical_bits() {
     let two = bits_after(300, |b| b.threads(2));
     assert!(one.len() > 140_000);
     assert_eq!(differing(&one, &two), 0, "coordinates differ between 1 and 2 kernel threads");
+}
+
+/// The engine may change the kernel's threads between any two steps (`kernel::tuner` does,
+/// on its own timing): a run that goes through 1, 2 and 3 threads, back to a band cut it
+/// held before and to one it must build again, gives the one-thread bits.
+#[test]
+fn changing_threads_between_steps_keeps_the_bits() {
+    let one = bits_after(300, |b| b.threads(1));
+    let mut seen = std::collections::BTreeSet::new();
+    let switching = bits_stepping(
+        300,
+        |b| b.threads(1),
+        |sim, n| {
+            if n % 7 == 0 {
+                sim.set_threads([2, 1, 3, 1][n / 7 % 4]);
+                seen.insert(sim.threads());
+            }
+        },
+    );
+    assert_eq!(seen.into_iter().collect::<Vec<_>>(), [1, 2, 3], "every cut was run");
+    assert_eq!(differing(&one, &switching), 0, "coordinates differ after changing threads mid-run");
 }
 
 /// Every SIMD path this CPU has gives the scalar path's bits through whole coupled steps (the

@@ -72,6 +72,9 @@ struct Row {
     times: StageTimes,
     /// The structured kernel's bond evaluations per step in lanes (None for the baseline).
     bond_lanes: Option<usize>,
+    /// The engine chose the threads (`kernel::tuner`, between one and `threads`), and kept
+    /// this many at the end.
+    auto: Option<usize>,
 }
 
 impl Row {
@@ -84,7 +87,7 @@ impl Row {
     /// threads running at once.
     fn divider_bound(&self, divider: &Divider) -> Option<f64> {
         let lanes = self.bond_lanes? as f64;
-        let (threads, pair) = divider.pair(self.threads)?;
+        let (threads, pair) = divider.pair(self.auto.unwrap_or(self.threads))?;
         Some(threads as f64 * self.beads as f64 / (lanes * pair))
     }
 
@@ -185,29 +188,32 @@ struct Variant {
     pool: rayon::ThreadPool,
     threads: usize,
     baseline: bool,
+    auto: bool,
     rounds: Vec<(Duration, Duration)>,
     times: StageTimes,
     steps_per_round: u64,
 }
 
+/// Each thread count on both paths, and the structured kernel with the threads left to the
+/// engine (up to the most asked for) when that is more than one.
 fn measure(scenario: &Scenario, threads: &[usize], round: f64) -> Result<Vec<Row>, String> {
+    let most = threads.iter().copied().max().unwrap_or(1);
+    let mut kinds: Vec<(usize, bool, bool)> =
+        threads.iter().flat_map(|&t| [(t, true, false), (t, false, false)]).collect();
+    if most > 1 {
+        kinds.push((most, false, true));
+    }
     let mut variants = Vec::new();
-    for &t in threads {
-        for baseline in [true, false] {
-            let path = if baseline { BondPath::Generic } else { BondPath::Structured };
-            let builder = scenario.builder().map_err(|e| e.to_string())?.threads(t).bond_path(path);
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| e.to_string())?;
-            let sim = pool.install(|| builder.build()).map_err(|e| scenario.build_error(e).to_string())?;
-            variants.push(Variant {
-                sim,
-                pool,
-                threads: t,
-                baseline,
-                rounds: Vec::new(),
-                times: StageTimes::default(),
-                steps_per_round: 1,
-            });
+    for (t, baseline, auto) in kinds {
+        let path = if baseline { BondPath::Generic } else { BondPath::Structured };
+        let mut builder = scenario.builder().map_err(|e| e.to_string())?.bond_path(path);
+        if !auto {
+            builder = builder.threads(t);
         }
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| e.to_string())?;
+        let sim = pool.install(|| builder.build()).map_err(|e| scenario.build_error(e).to_string())?;
+        let (rounds, times) = (Vec::new(), StageTimes::default());
+        variants.push(Variant { sim, pool, threads: t, baseline, auto, rounds, times, steps_per_round: 1 });
     }
     // Warm-up, which also sizes each variant's round to about `round` seconds.
     for v in &mut variants {
@@ -243,6 +249,7 @@ fn measure(scenario: &Scenario, threads: &[usize], round: f64) -> Result<Vec<Row
                 step,
                 gel,
                 bond_lanes: v.sim.kernel_divider_load().map(|(_, lanes)| lanes),
+                auto: v.auto.then(|| v.sim.thread_trial().map_or(v.sim.threads(), |t| t.threads)),
                 times: v.times,
             }
         })
@@ -282,7 +289,7 @@ fn table(rows: &[Row], divider: &Divider) -> String {
             out,
             "| {} | {} | {}{} | {:.3e} | {:.0} | {:.2} | {:.3e} | {:.2} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} |",
             r.beads,
-            r.threads,
+            r.auto.map_or(r.threads.to_string(), |kept| format!("auto: {kept}")),
             r.path,
             if r.baseline { " (baseline)" } else { "" },
             r.bead_steps(r.step),
@@ -311,10 +318,11 @@ fn divider_line(d: &Divider) -> String {
         .collect();
     let shared = match (d.pair(1), d.pairs.iter().rfind(|p| p.0 > 1)) {
         (Some((_, one)), Some(&(t, many))) => format!(
-            " With {t} threads at once the divider does {:.2}x one thread's work{}.",
+            " With {t} threads at once the divider did {:.2}x one thread's work{}.",
             t as f64 * one / many,
             if t as f64 * one / many < 1.5 {
-                " (the CPUs share a divider: hardware threads of one core)"
+                " while it was measured: the CPUs shared a divider (hardware threads of one core, where a \
+                 VM's host may put its virtual CPUs for a while)"
             } else {
                 ""
             }
@@ -331,14 +339,14 @@ fn divider_line(d: &Divider) -> String {
 
 fn csv(rows: &[Row], divider: &Divider) -> String {
     let mut out = String::from(
-        "beads,threads,path,baseline,step_seconds,gel_seconds,divider_bound,fixed_seconds,field,friction,rigid,gel,checks\n",
+        "beads,threads,path,baseline,step_seconds,gel_seconds,divider_bound,fixed_seconds,field,friction,rigid,gel,checks,auto_kept\n",
     );
     for r in rows {
         let t = &r.times;
         let f = |d: Duration| d.as_secs_f64() / t.total().as_secs_f64();
         let _ = writeln!(
             out,
-            "{},{},{},{},{:e},{:e},{},{:e},{:.4},{:.4},{:.4},{:.4},{:.4}",
+            "{},{},{},{},{:e},{:e},{},{:e},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
             r.beads,
             r.threads,
             r.path,
@@ -351,7 +359,8 @@ fn csv(rows: &[Row], divider: &Divider) -> String {
             f(t.friction),
             f(t.rigid),
             f(t.gel),
-            f(t.checks)
+            f(t.checks),
+            r.auto.map_or(String::new(), |kept| kept.to_string())
         );
     }
     out
@@ -400,6 +409,8 @@ fn draw(path: &Path, rows: &[Row]) -> Result<(), String> {
         .label_style((FONT, 16))
         .draw()
         .map_err(e)?;
+    // The engine's own choice is a table row, not a curve of its own.
+    let rows: Vec<&Row> = rows.iter().filter(|r| r.auto.is_none()).collect();
     let mut series: Vec<(bool, usize)> = rows.iter().map(|r| (r.baseline, r.threads)).collect();
     series.sort();
     series.dedup();

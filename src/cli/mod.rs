@@ -27,7 +27,7 @@ pub struct ScenarioArgs {
     /// Override a field, e.g. --set gel.stiffness=500 (repeatable)
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Threads of the gel kernel (default: every core from 3,000 beads, one below); the output does not depend on it
+    /// Threads of the gel kernel (default: one below 3,000 beads; from there one or every core, whichever the run's steps time faster); the output does not depend on it
     #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: Option<u16>,
 }

@@ -180,6 +180,21 @@ fn word<T: serde::Serialize>(value: &T) -> String {
     }
 }
 
+/// The kernel's threads, and what the engine timed when it chose them.
+fn threads_line<D: FolderRun>(sim: &Simulation<D>) -> String {
+    match sim.thread_trial() {
+        Some(t) => format!(
+            "{} (chosen by timing this run's steps: {:.1} us/step on {}, {:.1} on {})",
+            t.threads,
+            t.per_step[0].1 * 1e6,
+            t.per_step[0].0,
+            t.per_step[1].1 * 1e6,
+            t.per_step[1].0
+        ),
+        None => sim.threads().to_string(),
+    }
+}
+
 fn print_summary<D: FolderRun>(s: &Scenario, sim: &Simulation<D>, r: &RunReport, folder: &RunFolder) {
     let gaps: Vec<String> = r.final_gaps.iter().map(|g| format!("{g:.3}")).collect();
     let lattice = sim.gel().lattice();
@@ -217,6 +232,7 @@ fn print_summary<D: FolderRun>(s: &Scenario, sim: &Simulation<D>, r: &RunReport,
         "  simulated  t = {:.2} in {} steps; wall {:.2} s ({:.0} steps/s, {:.3e} bead-steps/s)",
         r.simulated_time, r.steps, r.wall_seconds, r.steps_per_second, r.bead_steps_per_second
     );
+    println!("  threads    {}", threads_line(sim));
     let dir = folder.dir.display();
     println!("  output     {dir}");
     if s.is_3d() {

@@ -29,7 +29,9 @@ use crate::gel::store::BeadStore;
 use crate::gel::{BeadView, Gel};
 use crate::geometry::SpaceVector;
 use crate::integrate::{leapfrog_step, ArrayBeads};
-use crate::kernel::{BondParams, KernelError, KernelOptions, LatticeKernel, Leapfrog, SimdPath, StepReport};
+use crate::kernel::{
+    BondParams, KernelError, KernelOptions, LatticeKernel, Leapfrog, SimdPath, StepReport, ThreadTrial,
+};
 
 /// What the force field is built from: the bond law, the beads' mass and damping, the optional
 /// gel terms, and the soft cylinder-cylinder pair if cylinders touch by it.
@@ -460,6 +462,23 @@ impl<V: FieldVector> ForceField<V> {
     pub fn set_threads(&mut self, threads: usize) {
         if let Bonds::Structured(kernel) = &mut self.bonds {
             kernel.set_threads(threads);
+        }
+    }
+
+    /// The structured kernel's threads now (1 on the generic path, whose rayon pool is the
+    /// caller's).
+    pub fn threads(&self) -> usize {
+        match &self.bonds {
+            Bonds::Structured(kernel) => kernel.threads(),
+            Bonds::Generic(_) => 1,
+        }
+    }
+
+    /// The kernel's last thread trial, when the engine chooses its threads.
+    pub fn thread_trial(&self) -> Option<ThreadTrial> {
+        match &self.bonds {
+            Bonds::Structured(kernel) => kernel.thread_trial(),
+            Bonds::Generic(_) => None,
         }
     }
 

@@ -30,7 +30,7 @@
 //! The caller's thread always runs band 0.
 
 use std::cell::UnsafeCell;
-use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering::SeqCst};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering::Relaxed, Ordering::SeqCst};
 use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -64,6 +64,16 @@ impl Pool {
             Threading::Rayon => Pool::Rayon(
                 rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a rayon pool"),
             ),
+        }
+    }
+
+    /// Keeps idle workers from parking while `on` (they yield their core instead): a parked
+    /// worker that is woken tends to be placed on its waker's core, and shares it until the
+    /// scheduler moves one of them, which a thread trial (`kernel::tuner`) would time as the
+    /// second band's cost.
+    pub(crate) fn stay_awake(&self, on: bool) {
+        if let Pool::Spin(p) = self {
+            p.shared.awake.store(on, Relaxed);
         }
     }
 
@@ -110,6 +120,8 @@ struct Shared {
     arrived: AtomicU64,
     finished: AtomicU64,
     quit: AtomicBool,
+    /// While set, waiting threads yield instead of parking (`Pool::stay_awake`).
+    awake: AtomicBool,
     sleepers: AtomicUsize,
     lock: Mutex<()>,
     wake: Condvar,
@@ -134,7 +146,7 @@ impl Shared {
             let waited = start.elapsed();
             if waited < SPIN {
                 std::hint::spin_loop();
-            } else if waited < YIELD {
+            } else if waited < YIELD || self.awake.load(Relaxed) {
                 std::thread::yield_now();
             } else {
                 let mut guard = self.lock.lock().unwrap_or_else(|e| e.into_inner());
@@ -191,6 +203,7 @@ impl SpinPool {
             arrived: AtomicU64::new(0),
             finished: AtomicU64::new(0),
             quit: AtomicBool::new(false),
+            awake: AtomicBool::new(false),
             sleepers: AtomicUsize::new(0),
             lock: Mutex::new(()),
             wake: Condvar::new(),

@@ -14,6 +14,7 @@
 //! - `sweep`: the fused sweep (each block's bonds, then its gather and leap-frog update);
 //! - `schedule`: each band's rows in sweep order, which updates wait, each row's buffer slot;
 //! - `bands`: the band split, persistent workers, the barrier between phases;
+//! - `tuner`: the thread count when the caller leaves it to the engine, timed on the run;
 //! - `divider`: the square root and division throughput that bounds the sweep (for `bench`);
 //! - `reference`: the generic bond-list kernel in the canonical order (the tests' reference).
 //!
@@ -83,6 +84,7 @@ pub mod reference;
 mod scalar;
 mod schedule;
 mod sweep;
+mod tuner;
 
 use rapier2d_f64::math::Vector;
 
@@ -90,6 +92,7 @@ pub use params::{
     auto_threads, BondParams, KernelError, KernelOptions, Leapfrog, SimdPath, StepReport, Threading,
     SIMD_ENV, TWO_THREADS_FROM,
 };
+pub use tuner::ThreadTrial;
 
 use crate::gel::fcc::FccSlab;
 use crate::gel::lattice::Lattice;
@@ -104,19 +107,56 @@ pub struct LatticeKernel {
     slots: Vec<RowSlots>,
     scalars: Scalars,
     simd: SimdPath,
-    threads: usize,
     threading: Threading,
+    /// The band cut in use, and the other one a tuned kernel switches to.
+    bands: Bands,
+    spare: Option<Bands>,
+    /// Set when the engine chooses the thread count (`KernelOptions::tune_threads`).
+    tuner: Option<tuner::Tuner>,
+    /// The row of zeros a missing link reads.
+    zeros: Aligned,
+    row_energy: Vec<f64>,
+}
+
+/// The gel cut into bands for some thread count: each band's schedule and buffers, and the
+/// workers that run them.
+struct Bands {
     /// Each band's order of rows, deferred updates and buffer slots.
     schedule: Vec<schedule::BandSchedule>,
     /// Per band: its buffer slots in one allocation.
     buffers: Vec<Aligned>,
     /// Each row's buffers in them.
     row_bonds: Vec<RowBonds>,
-    /// The row of zeros a missing link reads.
-    zeros: Aligned,
-    row_energy: Vec<f64>,
     best: Vec<Best>,
     pool: Option<bands::Pool>,
+}
+
+impl Bands {
+    /// The bands of `plan` on `threads` threads (at most one per layer), workers started.
+    fn new(plan: &Plan, threads: usize, threading: Threading) -> Bands {
+        let schedule = schedule::Schedule::new(plan, threads.max(1));
+        let cap = RowBonds::capacity(plan.max_stride);
+        let row_len = plan.stencil.links() * plan.stencil.dims() * cap;
+        let mut buffers: Vec<Aligned> =
+            schedule.bands.iter().map(|b| Aligned::zeros(b.slots.max(1) * row_len)).collect();
+        let bases: Vec<*mut f64> = buffers.iter_mut().map(|b| b.as_mut_ptr()).collect();
+        // SAFETY: each slot lies inside its band's allocation of `slots` rows.
+        let row_bonds = (schedule.slot_of.iter())
+            .map(|&(band, slot)| RowBonds { base: unsafe { bases[band].add(slot * row_len) }, cap })
+            .collect();
+        let n = schedule.bands.len();
+        Bands {
+            schedule: schedule.bands,
+            buffers,
+            row_bonds,
+            best: vec![Best::NONE; n],
+            pool: (n > 1).then(|| bands::Pool::new(n, threading)),
+        }
+    }
+
+    fn threads(&self) -> usize {
+        self.schedule.len()
+    }
 }
 
 // SAFETY: `row_bonds` points into `buffers`' heap allocations, owned by the kernel and never shared
@@ -153,6 +193,7 @@ impl LatticeKernel {
             body: [0.0; 3],
             ghosts: plan.ghosts,
         };
+        let bands = Bands::new(&plan, options.threads, options.threading);
         let mut kernel = LatticeKernel {
             slots,
             row_energy: vec![0.0; plan.rows.len()],
@@ -161,15 +202,14 @@ impl LatticeKernel {
             plan,
             scalars,
             simd: SimdPath::resolve(options.simd)?,
-            threads: 0,
             threading: options.threading,
-            schedule: Vec::new(),
-            buffers: Vec::new(),
-            row_bonds: Vec::new(),
-            best: Vec::new(),
-            pool: None,
+            bands,
+            spare: None,
+            tuner: None,
         };
-        kernel.set_threads(options.threads.max(1));
+        if options.tune_threads && kernel.bands.threads() > 1 {
+            kernel.tuner = Some(tuner::Tuner::new(kernel.bands.threads()));
+        }
         Ok(kernel)
     }
 
@@ -192,27 +232,32 @@ impl LatticeKernel {
 
     /// Threads in use (at most one per layer).
     pub fn threads(&self) -> usize {
-        self.schedule.len()
+        self.bands.threads()
     }
 
-    /// Re-cuts the bands and (re)starts the workers.
+    /// Re-cuts the bands for `threads` threads (and starts their workers) from the next step
+    /// on; the engine no longer chooses the count.
     pub fn set_threads(&mut self, threads: usize) {
-        self.pool = None;
-        let schedule = schedule::Schedule::new(&self.plan, threads.max(1));
-        self.threads = schedule.bands.len();
-        let cap = RowBonds::capacity(self.plan.max_stride);
-        let row_len = self.plan.stencil.links() * self.plan.stencil.dims() * cap;
-        self.buffers = schedule.bands.iter().map(|b| Aligned::zeros(b.slots.max(1) * row_len)).collect();
-        let bases: Vec<*mut f64> = self.buffers.iter_mut().map(|b| b.as_mut_ptr()).collect();
-        // SAFETY: each slot lies inside its band's allocation of `slots` rows.
-        self.row_bonds = (schedule.slot_of.iter())
-            .map(|&(band, slot)| RowBonds { base: unsafe { bases[band].add(slot * row_len) }, cap })
-            .collect();
-        self.schedule = schedule.bands;
-        self.best = vec![Best::NONE; self.threads];
-        if self.threads > 1 {
-            self.pool = Some(bands::Pool::new(self.threads, self.threading));
+        self.tuner = None;
+        self.switch_to(threads.max(1));
+    }
+
+    /// The last thread trial of a kernel whose thread count the engine chooses.
+    pub fn thread_trial(&self) -> Option<ThreadTrial> {
+        self.tuner.as_ref().and_then(|t| t.last_trial())
+    }
+
+    /// Runs on `threads` threads from now on, swapping in the spare cut if it has them.
+    fn switch_to(&mut self, threads: usize) {
+        let wanted = schedule::Schedule::bands_for(&self.plan, threads);
+        if wanted == self.bands.threads() {
+            return;
         }
+        let next = match self.spare.take() {
+            Some(spare) if spare.threads() == wanted => spare,
+            _ => Bands::new(&self.plan, threads, self.threading),
+        };
+        self.spare = Some(std::mem::replace(&mut self.bands, next));
     }
 
     /// The bonds of the stencil: ids (a < b) and rest length in bond lengths, in sweep order.
@@ -223,7 +268,12 @@ impl LatticeKernel {
     /// Bytes of scratch the kernel holds (bond buffers, per-row tables), independent of the
     /// gel's depth except for the per-row tables.
     pub fn scratch_bytes(&self) -> usize {
-        self.buffers.iter().map(|b| b.bytes()).sum::<usize>()
+        [Some(&self.bands), self.spare.as_ref()]
+            .into_iter()
+            .flatten()
+            .flat_map(|b| &b.buffers)
+            .map(|b| b.bytes())
+            .sum::<usize>()
             + self.zeros.bytes()
             + self.plan.rows.len()
                 * (std::mem::size_of::<plan::RowPlan>() + 8 + std::mem::size_of::<RowSlots>())
@@ -248,6 +298,16 @@ impl LatticeKernel {
         body: [f64; 3],
         energy: bool,
     ) -> StepReport {
+        if let Some(tuner) = &mut self.tuner {
+            let threads = tuner.tick(std::time::Instant::now());
+            let trial = tuner.in_trial();
+            self.switch_to(threads);
+            for bands in std::iter::once(&self.bands).chain(&self.spare) {
+                if let Some(pool) = &bands.pool {
+                    pool.stay_awake(trial);
+                }
+            }
+        }
         let scalars =
             Scalars { dt: leapfrog.dt, keep: leapfrog.keep, kick: leapfrog.kick, body, ..self.scalars };
         self.run(store, scalars, if energy { Mode::StepWithEnergy } else { Mode::Step });
@@ -255,7 +315,7 @@ impl LatticeKernel {
         // another thread can read.
         store.sync_ghosts();
         let mut best = Best::NONE;
-        for b in &self.best {
+        for b in &self.bands.best {
             best.merge(*b);
         }
         StepReport {
@@ -303,25 +363,24 @@ impl LatticeKernel {
             plan: &self.plan,
             arrays,
             scalars,
-            schedule: &self.schedule,
-            row_bonds: &self.row_bonds,
+            schedule: &self.bands.schedule,
+            row_bonds: &self.bands.row_bonds,
             zeros: RowBonds { base: self.zeros.as_mut_ptr(), cap: RowBonds::capacity(self.plan.max_stride) },
             row_energy: self.row_energy.as_mut_ptr(),
-            best: self.best.as_mut_ptr(),
+            best: self.bands.best.as_mut_ptr(),
             mode,
         };
         let path = self.simd;
         // SAFETY: the store matches the plan (checked above), the buffers were sized for it,
         // and the pool runs Deferred phases only after every Main phase (`bands::Pool::run`).
         let phase = |band: usize, phase: Phase| unsafe { dispatch(path, &job, band, phase) };
-        match &mut self.pool {
+        let threads = self.bands.threads();
+        match &mut self.bands.pool {
             None => {
                 phase(0, Phase::Main);
                 phase(0, Phase::Deferred)
             }
-            Some(pool) => {
-                pool.run(self.schedule.len(), &|t| phase(t, Phase::Main), &|t| phase(t, Phase::Deferred))
-            }
+            Some(pool) => pool.run(threads, &|t| phase(t, Phase::Main), &|t| phase(t, Phase::Deferred)),
         }
     }
 }

@@ -141,22 +141,25 @@ pub struct KernelOptions {
     pub simd: Option<SimdPath>,
     /// How the bands synchronise.
     pub threading: Threading,
+    /// `threads` is the most the kernel may use: it times its own steps on one thread and on
+    /// `threads` and keeps the faster, again and again as the run goes on (`kernel::tuner`).
+    pub tune_threads: bool,
 }
 
-/// Beads from which two kernel threads beat one on the whole step (`cheerios bench`, 2-core
-/// AMD EPYC, quiet: 0.7-0.95x at 977 beads, 0.86-1.24x at 2,031, 1.07-1.38x at 3,059,
-/// 1.26-1.44x at 4,724; README, "Performance"): below it a step is so short that the
-/// barrier and the fixed per-step costs eat what the second band gives.
+/// Beads below which two kernel threads never beat one on the whole step (`cheerios bench`,
+/// 2-core AMD EPYC, quiet: 0.7-0.95x at 977 beads, 0.86-1.24x at 2,031): a step is so short
+/// that the barrier and the fixed per-step costs eat what the second band gives. Above it
+/// whether they pay depends on the machine and its load (1.07-1.38x at 3,059 and 1.26-1.44x at
+/// 4,724 beads one day, 0.98-1.35x at 4,724 another), so the kernel times both on the run
+/// (`kernel::tuner`; README, "Performance").
 pub const TWO_THREADS_FROM: usize = 3_000;
 
-/// The kernel's threads when the caller does not say: every core on a gel of at least
-/// `TWO_THREADS_FROM` beads, one below it. The bits do not depend on it.
-pub fn auto_threads(beads: usize) -> usize {
-    if beads < TWO_THREADS_FROM {
-        1
-    } else {
-        crate::util::cores()
-    }
+/// The kernel's threads when the caller does not say: one below `TWO_THREADS_FROM` beads;
+/// from there every core, the kernel timing one thread against them on the run and keeping
+/// the faster (`kernel::tuner`). The bits do not depend on it.
+pub fn auto_threads(beads: usize, simd: Option<SimdPath>) -> KernelOptions {
+    let threads = if beads < TWO_THREADS_FROM { 1 } else { crate::util::cores() };
+    KernelOptions { threads, simd, tune_threads: threads > 1, ..Default::default() }
 }
 
 impl KernelOptions {

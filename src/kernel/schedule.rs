@@ -62,13 +62,26 @@ fn rows_in_layer(plan: &Plan) -> Vec<usize> {
 }
 
 impl Schedule {
+    /// The bands `threads` threads get: one per thread, at most one per key (`new`).
+    pub(crate) fn bands_for(plan: &Plan, threads: usize) -> usize {
+        bands::partition(Self::keys(plan), threads.max(1)).len()
+    }
+
+    /// What bands are cut by: a 3D slab's rows by their place in a layer, a 2D gel's by layer.
+    fn keys(plan: &Plan) -> usize {
+        if plan.max_layer_rows > 1 {
+            plan.max_layer_rows
+        } else {
+            plan.layers.len()
+        }
+    }
+
     pub(crate) fn new(plan: &Plan, threads: usize) -> Schedule {
         let n = plan.rows.len();
         let k = rows_in_layer(plan);
         let layered = plan.max_layer_rows > 1;
         let key = |j: usize| if layered { k[j] } else { plan.rows[j].layer };
-        let keys = if layered { plan.max_layer_rows } else { plan.layers.len() };
-        let parts = bands::partition(keys, threads);
+        let parts = bands::partition(Self::keys(plan), threads);
         let band_of: Vec<usize> = (0..n).map(|j| parts.partition_point(|&(_, hi)| hi <= key(j))).collect();
         let sources: Vec<Vec<usize>> = plan
             .rows

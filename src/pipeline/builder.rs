@@ -144,8 +144,8 @@ impl SimulationBuilder {
         }
     }
 
-    /// The gel kernel's threads (default: `kernel::auto_threads`, every core on a gel large
-    /// enough for two threads to pay, else one). Results do not depend on it; a sweep that
+    /// The gel kernel's threads (default: `kernel::auto_threads`: one on a small gel, else
+    /// whichever of one and every core the run's own steps time faster). Results do not depend on it; a sweep that
     /// runs one simulation per core gives each one thread.
     pub fn threads(mut self, threads: usize) -> Self {
         self.threads = Some(threads.max(1));
@@ -171,8 +171,10 @@ impl SimulationBuilder {
     }
 
     fn kernel_options(&self, beads: usize) -> KernelOptions {
-        let threads = self.threads.unwrap_or_else(|| auto_threads(beads));
-        KernelOptions { threads, simd: self.simd, ..Default::default() }
+        match self.threads {
+            Some(threads) => KernelOptions { threads, simd: self.simd, ..Default::default() },
+            None => auto_threads(beads, self.simd),
+        }
     }
 
     /// Step 1: the lattice (at the stress-free spacing r0, or at L when pre-stressed), its

@@ -163,6 +163,16 @@ impl<D: Dimension> Simulation<D> {
         self.stepper.track_energy = on;
     }
 
+    /// The gel kernel's threads now.
+    pub fn threads(&self) -> usize {
+        self.stepper.field.threads()
+    }
+
+    /// The last thread trial, when the engine chooses the kernel's threads (`kernel::tuner`).
+    pub fn thread_trial(&self) -> Option<crate::kernel::ThreadTrial> {
+        self.stepper.field.thread_trial()
+    }
+
     /// The gel kernel's threads from now on (results do not depend on it).
     pub fn set_threads(&mut self, threads: usize) {
         self.stepper.field.set_threads(threads.max(1));

@@ -18,7 +18,7 @@ use crate::force::stability::fcc_band_edge_rate;
 use crate::force::{Body, ForceField};
 use crate::gel::fcc::build_fcc;
 use crate::gel::{Gel, LatticeKind};
-use crate::kernel::{auto_threads, KernelOptions};
+use crate::kernel::auto_threads;
 
 impl Simulation<Dim3> {
     /// Builds a 3D simulation (see the module doc); the kernel runs on `kernel::auto_threads`
@@ -38,7 +38,7 @@ impl Simulation<Dim3> {
         let slab = build_fcc(a, g.width, g.depth, p.length, g.walls, p.walls_z)
             .map_err(|e| BuildError::Slab(e.to_string()))?;
         let mut gel = Gel::from_fcc(&slab, a, g.bead_mass, g.damping);
-        let options = KernelOptions { threads: auto_threads(gel.len()), ..Default::default() };
+        let options = auto_threads(gel.len(), None);
         let mut field = ForceField::new_fcc(&g.field(&p.contact), &slab, &gel, p.dt, options)
             .map_err(|e| BuildError::Slab(e.to_string()))?;
         drop(slab);
