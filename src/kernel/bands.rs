@@ -43,6 +43,10 @@ use super::params::Threading;
 /// nothing has come for 0.3 ms.
 const SPIN: Duration = Duration::from_micros(2);
 const YIELD: Duration = Duration::from_micros(300);
+/// How long a waiting thread yields before it parks while the pool is kept awake: longer than
+/// a step of any gel that two threads are timed on, short enough that a caller who stops
+/// stepping mid-trial does not leave a core busy.
+const AWAKE_YIELD: Duration = Duration::from_millis(20);
 
 /// Consecutive ranges of `layers` layers, one per band, as equal as whole layers allow (a
 /// gel's layers hold nearly equal bead counts); never more bands than layers.
@@ -120,7 +124,7 @@ struct Shared {
     arrived: AtomicU64,
     finished: AtomicU64,
     quit: AtomicBool,
-    /// While set, waiting threads yield instead of parking (`Pool::stay_awake`).
+    /// While set, waiting threads yield for up to `AWAKE_YIELD` before parking (`Pool::stay_awake`).
     awake: AtomicBool,
     sleepers: AtomicUsize,
     lock: Mutex<()>,
@@ -146,7 +150,7 @@ impl Shared {
             let waited = start.elapsed();
             if waited < SPIN {
                 std::hint::spin_loop();
-            } else if waited < YIELD || self.awake.load(Relaxed) {
+            } else if waited < YIELD || (waited < AWAKE_YIELD && self.awake.load(Relaxed)) {
                 std::thread::yield_now();
             } else {
                 let mut guard = self.lock.lock().unwrap_or_else(|e| e.into_inner());

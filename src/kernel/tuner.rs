@@ -19,8 +19,10 @@ use std::time::{Duration, Instant};
 /// caches and a parked worker's wake-up belong to the switch, not to the choice).
 const WINDOW: usize = 40;
 const WARM_UP: usize = 8;
-/// Windows per choice in a trial, alternating.
-const ROUNDS: usize = 3;
+/// Windows per choice in a trial, alternating. On the 2-core VM of 2026-12-22 a window of two
+/// threads now and then ran at twice its neighbours' step for tens of milliseconds (430-470 us
+/// against 190-215 at 74k beads); with four windows each, one such window cannot decide.
+const ROUNDS: usize = 4;
 /// Every thread must beat one thread's median step by this factor to be kept.
 const MARGIN: f64 = 0.95;
 /// A trial repeats after this many times its own wall time, and never sooner than `MIN_GAP`.
