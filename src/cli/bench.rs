@@ -219,7 +219,10 @@ fn measure(scenario: &Scenario, threads: &[usize], round: f64) -> Result<Vec<Row
     for v in &mut variants {
         let mut warm = StageTimes::default();
         let clock = Instant::now();
-        while clock.elapsed().as_secs_f64() < 0.2 * round || warm.steps < 3 {
+        // The engine's own choice is timed once its first thread trial has ended (at most a
+        // minute of warm-up), so that its rounds time the choice rather than the trial.
+        let trying = |v: &Variant| v.auto && v.sim.thread_trial().is_none() && clock.elapsed().as_secs() < 60;
+        while clock.elapsed().as_secs_f64() < 0.2 * round || warm.steps < 3 || trying(v) {
             step(v, &mut warm)?;
         }
         let per_step = clock.elapsed().as_secs_f64() / warm.steps as f64;
