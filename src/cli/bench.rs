@@ -196,7 +196,7 @@ struct Variant {
 
 /// Each thread count on both paths, and the structured kernel with the threads left to the
 /// engine (up to the most asked for) when that is more than one.
-fn measure(scenario: &Scenario, threads: &[usize], round: f64) -> Result<Vec<Row>, String> {
+fn variants(scenario: &Scenario, threads: &[usize]) -> Result<Vec<Variant>, String> {
     let most = threads.iter().copied().max().unwrap_or(1);
     let mut kinds: Vec<(usize, bool, bool)> =
         threads.iter().flat_map(|&t| [(t, true, false), (t, false, false)]).collect();
@@ -215,6 +215,11 @@ fn measure(scenario: &Scenario, threads: &[usize], round: f64) -> Result<Vec<Row
         let (rounds, times) = (Vec::new(), StageTimes::default());
         variants.push(Variant { sim, pool, threads: t, baseline, auto, rounds, times, steps_per_round: 1 });
     }
+    Ok(variants)
+}
+
+fn measure(scenario: &Scenario, threads: &[usize], round: f64) -> Result<Vec<Row>, String> {
+    let mut variants = variants(scenario, threads)?;
     // Warm-up, which also sizes each variant's round to about `round` seconds.
     for v in &mut variants {
         let mut warm = StageTimes::default();
