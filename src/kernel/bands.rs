@@ -48,10 +48,15 @@ const YIELD: Duration = Duration::from_micros(300);
 /// stepping mid-trial does not leave a core busy.
 const AWAKE_YIELD: Duration = Duration::from_millis(20);
 
+/// The bands `partition` cuts `layers` layers into for `threads` threads.
+pub(crate) fn band_count(layers: usize, threads: usize) -> usize {
+    threads.clamp(1, layers.max(1))
+}
+
 /// Consecutive ranges of `layers` layers, one per band, as equal as whole layers allow (a
 /// gel's layers hold nearly equal bead counts); never more bands than layers.
 pub(crate) fn partition(layers: usize, threads: usize) -> Vec<(usize, usize)> {
-    let (n, bands) = (layers, threads.clamp(1, layers.max(1)));
+    let (n, bands) = (layers, band_count(layers, threads));
     (0..bands).map(|t| (n * t / bands, n * (t + 1) / bands)).collect()
 }
 

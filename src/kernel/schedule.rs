@@ -62,9 +62,10 @@ fn rows_in_layer(plan: &Plan) -> Vec<usize> {
 }
 
 impl Schedule {
-    /// The bands `threads` threads get: one per thread, at most one per key (`new`).
+    /// The bands `threads` threads get: one per thread, at most one per key (`new`, through
+    /// `bands::partition`). Asked before every step of a tuned kernel, so it allocates nothing.
     pub(crate) fn bands_for(plan: &Plan, threads: usize) -> usize {
-        bands::partition(Self::keys(plan), threads.max(1)).len()
+        bands::band_count(Self::keys(plan), threads)
     }
 
     /// What bands are cut by: a 3D slab's rows by their place in a layer, a 2D gel's by layer.
